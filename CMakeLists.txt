@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.20)
+project(irkgen VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(IRKGEN_BUILD_TESTS "Build the native tests (GoogleTest, SUNDIALS)" ON)
+option(IRKGEN_BUILD_BENCH "Build the benchmarks (SUNDIALS)" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_subdirectory(generator)
+include(cmake/Irkgen.cmake)
+
+if(IRKGEN_BUILD_TESTS OR IRKGEN_BUILD_BENCH)
+  find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)
+  add_subdirectory(tests/support)
+endif()
+if(IRKGEN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(IRKGEN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

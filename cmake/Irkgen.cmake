@@ -1,0 +1,48 @@
+# irkgen_generate(<name> MODEL <file.irk> [METHOD m] [STEPS n] [HORIZON T]
+#                 [PRECISION double|single] [PREFIX p] [SENS ift-r|none]
+#                 [NEWTON L] [NEWTON_INIT L0] [INIT extrapolate|warm] [DRIVER])
+#
+# Runs the generator at build time into ${CMAKE_CURRENT_BINARY_DIR}/<name>/ and
+# creates a static library <name> with the integrator (plus <name>_driver, an
+# executable, with DRIVER). Regenerates when the model, the options or the
+# generator change.
+function(irkgen_generate name)
+  cmake_parse_arguments(G "DRIVER" "MODEL;METHOD;STEPS;HORIZON;PRECISION;PREFIX;SENS;NEWTON;NEWTON_INIT;INIT" "" ${ARGN})
+  if(NOT G_MODEL)
+    message(FATAL_ERROR "irkgen_generate(${name}): MODEL is required")
+  endif()
+  if(NOT G_PREFIX)
+    set(G_PREFIX "${name}_")
+  endif()
+  get_filename_component(model "${G_MODEL}" ABSOLUTE)
+  set(out "${CMAKE_CURRENT_BINARY_DIR}/${name}")
+  set(args "${model}" -o "${out}" --prefix "${G_PREFIX}")
+  foreach(opt METHOD STEPS HORIZON PRECISION SENS NEWTON NEWTON_INIT INIT)
+    if(DEFINED G_${opt})
+      string(TOLOWER "${opt}" flag)
+      string(REPLACE "_" "-" flag "${flag}")
+      list(APPEND args "--${flag}" "${G_${opt}}")
+    endif()
+  endforeach()
+  set(outputs "${out}/${G_PREFIX}integrator.h" "${out}/${G_PREFIX}integrator.c")
+  if(G_DRIVER)
+    list(APPEND args --emit-driver)
+    list(APPEND outputs "${out}/${G_PREFIX}driver.c")
+  endif()
+  add_custom_command(
+    OUTPUT ${outputs}
+    COMMAND ${CMAKE_COMMAND} -E make_directory "${out}"
+    COMMAND $<TARGET_FILE:irkgen> ${args}
+    DEPENDS irkgen "${model}"
+    COMMENT "irkgen ${name}"
+    VERBATIM)
+  add_library(${name} STATIC "${out}/${G_PREFIX}integrator.c" "${out}/${G_PREFIX}integrator.h")
+  target_include_directories(${name} PUBLIC "${out}")
+  target_link_libraries(${name} PUBLIC m)
+  set_target_properties(${name} PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
+  if(G_DRIVER)
+    add_executable(${name}_driver "${out}/${G_PREFIX}driver.c")
+    target_link_libraries(${name}_driver PRIVATE ${name})
+    set_target_properties(${name}_driver PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
+  endif()
+endfunction()

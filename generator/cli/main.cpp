@@ -1,0 +1,158 @@
+// irkgen: generates C89 integrator code from a .irk model.
+#include <cerrno>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "codegen/integrator.h"
+#include "methods/tableau.h"
+#include "model/model.h"
+
+namespace {
+
+using irkgen::codegen::Options;
+
+const char* const kUsage =
+    "usage: irkgen MODEL.irk -o OUTDIR [options]\n"
+    "\n"
+    "Generates OUTDIR/<prefix>integrator.h and .c: a fixed-step integrator in C89.\n"
+    "\n"
+    "options:\n"
+    "  --method M        erk1 erk2 erk3 erk4 | gl2 gl4 gl6 gl8 | radau1 radau3 radau5 (default gl4)\n"
+    "  --horizon T       time integrated by one call (default 0.1)\n"
+    "  --steps N         equal steps per call (default 1)\n"
+    "  --newton L        Newton iterations per step, implicit methods (default 2)\n"
+    "  --newton-init L0  extra iterations in a call's first step (default 1)\n"
+    "  --init extrapolate|warm   initial guess of a step's stages (default extrapolate)\n"
+    "  --sens ift-r|none          sensitivities d x(T) / d (x0, u, p) (default ift-r)\n"
+    "  --precision double|single  real type of the generated code (default double)\n"
+    "  --prefix NAME     prefix of every file and symbol (default: model name + '_')\n"
+    "  --emit-driver     also write <prefix>driver.c, a command-line test driver\n"
+    "  --help, --version\n";
+
+struct UsageError {
+  std::string message;
+};
+
+long parse_integer(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE) throw UsageError{flag + " expects an integer, got '" + text + "'"};
+  return v;
+}
+
+long double parse_real(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const long double v = std::strtold(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno == ERANGE) throw UsageError{flag + " expects a number, got '" + text + "'"};
+  return v;
+}
+
+bool is_identifier_prefix(const std::string& s) {
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
+struct Invocation {
+  std::string model;
+  std::string outdir;
+  Options options;
+};
+
+Invocation parse_arguments(const std::vector<std::string>& args) {
+  Invocation inv;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw UsageError{a + " needs a value"};
+      return args[++i];
+    };
+    if (a == "-o") inv.outdir = value();
+    else if (a == "--method") {
+      inv.options.method = value();
+      bool known = false;
+      for (const auto& n : irkgen::methods::method_names()) known = known || n == inv.options.method;
+      if (!known) throw UsageError{"unknown method '" + inv.options.method + "' (see --help)"};
+    } else if (a == "--horizon") inv.options.horizon = parse_real(a, value());
+    else if (a == "--steps") inv.options.steps = static_cast<int>(parse_integer(a, value()));
+    else if (a == "--newton") inv.options.newton = static_cast<int>(parse_integer(a, value()));
+    else if (a == "--newton-init") inv.options.newton_init = static_cast<int>(parse_integer(a, value()));
+    else if (a == "--init") {
+      const std::string& v = value();
+      if (v == "extrapolate") inv.options.init = irkgen::codegen::Init::Extrapolate;
+      else if (v == "warm") inv.options.init = irkgen::codegen::Init::Warm;
+      else throw UsageError{"--init expects extrapolate or warm, got '" + v + "'"};
+    } else if (a == "--sens") {
+      const std::string& v = value();
+      if (v == "ift-r") inv.options.sens = irkgen::codegen::Sensitivities::IftR;
+      else if (v == "none") inv.options.sens = irkgen::codegen::Sensitivities::None;
+      else throw UsageError{"--sens expects ift-r or none, got '" + v + "'"};
+    } else if (a == "--precision") {
+      const std::string& v = value();
+      if (v == "double") inv.options.precision = irkgen::codegen::Precision::Double;
+      else if (v == "single") inv.options.precision = irkgen::codegen::Precision::Single;
+      else throw UsageError{"--precision expects double or single, got '" + v + "'"};
+    } else if (a == "--prefix") {
+      inv.options.prefix = value();
+      if (!is_identifier_prefix(inv.options.prefix))
+        throw UsageError{"--prefix must start a C identifier (letters, digits, '_'), got '" + inv.options.prefix + "'"};
+    } else if (a == "--emit-driver") inv.options.emit_driver = true;
+    else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option '" + a + "' (see --help)"};
+    else if (inv.model.empty()) inv.model = a;
+    else throw UsageError{"more than one model file given ('" + inv.model + "', '" + a + "')"};
+  }
+  if (inv.model.empty()) throw UsageError{"no model file given"};
+  if (inv.outdir.empty()) throw UsageError{"no output directory given (-o OUTDIR)"};
+  return inv;
+}
+
+bool write_file(const std::string& dir, const irkgen::codegen::GeneratedFile& f) {
+  const std::string path = dir + "/" + f.name;
+  std::ofstream out(path, std::ios::binary);
+  out << f.text;
+  out.close();
+  if (!out) {
+    std::cerr << "irkgen: error: cannot write " << path << "\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  for (const std::string& a : args) {
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (a == "--version") {
+      std::cout << "irkgen " << irkgen::codegen::generator_version() << "\n";
+      return 0;
+    }
+  }
+  try {
+    const Invocation inv = parse_arguments(args);
+    irkgen::model::Model model = irkgen::model::load(inv.model);
+    const irkgen::codegen::GeneratedIntegrator gen = irkgen::codegen::generate(model, inv.options);
+    bool ok = write_file(inv.outdir, gen.header) && write_file(inv.outdir, gen.source);
+    if (ok && !gen.driver.name.empty()) ok = write_file(inv.outdir, gen.driver);
+    return ok ? 0 : 1;
+  } catch (const UsageError& e) {
+    std::cerr << "irkgen: error: " << e.message << "\n" << "usage: irkgen MODEL.irk -o OUTDIR [options] (see --help)\n";
+    return 2;
+  } catch (const irkgen::model::ModelError& e) {
+    std::cerr << e.formatted() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "irkgen: error: " << e.what() << "\n";
+    return 1;
+  }
+}

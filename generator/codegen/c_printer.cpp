@@ -1,0 +1,84 @@
+#include "codegen/c_printer.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+namespace irkgen::codegen {
+
+CPrinter::CPrinter(std::string prefix, Precision precision)
+    : prefix_(std::move(prefix)), precision_(precision) {
+  for (char c : prefix_) macro_prefix_ += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+}
+
+std::string CPrinter::literal(long double value) const {
+  char buf[64];
+  const bool single = precision_ == Precision::Single;
+  if (single)
+    std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(value)));
+  else
+    std::snprintf(buf, sizeof buf, "%.17g", static_cast<double>(value));
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  if (single) s += 'f';
+  return s;
+}
+
+bool CPrinter::needs_libm(graph::Op op) {
+  using graph::Op;
+  switch (op) {
+    case Op::Const: case Op::Input: case Op::Add: case Op::Sub: case Op::Mul: case Op::Div:
+    case Op::Neg: case Op::Min: case Op::Max: case Op::Sign:
+      return false;
+    default:
+      return true;
+  }
+}
+
+std::string CPrinter::math_function(graph::Op op) const {
+  std::string base;
+  switch (op) {
+    case graph::Op::Abs: base = "fabs"; break;
+    default: {
+      for (const char* p = graph::op_name(op); *p; ++p)
+        base += static_cast<char>(std::tolower(static_cast<unsigned char>(*p)));
+    }
+  }
+  return precision_ == Precision::Single ? base + "f" : base;
+}
+
+std::string CPrinter::math_macro(graph::Op op) const {
+  std::string upper;
+  for (const char* p = graph::op_name(op); *p; ++p)
+    upper += static_cast<char>(std::toupper(static_cast<unsigned char>(*p)));
+  if (op == graph::Op::Abs) upper = "FABS";
+  return macro(upper);
+}
+
+std::string CPrinter::math_preamble(const std::vector<graph::Op>& ops) const {
+  std::set<graph::Op> used(ops.begin(), ops.end());
+  std::string out =
+      "/* Math functions. Define these macros before compiling to use your own\n"
+      "   implementations (e.g. a fast approximation on the target). */\n";
+  for (graph::Op op : used) {
+    if (!needs_libm(op)) continue;
+    out += "#ifndef " + math_macro(op) + "\n#define " + math_macro(op) + " " + math_function(op) +
+           "\n#endif\n";
+  }
+  if (precision_ == Precision::Single) {
+    std::string decls;
+    for (graph::Op op : used) {
+      if (!needs_libm(op)) continue;
+      const bool two = op == graph::Op::Pow || op == graph::Op::Atan2;
+      decls += "float " + math_function(op) + (two ? "(float, float);\n" : "(float);\n");
+    }
+    if (!decls.empty())
+      out += "/* The float variants are C99; C89 headers (newlib, glibc) hide them. */\n"
+             "#ifdef __cplusplus\nextern \"C\" {\n#endif\n" +
+             decls + "#ifdef __cplusplus\n}\n#endif\n";
+  }
+  return out;
+}
+
+}  // namespace irkgen::codegen

@@ -1,0 +1,28 @@
+// Accumulates C source text with indentation; knows nothing about C itself.
+#pragma once
+
+#include <string>
+
+namespace irkgen::codegen {
+
+class CodeWriter {
+ public:
+  // One line at the current indentation (an empty string gives a blank line).
+  CodeWriter& line(const std::string& text);
+  // "head {" (or "{" alone for an empty head) and indent; close() dedents
+  // and writes "}" + tail.
+  CodeWriter& open(const std::string& head);
+  CodeWriter& close(const std::string& tail = "");
+  // A /* */ comment, wrapped at 80 columns at the current indentation.
+  CodeWriter& comment(const std::string& text);
+  // Raw text, indented line by line.
+  CodeWriter& block(const std::string& text);
+
+  const std::string& str() const { return out_; }
+
+ private:
+  std::string out_;
+  int indent_ = 0;
+};
+
+}  // namespace irkgen::codegen

@@ -1,0 +1,14 @@
+// The hosted C89 test driver written by --emit-driver.
+#pragma once
+
+#include <string>
+
+#include "codegen/emit_context.h"
+
+namespace irkgen::codegen {
+
+// Reads t0, x0, u, p from stdin and prints the result of one call (or, with
+// --bench N, the median time per call).
+std::string emit_driver(const EmitContext& ctx, const std::string& header_name);
+
+}  // namespace irkgen::codegen

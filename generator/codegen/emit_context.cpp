@@ -1,0 +1,57 @@
+#include "codegen/emit_context.h"
+
+namespace irkgen::codegen {
+
+LinearCombination& LinearCombination::add(long double coefficient, const std::string& term) {
+  if (coefficient == 0) return *this;
+  const bool negative = coefficient < 0;
+  const long double magnitude = negative ? -coefficient : coefficient;
+  const std::string product = magnitude == 1 ? term : ctx_.lit(magnitude) + " * " + term;
+  if (text_.empty())
+    text_ = negative ? "-" + product : product;
+  else
+    text_ += (negative ? " - " : " + ") + product;
+  return *this;
+}
+
+LinearCombination& LinearCombination::add_jacobian(long double coefficient, int offset, int row, int col,
+                                                   const std::string& factor) {
+  const OdeFunctions::Entry* e = ctx_.fns.entry(row, col);
+  if (!e) return *this;
+  if (e->constant) {
+    if (factor.empty()) return add_constant(coefficient * e->value);
+    return add(coefficient * e->value, factor);
+  }
+  const std::string ref = "jac[" + std::to_string(offset + e->slot) + "]";
+  return add(coefficient, factor.empty() ? ref : ref + " * " + factor);
+}
+
+std::string LinearCombination::str() const {
+  if (constant_ == 0) return text_.empty() ? ctx_.lit(0) : text_;
+  if (text_.empty()) return ctx_.lit(constant_);
+  return text_ + (constant_ < 0 ? " - " + ctx_.lit(-constant_) : " + " + ctx_.lit(constant_));
+}
+
+std::string stage_time(const EmitContext& ctx, int stage) {
+  const long double offset = ctx.tableau.c(stage) * ctx.h;
+  return offset == 0 ? "t" : "t + " + ctx.lit(offset);
+}
+
+void emit_stage_state(const EmitContext& ctx, int stage, const std::string& x, const std::string& k,
+                      CodeWriter& out) {
+  for (int r = 0; r < ctx.nx(); ++r) {
+    LinearCombination sum(ctx);
+    sum.add(x + "[" + std::to_string(r) + "]");
+    for (int j = 0; j < ctx.stages(); ++j)
+      sum.add(ctx.h * ctx.tableau.a(stage, j), k + "[" + std::to_string(j * ctx.nx() + r) + "]");
+    out.line("X[" + std::to_string(r) + "] = " + sum.str() + ";");
+  }
+}
+
+void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out) {
+  LinearCombination sum(ctx);
+  for (int i = 0; i < count; ++i) sum.add(ctx.lit(0) + " * " + array + "[" + std::to_string(i) + "]");
+  out.line("if (" + sum.str() + " != " + ctx.lit(0) + ") return " + ctx.macro("STATUS_NONFINITE") + ";");
+}
+
+}  // namespace irkgen::codegen

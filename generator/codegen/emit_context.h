@@ -1,0 +1,68 @@
+// Everything the integrator emitters share: the model, its derivative
+// structure, the method, the options and the printer.
+#pragma once
+
+#include <string>
+
+#include "codegen/c_printer.h"
+#include "codegen/ode_functions.h"
+#include "codegen/options.h"
+#include "methods/tableau.h"
+#include "model/model.h"
+
+namespace irkgen::codegen {
+
+struct EmitContext {
+  const model::Model& model;
+  const OdeFunctions& fns;
+  const methods::Tableau& tableau;
+  const Options& options;
+  const CPrinter& pr;
+  long double h;  // step size, known at generation time
+
+  int nx() const { return fns.nx; }
+  int nw() const { return fns.nw(); }
+  int stages() const { return tableau.stages(); }
+  int nk() const { return stages() * nx(); }
+  int varying() const { return fns.varying; }  // computed df/dw entries per stage
+  bool sensitivities() const { return options.sens != Sensitivities::None; }
+  std::string lit(long double v) const { return pr.literal(v); }
+  std::string macro(const std::string& base) const { return pr.macro(base); }
+  std::string name(const std::string& base) const { return pr.name(base); }
+};
+
+// A linear combination "c1*v1 + c2*v2 + ... + c0" of C terms with constant
+// coefficients; zero coefficients are dropped, unit ones printed bare.
+class LinearCombination {
+ public:
+  explicit LinearCombination(const EmitContext& ctx) : ctx_(ctx) {}
+  LinearCombination& add(const std::string& term) { return add(1, term); }
+  LinearCombination& add(long double coefficient, const std::string& term);
+  LinearCombination& add_constant(long double value) {
+    constant_ += value;
+    return *this;
+  }
+  // += coefficient * (df_row/dw_col) [* factor], where the entry's computed
+  // value is at jac[offset + slot]; constant entries are folded in.
+  LinearCombination& add_jacobian(long double coefficient, int offset, int row, int col,
+                                  const std::string& factor = "");
+  std::string str() const;  // "0" when empty
+
+ private:
+  const EmitContext& ctx_;
+  std::string text_;
+  long double constant_ = 0;
+};
+
+// "t + c*h" for stage i: the stage time as a C expression.
+std::string stage_time(const EmitContext& ctx, int stage);
+
+// Lines X[r] = x[r] + h sum_j a_ij k_j[r] (thesis eq. 2.20).
+void emit_stage_state(const EmitContext& ctx, int stage, const std::string& x, const std::string& k,
+                      CodeWriter& out);
+
+// A line returning STATUS_NONFINITE unless every array[i] is finite:
+// 0*v is NaN exactly when v is infinite or NaN, so the sum is 0 otherwise.
+void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out);
+
+}  // namespace irkgen::codegen

@@ -1,0 +1,97 @@
+// Explicit Runge-Kutta step; sensitivities are the exact derivative of the
+// scheme: the variational equations integrated with the same tableau
+// (thesis 3.3).
+#include "codegen/steps.h"
+
+namespace irkgen::codegen {
+namespace {
+
+std::string idx(const std::string& array, int i) { return array + "[" + std::to_string(i) + "]"; }
+
+}  // namespace
+
+StepCode emit_erk(const EmitContext& ctx) {
+  const int nx = ctx.nx(), s = ctx.stages(), nw = ctx.nw();
+  const bool sens = ctx.sensitivities() && !ctx.fns.jac.empty();
+  const bool computed_jac = sens && ctx.varying() > 0;
+  const std::string r = ctx.pr.real();
+  StepCode code;
+  code.memory = {
+      {"real", "x", nx, "state x_n at the start of the current step"},
+      {"real", "k", ctx.nk(), "stage derivatives k_i = f(t_n + c_i h, X_i): k[i*NX + r]"},
+  };
+  if (ctx.sensitivities()) {
+    code.memory.push_back({"real", "sens", nx * nw, "dx_n/dw, row-major: sens[r*NW + w]"});
+    if (sens) code.memory.push_back({"real", "dk", ctx.nk() * nw, "dk_i/dw, row-major: dk[(i*NX + r)*NW + w]"});
+  }
+
+  CodeWriter& out = code.functions;
+  out.comment(std::string("One explicit Runge-Kutta step (thesis eq. 2.4)") +
+              (sens ? " with its variational equations: dX_i = dx_n + h sum_j a_ij dk_j, dk_i = df/dx(X_i) dX_i "
+                      "+ df/d(u,p)(X_i)."
+                    : "."));
+  out.line("static int " + ctx.name("erk_step") + "(" + ctx.name("memory") + "* mem, " + r + " t, const " + r +
+           "* u, const " + r + "* p)");
+  out.open("");
+  out.line(r + " X[" + std::to_string(nx) + "];");
+  if (sens) {
+    if (computed_jac) out.line(r + " jac[" + std::to_string(ctx.varying()) + "];");
+    out.line(r + " dX[" + std::to_string(nx * nw) + "];");
+    out.line(r + "* const dk = mem->dk;");
+    out.line(r + "* const sens = mem->sens;");
+  }
+  out.line(r + "* const x = mem->x;");
+  out.line(r + "* const k = mem->k;");
+  auto dk_at = [&](int stage, int row, int w) { return idx("dk", (stage * nx + row) * nw + w); };
+  for (int i = 0; i < s; ++i) {
+    emit_stage_state(ctx, i, "x", "k", out);
+    const std::string k_i = "k + " + std::to_string(i * nx);
+    if (computed_jac)
+      out.line(ctx.name("ode_jac") + "(" + stage_time(ctx, i) + ", X, u, p, " + k_i + ", jac);");
+    else
+      out.line(ctx.name("ode") + "(" + stage_time(ctx, i) + ", X, u, p, " + k_i + ");");
+    if (!sens) continue;
+    for (int c = 0; c < nx; ++c)
+      for (int w = 0; w < nw; ++w) {
+        if (!ctx.fns.sens[c][w]) continue;
+        LinearCombination v(ctx);
+        v.add(idx("sens", c * nw + w));
+        for (int j = 0; j < i; ++j) v.add(ctx.h * ctx.tableau.a(i, j), dk_at(j, c, w));
+        out.line(idx("dX", c * nw + w) + " = " + v.str() + ";");
+      }
+    for (int row = 0; row < nx; ++row)
+      for (int w = 0; w < nw; ++w) {
+        if (!ctx.fns.sens[row][w]) continue;
+        LinearCombination v(ctx);
+        for (int c = 0; c < nx; ++c)
+          if (ctx.fns.sens[c][w]) v.add_jacobian(1, 0, row, c, idx("dX", c * nw + w));
+        if (w >= nx) v.add_jacobian(1, 0, row, w);
+        out.line(dk_at(i, row, w) + " = " + v.str() + ";");
+      }
+  }
+  for (int row = 0; row < nx; ++row) {
+    LinearCombination v(ctx);
+    v.add(idx("x", row));
+    for (int i = 0; i < s; ++i) v.add(ctx.h * ctx.tableau.b(i), idx("k", i * nx + row));
+    out.line(idx("x", row) + " = " + v.str() + ";");
+  }
+  if (sens)
+    for (int row = 0; row < nx; ++row)
+      for (int w = 0; w < nw; ++w) {
+        if (!ctx.fns.sens[row][w]) continue;
+        LinearCombination v(ctx);
+        v.add(idx("sens", row * nw + w));
+        for (int i = 0; i < s; ++i) v.add(ctx.h * ctx.tableau.b(i), dk_at(i, row, w));
+        out.line(idx("sens", row * nw + w) + " = " + v.str() + ";");
+      }
+  emit_finite_check(ctx, "x", nx, out);
+  out.line("return " + ctx.macro("STATUS_OK") + ";");
+  out.close();
+  out.line("");
+
+  code.loop_body.line("status = " + ctx.name("erk_step") + "(mem, t, u, p);");
+  code.loop_body.line("if (status != " + ctx.macro("STATUS_OK") + ") return status;");
+  return code;
+}
+
+}  // namespace irkgen::codegen

@@ -1,0 +1,228 @@
+// Collocation step with IFT-R sensitivities (thesis Alg. 2.4, 3.1.1, 4.1).
+#include "codegen/lu.h"
+#include "codegen/steps.h"
+
+namespace irkgen::codegen {
+namespace {
+
+std::string idx(const std::string& array, int i) { return array + "[" + std::to_string(i) + "]"; }
+
+// Structure of M = dF/dK = I - h (A kron df/dx) for F_i = k_i - f(t_i, X_i).
+Pattern newton_pattern(const EmitContext& ctx) {
+  const int nx = ctx.nx(), s = ctx.stages();
+  Pattern p(static_cast<std::size_t>(ctx.nk()), std::vector<bool>(static_cast<std::size_t>(ctx.nk()), false));
+  for (int i = 0; i < s; ++i)
+    for (int j = 0; j < s; ++j)
+      for (int r = 0; r < nx; ++r)
+        for (int c = 0; c < nx; ++c)
+          p[i * nx + r][j * nx + c] = (i == j && r == c) ||
+                                      (ctx.tableau.a(i, j) != 0 && ctx.fns.jac_index[r][c] >= 0);
+  return p;
+}
+
+class IrkEmitter {
+ public:
+  explicit IrkEmitter(const EmitContext& ctx) : ctx_(ctx), plan_(plan_lu(newton_pattern(ctx))) {}
+
+  StepCode run() {
+    StepCode code;
+    const int nk = ctx_.nk();
+    code.memory = {
+        {"real", "x", ctx_.nx(), "state x_n at the start of the current step"},
+        {"real", "k", nk, "stage derivatives k_i (thesis eq. 2.15): k[i*NX + r]"},
+        {"real", "lu", nk * nk,
+         "Newton matrix M = dF/dK (row (i,r) = i*NX + r), overwritten by its LU factors"},
+        {"int", "lu_perm", nk, "row permutation of the LU factorisation"},
+        {"real", "lu_dinv", nk, "reciprocals of the diagonal of U"},
+    };
+    if (ctx_.varying() > 0)
+      code.memory.push_back({"real", "jac", ctx_.stages() * ctx_.varying(),
+                             "varying entries of df/d(x, u, p) at each stage: jac[i*" +
+                                 std::to_string(ctx_.varying()) + " + slot]"});
+    if (ctx_.sensitivities()) {
+      code.memory.push_back({"real", "sens", ctx_.nx() * ctx_.nw(), "dx_n/dw, row-major: sens[r*NW + w]"});
+      code.memory.push_back({"real", "dk", nk * ctx_.nw(), "dK/dw, column-major: dk[w*NK + i*NX + r]"});
+    }
+    emit_lu_factorize(plan_, ctx_.pr, ctx_.name("lu_factorize"), code.functions);
+    emit_lu_solve(plan_, ctx_.pr, ctx_.name("lu_solve"), code.functions);
+    newton_matrix(code.functions);
+    newton_iteration(code.functions);
+    if (ctx_.sensitivities()) sensitivities(code.functions);
+    advance(code.functions);
+
+    const std::string args = "(mem, t0, u, p);";
+    code.before_loop.comment(
+        "First step only (thesis Alg. 4.1, lines 2-6): K = 0, factorise M there and take " +
+        std::to_string(ctx_.options.newton_init) + " extra Newton iteration(s).");
+    for (int i = 0; i < ctx_.nk(); ++i) code.before_loop.line(idx("mem->k", i) + " = " + ctx_.lit(0) + ";");
+    matrix_call(code.before_loop, "t0");
+    for (int i = 0; i < ctx_.options.newton_init; ++i) code.before_loop.line(ctx_.name("newton_iteration") + args);
+
+    CodeWriter& body = code.loop_body;
+    if (!ctx_.sensitivities()) {
+      body.comment("Modified Newton (thesis Alg. 2.4): M at the initial guess of this step.");
+      matrix_call(body, "t");
+    }
+    for (int i = 0; i < ctx_.options.newton; ++i) body.line(ctx_.name("newton_iteration") + "(mem, t, u, p);");
+    if (ctx_.sensitivities()) {
+      body.comment(
+          "IFT-R (thesis 3.1.1): M at the converged stages gives this step's sensitivities and serves the next "
+          "step's Newton iterations.");
+      matrix_call(body, "t");
+      body.line(ctx_.name("sensitivities") + "(mem);");
+    }
+    body.line("status = " + ctx_.name("advance") + "(mem);");
+    body.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+    return code;
+  }
+
+ private:
+  void matrix_call(CodeWriter& out, const std::string& t) const {
+    out.line("status = " + ctx_.name("newton_matrix") + "(mem, " + t + ", u, p);");
+    out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+  }
+
+  std::string params() const {
+    const std::string r = ctx_.pr.real();
+    return "(" + ctx_.name("memory") + "* mem, " + r + " t, const " + r + "* u, const " + r + "* p)";
+  }
+
+  void newton_matrix(CodeWriter& out) const {
+    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk();
+    const std::string r = ctx_.pr.real();
+    out.comment("Evaluates df/dw at the stages X_i = x_n + h sum_j a_ij k_j, assembles M = I - h A (x) df/dx "
+                "(thesis eq. 2.48) and factorises it.");
+    out.line("static int " + ctx_.name("newton_matrix") + params());
+    out.open("");
+    out.line(r + " X[" + std::to_string(nx) + "];");
+    out.line(r + "* const lu = mem->lu;");
+    if (ctx_.varying() > 0) out.line(r + "* const jac = mem->jac;");
+    for (int i = 0; i < s && ctx_.varying() > 0; ++i) {
+      emit_stage_state(ctx_, i, "mem->x", "mem->k", out);
+      out.line(ctx_.name("ode_jac") + "(" + stage_time(ctx_, i) + ", X, u, p, jac + " +
+               std::to_string(i * ctx_.varying()) + ");");
+    }
+    if (ctx_.varying() == 0) out.line("(void)X; (void)t; (void)u; (void)p;");
+    for (int row = 0; row < nk; ++row)
+      for (int col = 0; col < nk; ++col) {
+        if (!plan_.fill[row][col]) continue;
+        const int i = row / nx, rr = row % nx, j = col / nx, c = col % nx;
+        LinearCombination v(ctx_);
+        if (row == col) v.add_constant(1);
+        v.add_jacobian(-ctx_.h * ctx_.tableau.a(i, j), i * ctx_.varying(), rr, c);
+        out.line(idx("lu", row * nk + col) + " = " + v.str() + ";");
+      }
+    out.line("return " + ctx_.name("lu_factorize") + "(lu, mem->lu_perm, mem->lu_dinv);");
+    out.close();
+    out.line("");
+  }
+
+  void newton_iteration(CodeWriter& out) const {
+    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk();
+    const std::string r = ctx_.pr.real();
+    out.comment("One modified Newton iteration on F(K) = 0, F_i = k_i - f(t_n + c_i h, X_i) (thesis eq. 2.46 and "
+                "Alg. 2.4), with the factors of M already in memory.");
+    out.line("static void " + ctx_.name("newton_iteration") + params());
+    out.open("");
+    out.line(r + " X[" + std::to_string(nx) + "];");
+    out.line(r + " f[" + std::to_string(nx) + "];");
+    out.line(r + " delta[" + std::to_string(nk) + "];");
+    out.line(r + "* const k = mem->k;");
+    for (int i = 0; i < s; ++i) {
+      emit_stage_state(ctx_, i, "mem->x", "k", out);
+      out.line(ctx_.name("ode") + "(" + stage_time(ctx_, i) + ", X, u, p, f);");
+      for (int rr = 0; rr < nx; ++rr)
+        out.line(idx("delta", i * nx + rr) + " = " + idx("k", i * nx + rr) + " - " + idx("f", rr) + ";");
+    }
+    out.line(ctx_.name("lu_solve") + "(mem->lu, mem->lu_perm, mem->lu_dinv, delta);");
+    for (int i = 0; i < nk; ++i) out.line(idx("k", i) + " -= " + idx("delta", i) + ";");
+    out.close();
+    out.line("");
+  }
+
+  // Whether the right-hand side for direction w (and so dK/dw) is structurally nonzero.
+  bool direction_used(int w) const {
+    for (const OdeFunctions::Entry& e : ctx_.fns.jac)
+      if (e.col < ctx_.nx() ? ctx_.fns.sens[e.col][w] : e.col == w) return true;
+    return false;
+  }
+
+  void sensitivities(CodeWriter& out) const {
+    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw();
+    const std::string r = ctx_.pr.real();
+    out.comment("IFT sensitivities (thesis eq. 3.7): solve M dK/dw = blkdiag(df/dx_i) dx_n/dw + [0 df/du_i "
+                "df/dp_i], then dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw.");
+    out.line("static void " + ctx_.name("sensitivities") + "(" + ctx_.name("memory") + "* mem)");
+    out.open("");
+    out.line(r + "* const sens = mem->sens;");
+    out.line(r + "* const dk = mem->dk;");
+    if (ctx_.varying() > 0) out.line("const " + r + "* const jac = mem->jac;");
+    for (int w = 0; w < nw; ++w) {
+      if (!direction_used(w)) continue;
+      for (int i = 0; i < s; ++i)
+        for (int rr = 0; rr < nx; ++rr) {
+          LinearCombination v(ctx_);
+          for (int c = 0; c < nx; ++c)
+            if (ctx_.fns.sens[c][w]) v.add_jacobian(1, i * ctx_.varying(), rr, c, idx("sens", c * nw + w));
+          if (w >= nx) v.add_jacobian(1, i * ctx_.varying(), rr, w);
+          out.line(idx("dk", w * nk + i * nx + rr) + " = " + v.str() + ";");
+        }
+    }
+    for (int w = 0; w < nw; ++w)
+      if (direction_used(w))
+        out.line(ctx_.name("lu_solve") + "(mem->lu, mem->lu_perm, mem->lu_dinv, dk + " + std::to_string(w * nk) + ");");
+    for (int rr = 0; rr < nx; ++rr)
+      for (int w = 0; w < nw; ++w) {
+        if (!ctx_.fns.sens[rr][w] || !direction_used(w)) continue;
+        LinearCombination v(ctx_);
+        for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), idx("dk", w * nk + i * nx + rr));
+        out.line(idx("sens", rr * nw + w) + " += " + v.str() + ";");
+      }
+    out.close();
+    out.line("");
+  }
+
+  void advance(CodeWriter& out) const {
+    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk();
+    const std::string r = ctx_.pr.real();
+    const bool extrapolate = ctx_.options.init == Init::Extrapolate && s > 1;
+    out.comment(std::string("x_{n+1} = x_n + h sum_i b_i k_i (thesis eq. 2.15); ") +
+                (extrapolate ? "next step's stages extrapolated from the collocation polynomial, k_i <- sum_j "
+                               "D_ij k_j (thesis eq. 2.50-2.51)."
+                             : "the next step starts from these stages (warm start, thesis 2.5.2)."));
+    out.line("static int " + ctx_.name("advance") + "(" + ctx_.name("memory") + "* mem)");
+    out.open("");
+    out.line(r + "* const x = mem->x;");
+    out.line(r + "* const k = mem->k;");
+    if (extrapolate) {
+      out.line(r + " k_old[" + std::to_string(nk) + "];");
+      for (int i = 0; i < nk; ++i) out.line(idx("k_old", i) + " = " + idx("k", i) + ";");
+    }
+    for (int rr = 0; rr < nx; ++rr) {
+      LinearCombination v(ctx_);
+      v.add(idx("x", rr));
+      for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), idx("k", i * nx + rr));
+      out.line(idx("x", rr) + " = " + v.str() + ";");
+    }
+    if (extrapolate)
+      for (int i = 0; i < s; ++i)
+        for (int rr = 0; rr < nx; ++rr) {
+          LinearCombination v(ctx_);
+          for (int j = 0; j < s; ++j) v.add(ctx_.tableau.extrapolation(i, j), idx("k_old", j * nx + rr));
+          out.line(idx("k", i * nx + rr) + " = " + v.str() + ";");
+        }
+    emit_finite_check(ctx_, "x", nx, out);
+    out.line("return " + ctx_.macro("STATUS_OK") + ";");
+    out.close();
+    out.line("");
+  }
+
+  const EmitContext& ctx_;
+  LuPlan plan_;
+};
+
+}  // namespace
+
+StepCode emit_irk(const EmitContext& ctx) { return IrkEmitter(ctx).run(); }
+
+}  // namespace irkgen::codegen

@@ -1,0 +1,131 @@
+#include "codegen/lu.h"
+
+#include <stdexcept>
+
+namespace irkgen::codegen {
+
+LuPlan plan_lu(const Pattern& matrix) {
+  LuPlan plan;
+  plan.m = static_cast<int>(matrix.size());
+  plan.fill = matrix;
+  const int m = plan.m;
+  for (int k = 0; k < m; ++k) {
+    std::vector<int> cand;
+    for (int i = k; i < m; ++i)
+      if (plan.fill[i][k]) cand.push_back(i);
+    if (cand.empty())
+      throw std::runtime_error("the Newton matrix is structurally singular (column " + std::to_string(k) + ")");
+    std::vector<int> rows = cand;
+    if (cand.front() != k) rows.insert(rows.begin(), k);
+    std::vector<bool> uni(static_cast<std::size_t>(m), false);
+    for (int i : rows)
+      for (int j = 0; j < m; ++j) uni[j] = uni[j] || plan.fill[i][j];
+    for (int i : rows) plan.fill[i] = uni;
+    for (int i : rows)
+      if (i != k)
+        for (int j = k + 1; j < m; ++j) plan.flops += uni[j] ? 1 : 0;
+    plan.candidates.push_back(cand);
+  }
+  return plan;
+}
+
+namespace {
+
+std::string at(const LuPlan& plan, int i, int j) { return "a[" + std::to_string(i * plan.m + j) + "]"; }
+
+}  // namespace
+
+void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string& name, CodeWriter& out) {
+  const int m = plan.m;
+  const std::string r = pr.real();
+  const std::string abs = pr.macro("PIVOT_ABS");
+  bool searches = false, eliminates = false;
+  CodeWriter body;
+  for (int i = 0; i < m; ++i) body.line("perm[" + std::to_string(i) + "] = " + std::to_string(i) + ";");
+  for (int k = 0; k < m; ++k) {
+    const std::vector<int>& cand = plan.candidates[k];
+    const std::string kk = at(plan, k, k);
+    body.comment("column " + std::to_string(k) + (cand.size() > 1 ? ": pivot among rows" : ": pivot row"));
+    if (cand.size() == 1 && cand[0] == k) {
+      body.line("if (!(" + abs + "(" + kk + ") > 0)) return " + pr.macro("STATUS_SINGULAR") + ";");
+    } else {
+      searches = true;
+      body.line("p = " + std::to_string(cand[0]) + ";");
+      body.line("pivot_abs = " + abs + "(" + at(plan, cand[0], k) + ");");
+      for (std::size_t c = 1; c < cand.size(); ++c) {
+        const std::string v = abs + "(" + at(plan, cand[c], k) + ")";
+        body.open("if (" + v + " > pivot_abs)");
+        body.line("p = " + std::to_string(cand[c]) + ";");
+        body.line("pivot_abs = " + v + ";");
+        body.close();
+      }
+      body.line("if (!(pivot_abs > 0)) return " + pr.macro("STATUS_SINGULAR") + ";");
+      body.open("if (p != " + std::to_string(k) + ")");
+      body.line("row = a + p * " + std::to_string(m) + ";");
+      for (int j = 0; j < m; ++j) {
+        if (!plan.fill[k][j]) continue;
+        const std::string kj = at(plan, k, j);
+        body.line("tmp = " + kj + "; " + kj + " = row[" + std::to_string(j) + "]; row[" + std::to_string(j) +
+                  "] = tmp;");
+      }
+      body.line("itmp = perm[" + std::to_string(k) + "]; perm[" + std::to_string(k) + "] = perm[p]; perm[p] = itmp;");
+      body.close();
+    }
+    body.line("dinv[" + std::to_string(k) + "] = " + pr.literal(1) + " / " + kk + ";");
+    for (int i : cand) {  // after the exchange, every candidate row but k may be nonzero in column k
+      if (i == k) continue;
+      eliminates = true;
+      const std::string ik = at(plan, i, k);
+      body.line("l = " + ik + " * dinv[" + std::to_string(k) + "];");
+      body.line(ik + " = l;");
+      for (int j = k + 1; j < m; ++j)
+        if (plan.fill[k][j]) body.line(at(plan, i, j) + " -= l * " + at(plan, k, j) + ";");
+    }
+  }
+  body.line("return " + pr.macro("STATUS_OK") + ";");
+
+  out.comment("LU factorisation with partial pivoting of the " + std::to_string(m) + "x" + std::to_string(m) +
+              " Newton matrix (thesis Alg. 2.2), unrolled over its structural pattern: " +
+              std::to_string(plan.flops) + " multiply-adds.");
+  out.line("static int " + name + "(" + r + "* a, int* perm, " + r + "* dinv)");
+  out.open("");
+  if (searches) {
+    out.line(r + " pivot_abs, tmp;");
+    out.line(r + "* row;");
+    out.line("int p, itmp;");
+  }
+  if (eliminates) out.line(r + " l;");
+  out.block(body.str());
+  out.close();
+  out.line("");
+}
+
+void emit_lu_solve(const LuPlan& plan, const CPrinter& pr, const std::string& name, CodeWriter& out) {
+  const int m = plan.m;
+  const std::string r = pr.real();
+  out.comment("Solves A x = b with the factors of " + pr.name("lu_factorize") +
+              " (thesis Alg. 2.5): permutation, unit-lower forward and upper back substitution.");
+  out.line("static void " + name + "(const " + r + "* a, const int* perm, const " + r + "* dinv, " + r + "* b)");
+  out.open("");
+  for (int i = 0; i < m; ++i) out.line(r + " y" + std::to_string(i) + " = b[perm[" + std::to_string(i) + "]];");
+  for (int k = 0; k < m; ++k)
+    for (int i = k + 1; i < m; ++i)
+      if (plan.fill[i][k])
+        out.line("y" + std::to_string(i) + " -= " + at(plan, i, k) + " * y" + std::to_string(k) + ";");
+  for (int i = m - 1; i >= 0; --i) {
+    std::string sum = "y" + std::to_string(i);
+    bool any = false;
+    for (int j = i + 1; j < m; ++j)
+      if (plan.fill[i][j]) {
+        sum += " - " + at(plan, i, j) + " * y" + std::to_string(j);
+        any = true;
+      }
+    const std::string d = "dinv[" + std::to_string(i) + "]";
+    out.line("y" + std::to_string(i) + " = " + (any ? "(" + sum + ")" : sum) + " * " + d + ";");
+  }
+  for (int i = 0; i < m; ++i) out.line("b[" + std::to_string(i) + "] = y" + std::to_string(i) + ";");
+  out.close();
+  out.line("");
+}
+
+}  // namespace irkgen::codegen

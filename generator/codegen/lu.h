@@ -1,0 +1,44 @@
+// Straight-line Gaussian elimination with partial pivoting (thesis Alg. 2.2)
+// and the reuse solve (Alg. 2.5), specialised to a structural pattern.
+//
+// Row exchanges are decided at run time, so the symbolic factorisation
+// assumes any candidate row may become the pivot row: at column k, every row
+// that may hold a nonzero there takes the union of the candidates' patterns.
+// The result is a superset of every pattern the numeric factorisation can
+// produce, whatever pivots it picks.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "codegen/c_printer.h"
+#include "codegen/code_writer.h"
+#include "codegen/ode_functions.h"
+
+namespace irkgen::codegen {
+
+struct LuPlan {
+  int m = 0;
+  // Positions the factorisation reads or writes. The caller must store the
+  // matrix there, with explicit zeros where its own pattern has none.
+  Pattern fill;
+  std::vector<std::vector<int>> candidates;  // per column: rows the pivot may come from
+  long flops = 0;  // multiply-adds in the factorisation, for the header
+};
+
+// Throws std::runtime_error if a column has no candidate pivot at all
+// (the matrix is structurally singular).
+LuPlan plan_lu(const Pattern& matrix);
+
+// static int NAME(real* a, int* perm, real* dinv): a is m x m row-major,
+// overwritten by L (unit, below the diagonal) and U; perm[i] is the row of
+// the original matrix that ended in row i; dinv[i] = 1 / U(i,i). Returns
+// <PREFIX>STATUS_SINGULAR without dividing when a pivot column is all zero
+// (or NaN).
+void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string& name, CodeWriter& out);
+
+// static void NAME(const real* a, const int* perm, const real* dinv, real* b):
+// overwrites b with the solution of A x = b.
+void emit_lu_solve(const LuPlan& plan, const CPrinter& pr, const std::string& name, CodeWriter& out);
+
+}  // namespace irkgen::codegen

@@ -1,0 +1,36 @@
+// The per-step part of the integrators: static functions the step loop in
+// <prefix>integrate() calls, and what the loop body looks like.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "codegen/code_writer.h"
+#include "codegen/emit_context.h"
+
+namespace irkgen::codegen {
+
+// A member of the generated memory struct.
+struct MemoryMember {
+  std::string type;  // "real" for the real type, or "int"
+  std::string name;
+  int size;
+  std::string doc;
+};
+
+struct StepCode {
+  std::vector<MemoryMember> memory;  // arrays the step functions need in the memory struct
+  CodeWriter functions;              // static helper functions
+  CodeWriter before_loop;            // statements before the step loop
+  CodeWriter loop_body;              // statements in the loop (t is the step's start time)
+};
+
+// Explicit Runge-Kutta; sensitivities by the variational equations
+// integrated with the same tableau (thesis 3.3).
+StepCode emit_erk(const EmitContext& ctx);
+
+// Collocation (Gauss-Legendre, Radau IIA) with fixed Newton iterations
+// (thesis Alg. 2.4) and IFT-R sensitivities (thesis 3.1.1).
+StepCode emit_irk(const EmitContext& ctx);
+
+}  // namespace irkgen::codegen

@@ -1,0 +1,53 @@
+// Butcher tableaux, computed rather than typed in.
+//
+// Collocation methods (Gauss-Legendre, Radau IIA) are defined by their nodes
+// c_i alone: a_ij = int_0^{c_i} l_j, b_j = int_0^1 l_j with l_j the Lagrange
+// basis on the nodes (thesis eq. 2.22), and the extrapolation matrix
+// D_ij = l_j(1 + c_i) (eq. 2.51) initialises the next step's stages.
+// Everything is computed in long double with Eigen.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace irkgen::methods {
+
+using Real = long double;
+using Matrix = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>;
+using Vector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
+
+enum class Family { Explicit, GaussLegendre, RadauIIA };
+
+struct Tableau {
+  std::string name;  // CLI name, e.g. "gl4"
+  Family family = Family::Explicit;
+  int order = 0;
+  Matrix a;
+  Vector b;
+  Vector c;
+  Matrix extrapolation;  // D (collocation methods only)
+
+  int stages() const { return static_cast<int>(b.size()); }
+  bool is_explicit() const { return family == Family::Explicit; }
+};
+
+// Names accepted by --method, in the order --help lists them.
+const std::vector<std::string>& method_names();
+
+// Throws std::invalid_argument for an unknown name.
+Tableau make_tableau(const std::string& name);
+
+// Collocation tableau for arbitrary distinct nodes in [0, 1].
+Tableau collocation(const std::string& name, Family family, int order, const Vector& nodes);
+
+// Roots of the shifted Legendre polynomial P_s(2x - 1) (Gauss-Legendre nodes).
+Vector gauss_legendre_nodes(int s);
+// Radau IIA nodes: roots of P_s(2x-1) - P_{s-1}(2x-1); the last node is 1.
+Vector radau_iia_nodes(int s);
+
+// Evaluates the Lagrange basis polynomial l_j on `nodes` at tau.
+Real lagrange(const Vector& nodes, int j, Real tau);
+
+}  // namespace irkgen::methods
