@@ -48,6 +48,11 @@ std::string at(SourceLoc loc) {
   return std::to_string(loc.line) + ":" + std::to_string(loc.col);
 }
 
+// Where an expression starts (a binary node's own location is its operator).
+SourceLoc start_of(const ast::Expr& e) {
+  return e.kind == ast::Expr::Kind::Binary ? start_of(*e.args[0]) : e.loc;
+}
+
 bool contains_der(const ast::Expr& e) {
   if (e.kind == ast::Expr::Kind::Call && e.name == "der") return true;
   for (const auto& a : e.args)
@@ -160,7 +165,7 @@ class Checker {
     b.kind = d.is_const ? Kind::Const : Kind::Let;
     b.node = value;
     if (d.is_const && !model_.graph.is_constant(value))
-      fail(d.value->loc, "the value of const '" + d.name.text +
+      fail(start_of(*d.value), "the value of const '" + d.name.text +
                              "' is not a constant expression (use 'let' for expressions of states, controls or parameters)");
     declare(d.name, b);
   }
@@ -199,8 +204,7 @@ class Checker {
     const ast::Expr& arg = *call.args[0];
     if (arg.kind == ast::Expr::Kind::Call && arg.name == "der")
       fail(arg.loc, "der(der(...)) is not allowed: introduce a state for the first derivative");
-    if (arg.kind != ast::Expr::Kind::Name)
-      fail(arg.loc, "der() takes a state name, not an expression");
+    if (arg.kind != ast::Expr::Kind::Name) fail(start_of(arg), "der() takes a state name, not an expression");
     const Binding& b = lookup(arg.name, arg.loc);
     if (b.kind != Kind::State) fail(arg.loc, "der() of '" + arg.name + "', which is not a state");
     return b.index;

@@ -102,11 +102,13 @@ class Lexer {
     if (pos_ < text_.size() && (text_[pos_] == 'e' || text_[pos_] == 'E')) {
       advance();
       if (pos_ < text_.size() && (text_[pos_] == '+' || text_[pos_] == '-')) advance();
-      if (pos_ >= text_.size() || !digit(text_[pos_])) fail("malformed number: exponent has no digits");
+      if (pos_ >= text_.size() || !digit(text_[pos_]))
+        throw ModelError(file_, t.loc, "malformed number '" + text_.substr(start, pos_ - start) +
+                                           "': exponent has no digits");
       while (pos_ < text_.size() && digit(text_[pos_])) advance();
     }
     if (pos_ < text_.size() && ident_char(text_[pos_]))
-      fail(std::string("malformed number: unexpected '") + text_[pos_] + "'");
+      throw ModelError(file_, t.loc, "malformed number '" + text_.substr(start, pos_ - start + 1) + "...'");
     t.text = text_.substr(start, pos_ - start);
     errno = 0;
     t.number = std::strtold(t.text.c_str(), nullptr);

@@ -71,7 +71,7 @@ class Parser {
   ast::Statement statement() {
     ast::Statement s;
     const Token& head = peek();
-    if (head.kind == Tok::Ident && peek_after_is_not_expression_start()) {
+    if (head.kind == Tok::Ident) {
       const std::string& w = head.text;
       if (w == "model") {
         next();
@@ -123,12 +123,6 @@ class Parser {
     return s;
   }
 
-  // "model = 3" is an equation about a name called model, not a declaration;
-  // keywords followed by a name are statements.
-  bool peek_after_is_not_expression_start() const {
-    return pos_ + 1 < tokens_.size() && tokens_[pos_ + 1].kind == Tok::Ident;
-  }
-
   ast::ExprPtr make(ast::Expr::Kind kind, SourceLoc loc) {
     auto e = std::make_unique<ast::Expr>();
     e->kind = kind;
@@ -146,7 +140,6 @@ class Parser {
 
   // additive := term (('+'|'-') term)*
   ast::ExprPtr expression() {
-    DepthGuard guard(*this, peek());
     ast::ExprPtr lhs = term();
     while (peek().kind == Tok::Plus || peek().kind == Tok::Minus) {
       const Token& op = next();
@@ -167,15 +160,19 @@ class Parser {
 
   // unary := ('-'|'+') unary | power      (so -x^2 = -(x^2))
   ast::ExprPtr unary() {
-    DepthGuard guard(*this, peek());
     if (peek().kind == Tok::Minus) {
+      DepthGuard guard(*this, peek());
       const Token& op = next();
       auto e = make(ast::Expr::Kind::Negate, op.loc);
       e->args.push_back(unary());
       e->height = 1 + e->args[0]->height;
       return e;
     }
-    if (accept(Tok::Plus)) return unary();
+    if (peek().kind == Tok::Plus) {
+      DepthGuard guard(*this, peek());
+      next();
+      return unary();
+    }
     return power();
   }
 
@@ -204,6 +201,7 @@ class Parser {
         e->name = t.text;
         return e;
       }
+      DepthGuard guard(*this, t);
       next();
       auto e = make(ast::Expr::Kind::Call, t.loc);
       e->name = t.text;
@@ -216,6 +214,7 @@ class Parser {
       return e;
     }
     if (t.kind == Tok::LParen) {
+      DepthGuard guard(*this, t);
       next();
       ast::ExprPtr inner = expression();
       expect(Tok::RParen, "')'");

@@ -1,0 +1,131 @@
+# Native tests: unit tests of the generator's stages, accuracy of the
+# generated integrators against CVODES, and the generated-code contract.
+include(GoogleTest)
+
+set(IRKGEN_MODELS "${PROJECT_SOURCE_DIR}/models")
+set(IRKGEN_TEST_MODELS "${CMAKE_CURRENT_SOURCE_DIR}/models")
+set(IRKGEN_CATALOG "")
+
+# irkgen_test_integrator(<name> MODEL <path> [irkgen_generate options]):
+# generates the integrator and adds its catalog entry (tests/support). The
+# name encodes the configuration, so a name already generated is reused.
+function(irkgen_test_integrator name)
+  if(TARGET ${name})
+    return()
+  endif()
+  cmake_parse_arguments(T "" "MODEL;METHOD;STEPS;PRECISION" "" ${ARGN})
+  irkgen_generate(${name} ${ARGN})
+  set(PREFIX "${name}_")
+  string(TOUPPER "${PREFIX}" MACRO)
+  set(NAME ${name})
+  set(METHOD ${T_METHOD})
+  set(STEPS ${T_STEPS})
+  get_filename_component(MODEL_STEM "${T_MODEL}" NAME_WE)
+  if(T_PRECISION STREQUAL "single")
+    set(SINGLE 1)
+  else()
+    set(SINGLE 0)
+  endif()
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/support/adapter.cpp.in
+                 ${CMAKE_CURRENT_BINARY_DIR}/adapters/${name}.cpp @ONLY)
+  set_property(GLOBAL APPEND PROPERTY IRKGEN_CATALOG ${name})
+endfunction()
+
+# Convergence orders: every method on the smooth problem over T = 1, at three
+# step counts chosen so the errors stay well above the reference's accuracy.
+# Newton iterations are raised so the orders are those of the methods.
+foreach(spec erk1:40:80:160 erk2:20:40:80 erk3:10:20:40 erk4:8:16:32
+             gl2:16:32:64 gl4:4:8:16 gl6:2:4:8 gl8:2:4:8
+             radau1:40:80:160 radau3:8:16:32 radau5:3:6:12)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 method)
+  list(SUBLIST spec 1 -1 counts)
+  foreach(n ${counts})
+    irkgen_test_integrator(smooth_${method}_n${n} MODEL ${IRKGEN_TEST_MODELS}/smooth.irk
+                           METHOD ${method} STEPS ${n} HORIZON 1 NEWTON 8 NEWTON_INIT 4)
+  endforeach()
+endforeach()
+
+# Thesis Tables 6.3 (Van der Pol) and 6.4 (crane): the step counts of every
+# accuracy row, with the thesis's standard parameters (the generator's
+# defaults: 2 Newton iterations, 1 extra in the first step, extrapolation).
+set(table_vanderpol erk4:11:12:13:14:19 gl2:4:6:7:8:11:35 gl4:3:4:5:6:8 gl6:2:4:5:8)
+set(table_crane erk4:4:6:8:11:20:35 gl2:4:10:30:90:280:900 gl4:2:3:4:7:12:22 gl6:2:3:4:5:7)
+foreach(model vanderpol crane)
+  foreach(spec ${table_${model}})
+    string(REPLACE ":" ";" spec "${spec}")
+    list(GET spec 0 method)
+    list(SUBLIST spec 1 -1 counts)
+    foreach(n ${counts})
+      irkgen_test_integrator(${model}_${method}_n${n} MODEL ${IRKGEN_MODELS}/${model}.irk METHOD ${method} STEPS ${n})
+    endforeach()
+  endforeach()
+endforeach()
+
+# Two deviations from the thesis's step counts (see test_thesis_tables.cpp).
+irkgen_test_integrator(crane_erk4_n12 MODEL ${IRKGEN_MODELS}/crane.irk METHOD erk4 STEPS 12)
+
+# Sensitivities against finite differences: IFT-R differentiates the
+# converged collocation equations (thesis 3.1), so these integrators iterate
+# Newton to convergence (the explicit ones ignore the option).
+foreach(spec crane:erk4:5:0.1 crane:gl4:5:0.1 crane:radau5:5:0.1 vanderpol:radau3:10:0.1
+             smooth:gl4:6:1 smooth:erk3:20:1 powerkite:gl4:2:1)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 model)
+  list(GET spec 1 method)
+  list(GET spec 2 n)
+  list(GET spec 3 horizon)
+  set(file ${IRKGEN_MODELS}/${model}.irk)
+  if(model STREQUAL "smooth")
+    set(file ${IRKGEN_TEST_MODELS}/smooth.irk)
+  endif()
+  irkgen_test_integrator(${model}_${method}_n${n}_newton6 MODEL ${file} METHOD ${method} STEPS ${n}
+                         HORIZON ${horizon} NEWTON 6)
+endforeach()
+irkgen_test_integrator(smooth_gl6_n6_warm_newton6 MODEL ${IRKGEN_TEST_MODELS}/smooth.irk METHOD gl6 STEPS 6
+                       HORIZON 1 INIT warm NEWTON 6)
+# Against CVODES forward sensitivities, with the default Newton iterations.
+irkgen_test_integrator(crane_gl4_n100 MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 100)
+# Single precision and --sens none next to the same double integrator.
+irkgen_test_integrator(crane_gl4_n4_single MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 PRECISION single)
+irkgen_test_integrator(crane_gl4_n4_nosens MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 SENS none)
+irkgen_test_integrator(crane_gl4_n4 MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4)
+irkgen_test_integrator(crane_erk4_n5 MODEL ${IRKGEN_MODELS}/crane.irk METHOD erk4 STEPS 5)
+foreach(n 2 4 8)
+  irkgen_test_integrator(powerkite_gl4_n${n} MODEL ${IRKGEN_MODELS}/powerkite.irk METHOD gl4 STEPS ${n} HORIZON 1)
+endforeach()
+
+# The catalog of everything generated above.
+get_property(catalog GLOBAL PROPERTY IRKGEN_CATALOG)
+set(catalog_text "")
+set(adapters "")
+set(libraries "")
+foreach(name ${catalog})
+  string(APPEND catalog_text "IRKGEN_INTEGRATOR(${name})\n")
+  list(APPEND adapters ${CMAKE_CURRENT_BINARY_DIR}/adapters/${name}.cpp)
+  list(APPEND libraries ${name})
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/catalog/catalog_list.inc CONTENT "${catalog_text}")
+add_library(irkgen_test_catalog STATIC support/integrator_catalog.cpp ${adapters})
+target_include_directories(irkgen_test_catalog PUBLIC support ${CMAKE_CURRENT_BINARY_DIR}/catalog)
+target_link_libraries(irkgen_test_catalog PUBLIC irkgen_reference ${libraries})
+
+function(irkgen_gtest name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS native)
+endfunction()
+
+irkgen_gtest(test_frontend unit/test_frontend.cpp unit/test_graph.cpp)
+target_link_libraries(test_frontend PRIVATE irkgen_core)
+target_compile_definitions(test_frontend PRIVATE IRKGEN_MODELS="${IRKGEN_MODELS}")
+
+irkgen_gtest(test_methods unit/test_tableau.cpp unit/test_lu_plan.cpp)
+target_link_libraries(test_methods PRIVATE irkgen_core)
+
+irkgen_gtest(test_accuracy accuracy/test_orders.cpp accuracy/test_thesis_tables.cpp
+             accuracy/test_sensitivities.cpp accuracy/test_models.cpp)
+target_link_libraries(test_accuracy PRIVATE irkgen_test_catalog)
+
+add_subdirectory(contract)

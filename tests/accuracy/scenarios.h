@@ -1,0 +1,61 @@
+// Initial values, controls and parameters of the test models (as in the
+// model files' comments and the thesis, chapter 6), and helpers shared by the
+// accuracy tests.
+#pragma once
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "integrator_catalog.h"
+
+namespace irkgen_test {
+
+struct Scenario {
+  std::vector<double> x0, u, p;
+};
+
+inline Scenario scenario(const std::string& model) {
+  if (model == "crane") return {{0.5, 0.1, 0.7, -0.1, 0.5, -0.07, 0.2, -0.3}, {0.0, 0.0}, {}};
+  if (model == "vanderpol") return {{2.0, 0.0}, {}, {}};
+  if (model == "smooth") return {{0.8, -0.3, 0.1}, {0.5}, {2.0}};
+  if (model == "powerkite")
+    return {{1.8261491104133108e+03, -6.1793768093777084e-04, 1.2482299672679698e+00, 1.8798977497982448e+00,
+             -1.4310790791611280e-02, -3.2443876182601417e-02, 0.0, -1.1192641909248593e-02, 1.4999999999999980e+00,
+             0.0},
+            {1.5862461986409171e+00, 1.4902492591136915e-02, 2.2292400910763355e-15},
+            {}};
+  throw std::invalid_argument("no scenario for model " + model);
+}
+
+struct RunResult {
+  std::vector<double> x, dx;
+};
+
+// One call of a generated integrator on its model's scenario (or the given
+// inputs); fails the test on a nonzero status.
+inline RunResult run(const GeneratedIntegrator& g, const Scenario& s) {
+  RunResult r;
+  r.x.assign(static_cast<std::size_t>(g.nx), 0.0);
+  r.dx.assign(static_cast<std::size_t>(g.nx * g.nw()), 0.0);
+  const int status = g.integrate(0.0, s.x0.data(), s.u.data(), s.p.data(), r.x.data(), r.dx.data());
+  EXPECT_EQ(status, 0) << g.name;
+  return r;
+}
+
+inline RunResult run(const GeneratedIntegrator& g) { return run(g, scenario(g.model)); }
+
+// A tight CVODES solution of the integrator's model over its horizon.
+inline ReferenceResult reference(const GeneratedIntegrator& g, bool sensitivities = false, double tol = 1e-13) {
+  const Scenario s = scenario(g.model);
+  ReferenceOptions o;
+  o.rtol = tol;
+  o.atol = tol;
+  o.sensitivities = sensitivities;
+  return cvodes_solve(g.problem(), 0.0, g.horizon, s.x0, s.u, s.p, o);
+}
+
+}  // namespace irkgen_test

@@ -1,0 +1,77 @@
+// Model-level checks: the kite transcription against the published f(x0, u0),
+// the kite against CVODES, single against double precision, and --sens none.
+#include <cmath>
+
+#include "scenarios.h"
+
+namespace irkgen_test {
+namespace {
+
+TEST(Powerkite, RightHandSideMatchesPublishedValues) {
+  // f(x0, u0) as given in shared/models-data/powerkite.txt (9 digits).
+  const double expected[] = {1.87989775e+00, -1.43107908e-02, -3.24438762e-02, 1.58624620e+00, 1.08231420e-04,
+                             -5.64306619e-03, 1.06661822e-02,  1.49024926e-02,  2.22924009e-15, -4.05502556e+00};
+  const GeneratedIntegrator& g = integrator("powerkite_gl4_n2");
+  const Scenario s = scenario("powerkite");
+  std::vector<double> f(10);
+  g.rhs(0.0, s.x0.data(), s.u.data(), s.p.data(), f.data());
+  for (int i = 0; i < 10; ++i) EXPECT_NEAR(f[i], expected[i], 1e-8 * std::fabs(expected[i])) << "f[" << i << "]";
+}
+
+TEST(Powerkite, ConvergesToCvodesAtFourthOrder) {
+  const ReferenceResult ref = reference(integrator("powerkite_gl4_n2"));
+  double previous = 0;
+  for (int n : {2, 4, 8}) {
+    const GeneratedIntegrator& g = integrator("powerkite_gl4_n" + std::to_string(n));
+    const double error = max_relative_error(run(g).x, ref.x);
+    if (n > 2) {
+      EXPECT_GT(previous / error, 8.0) << "halving h gains less than 2^3 at n = " << n;
+    }
+    EXPECT_LT(error, 1e-4) << g.name;
+    previous = error;
+  }
+}
+
+TEST(SinglePrecision, CraneAgreesWithDoubleToOneInTenThousand) {
+  const RunResult single = run(integrator("crane_gl4_n4_single"));
+  const RunResult dbl = run(integrator("crane_gl4_n4"));
+  EXPECT_LE(max_relative_error(single.x, dbl.x), 1e-4);
+  double scale = 0;
+  for (double v : dbl.dx) scale = std::fmax(scale, std::fabs(v));
+  for (std::size_t k = 0; k < dbl.dx.size(); ++k) EXPECT_NEAR(single.dx[k], dbl.dx[k], 1e-4 * scale) << "dx[" << k << "]";
+}
+
+TEST(NoSensitivities, SameStatesAsIftR) {
+  // --sens none refactorises at each step's initial guess (Alg. 2.4) instead
+  // of reusing the converged one, so the results differ only by the Newton
+  // error, far below the discretisation error.
+  const RunResult none = run(integrator("crane_gl4_n4_nosens"));
+  const RunResult iftr = run(integrator("crane_gl4_n4"));
+  const ReferenceResult ref = reference(integrator("crane_gl4_n4"));
+  const double discretisation = max_relative_error(iftr.x, ref.x);
+  EXPECT_LE(max_relative_error(none.x, iftr.x), 0.1 * discretisation);
+}
+
+TEST(Status, NonFiniteInputIsReported) {
+  const GeneratedIntegrator& g = integrator("crane_gl4_n4");
+  Scenario s = scenario("crane");
+  s.x0[2] = NAN;
+  std::vector<double> x(static_cast<std::size_t>(g.nx), 7.0), dx(static_cast<std::size_t>(g.nx * g.nw()), 7.0);
+  const int status = g.integrate(0.0, s.x0.data(), s.u.data(), s.p.data(), x.data(), dx.data());
+  EXPECT_NE(status, 0);
+  for (double v : x) EXPECT_EQ(v, 7.0) << "outputs must be left unchanged on failure";
+}
+
+TEST(Status, ZeroCableLengthGivesNonFiniteStatus) {
+  // 1/xL with xL = 0: the model itself divides by zero; the integrator must
+  // report it rather than return infinities.
+  const GeneratedIntegrator& g = integrator("crane_erk4_n5");
+  Scenario s = scenario("crane");
+  s.x0[2] = 0.0;
+  s.x0[3] = 0.0;
+  std::vector<double> x(static_cast<std::size_t>(g.nx)), dx(static_cast<std::size_t>(g.nx * g.nw()));
+  EXPECT_NE(g.integrate(0.0, s.x0.data(), s.u.data(), s.p.data(), x.data(), dx.data()), 0);
+}
+
+}  // namespace
+}  // namespace irkgen_test

@@ -1,0 +1,1 @@
+# contract tests: see contract.sh

@@ -1,0 +1,36 @@
+// Every integrator the test build generated, reachable by name with a
+// double-precision interface whatever its own real type.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "reference.h"
+
+namespace irkgen_test {
+
+struct GeneratedIntegrator {
+  const char* name;    // CMake name, e.g. "crane_gl4_n3"
+  const char* model;   // model file stem, e.g. "crane"
+  const char* method;  // --method
+  int steps;
+  int single;          // 1: --precision single
+  int sensitivities;   // 0: --sens none
+  int nx, nu, np;
+  double horizon;
+  // One call of <prefix>integrate on fresh memory; dx may be null without
+  // sensitivities. Inputs and outputs are converted from/to double.
+  int (*integrate)(double t0, const double* x0, const double* u, const double* p, double* x, double* dx);
+  void (*rhs)(double t, const double* x, const double* u, const double* p, double* f);
+  void (*rhs_jacobian)(double t, const double* x, const double* u, const double* p, double* jac);
+
+  int nw() const { return nx + nu + np; }
+  // The model as a problem for cvodes_solve.
+  OdeProblem problem() const;
+};
+
+const std::vector<const GeneratedIntegrator*>& all_integrators();
+// Throws std::out_of_range naming the missing integrator.
+const GeneratedIntegrator& integrator(const std::string& name);
+
+}  // namespace irkgen_test

@@ -1,0 +1,138 @@
+#include "reference.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+namespace irkgen_test {
+namespace {
+
+struct UserData {
+  const OdeProblem* problem;
+  const double* u;
+  const double* p;
+  std::vector<double> jac;  // scratch, nx x nw
+};
+
+int rhs(realtype t, N_Vector y, N_Vector ydot, void* data) {
+  auto* d = static_cast<UserData*>(data);
+  d->problem->rhs(t, N_VGetArrayPointer(y), d->u, d->p, N_VGetArrayPointer(ydot));
+  return 0;
+}
+
+int jacobian(realtype t, N_Vector y, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector, N_Vector) {
+  auto* d = static_cast<UserData*>(data);
+  const int nx = d->problem->nx, nw = d->problem->nw();
+  d->problem->jacobian(t, N_VGetArrayPointer(y), d->u, d->p, d->jac.data());
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < nx; ++j) SM_ELEMENT_D(J, i, j) = d->jac[static_cast<std::size_t>(i * nw + j)];
+  return 0;
+}
+
+// dS_j/dt = df/dx S_j + df/dw_j (the last term only for w = u, p).
+int sensitivity_rhs(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySdot, void* data, N_Vector,
+                    N_Vector) {
+  auto* d = static_cast<UserData*>(data);
+  const int nx = d->problem->nx, nw = d->problem->nw();
+  d->problem->jacobian(t, N_VGetArrayPointer(y), d->u, d->p, d->jac.data());
+  for (int j = 0; j < ns; ++j) {
+    const double* s = N_VGetArrayPointer(yS[j]);
+    double* out = N_VGetArrayPointer(ySdot[j]);
+    for (int i = 0; i < nx; ++i) {
+      double v = j >= nx ? d->jac[static_cast<std::size_t>(i * nw + j)] : 0.0;
+      for (int k = 0; k < nx; ++k) v += d->jac[static_cast<std::size_t>(i * nw + k)] * s[k];
+      out[i] = v;
+    }
+  }
+  return 0;
+}
+
+void check(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(std::string("CVODES: ") + what + " failed with flag " + std::to_string(flag));
+}
+
+// Owns every SUNDIALS object of one solve.
+class Session {
+ public:
+  Session(int nx, int nw) : nw_(nw) {
+    check(SUNContext_Create(nullptr, &ctx_), "SUNContext_Create");
+    y = N_VNew_Serial(nx, ctx_);
+    mem = CVodeCreate(CV_BDF, ctx_);
+    A = SUNDenseMatrix(nx, nx, ctx_);
+    LS = SUNLinSol_Dense(y, A, ctx_);
+  }
+  ~Session() {
+    if (yS) N_VDestroyVectorArray(yS, nw_);
+    CVodeFree(&mem);
+    SUNLinSolFree(LS);
+    SUNMatDestroy(A);
+    N_VDestroy(y);
+    SUNContext_Free(&ctx_);
+  }
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  N_Vector y = nullptr;
+  N_Vector* yS = nullptr;
+  void* mem = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+
+ private:
+  int nw_;
+  SUNContext ctx_ = nullptr;
+};
+
+}  // namespace
+
+ReferenceResult cvodes_solve(const OdeProblem& problem, double t0, double horizon, const std::vector<double>& x0,
+                             const std::vector<double>& u, const std::vector<double>& p,
+                             const ReferenceOptions& options) {
+  const int nx = problem.nx, nw = problem.nw();
+  UserData data{&problem, u.data(), p.data(), std::vector<double>(static_cast<std::size_t>(nx * nw))};
+  Session s(nx, nw);
+  for (int i = 0; i < nx; ++i) NV_Ith_S(s.y, i) = x0[static_cast<std::size_t>(i)];
+  check(CVodeInit(s.mem, rhs, t0, s.y), "CVodeInit");
+  check(CVodeSetUserData(s.mem, &data), "CVodeSetUserData");
+  check(CVodeSStolerances(s.mem, options.rtol, options.atol), "CVodeSStolerances");
+  check(CVodeSetLinearSolver(s.mem, s.LS, s.A), "CVodeSetLinearSolver");
+  check(CVodeSetJacFn(s.mem, jacobian), "CVodeSetJacFn");
+  check(CVodeSetMaxNumSteps(s.mem, options.max_steps), "CVodeSetMaxNumSteps");
+  check(CVodeSetStopTime(s.mem, t0 + horizon), "CVodeSetStopTime");
+  if (options.sensitivities) {
+    s.yS = N_VCloneVectorArray(nw, s.y);
+    for (int j = 0; j < nw; ++j) {
+      N_VConst(0.0, s.yS[j]);
+      if (j < nx) NV_Ith_S(s.yS[j], j) = 1.0;
+    }
+    check(CVodeSensInit(s.mem, nw, CV_SIMULTANEOUS, sensitivity_rhs, s.yS), "CVodeSensInit");
+    check(CVodeSensEEtolerances(s.mem), "CVodeSensEEtolerances");
+    check(CVodeSetSensErrCon(s.mem, SUNTRUE), "CVodeSetSensErrCon");
+  }
+  realtype t = t0;
+  check(CVode(s.mem, t0 + horizon, s.y, &t, CV_NORMAL), "CVode");
+  ReferenceResult result;
+  result.x.assign(N_VGetArrayPointer(s.y), N_VGetArrayPointer(s.y) + nx);
+  if (options.sensitivities) {
+    check(CVodeGetSens(s.mem, &t, s.yS), "CVodeGetSens");
+    result.dx.assign(static_cast<std::size_t>(nx * nw), 0.0);
+    for (int j = 0; j < nw; ++j)
+      for (int i = 0; i < nx; ++i) result.dx[static_cast<std::size_t>(i * nw + j)] = NV_Ith_S(s.yS[j], i);
+  }
+  check(CVodeGetNumSteps(s.mem, &result.steps), "CVodeGetNumSteps");
+  return result;
+}
+
+double max_relative_error(const std::vector<double>& x, const std::vector<double>& ref) {
+  double worst = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) worst = std::fmax(worst, std::fabs(x[i] - ref[i]) / std::fabs(ref[i]));
+  return worst;
+}
+
+}  // namespace irkgen_test
