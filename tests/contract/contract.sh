@@ -1,0 +1,166 @@
+#!/usr/bin/env bash
+# The generated-code contract, checked on real compiler output:
+#   contract.sh compile CC PRECISION   every method, C89 pedantic (or C++), -Werror
+#   contract.sh symbols                undefined symbols are the model's libm functions;
+#                                      every defined global symbol carries the prefix
+#   contract.sh structure              one loop statement (the step loop), no
+#                                      allocation headers, the math macros
+#   contract.sh determinism            byte-identical regeneration from another directory
+#   contract.sh cli                    exit codes and messages of the irkgen CLI
+#   contract.sh driver                 the --emit-driver output format and --bench
+# Environment: IRKGEN (the generator), MODELS (the models/ folder), WORK (scratch).
+set -euo pipefail
+
+: "${IRKGEN:?}" "${MODELS:?}" "${WORK:?}"
+METHODS="erk1 erk2 erk3 erk4 gl2 gl4 gl6 gl8 radau1 radau3 radau5"
+STRICT_C="-std=c89 -pedantic -Wall -Wextra -Wshadow -Wdouble-promotion -Werror"
+STRICT_CXX="-x c++ -std=c++11 -pedantic -Wall -Wextra -Wshadow -Wdouble-promotion -Werror"
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+generate() {  # generate MODEL OUTDIR PREFIX [options...]
+  local model=$1 out=$2 prefix=$3
+  shift 3
+  mkdir -p "$out"
+  "$IRKGEN" "$MODELS/$model.irk" -o "$out" --prefix "$prefix" "$@"
+}
+
+cmd_compile() {
+  local cc=$1 precision=$2 flags=$STRICT_C
+  [[ $cc == g++ || $cc == clang++ ]] && flags=$STRICT_CXX
+  local dir="$WORK/compile-$cc-$precision"
+  rm -rf "$dir"
+  for method in $METHODS; do
+    generate crane "$dir" "crane_${method}_" --method "$method" --steps 3 --precision "$precision" --emit-driver
+    # -O1 so that the flow-based warnings run, without the full -O2 compile time.
+    $cc $flags -O1 -c "$dir/crane_${method}_integrator.c" -o "$dir/$method.o" ||
+      fail "$cc $precision $method does not compile cleanly"
+  done
+  # The driver too, and one program linking every method (distinct prefixes).
+  local driver_flags=${flags/-Wdouble-promotion/}
+  $cc $driver_flags -O1 -c "$dir/crane_gl4_driver.c" -o "$dir/driver.o" || fail "$cc driver"
+  if [[ $cc != g++ && $cc != clang++ ]]; then
+    $cc "$dir/driver.o" "$dir"/*[0-9].o -lm -o "$dir/all" || fail "methods do not link into one program"
+  fi
+  echo "ok: $cc $precision, $(echo $METHODS | wc -w) methods"
+}
+
+cmd_symbols() {
+  local dir="$WORK/symbols"
+  rm -rf "$dir"
+  for precision in double single; do
+    local f=""
+    [[ $precision == single ]] && f=f
+    for model in crane vanderpol powerkite; do
+      generate "$model" "$dir" "${model}_${precision}_" --precision "$precision" --method gl4
+      gcc -std=c89 -O2 -c "$dir/${model}_${precision}_integrator.c" -o "$dir/$model-$precision.o"
+      case $model in
+        crane) allowed="sin$f cos$f sincos$f" ;;
+        vanderpol) allowed="" ;;
+        powerkite) allowed="sin$f cos$f sincos$f tan$f asin$f log$f sqrt$f" ;;
+      esac
+      while read -r sym; do
+        [[ " $allowed " == *" $sym "* ]] || fail "$model $precision: undefined symbol '$sym' (allowed: $allowed)"
+      done < <(nm -u "$dir/$model-$precision.o" | awk '{print $2}')
+      while read -r sym; do
+        [[ $sym == ${model}_${precision}_* ]] || fail "$model $precision: global symbol '$sym' lacks the prefix"
+      done < <(nm -g --defined-only "$dir/$model-$precision.o" | awk '{print $3}')
+    done
+  done
+  echo "ok: undefined symbols are libm only; every global symbol is prefixed"
+}
+
+cmd_structure() {
+  local dir="$WORK/structure"
+  rm -rf "$dir"
+  for method in $METHODS; do
+    for sens in ift-r none; do
+      generate crane "$dir" "c_" --method "$method" --steps 4 --sens "$sens"
+      local src="$dir/c_integrator.c"
+      # The step loop is the only loop statement.
+      local loops
+      loops=$(grep -cE '\b(for|while|do)\b *[({]|\bgoto\b' "$src" || true)
+      [[ $loops == 1 ]] || fail "$method/$sens: $loops loop statements"
+      grep -q 'for (step = 0; step < C_STEPS; ++step)' "$src" || fail "$method/$sens: no step loop"
+      # No allocation, no headers beyond our own and <math.h>.
+      grep -E '^#include' "$src" | grep -vqE '"c_integrator.h"|<math.h>' && fail "$method/$sens: extra include"
+      grep -qE '\b(malloc|calloc|realloc|free)\b' "$src" "$dir/c_integrator.h" && fail "$method/$sens: allocation"
+      # Every division by a run-time value is a pivot reciprocal after its check or in the model.
+      grep -E '= 1.0 / a\[' "$src" | grep -vq 'dinv' && fail "$method/$sens: unexpected division"
+    done
+  done
+  # Single precision: f literals, float math, no double anywhere in the integrator.
+  generate crane "$dir" "s_" --precision single --method gl4
+  grep -qw double "$dir/s_integrator.c" "$dir/s_integrator.h" && fail "single precision mentions double"
+  grep -qE '[0-9]\.[0-9]*([eE][-+]?[0-9]+)?[^0-9fe.]' <(grep -vE '^ *(/\*|\*)|^   ' "$dir/s_integrator.c" | grep -oE '[0-9]+\.[0-9]+([eE][-+]?[0-9]+)?.' ) &&
+    fail "single precision has a literal without f"
+  grep -q '#define S_SIN sinf' "$dir/s_integrator.c" || fail "single precision does not map SIN to sinf"
+  grep -q 'float sinf(float);' "$dir/s_integrator.c" || fail "single precision does not declare sinf"
+  echo "ok: one loop, no allocation, single precision is float throughout"
+}
+
+cmd_determinism() {
+  local a="$WORK/det-a" b="$WORK/det-b"
+  rm -rf "$a" "$b"
+  for method in erk4 gl4 radau5; do
+    generate crane "$a" "crane_" --method "$method" --steps 3 --emit-driver
+    mkdir -p "$b"
+    (cd "$b" && cp "$MODELS/crane.irk" ./crane.irk && "$IRKGEN" crane.irk -o . --prefix crane_ \
+      --method "$method" --steps 3 --emit-driver)
+    for f in crane_integrator.h crane_integrator.c crane_driver.c; do
+      cmp -s "$a/$f" "$b/$f" || fail "$method: $f differs between runs"
+    done
+  done
+  grep -q "irkgen 0.1.0" "$a/crane_integrator.h" || fail "header does not record the version"
+  tr -s '\n ' '  ' < "$a/crane_integrator.h" |
+    grep -q -- "from crane.irk; do not edit. Options: --method radau5 --horizon 0.1 --steps 3 --newton 2" ||
+    fail "header does not record the options"
+  echo "ok: byte-identical regeneration"
+}
+
+cmd_cli() {
+  local dir="$WORK/cli"
+  rm -rf "$dir"
+  mkdir -p "$dir"
+  "$IRKGEN" --help | grep -q "usage: irkgen MODEL.irk -o OUTDIR" || fail "--help"
+  "$IRKGEN" --version | grep -qx "irkgen 0.1.0" || fail "--version"
+  set +e
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --method gl5 2> "$dir/err"; [[ $? == 2 ]] || fail "unknown method exit code"
+  grep -q "unknown method 'gl5'" "$dir/err" || fail "unknown method message"
+  "$IRKGEN" "$MODELS/crane.irk" 2> "$dir/err"; [[ $? == 2 ]] || fail "missing -o exit code"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --steps 0 2> "$dir/err"; [[ $? == 1 ]] || fail "--steps 0 exit code"
+  grep -q -- "--steps must be between" "$dir/err" || fail "--steps message"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --prefix 9x 2> "$dir/err"; [[ $? == 2 ]] || fail "bad prefix exit code"
+  printf 'state x\nder(x) = y\n' > "$dir/bad.irk"
+  "$IRKGEN" "$dir/bad.irk" -o "$dir" 2> "$dir/err"; [[ $? == 1 ]] || fail "bad model exit code"
+  grep -qx "$dir/bad.irk:2:10: error: unknown name 'y'" "$dir/err" || fail "bad model message: $(cat "$dir/err")"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir/missing/dir" 2> "$dir/err"; [[ $? == 1 ]] || fail "unwritable output"
+  set -e
+  echo "ok: CLI exit codes and messages"
+}
+
+cmd_driver() {
+  local dir="$WORK/driver"
+  rm -rf "$dir"
+  generate crane "$dir" crane_ --emit-driver --steps 2
+  gcc -std=c89 -O2 "$dir/crane_integrator.c" "$dir/crane_driver.c" -lm -o "$dir/driver"
+  local out
+  out=$(echo "0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0.1 -0.2" | "$dir/driver")
+  [[ $(sed -n 1p <<< "$out") == "status 0" ]] || fail "status line: $out"
+  [[ $(sed -n 2p <<< "$out" | awk '$1 == "x" {print NF - 1}') == 8 ]] || fail "x line"
+  [[ $(sed -n 3p <<< "$out" | awk '$1 == "dx" {print NF - 1}') == 80 ]] || fail "dx line"
+  # x_uT(T) = uT0 + T*duT exactly.
+  sed -n 2p <<< "$out" | awk '{ if ($8 < 0.20999999 || $8 > 0.21000001) exit 1 }' || fail "uT(T) wrong"
+  set +e
+  echo "1 2 3" | "$dir/driver" 2> "$dir/err"; [[ $? == 2 ]] || fail "short input exit code"
+  set -e
+  grep -q "expected 11 numbers" "$dir/err" || fail "short input message"
+  out=$(echo "0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0 0" | "$dir/driver" --bench 200)
+  grep -qE '^us_per_call [0-9.e+-]+$' <<< "$out" || fail "bench output: $out"
+  grep -qE '^us_per_step [0-9.e+-]+$' <<< "$out" || fail "bench output: $out"
+  echo "ok: driver output"
+}
+
+cmd=$1
+shift
+"cmd_$cmd" "$@"
