@@ -1,1 +1,23 @@
-# benchmarks
+# Benchmarks: programs that print figures (not tests).
+# Generated code is compiled at -O2, the level the published comparisons use.
+set(IRKGEN_BENCH_CFLAGS "-O2" CACHE STRING "Compiler flags for generated integrators in the benchmarks")
+separate_arguments(bench_cflags UNIX_COMMAND "${IRKGEN_BENCH_CFLAGS}")
+
+irkgen_generate(crane_main MODEL ${PROJECT_SOURCE_DIR}/models/crane.irk PREFIX crane_)
+target_compile_options(crane_main PRIVATE ${bench_cflags})
+add_executable(main_job main_job.cpp)
+target_link_libraries(main_job PRIVATE crane_main irkgen_reference)
+
+# Crane with gl2/gl4/gl6 at the step counts that reach 1e-3 and 1e-6
+# (thesis Table 6.4; checked by tests/accuracy/test_thesis_tables.cpp).
+set(bench_integrators "")
+foreach(spec gl2:30 gl4:4 gl6:3 gl2:900 gl4:22 gl6:7)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 method)
+  list(GET spec 1 n)
+  irkgen_generate(bench_crane_${method}_n${n} MODEL ${PROJECT_SOURCE_DIR}/models/crane.irk METHOD ${method} STEPS ${n})
+  target_compile_options(bench_crane_${method}_n${n} PRIVATE ${bench_cflags})
+  list(APPEND bench_integrators bench_crane_${method}_n${n})
+endforeach()
+add_executable(bench_crane bench_crane.cpp)
+target_link_libraries(bench_crane PRIVATE ${bench_integrators} irkgen_reference)

@@ -18,6 +18,10 @@ STRICT_CXX="-x c++ -std=c++11 -pedantic -Wall -Wextra -Wshadow -Wdouble-promotio
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
+floating_literals() {  # the floating-point literals of a C file, comments removed
+  perl -0pe 's{/\*.*?\*/}{}gs' "$1" | grep -oE '\b[0-9]+\.[0-9]*([eE][-+]?[0-9]+)?f?' || true
+}
+
 generate() {  # generate MODEL OUTDIR PREFIX [options...]
   local model=$1 out=$2 prefix=$3
   shift 3
@@ -92,8 +96,11 @@ cmd_structure() {
   # Single precision: f literals, float math, no double anywhere in the integrator.
   generate crane "$dir" "s_" --precision single --method gl4
   grep -qw double "$dir/s_integrator.c" "$dir/s_integrator.h" && fail "single precision mentions double"
-  grep -qE '[0-9]\.[0-9]*([eE][-+]?[0-9]+)?[^0-9fe.]' <(grep -vE '^ *(/\*|\*)|^   ' "$dir/s_integrator.c" | grep -oE '[0-9]+\.[0-9]+([eE][-+]?[0-9]+)?.' ) &&
-    fail "single precision has a literal without f"
+  local unsuffixed
+  unsuffixed=$(floating_literals "$dir/s_integrator.c" | grep -v 'f$' | head -3 || true)
+  [[ -z $unsuffixed ]] || fail "single precision has literals without f: $unsuffixed"
+  generate crane "$dir" "d_" --precision double --method gl4
+  [[ -n $(floating_literals "$dir/d_integrator.c" | grep -v 'f$' | head -1) ]] || fail "literal check sees nothing"
   grep -q '#define S_SIN sinf' "$dir/s_integrator.c" || fail "single precision does not map SIN to sinf"
   grep -q 'float sinf(float);' "$dir/s_integrator.c" || fail "single precision does not declare sinf"
   echo "ok: one loop, no allocation, single precision is float throughout"

@@ -57,69 +57,81 @@ void check(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("CVODES: ") + what + " failed with flag " + std::to_string(flag));
 }
 
-// Owns every SUNDIALS object of one solve.
-class Session {
- public:
-  Session(int nx, int nw) : nw_(nw) {
-    check(SUNContext_Create(nullptr, &ctx_), "SUNContext_Create");
-    y = N_VNew_Serial(nx, ctx_);
-    mem = CVodeCreate(CV_BDF, ctx_);
-    A = SUNDenseMatrix(nx, nx, ctx_);
-    LS = SUNLinSol_Dense(y, A, ctx_);
+}  // namespace
+
+// Every SUNDIALS object of one solver.
+struct CvodesSolver::State {
+  State(const OdeProblem& p, const ReferenceOptions& o)
+      : problem(p), options(o), data{&problem, nullptr, nullptr, std::vector<double>(static_cast<std::size_t>(p.nx * p.nw()))} {
+    check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
+    y = N_VNew_Serial(p.nx, ctx);
+    N_VConst(0.0, y);
+    mem = CVodeCreate(CV_BDF, ctx);
+    A = SUNDenseMatrix(p.nx, p.nx, ctx);
+    LS = SUNLinSol_Dense(y, A, ctx);
+    if (o.sensitivities) yS = N_VCloneVectorArray(p.nw(), y);
   }
-  ~Session() {
-    if (yS) N_VDestroyVectorArray(yS, nw_);
+  ~State() {
+    if (yS) N_VDestroyVectorArray(yS, problem.nw());
     CVodeFree(&mem);
     SUNLinSolFree(LS);
     SUNMatDestroy(A);
     N_VDestroy(y);
-    SUNContext_Free(&ctx_);
+    SUNContext_Free(&ctx);
   }
-  Session(const Session&) = delete;
-  Session& operator=(const Session&) = delete;
 
+  OdeProblem problem;
+  ReferenceOptions options;
+  UserData data;
+  SUNContext ctx = nullptr;
   N_Vector y = nullptr;
   N_Vector* yS = nullptr;
   void* mem = nullptr;
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
-
- private:
-  int nw_;
-  SUNContext ctx_ = nullptr;
+  bool initialised = false;
 };
 
-}  // namespace
+CvodesSolver::CvodesSolver(const OdeProblem& problem, const ReferenceOptions& options)
+    : state_(new State(problem, options)) {}
 
-ReferenceResult cvodes_solve(const OdeProblem& problem, double t0, double horizon, const std::vector<double>& x0,
-                             const std::vector<double>& u, const std::vector<double>& p,
-                             const ReferenceOptions& options) {
-  const int nx = problem.nx, nw = problem.nw();
-  UserData data{&problem, u.data(), p.data(), std::vector<double>(static_cast<std::size_t>(nx * nw))};
-  Session s(nx, nw);
+CvodesSolver::~CvodesSolver() { delete state_; }
+
+ReferenceResult CvodesSolver::solve(double t0, double horizon, const std::vector<double>& x0,
+                                    const std::vector<double>& u, const std::vector<double>& p) {
+  State& s = *state_;
+  const int nx = s.problem.nx, nw = s.problem.nw();
+  s.data.u = u.data();
+  s.data.p = p.data();
   for (int i = 0; i < nx; ++i) NV_Ith_S(s.y, i) = x0[static_cast<std::size_t>(i)];
-  check(CVodeInit(s.mem, rhs, t0, s.y), "CVodeInit");
-  check(CVodeSetUserData(s.mem, &data), "CVodeSetUserData");
-  check(CVodeSStolerances(s.mem, options.rtol, options.atol), "CVodeSStolerances");
-  check(CVodeSetLinearSolver(s.mem, s.LS, s.A), "CVodeSetLinearSolver");
-  check(CVodeSetJacFn(s.mem, jacobian), "CVodeSetJacFn");
-  check(CVodeSetMaxNumSteps(s.mem, options.max_steps), "CVodeSetMaxNumSteps");
-  check(CVodeSetStopTime(s.mem, t0 + horizon), "CVodeSetStopTime");
-  if (options.sensitivities) {
-    s.yS = N_VCloneVectorArray(nw, s.y);
+  if (s.options.sensitivities)
     for (int j = 0; j < nw; ++j) {
       N_VConst(0.0, s.yS[j]);
       if (j < nx) NV_Ith_S(s.yS[j], j) = 1.0;
     }
-    check(CVodeSensInit(s.mem, nw, CV_SIMULTANEOUS, sensitivity_rhs, s.yS), "CVodeSensInit");
-    check(CVodeSensEEtolerances(s.mem), "CVodeSensEEtolerances");
-    check(CVodeSetSensErrCon(s.mem, SUNTRUE), "CVodeSetSensErrCon");
+  if (!s.initialised) {
+    check(CVodeInit(s.mem, rhs, t0, s.y), "CVodeInit");
+    check(CVodeSetUserData(s.mem, &s.data), "CVodeSetUserData");
+    check(CVodeSStolerances(s.mem, s.options.rtol, s.options.atol), "CVodeSStolerances");
+    check(CVodeSetLinearSolver(s.mem, s.LS, s.A), "CVodeSetLinearSolver");
+    check(CVodeSetJacFn(s.mem, jacobian), "CVodeSetJacFn");
+    check(CVodeSetMaxNumSteps(s.mem, s.options.max_steps), "CVodeSetMaxNumSteps");
+    if (s.options.sensitivities) {
+      check(CVodeSensInit(s.mem, nw, CV_SIMULTANEOUS, sensitivity_rhs, s.yS), "CVodeSensInit");
+      check(CVodeSensEEtolerances(s.mem), "CVodeSensEEtolerances");
+      check(CVodeSetSensErrCon(s.mem, s.options.sensitivity_error_control ? SUNTRUE : SUNFALSE), "CVodeSetSensErrCon");
+    }
+    s.initialised = true;
+  } else {
+    check(CVodeReInit(s.mem, t0, s.y), "CVodeReInit");
+    if (s.options.sensitivities) check(CVodeSensReInit(s.mem, CV_SIMULTANEOUS, s.yS), "CVodeSensReInit");
   }
+  check(CVodeSetStopTime(s.mem, t0 + horizon), "CVodeSetStopTime");
   realtype t = t0;
   check(CVode(s.mem, t0 + horizon, s.y, &t, CV_NORMAL), "CVode");
   ReferenceResult result;
   result.x.assign(N_VGetArrayPointer(s.y), N_VGetArrayPointer(s.y) + nx);
-  if (options.sensitivities) {
+  if (s.options.sensitivities) {
     check(CVodeGetSens(s.mem, &t, s.yS), "CVodeGetSens");
     result.dx.assign(static_cast<std::size_t>(nx * nw), 0.0);
     for (int j = 0; j < nw; ++j)
@@ -127,6 +139,13 @@ ReferenceResult cvodes_solve(const OdeProblem& problem, double t0, double horizo
   }
   check(CVodeGetNumSteps(s.mem, &result.steps), "CVodeGetNumSteps");
   return result;
+}
+
+ReferenceResult cvodes_solve(const OdeProblem& problem, double t0, double horizon, const std::vector<double>& x0,
+                             const std::vector<double>& u, const std::vector<double>& p,
+                             const ReferenceOptions& options) {
+  CvodesSolver solver(problem, options);
+  return solver.solve(t0, horizon, x0, u, p);
 }
 
 double max_relative_error(const std::vector<double>& x, const std::vector<double>& ref) {

@@ -21,6 +21,7 @@ struct ReferenceOptions {
   double rtol = 1e-12;
   double atol = 1e-12;
   bool sensitivities = true;
+  bool sensitivity_error_control = true;  // include dx in the local error test
   long max_steps = 1000000;
 };
 
@@ -30,7 +31,25 @@ struct ReferenceResult {
   long steps = 0;
 };
 
-// Throws std::runtime_error when CVODES reports a failure.
+// A CVODES solver set up once and reinitialised for every solve, as a
+// real-time user of CVODES would run it (what the benchmarks time).
+class CvodesSolver {
+ public:
+  CvodesSolver(const OdeProblem& problem, const ReferenceOptions& options);
+  ~CvodesSolver();
+  CvodesSolver(const CvodesSolver&) = delete;
+  CvodesSolver& operator=(const CvodesSolver&) = delete;
+
+  // Throws std::runtime_error when CVODES reports a failure.
+  ReferenceResult solve(double t0, double horizon, const std::vector<double>& x0, const std::vector<double>& u,
+                        const std::vector<double>& p);
+
+ private:
+  struct State;
+  State* state_;
+};
+
+// One solve with a fresh solver.
 ReferenceResult cvodes_solve(const OdeProblem& problem, double t0, double horizon, const std::vector<double>& x0,
                              const std::vector<double>& u, const std::vector<double>& p,
                              const ReferenceOptions& options = {});

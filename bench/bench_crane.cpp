@@ -1,0 +1,114 @@
+// Crane benchmark (thesis Table 6.4 at 1e-3 and 1e-6): the generated gl2, gl4
+// and gl6 integrators with IFT-R sensitivities, timed natively, next to
+// CVODES with forward sensitivities at the loosest tolerance that reaches
+// the same accuracy.
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bench_crane_gl2_n30_integrator.h"
+#include "bench_crane_gl2_n900_integrator.h"
+#include "bench_crane_gl4_n22_integrator.h"
+#include "bench_crane_gl4_n4_integrator.h"
+#include "bench_crane_gl6_n3_integrator.h"
+#include "bench_crane_gl6_n7_integrator.h"
+#include "reference.h"
+#include "timing.h"
+
+namespace {
+
+using Vector = std::vector<double>;
+
+struct Integrator {
+  const char* method;
+  int steps;
+  double accuracy;
+  std::function<int(const double* x0, const double* u, double* x, double* dx)> call;
+};
+
+#define IRKGEN_BENCH_ENTRY(prefix, method, steps, accuracy)                                         \
+  Integrator {                                                                                      \
+    method, steps, accuracy, [](const double* x0, const double* u, double* x, double* dx) {         \
+      static prefix##memory mem;                                                                    \
+      return prefix##integrate(&mem, 0.0, x0, u, nullptr, x, dx);                                   \
+    }                                                                                               \
+  }
+
+const Vector kX0{0.5, 0.1, 0.7, -0.1, 0.5, -0.07, 0.2, -0.3};
+const Vector kU{0.0, 0.0};
+constexpr double kHorizon = 0.1;
+
+irkgen_test::OdeProblem crane_problem() {
+  irkgen_test::OdeProblem p;
+  p.nx = 8;
+  p.nu = 2;
+  p.rhs = [](double t, const double* x, const double* u, const double* pp, double* f) {
+    bench_crane_gl4_n4_rhs(t, x, u, pp, f);
+  };
+  p.jacobian = [](double t, const double* x, const double* u, const double* pp, double* j) {
+    bench_crane_gl4_n4_rhs_jacobian(t, x, u, pp, j);
+  };
+  return p;
+}
+
+struct CvodesPoint {
+  double tolerance = 0, error = 0, us = 0;
+  long steps = 0;
+};
+
+// Loosest rtol = atol = 10^(-k/4) whose state error reaches the accuracy.
+CvodesPoint cvodes_at(double accuracy, const Vector& ref) {
+  irkgen_test::OdeProblem problem = crane_problem();
+  for (int k = 4; k <= 52; ++k) {
+    irkgen_test::ReferenceOptions o;
+    o.rtol = o.atol = std::pow(10.0, -k / 4.0);
+    o.sensitivity_error_control = false;  // the accuracy is defined on the states
+    irkgen_test::CvodesSolver solver(problem, o);
+    const irkgen_test::ReferenceResult r = solver.solve(0.0, kHorizon, kX0, kU, {});
+    const double error = irkgen_test::max_relative_error(r.x, ref);
+    if (error > accuracy) continue;
+    CvodesPoint p;
+    p.tolerance = o.rtol;
+    p.error = error;
+    p.steps = r.steps;
+    p.us = irkgen_bench::median_us([&] { solver.solve(0.0, kHorizon, kX0, kU, {}); }, 7, 50000);
+    return p;
+  }
+  return {};
+}
+
+}  // namespace
+
+int main() {
+  const std::vector<Integrator> integrators{
+      IRKGEN_BENCH_ENTRY(bench_crane_gl2_n30_, "gl2", 30, 1e-3), IRKGEN_BENCH_ENTRY(bench_crane_gl4_n4_, "gl4", 4, 1e-3),
+      IRKGEN_BENCH_ENTRY(bench_crane_gl6_n3_, "gl6", 3, 1e-3),   IRKGEN_BENCH_ENTRY(bench_crane_gl2_n900_, "gl2", 900, 1e-6),
+      IRKGEN_BENCH_ENTRY(bench_crane_gl4_n22_, "gl4", 22, 1e-6), IRKGEN_BENCH_ENTRY(bench_crane_gl6_n7_, "gl6", 7, 1e-6),
+  };
+  irkgen_test::ReferenceOptions tight;
+  tight.rtol = tight.atol = 1e-13;
+  tight.sensitivities = false;
+  const Vector ref = irkgen_test::cvodes_solve(crane_problem(), 0.0, kHorizon, kX0, kU, {}, tight).x;
+
+  std::printf("Crane over 0.1 s with sensitivities d x(T)/d(x0, u) (thesis Table 6.4); generated code at -O2\n");
+  std::printf("%-8s %-6s %6s %10s %12s %12s\n", "accuracy", "method", "steps", "error", "us/call", "us/step");
+  for (double accuracy : {1e-3, 1e-6}) {
+    double best = 1e300;
+    for (const Integrator& g : integrators) {
+      if (g.accuracy != accuracy) continue;
+      Vector x(8), dx(80);
+      if (g.call(kX0.data(), kU.data(), x.data(), dx.data()) != 0) return 1;
+      const double error = irkgen_test::max_relative_error(x, ref);
+      const double us = irkgen_bench::median_us([&] { g.call(kX0.data(), kU.data(), x.data(), dx.data()); });
+      best = std::fmin(best, us);
+      std::printf("%-8.0e %-6s %6d %10.2e %12.3f %12.4f\n", accuracy, g.method, g.steps, error, us, us / g.steps);
+    }
+    const CvodesPoint c = cvodes_at(accuracy, ref);
+    std::printf("%-8.0e %-6s %6ld %10.2e %12.3f %12s   (rtol = atol = %.1e, simultaneous sensitivities)\n", accuracy,
+                "CVODES", c.steps, c.error, c.us, "-", c.tolerance);
+    std::printf("%-8.0e speed-up of the fastest irkgen integrator over CVODES: %.0fx\n\n", accuracy, c.us / best);
+  }
+  return 0;
+}
