@@ -11,6 +11,7 @@ add_library(irkgen_core STATIC
   codegen/straight_line.cpp
   codegen/ode_functions.cpp
   codegen/lu.cpp
+  codegen/newton_blocks.cpp
   codegen/options.cpp
   codegen/emit_context.cpp
   codegen/erk_step.cpp

@@ -1,5 +1,7 @@
 // Collocation step with IFT-R sensitivities (thesis Alg. 2.4, 3.1.1, 4.1).
-#include "codegen/lu.h"
+#include <algorithm>
+
+#include "codegen/newton_blocks.h"
 #include "codegen/steps.h"
 
 namespace irkgen::codegen {
@@ -7,22 +9,9 @@ namespace {
 
 std::string idx(const std::string& array, int i) { return array + "[" + std::to_string(i) + "]"; }
 
-// Structure of M = dF/dK = I - h (A kron df/dx) for F_i = k_i - f(t_i, X_i).
-Pattern newton_pattern(const EmitContext& ctx) {
-  const int nx = ctx.nx(), s = ctx.stages();
-  Pattern p(static_cast<std::size_t>(ctx.nk()), std::vector<bool>(static_cast<std::size_t>(ctx.nk()), false));
-  for (int i = 0; i < s; ++i)
-    for (int j = 0; j < s; ++j)
-      for (int r = 0; r < nx; ++r)
-        for (int c = 0; c < nx; ++c)
-          p[i * nx + r][j * nx + c] = (i == j && r == c) ||
-                                      (ctx.tableau.a(i, j) != 0 && ctx.fns.jac_index[r][c] >= 0);
-  return p;
-}
-
 class IrkEmitter {
  public:
-  explicit IrkEmitter(const EmitContext& ctx) : ctx_(ctx), plan_(plan_lu(newton_pattern(ctx))) {}
+  explicit IrkEmitter(const EmitContext& ctx) : ctx_(ctx), newton_(analyse_newton(ctx)) {}
 
   StepCode run() {
     StepCode code;
@@ -30,11 +19,14 @@ class IrkEmitter {
     code.memory = {
         {"real", "x", ctx_.nx(), "state x_n at the start of the current step"},
         {"real", "k", nk, "stage derivatives k_i (thesis eq. 2.15): k[i*NX + r]"},
-        {"real", "lu", nk * nk,
-         "Newton matrix M = dF/dK (row (i,r) = i*NX + r), overwritten by its LU factors"},
-        {"int", "lu_perm", nk, "row permutation of the LU factorisation"},
-        {"real", "lu_dinv", nk, "reciprocals of the diagonal of U"},
     };
+    if (newton_.rows > 0) {
+      code.memory.push_back({"real", "lu", newton_.lu_size,
+                             "LU factors of the diagonal blocks of M = dF/dK, block-triangular over " +
+                                 newton_.describe(ctx_.model) + " ({} factorised, [] identity)"});
+      code.memory.push_back({"int", "lu_perm", newton_.rows, "row permutations: K index of each factor row"});
+      code.memory.push_back({"real", "lu_dinv", newton_.rows, "reciprocals of the diagonals of U"});
+    }
     if (ctx_.varying() > 0)
       code.memory.push_back({"real", "jac", ctx_.stages() * ctx_.varying(),
                              "varying entries of df/d(x, u, p) at each stage: jac[i*" +
@@ -43,20 +35,23 @@ class IrkEmitter {
       code.memory.push_back({"real", "sens", ctx_.nx() * ctx_.nw(), "dx_n/dw, row-major: sens[r*NW + w]"});
       code.memory.push_back({"real", "dk", nk * ctx_.nw(), "dK/dw, column-major: dk[w*NK + i*NX + r]"});
     }
-    emit_lu_factorize(plan_, ctx_.pr, ctx_.name("lu_factorize"), code.functions);
-    emit_lu_solve(plan_, ctx_.pr, ctx_.name("lu_solve"), code.functions);
+    for (std::size_t b = 0; b < newton_.blocks.size(); ++b)
+      if (!newton_.blocks[b].identity)
+        emit_lu_factorize(newton_.blocks[b].plan, newton_.blocks[b].unknowns, ctx_.pr, factorize_name(b),
+                          code.functions);
     newton_matrix(code.functions);
+    newton_solve(code.functions);
     newton_iteration(code.functions);
     if (ctx_.sensitivities()) sensitivities(code.functions);
     advance(code.functions);
 
-    const std::string args = "(mem, t0, u, p);";
     code.before_loop.comment(
         "First step only (thesis Alg. 4.1, lines 2-6): K = 0, factorise M there and take " +
         std::to_string(ctx_.options.newton_init) + " extra Newton iteration(s).");
     for (int i = 0; i < ctx_.nk(); ++i) code.before_loop.line(idx("mem->k", i) + " = " + ctx_.lit(0) + ";");
     matrix_call(code.before_loop, "t0");
-    for (int i = 0; i < ctx_.options.newton_init; ++i) code.before_loop.line(ctx_.name("newton_iteration") + args);
+    for (int i = 0; i < ctx_.options.newton_init; ++i)
+      code.before_loop.line(ctx_.name("newton_iteration") + "(mem, t0, u, p);");
 
     CodeWriter& body = code.loop_body;
     if (!ctx_.sensitivities()) {
@@ -77,6 +72,8 @@ class IrkEmitter {
   }
 
  private:
+  std::string factorize_name(std::size_t block) const { return ctx_.name("lu_factorize_" + std::to_string(block)); }
+
   void matrix_call(CodeWriter& out, const std::string& t) const {
     out.line("status = " + ctx_.name("newton_matrix") + "(mem, " + t + ", u, p);");
     out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
@@ -88,31 +85,78 @@ class IrkEmitter {
   }
 
   void newton_matrix(CodeWriter& out) const {
-    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk();
+    const int s = ctx_.stages();
     const std::string r = ctx_.pr.real();
-    out.comment("Evaluates df/dw at the stages X_i = x_n + h sum_j a_ij k_j, assembles M = I - h A (x) df/dx "
-                "(thesis eq. 2.48) and factorises it.");
+    out.comment("Evaluates df/dw at the stages X_i = x_n + h sum_j a_ij k_j, assembles the diagonal blocks of "
+                "M = I - h A (x) df/dx (thesis eq. 2.48) and factorises them.");
     out.line("static int " + ctx_.name("newton_matrix") + params());
     out.open("");
-    out.line(r + " X[" + std::to_string(nx) + "];");
-    out.line(r + "* const lu = mem->lu;");
+    out.line(r + " X[" + std::to_string(ctx_.nx()) + "];");
+    if (newton_.rows > 0) out.line(r + "* const lu = mem->lu;");
     if (ctx_.varying() > 0) out.line(r + "* const jac = mem->jac;");
+    if (newton_.rows > 0) out.line("int status;");
     for (int i = 0; i < s && ctx_.varying() > 0; ++i) {
       emit_stage_state(ctx_, i, "mem->x", "mem->k", out);
       out.line(ctx_.name("ode_jac") + "(" + stage_time(ctx_, i) + ", X, u, p, jac + " +
                std::to_string(i * ctx_.varying()) + ");");
     }
     if (ctx_.varying() == 0) out.line("(void)X; (void)t; (void)u; (void)p;");
-    for (int row = 0; row < nk; ++row)
-      for (int col = 0; col < nk; ++col) {
-        if (!plan_.fill[row][col]) continue;
-        const int i = row / nx, rr = row % nx, j = col / nx, c = col % nx;
-        LinearCombination v(ctx_);
-        if (row == col) v.add_constant(1);
-        v.add_jacobian(-ctx_.h * ctx_.tableau.a(i, j), i * ctx_.varying(), rr, c);
-        out.line(idx("lu", row * nk + col) + " = " + v.str() + ";");
-      }
-    out.line("return " + ctx_.name("lu_factorize") + "(lu, mem->lu_perm, mem->lu_dinv);");
+    for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
+      const NewtonBlock& block = newton_.blocks[b];
+      if (block.identity) continue;
+      const int m = block.plan.m;
+      for (int row = 0; row < m; ++row)
+        for (int col = 0; col < m; ++col)
+          if (block.plan.fill[row][col])
+            out.line(idx("lu", block.lu_offset + row * m + col) + " = " + newton_entry(ctx_, block, row, col) + ";");
+      out.line("status = " + factorize_name(b) + "(lu + " + std::to_string(block.lu_offset) + ", mem->lu_perm + " +
+               std::to_string(block.row_offset) + ", mem->lu_dinv + " + std::to_string(block.row_offset) + ");");
+      out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+    }
+    out.line("return " + ctx_.macro("STATUS_OK") + ";");
+    out.close();
+    out.line("");
+  }
+
+  // M y = b in place, block by block in dependency order: each block first
+  // takes the couplings to the blocks already solved (M_BC = -h A (x) J_BC),
+  // then solves with its own factors.
+  void newton_solve(CodeWriter& out) const {
+    const int s = ctx_.stages(), nx = ctx_.nx();
+    const std::string r = ctx_.pr.real();
+    CodeWriter body;
+    bool reads_jac = false;
+    for (const NewtonBlock& block : newton_.blocks) {
+      for (int i = 0; i < s; ++i)
+        for (int row : block.states) {
+          LinearCombination v(ctx_);
+          bool coupled = false;
+          for (int j = 0; j < s; ++j)
+            for (int c = 0; c < nx; ++c) {
+              const OdeFunctions::Entry* e = ctx_.fns.entry(row, c);
+              if (!e || ctx_.tableau.a(i, j) == 0 ||
+                  std::find(block.states.begin(), block.states.end(), c) != block.states.end())
+                continue;
+              coupled = true;
+              reads_jac = reads_jac || !e->constant;
+              v.add_jacobian(ctx_.h * ctx_.tableau.a(i, j), i * ctx_.varying(), row, c, idx("b", j * nx + c));
+            }
+          if (coupled) body.line(idx("b", i * nx + row) + " += " + v.str() + ";");
+        }
+      if (!block.identity) emit_lu_solve(block.plan, block.unknowns, ctx_.pr, block.lu_offset, block.row_offset, body);
+    }
+    out.comment("Solves M y = b in place (thesis Alg. 2.5) by block forward substitution over the components " +
+                newton_.describe(ctx_.model) + ".");
+    out.line("static void " + ctx_.name("newton_solve") + "(const " + ctx_.name("memory") + "* mem, " + r + "* b)");
+    out.open("");
+    if (newton_.rows > 0) {
+      out.line("const " + r + "* const lu = mem->lu;");
+      out.line("const int* const perm = mem->lu_perm;");
+      out.line("const " + r + "* const dinv = mem->lu_dinv;");
+    }
+    if (reads_jac) out.line("const " + r + "* const jac = mem->jac;");
+    if (newton_.rows == 0 && !reads_jac) out.line("(void)mem;");
+    out.block(body.str());
     out.close();
     out.line("");
   }
@@ -134,7 +178,7 @@ class IrkEmitter {
       for (int rr = 0; rr < nx; ++rr)
         out.line(idx("delta", i * nx + rr) + " = " + idx("k", i * nx + rr) + " - " + idx("f", rr) + ";");
     }
-    out.line(ctx_.name("lu_solve") + "(mem->lu, mem->lu_perm, mem->lu_dinv, delta);");
+    out.line(ctx_.name("newton_solve") + "(mem, delta);");
     for (int i = 0; i < nk; ++i) out.line(idx("k", i) + " -= " + idx("delta", i) + ";");
     out.close();
     out.line("");
@@ -169,8 +213,7 @@ class IrkEmitter {
         }
     }
     for (int w = 0; w < nw; ++w)
-      if (direction_used(w))
-        out.line(ctx_.name("lu_solve") + "(mem->lu, mem->lu_perm, mem->lu_dinv, dk + " + std::to_string(w * nk) + ");");
+      if (direction_used(w)) out.line(ctx_.name("newton_solve") + "(mem, dk + " + std::to_string(w * nk) + ");");
     for (int rr = 0; rr < nx; ++rr)
       for (int w = 0; w < nw; ++w) {
         if (!ctx_.fns.sens[rr][w] || !direction_used(w)) continue;
@@ -218,7 +261,7 @@ class IrkEmitter {
   }
 
   const EmitContext& ctx_;
-  LuPlan plan_;
+  NewtonStructure newton_;
 };
 
 }  // namespace

@@ -35,13 +35,14 @@ std::string at(const LuPlan& plan, int i, int j) { return "a[" + std::to_string(
 
 }  // namespace
 
-void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string& name, CodeWriter& out) {
+void emit_lu_factorize(const LuPlan& plan, const std::vector<int>& labels, const CPrinter& pr,
+                       const std::string& name, CodeWriter& out) {
   const int m = plan.m;
   const std::string r = pr.real();
   const std::string abs = pr.macro("PIVOT_ABS");
   bool searches = false, eliminates = false;
   CodeWriter body;
-  for (int i = 0; i < m; ++i) body.line("perm[" + std::to_string(i) + "] = " + std::to_string(i) + ";");
+  for (int i = 0; i < m; ++i) body.line("perm[" + std::to_string(i) + "] = " + std::to_string(labels[i]) + ";");
   for (int k = 0; k < m; ++k) {
     const std::vector<int>& cand = plan.candidates[k];
     const std::string kk = at(plan, k, k);
@@ -100,32 +101,29 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
   out.line("");
 }
 
-void emit_lu_solve(const LuPlan& plan, const CPrinter& pr, const std::string& name, CodeWriter& out) {
+void emit_lu_solve(const LuPlan& plan, const std::vector<int>& labels, const CPrinter& pr, int lu_offset,
+                   int row_offset, CodeWriter& out) {
   const int m = plan.m;
   const std::string r = pr.real();
-  out.comment("Solves A x = b with the factors of " + pr.name("lu_factorize") +
-              " (thesis Alg. 2.5): permutation, unit-lower forward and upper back substitution.");
-  out.line("static void " + name + "(const " + r + "* a, const int* perm, const " + r + "* dinv, " + r + "* b)");
+  auto y = [](int i) { return "y" + std::to_string(i); };
+  auto entry = [&](int i, int j) { return "lu[" + std::to_string(lu_offset + i * m + j) + "]"; };
   out.open("");
-  for (int i = 0; i < m; ++i) out.line(r + " y" + std::to_string(i) + " = b[perm[" + std::to_string(i) + "]];");
+  for (int i = 0; i < m; ++i) out.line(r + " " + y(i) + " = b[perm[" + std::to_string(row_offset + i) + "]];");
   for (int k = 0; k < m; ++k)
     for (int i = k + 1; i < m; ++i)
-      if (plan.fill[i][k])
-        out.line("y" + std::to_string(i) + " -= " + at(plan, i, k) + " * y" + std::to_string(k) + ";");
+      if (plan.fill[i][k]) out.line(y(i) + " -= " + entry(i, k) + " * " + y(k) + ";");
   for (int i = m - 1; i >= 0; --i) {
-    std::string sum = "y" + std::to_string(i);
+    std::string sum = y(i);
     bool any = false;
     for (int j = i + 1; j < m; ++j)
       if (plan.fill[i][j]) {
-        sum += " - " + at(plan, i, j) + " * y" + std::to_string(j);
+        sum += " - " + entry(i, j) + " * " + y(j);
         any = true;
       }
-    const std::string d = "dinv[" + std::to_string(i) + "]";
-    out.line("y" + std::to_string(i) + " = " + (any ? "(" + sum + ")" : sum) + " * " + d + ";");
+    out.line(y(i) + " = " + (any ? "(" + sum + ")" : sum) + " * dinv[" + std::to_string(row_offset + i) + "];");
   }
-  for (int i = 0; i < m; ++i) out.line("b[" + std::to_string(i) + "] = y" + std::to_string(i) + ";");
+  for (int i = 0; i < m; ++i) out.line("b[" + std::to_string(labels[i]) + "] = " + y(i) + ";");
   out.close();
-  out.line("");
 }
 
 }  // namespace irkgen::codegen

@@ -31,14 +31,19 @@ struct LuPlan {
 LuPlan plan_lu(const Pattern& matrix);
 
 // static int NAME(real* a, int* perm, real* dinv): a is m x m row-major,
-// overwritten by L (unit, below the diagonal) and U; perm[i] is the row of
-// the original matrix that ended in row i; dinv[i] = 1 / U(i,i). Returns
-// <PREFIX>STATUS_SINGULAR without dividing when a pivot column is all zero
-// (or NaN).
-void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string& name, CodeWriter& out);
+// overwritten by L (unit, below the diagonal) and U; row i of the factors
+// is the row labelled perm[i], where row k starts with label labels[k] (the
+// position of that row in the caller's right-hand side); dinv[i] = 1/U(i,i).
+// Returns <PREFIX>STATUS_SINGULAR without dividing when a pivot column is all
+// zero (or NaN).
+void emit_lu_factorize(const LuPlan& plan, const std::vector<int>& labels, const CPrinter& pr,
+                       const std::string& name, CodeWriter& out);
 
-// static void NAME(const real* a, const int* perm, const real* dinv, real* b):
-// overwrites b with the solution of A x = b.
-void emit_lu_solve(const LuPlan& plan, const CPrinter& pr, const std::string& name, CodeWriter& out);
+// A C block (in braces) that solves A x = b in place (thesis Alg. 2.5) with
+// the factors held at lu[lu_offset...], perm[row_offset...] and
+// dinv[row_offset...]: x is read from b[perm[i]] and the solution for row k
+// written to b[labels[k]].
+void emit_lu_solve(const LuPlan& plan, const std::vector<int>& labels, const CPrinter& pr, int lu_offset,
+                   int row_offset, CodeWriter& out);
 
 }  // namespace irkgen::codegen
