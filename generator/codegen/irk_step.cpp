@@ -120,13 +120,17 @@ class IrkEmitter {
 
   // M y = b in place, block by block in dependency order: each block first
   // takes the couplings to the blocks already solved (M_BC = -h A (x) J_BC),
-  // then solves with its own factors.
-  void newton_solve(CodeWriter& out) const {
+  // then solves with its own factors. Only the states marked active can be
+  // nonzero in b (and so in y); the others are skipped.
+  struct SolveUses {
+    bool jac = false;      // reads the jac array
+    bool factors = false;  // reads lu, perm and dinv
+  };
+  SolveUses emit_solve(const std::vector<bool>& active, CodeWriter& out) const {
     const int s = ctx_.stages(), nx = ctx_.nx();
-    const std::string r = ctx_.pr.real();
-    CodeWriter body;
-    bool reads_jac = false;
+    SolveUses uses;
     for (const NewtonBlock& block : newton_.blocks) {
+      if (!active[static_cast<std::size_t>(block.states.front())]) continue;
       for (int i = 0; i < s; ++i)
         for (int row : block.states) {
           LinearCombination v(ctx_);
@@ -134,28 +138,44 @@ class IrkEmitter {
           for (int j = 0; j < s; ++j)
             for (int c = 0; c < nx; ++c) {
               const OdeFunctions::Entry* e = ctx_.fns.entry(row, c);
-              if (!e || ctx_.tableau.a(i, j) == 0 ||
+              if (!e || !active[static_cast<std::size_t>(c)] || ctx_.tableau.a(i, j) == 0 ||
                   std::find(block.states.begin(), block.states.end(), c) != block.states.end())
                 continue;
               coupled = true;
-              reads_jac = reads_jac || !e->constant;
+              uses.jac = uses.jac || !e->constant;
               v.add_jacobian(ctx_.h * ctx_.tableau.a(i, j), i * ctx_.varying(), row, c, idx("b", j * nx + c));
             }
-          if (coupled) body.line(idx("b", i * nx + row) + " += " + v.str() + ";");
+          if (coupled) out.line(idx("b", i * nx + row) + " += " + v.str() + ";");
         }
-      if (!block.identity) emit_lu_solve(block.plan, block.unknowns, ctx_.pr, block.lu_offset, block.row_offset, body);
+      if (!block.identity) {
+        uses.factors = true;
+        emit_lu_solve(block.plan, block.unknowns, ctx_.pr, block.lu_offset, block.row_offset, out);
+      }
     }
-    out.comment("Solves M y = b in place (thesis Alg. 2.5) by block forward substitution over the components " +
-                newton_.describe(ctx_.model) + ".");
-    out.line("static void " + ctx_.name("newton_solve") + "(const " + ctx_.name("memory") + "* mem, " + r + "* b)");
-    out.open("");
-    if (newton_.rows > 0) {
+    return uses;
+  }
+
+  // Pointers to what emit_solve's code reads, declared at the start of a block.
+  void declare_factors(const SolveUses& uses, CodeWriter& out) const {
+    const std::string r = ctx_.pr.real();
+    if (uses.factors) {
       out.line("const " + r + "* const lu = mem->lu;");
       out.line("const int* const perm = mem->lu_perm;");
       out.line("const " + r + "* const dinv = mem->lu_dinv;");
     }
-    if (reads_jac) out.line("const " + r + "* const jac = mem->jac;");
-    if (newton_.rows == 0 && !reads_jac) out.line("(void)mem;");
+    if (uses.jac) out.line("const " + r + "* const jac = mem->jac;");
+  }
+
+  void newton_solve(CodeWriter& out) const {
+    const std::string r = ctx_.pr.real();
+    CodeWriter body;
+    const SolveUses uses = emit_solve(std::vector<bool>(static_cast<std::size_t>(ctx_.nx()), true), body);
+    out.comment("Solves M y = b in place (thesis Alg. 2.5) by block forward substitution over the components " +
+                newton_.describe(ctx_.model) + ".");
+    out.line("static void " + ctx_.name("newton_solve") + "(const " + ctx_.name("memory") + "* mem, " + r + "* b)");
+    out.open("");
+    declare_factors(uses, out);
+    if (!uses.factors && !uses.jac) out.line("(void)mem;");
     out.block(body.str());
     out.close();
     out.line("");
@@ -212,8 +232,21 @@ class IrkEmitter {
           out.line(idx("dk", w * nk + i * nx + rr) + " = " + v.str() + ";");
         }
     }
-    for (int w = 0; w < nw; ++w)
-      if (direction_used(w)) out.line(ctx_.name("newton_solve") + "(mem, dk + " + std::to_string(w * nk) + ");");
+    // One solve per direction, specialised to the states that direction reaches.
+    for (int w = 0; w < nw; ++w) {
+      if (!direction_used(w)) continue;
+      std::vector<bool> active(static_cast<std::size_t>(nx));
+      for (int rr = 0; rr < nx; ++rr) active[static_cast<std::size_t>(rr)] = ctx_.fns.sens[rr][w];
+      CodeWriter solve;
+      SolveUses uses = emit_solve(active, solve);
+      uses.jac = false;  // declared for the whole function above
+      out.open("");
+      out.comment("direction w = " + std::to_string(w));
+      out.line(r + "* const b = dk + " + std::to_string(w * nk) + ";");
+      declare_factors(uses, out);
+      out.block(solve.str());
+      out.close();
+    }
     for (int rr = 0; rr < nx; ++rr)
       for (int w = 0; w < nw; ++w) {
         if (!ctx_.fns.sens[rr][w] || !direction_used(w)) continue;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The generated-code contract, checked on real compiler output:
-#   contract.sh compile CC PRECISION   every method, C89 pedantic (or C++), -Werror
+#   contract.sh compile CC PRECISION   every model and method, C89 pedantic (or C++), -Werror
 #   contract.sh symbols                undefined symbols are the model's libm functions;
 #                                      every defined global symbol carries the prefix
 #   contract.sh structure              one loop statement (the step loop), no
@@ -32,21 +32,24 @@ generate() {  # generate MODEL OUTDIR PREFIX [options...]
 cmd_compile() {
   local cc=$1 precision=$2 flags=$STRICT_C
   [[ $cc == g++ || $cc == clang++ ]] && flags=$STRICT_CXX
-  local dir="$WORK/compile-$cc-$precision"
+  local dir="$WORK/compile-$cc-$precision" model method
   rm -rf "$dir"
-  for method in $METHODS; do
-    generate crane "$dir" "crane_${method}_" --method "$method" --steps 3 --precision "$precision" --emit-driver
-    # -O1 so that the flow-based warnings run, without the full -O2 compile time.
-    $cc $flags -O1 -c "$dir/crane_${method}_integrator.c" -o "$dir/$method.o" ||
-      fail "$cc $precision $method does not compile cleanly"
+  mkdir -p "$dir/obj"
+  for model in crane vanderpol powerkite; do
+    for method in $METHODS; do
+      generate $model "$dir" "${model}_${method}_" --method "$method" --steps 3 --precision "$precision" --emit-driver
+      # -O1 so that the flow-based warnings run, without the full -O2 compile time.
+      $cc $flags -O1 -c "$dir/${model}_${method}_integrator.c" -o "$dir/obj/$model-$method.o" ||
+        fail "$cc $precision $model $method does not compile cleanly"
+    done
   done
-  # The driver too, and one program linking every method (distinct prefixes).
-  local driver_flags=${flags/-Wdouble-promotion/}
-  $cc $driver_flags -O1 -c "$dir/crane_gl4_driver.c" -o "$dir/driver.o" || fail "$cc driver"
+  # The driver (hosted code: printf promotes floats, so no -Wdouble-promotion),
+  # linked with every integrator above into one program: distinct prefixes coexist.
+  $cc ${flags/-Wdouble-promotion/} -O1 -c "$dir/crane_gl4_driver.c" -o "$dir/driver.o" || fail "$cc driver"
   if [[ $cc != g++ && $cc != clang++ ]]; then
-    $cc "$dir/driver.o" "$dir"/*[0-9].o -lm -o "$dir/all" || fail "methods do not link into one program"
+    $cc "$dir/driver.o" "$dir"/obj/*.o -lm -o "$dir/all" || fail "integrators do not link into one program"
   fi
-  echo "ok: $cc $precision, $(echo $METHODS | wc -w) methods"
+  echo "ok: $cc $precision, 3 models x $(echo $METHODS | wc -w) methods"
 }
 
 cmd_symbols() {
