@@ -35,10 +35,7 @@ class IrkEmitter {
       code.memory.push_back({"real", "sens", ctx_.nx() * ctx_.nw(), "dx_n/dw, row-major: sens[r*NW + w]"});
       code.memory.push_back({"real", "dk", nk * ctx_.nw(), "dK/dw, column-major: dk[w*NK + i*NX + r]"});
     }
-    for (std::size_t b = 0; b < newton_.blocks.size(); ++b)
-      if (!newton_.blocks[b].identity)
-        emit_lu_factorize(newton_.blocks[b].plan, newton_.blocks[b].unknowns, ctx_.pr, factorize_name(b),
-                          code.functions);
+    emit_factorizations(code.functions);
     newton_matrix(code.functions);
     newton_solve(code.functions);
     newton_iteration(code.functions);
@@ -72,7 +69,33 @@ class IrkEmitter {
   }
 
  private:
-  std::string factorize_name(std::size_t block) const { return ctx_.name("lu_factorize_" + std::to_string(block)); }
+  // One factorisation function per distinct block structure.
+  void emit_factorizations(CodeWriter& out) {
+    std::vector<std::size_t> firsts;  // first block of each distinct structure
+    factorization_.assign(newton_.blocks.size(), 0);
+    for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
+      if (newton_.blocks[b].identity) continue;
+      std::size_t f = 0;
+      while (f < firsts.size() && !same_structure(newton_.blocks[firsts[f]].plan, newton_.blocks[b].plan)) ++f;
+      if (f == firsts.size()) firsts.push_back(b);
+      factorization_[b] = f;
+    }
+    for (std::size_t f = 0; f < firsts.size(); ++f) {
+      std::string users;
+      for (std::size_t b = 0; b < newton_.blocks.size(); ++b)
+        if (!newton_.blocks[b].identity && factorization_[b] == f)
+          users += std::string(users.empty() ? "" : ", ") + "the block of " + block_names(newton_.blocks[b]);
+      emit_lu_factorize(newton_.blocks[firsts[f]].plan, ctx_.pr, factorize_name(f), users, out);
+    }
+  }
+
+  std::string block_names(const NewtonBlock& block) const {
+    std::string names;
+    for (int r : block.states) names += (names.empty() ? "" : " ") + ctx_.model.states[static_cast<std::size_t>(r)].name;
+    return "{" + names + "}";
+  }
+
+  std::string factorize_name(std::size_t f) const { return ctx_.name("lu_factorize_" + std::to_string(f)); }
 
   void matrix_call(CodeWriter& out, const std::string& t) const {
     out.line("status = " + ctx_.name("newton_matrix") + "(mem, " + t + ", u, p);");
@@ -109,8 +132,11 @@ class IrkEmitter {
         for (int col = 0; col < m; ++col)
           if (block.plan.fill[row][col])
             out.line(idx("lu", block.lu_offset + row * m + col) + " = " + newton_entry(ctx_, block, row, col) + ";");
-      out.line("status = " + factorize_name(b) + "(lu + " + std::to_string(block.lu_offset) + ", mem->lu_perm + " +
-               std::to_string(block.row_offset) + ", mem->lu_dinv + " + std::to_string(block.row_offset) + ");");
+      for (int i = 0; i < m; ++i)
+        out.line(idx("mem->lu_perm", block.row_offset + i) + " = " + std::to_string(block.unknowns[i]) + ";");
+      out.line("status = " + factorize_name(factorization_[b]) + "(lu + " + std::to_string(block.lu_offset) +
+               ", mem->lu_perm + " + std::to_string(block.row_offset) + ", mem->lu_dinv + " +
+               std::to_string(block.row_offset) + ");");
       out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
     }
     out.line("return " + ctx_.macro("STATUS_OK") + ";");
@@ -295,6 +321,7 @@ class IrkEmitter {
 
   const EmitContext& ctx_;
   NewtonStructure newton_;
+  std::vector<std::size_t> factorization_;  // per block: its factorisation function
 };
 
 }  // namespace

@@ -35,14 +35,15 @@ std::string at(const LuPlan& plan, int i, int j) { return "a[" + std::to_string(
 
 }  // namespace
 
-void emit_lu_factorize(const LuPlan& plan, const std::vector<int>& labels, const CPrinter& pr,
-                       const std::string& name, CodeWriter& out) {
+bool same_structure(const LuPlan& a, const LuPlan& b) { return a.fill == b.fill && a.candidates == b.candidates; }
+
+void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string& name,
+                       const std::string& used_by, CodeWriter& out) {
   const int m = plan.m;
   const std::string r = pr.real();
   const std::string abs = pr.macro("PIVOT_ABS");
   bool searches = false, eliminates = false;
   CodeWriter body;
-  for (int i = 0; i < m; ++i) body.line("perm[" + std::to_string(i) + "] = " + std::to_string(labels[i]) + ";");
   for (int k = 0; k < m; ++k) {
     const std::vector<int>& cand = plan.candidates[k];
     const std::string kk = at(plan, k, k);
@@ -85,9 +86,9 @@ void emit_lu_factorize(const LuPlan& plan, const std::vector<int>& labels, const
   }
   body.line("return " + pr.macro("STATUS_OK") + ";");
 
-  out.comment("LU factorisation with partial pivoting of the " + std::to_string(m) + "x" + std::to_string(m) +
-              " Newton matrix (thesis Alg. 2.2), unrolled over its structural pattern: " +
-              std::to_string(plan.flops) + " multiply-adds.");
+  out.comment("LU factorisation with partial pivoting (thesis Alg. 2.2) of " + used_by + ", " + std::to_string(m) +
+              "x" + std::to_string(m) + ", unrolled over its structural pattern: " + std::to_string(plan.flops) +
+              " multiply-add" + (plan.flops == 1 ? "" : "s") + ".");
   out.line("static int " + name + "(" + r + "* a, int* perm, " + r + "* dinv)");
   out.open("");
   if (searches) {

@@ -31,13 +31,15 @@ struct LuPlan {
 LuPlan plan_lu(const Pattern& matrix);
 
 // static int NAME(real* a, int* perm, real* dinv): a is m x m row-major,
-// overwritten by L (unit, below the diagonal) and U; row i of the factors
-// is the row labelled perm[i], where row k starts with label labels[k] (the
-// position of that row in the caller's right-hand side); dinv[i] = 1/U(i,i).
-// Returns <PREFIX>STATUS_SINGULAR without dividing when a pivot column is all
-// zero (or NaN).
-void emit_lu_factorize(const LuPlan& plan, const std::vector<int>& labels, const CPrinter& pr,
-                       const std::string& name, CodeWriter& out);
+// overwritten by L (unit, below the diagonal) and U; perm holds a label per
+// row (set by the caller, e.g. the row's position in the right-hand side) and
+// is permuted with the rows; dinv[i] = 1/U(i,i). Returns
+// <PREFIX>STATUS_SINGULAR without dividing when a pivot column is all zero
+// (or NaN). `used_by` names the matrices it serves, for the comment.
+void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string& name,
+                       const std::string& used_by, CodeWriter& out);
+
+bool same_structure(const LuPlan& a, const LuPlan& b);
 
 // A C block (in braces) that solves A x = b in place (thesis Alg. 2.5) with
 // the factors held at lu[lu_offset...], perm[row_offset...] and
