@@ -97,6 +97,7 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
     out.line("int p, itmp;");
   }
   if (eliminates) out.line(r + " l;");
+  if (!searches) out.line("(void)perm;  /* no row exchange is possible in this structure */");
   out.block(body.str());
   out.close();
   out.line("");
