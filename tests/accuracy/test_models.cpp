@@ -62,6 +62,22 @@ TEST(Status, NonFiniteInputIsReported) {
   for (double v : x) EXPECT_EQ(v, 7.0) << "outputs must be left unchanged on failure";
 }
 
+TEST(Status, SingularNewtonMatrixIsReported) {
+  // gl2, h = 0.1: M = 1 - h/2 k vanishes at k = 20; at k = -3 one step is
+  // the stability function R(-0.3).
+  const GeneratedIntegrator& g = integrator("linear_gl2_n1");
+  Scenario s = scenario("linear");
+  std::vector<double> x(1, 7.0), dx(2, 7.0);
+  ASSERT_EQ(g.integrate(0.0, s.x0.data(), nullptr, s.p.data(), x.data(), dx.data()), 0);
+  EXPECT_NEAR(x[0], (1 - 0.15) / (1 + 0.15), 1e-15);  // R(z) = (1 + z/2)/(1 - z/2), z = -0.3
+  s.p[0] = 20.0;
+  x.assign(1, 7.0);
+  dx.assign(2, 7.0);
+  EXPECT_EQ(g.integrate(0.0, s.x0.data(), nullptr, s.p.data(), x.data(), dx.data()), 1) << "STATUS_SINGULAR";
+  EXPECT_EQ(x[0], 7.0);
+  EXPECT_EQ(dx[0], 7.0);
+}
+
 TEST(Status, ZeroCableLengthGivesNonFiniteStatus) {
   // 1/xL with xL = 0: the model itself divides by zero; the integrator must
   // report it rather than return infinities.
