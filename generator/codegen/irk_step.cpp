@@ -23,7 +23,8 @@ class IrkEmitter {
     if (newton_.rows > 0) {
       code.memory.push_back({"real", "lu", newton_.lu_size,
                              "LU factors of the diagonal blocks of M = dF/dK, block-triangular over " +
-                                 newton_.describe(ctx_.model) + " ({} factorised, [] identity)"});
+                                 newton_.describe(ctx_.model) +
+                                 " ({} factorised here, () at generation time, [] identity)"});
       code.memory.push_back({"int", "lu_perm", newton_.rows, "row permutations: K index of each factor row"});
       code.memory.push_back({"real", "lu_dinv", newton_.rows, "reciprocals of the diagonals of U"});
     }
@@ -74,7 +75,7 @@ class IrkEmitter {
     std::vector<std::size_t> firsts;  // first block of each distinct structure
     factorization_.assign(newton_.blocks.size(), 0);
     for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
-      if (newton_.blocks[b].identity) continue;
+      if (!newton_.blocks[b].runtime()) continue;
       std::size_t f = 0;
       while (f < firsts.size() && !same_structure(newton_.blocks[firsts[f]].plan, newton_.blocks[b].plan)) ++f;
       if (f == firsts.size()) firsts.push_back(b);
@@ -83,16 +84,10 @@ class IrkEmitter {
     for (std::size_t f = 0; f < firsts.size(); ++f) {
       std::string users;
       for (std::size_t b = 0; b < newton_.blocks.size(); ++b)
-        if (!newton_.blocks[b].identity && factorization_[b] == f)
-          users += std::string(users.empty() ? "" : ", ") + "the block of " + block_names(newton_.blocks[b]);
+        if (newton_.blocks[b].runtime() && factorization_[b] == f)
+          users += std::string(users.empty() ? "" : ", ") + "the block of " + block_name(ctx_.model, newton_.blocks[b]);
       emit_lu_factorize(newton_.blocks[firsts[f]].plan, ctx_.pr, factorize_name(f), users, out);
     }
-  }
-
-  std::string block_names(const NewtonBlock& block) const {
-    std::string names;
-    for (int r : block.states) names += (names.empty() ? "" : " ") + ctx_.model.states[static_cast<std::size_t>(r)].name;
-    return "{" + names + "}";
   }
 
   std::string factorize_name(std::size_t f) const { return ctx_.name("lu_factorize_" + std::to_string(f)); }
@@ -126,7 +121,7 @@ class IrkEmitter {
     if (ctx_.varying() == 0) out.line("(void)X; (void)t; (void)u; (void)p;");
     for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
       const NewtonBlock& block = newton_.blocks[b];
-      if (block.identity) continue;
+      if (!block.runtime()) continue;
       const int m = block.plan.m;
       for (int row = 0; row < m; ++row)
         for (int col = 0; col < m; ++col)
@@ -173,9 +168,10 @@ class IrkEmitter {
             }
           if (coupled) out.line(idx("b", i * nx + row) + " += " + v.str() + ";");
         }
-      if (!block.identity) {
+      if (block.constant) emit_lu_solve(constant_factors(block.constant_lu, block.unknowns, ctx_.pr), block.unknowns, ctx_.pr, out);
+      if (block.runtime()) {
         uses.factors = true;
-        emit_lu_solve(block.plan, block.unknowns, ctx_.pr, block.lu_offset, block.row_offset, out);
+        emit_lu_solve(runtime_factors(block.plan, block.lu_offset, block.row_offset), block.unknowns, ctx_.pr, out);
       }
     }
     return uses;

@@ -1,6 +1,8 @@
 #include "codegen/lu.h"
 
+#include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace irkgen::codegen {
 
@@ -103,26 +105,72 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
   out.line("");
 }
 
-void emit_lu_solve(const LuPlan& plan, const std::vector<int>& labels, const CPrinter& pr, int lu_offset,
-                   int row_offset, CodeWriter& out) {
+LuFactors runtime_factors(const LuPlan& plan, int lu_offset, int row_offset) {
+  LuFactors f;
+  f.m = plan.m;
   const int m = plan.m;
+  f.nonzero = [&plan](int i, int j) { return static_cast<bool>(plan.fill[i][j]); };
+  f.entry = [m, lu_offset](int i, int j) { return "lu[" + std::to_string(lu_offset + i * m + j) + "]"; };
+  f.reciprocal = [row_offset](int i) { return "dinv[" + std::to_string(row_offset + i) + "]"; };
+  f.source = [row_offset](int i) { return "perm[" + std::to_string(row_offset + i) + "]"; };
+  return f;
+}
+
+bool ConstantLu::factorise(std::vector<std::vector<long double>> a) {
+  const int m = static_cast<int>(a.size());
+  perm.resize(static_cast<std::size_t>(m));
+  for (int i = 0; i < m; ++i) perm[i] = i;
+  for (int k = 0; k < m; ++k) {
+    int p = k;
+    for (int i = k + 1; i < m; ++i)
+      if (std::fabs(a[i][k]) > std::fabs(a[p][k])) p = i;
+    if (a[p][k] == 0) return false;
+    std::swap(a[k], a[p]);
+    std::swap(perm[k], perm[p]);
+    for (int i = k + 1; i < m; ++i) {
+      const long double l = a[i][k] / a[k][k];
+      a[i][k] = l;
+      for (int j = k + 1; j < m; ++j) a[i][j] -= l * a[k][j];
+    }
+  }
+  lu = a;
+  return true;
+}
+
+LuFactors constant_factors(const ConstantLu& c, const std::vector<int>& labels, const CPrinter& pr) {
+  LuFactors f;
+  f.m = static_cast<int>(c.lu.size());
+  f.nonzero = [&c](int i, int j) { return c.lu[i][j] != 0; };
+  f.entry = [&c, &pr](int i, int j) {
+    const long double v = c.lu[i][j];
+    return v < 0 ? "(" + pr.literal(v) + ")" : pr.literal(v);
+  };
+  f.reciprocal = [&c, &pr](int i) {
+    const long double v = 1 / c.lu[i][i];
+    return v < 0 ? "(" + pr.literal(v) + ")" : pr.literal(v);
+  };
+  f.source = [&c, &labels](int i) { return std::to_string(labels[static_cast<std::size_t>(c.perm[i])]); };
+  return f;
+}
+
+void emit_lu_solve(const LuFactors& f, const std::vector<int>& labels, const CPrinter& pr, CodeWriter& out) {
+  const int m = f.m;
   const std::string r = pr.real();
   auto y = [](int i) { return "y" + std::to_string(i); };
-  auto entry = [&](int i, int j) { return "lu[" + std::to_string(lu_offset + i * m + j) + "]"; };
   out.open("");
-  for (int i = 0; i < m; ++i) out.line(r + " " + y(i) + " = b[perm[" + std::to_string(row_offset + i) + "]];");
+  for (int i = 0; i < m; ++i) out.line(r + " " + y(i) + " = b[" + f.source(i) + "];");
   for (int k = 0; k < m; ++k)
     for (int i = k + 1; i < m; ++i)
-      if (plan.fill[i][k]) out.line(y(i) + " -= " + entry(i, k) + " * " + y(k) + ";");
+      if (f.nonzero(i, k)) out.line(y(i) + " -= " + f.entry(i, k) + " * " + y(k) + ";");
   for (int i = m - 1; i >= 0; --i) {
     std::string sum = y(i);
     bool any = false;
     for (int j = i + 1; j < m; ++j)
-      if (plan.fill[i][j]) {
-        sum += " - " + entry(i, j) + " * " + y(j);
+      if (f.nonzero(i, j)) {
+        sum += " - " + f.entry(i, j) + " * " + y(j);
         any = true;
       }
-    out.line(y(i) + " = " + (any ? "(" + sum + ")" : sum) + " * dinv[" + std::to_string(row_offset + i) + "];");
+    out.line(y(i) + " = " + (any ? "(" + sum + ")" : sum) + " * " + f.reciprocal(i) + ";");
   }
   for (int i = 0; i < m; ++i) out.line("b[" + std::to_string(labels[i]) + "] = " + y(i) + ";");
   out.close();

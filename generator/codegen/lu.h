@@ -8,6 +8,7 @@
 // produce, whatever pivots it picks.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,11 +42,33 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
 
 bool same_structure(const LuPlan& a, const LuPlan& b);
 
-// A C block (in braces) that solves A x = b in place (thesis Alg. 2.5) with
-// the factors held at lu[lu_offset...], perm[row_offset...] and
-// dinv[row_offset...]: x is read from b[perm[i]] and the solution for row k
-// written to b[labels[k]].
-void emit_lu_solve(const LuPlan& plan, const std::vector<int>& labels, const CPrinter& pr, int lu_offset,
-                   int row_offset, CodeWriter& out);
+// Where a solve finds its factors: in memory (factorised at run time) or as
+// constants (factorised at generation time).
+struct LuFactors {
+  int m = 0;
+  std::function<bool(int, int)> nonzero;        // factor entry (i, j), i != j, may be nonzero
+  std::function<std::string(int, int)> entry;   // C text of that entry
+  std::function<std::string(int)> reciprocal;   // C text of 1 / U(i, i)
+  std::function<std::string(int)> source;       // C text of the b index row i reads (its permutation)
+};
+
+// The factors of a run-time factorisation: lu[lu_offset...], perm[row_offset...]
+// and dinv[row_offset...].
+LuFactors runtime_factors(const LuPlan& plan, int lu_offset, int row_offset);
+
+// A C block (in braces) that solves A x = b in place (thesis Alg. 2.5): x is
+// read from b[source(i)] and the solution for row k written to b[labels[k]].
+void emit_lu_solve(const LuFactors& factors, const std::vector<int>& labels, const CPrinter& pr, CodeWriter& out);
+
+// LU with partial pivoting of a constant matrix at generation time. Returns
+// false if a pivot column is zero.
+struct ConstantLu {
+  std::vector<std::vector<long double>> lu;  // L below the diagonal (unit), U on and above
+  std::vector<int> perm;                     // row i of the factors is row perm[i] of the matrix
+  bool factorise(std::vector<std::vector<long double>> a);
+};
+
+// The factors of a constant factorisation, as literals; row i reads b[labels[perm[i]]].
+LuFactors constant_factors(const ConstantLu& lu, const std::vector<int>& labels, const CPrinter& pr);
 
 }  // namespace irkgen::codegen

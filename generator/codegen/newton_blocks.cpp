@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <stdexcept>
 
 namespace irkgen::codegen {
 namespace {
@@ -57,9 +58,28 @@ NewtonStructure analyse_newton(const EmitContext& ctx) {
     for (int i = 0; i < s; ++i)
       for (int r : comp) b.unknowns.push_back(i * nx + r);
     b.identity = true;
+    b.constant = true;
     for (int r : comp)
-      for (int c : comp) b.identity = b.identity && !ctx.fns.entry(r, c);
-    if (!b.identity) {
+      for (int c : comp) {
+        const OdeFunctions::Entry* e = ctx.fns.entry(r, c);
+        b.identity = b.identity && !e;
+        b.constant = b.constant && (!e || e->constant);
+      }
+    if (b.identity) b.constant = false;
+    if (b.constant) {
+      const int q = static_cast<int>(comp.size()), m = s * q;
+      std::vector<std::vector<long double>> a(static_cast<std::size_t>(m), std::vector<long double>(static_cast<std::size_t>(m), 0));
+      for (int i = 0; i < s; ++i)
+        for (int j = 0; j < s; ++j)
+          for (int t = 0; t < q; ++t)
+            for (int u = 0; u < q; ++u) {
+              const OdeFunctions::Entry* e = ctx.fns.entry(comp[t], comp[u]);
+              a[i * q + t][j * q + u] = (i == j && t == u ? 1 : 0) - (e ? ctx.h * ctx.tableau.a(i, j) * e->value : 0);
+            }
+      if (!b.constant_lu.factorise(a))
+        throw std::invalid_argument("the Newton matrix block of " + block_name(ctx.model, b) +
+                                    " is singular at this step size; change --steps or --horizon");
+    } else if (!b.identity) {
       const int q = static_cast<int>(comp.size()), m = s * q;
       Pattern p(static_cast<std::size_t>(m), std::vector<bool>(static_cast<std::size_t>(m), false));
       for (int i = 0; i < s; ++i)
@@ -79,12 +99,19 @@ NewtonStructure analyse_newton(const EmitContext& ctx) {
   return ns;
 }
 
+std::string block_name(const model::Model& m, const NewtonBlock& block) {
+  std::string names;
+  for (int r : block.states) names += (names.empty() ? "" : " ") + m.states[static_cast<std::size_t>(r)].name;
+  return "{" + names + "}";
+}
+
 std::string NewtonStructure::describe(const model::Model& m) const {
   std::string out;
   for (const NewtonBlock& b : blocks) {
-    std::string names;
-    for (int r : b.states) names += (names.empty() ? "" : " ") + m.states[static_cast<std::size_t>(r)].name;
-    out += (out.empty() ? "" : " ") + std::string(b.identity ? "[" : "{") + names + (b.identity ? "]" : "}");
+    std::string name = block_name(m, b);
+    if (b.identity) name = "[" + name.substr(1, name.size() - 2) + "]";
+    if (b.constant) name = "(" + name.substr(1, name.size() - 2) + ")";
+    out += (out.empty() ? "" : " ") + name;
   }
   return out;
 }

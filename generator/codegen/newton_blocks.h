@@ -23,23 +23,32 @@ struct NewtonBlock {
   std::vector<int> states;    // the component's states, ascending
   std::vector<int> unknowns;  // its stage unknowns i*NX + r, stage-major
   bool identity = false;      // diagonal block is I: nothing to factorise
-  LuPlan plan;                // of the diagonal block (not for identity)
-  int lu_offset = 0;          // into the lu array (m*m entries)
-  int row_offset = 0;         // into lu_perm and lu_dinv (m entries)
+  bool constant = false;      // entries known at generation time: factorised there
+  ConstantLu constant_lu;     // constant blocks
+  LuPlan plan;                // run-time blocks
+  int lu_offset = 0;          // run-time blocks: into the lu array (m*m entries)
+  int row_offset = 0;         // run-time blocks: into lu_perm and lu_dinv (m entries)
+
+  bool runtime() const { return !identity && !constant; }
 };
 
 struct NewtonStructure {
   std::vector<NewtonBlock> blocks;  // in dependency order
   int lu_size = 0;
-  int rows = 0;  // sum of the factorised blocks' sizes
+  int rows = 0;  // sum of the run-time blocks' sizes
 
-  std::string describe(const model::Model& m) const;  // "{vT} {phi omega} ..."
+  // "[uT] (vT) {phi omega} ...": [] identity, () constant, {} run time
+  std::string describe(const model::Model& m) const;
 };
 
+// Throws std::invalid_argument if a constant block is singular.
 NewtonStructure analyse_newton(const EmitContext& ctx);
 
 // The value of the diagonal block's entry (row, col) (block-local) as a
 // linear combination of the stage Jacobians.
 std::string newton_entry(const EmitContext& ctx, const NewtonBlock& block, int row, int col);
+
+// "{phi omega}": the block's states.
+std::string block_name(const model::Model& m, const NewtonBlock& block);
 
 }  // namespace irkgen::codegen

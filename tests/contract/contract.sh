@@ -145,6 +145,10 @@ cmd_cli() {
   "$IRKGEN" "$dir/bad.irk" -o "$dir" 2> "$dir/err"; [[ $? == 1 ]] || fail "bad model exit code"
   grep -qx "$dir/bad.irk:2:10: error: unknown name 'y'" "$dir/err" || fail "bad model message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir/missing/dir" 2> "$dir/err"; [[ $? == 1 ]] || fail "unwritable output"
+  # A constant Newton block (factorised at generation time) that is singular: 1 - h/2*20 = 0.
+  printf 'state x\nconst k = 20\nder(x) = k*x\n' > "$dir/singular.irk"
+  "$IRKGEN" "$dir/singular.irk" -o "$dir" --method gl2 2> "$dir/err"; [[ $? == 1 ]] || fail "singular block exit code"
+  grep -q "block of {x} is singular at this step size" "$dir/err" || fail "singular block message: $(cat "$dir/err")"
   set -e
   echo "ok: CLI exit codes and messages"
 }
