@@ -8,13 +8,21 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+include(cmake/Irkgen.cmake)
+
+# The cross build (toolchains/arm-none-eabi.cmake): the firmware only, with a
+# host-built generator (IRKGEN_EXECUTABLE) and a board (IRKGEN_BOARD).
+if(CMAKE_CROSSCOMPILING)
+  add_subdirectory(target)
+  return()
+endif()
+
 option(IRKGEN_BUILD_TESTS "Build the native tests (GoogleTest, SUNDIALS)" ON)
 option(IRKGEN_BUILD_BENCH "Build the benchmarks (SUNDIALS)" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(generator)
-include(cmake/Irkgen.cmake)
 
 if(IRKGEN_BUILD_TESTS OR IRKGEN_BUILD_BENCH)
   find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)

@@ -29,20 +29,44 @@ function(irkgen_generate name)
     list(APPEND args --emit-driver)
     list(APPEND outputs "${out}/${G_PREFIX}driver.c")
   endif()
+  if(TARGET irkgen)
+    set(generator $<TARGET_FILE:irkgen>)
+    set(generator_dep irkgen)
+  elseif(IRKGEN_EXECUTABLE)
+    set(generator ${IRKGEN_EXECUTABLE})
+    set(generator_dep ${IRKGEN_EXECUTABLE})
+  else()
+    message(FATAL_ERROR "irkgen_generate: no irkgen target and IRKGEN_EXECUTABLE is not set")
+  endif()
   add_custom_command(
     OUTPUT ${outputs}
     COMMAND ${CMAKE_COMMAND} -E make_directory "${out}"
-    COMMAND $<TARGET_FILE:irkgen> ${args}
-    DEPENDS irkgen "${model}"
+    COMMAND ${generator} ${args}
+    DEPENDS ${generator_dep} "${model}"
     COMMENT "irkgen ${name}"
     VERBATIM)
   add_library(${name} STATIC "${out}/${G_PREFIX}integrator.c" "${out}/${G_PREFIX}integrator.h")
   target_include_directories(${name} PUBLIC "${out}")
-  target_link_libraries(${name} PUBLIC m)
+  if(NOT CMAKE_CROSSCOMPILING)
+    target_link_libraries(${name} PUBLIC m)
+  endif()
   set_target_properties(${name} PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
   if(G_DRIVER)
     add_executable(${name}_driver "${out}/${G_PREFIX}driver.c")
     target_link_libraries(${name}_driver PRIVATE ${name})
     set_target_properties(${name}_driver PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
   endif()
+endfunction()
+
+# irkgen_add_integrator(<target> MODEL <file.irk> [the options of irkgen_generate])
+#
+# For firmware: generates the integrator at build time and links it into
+# <target>, compiled with <target>'s compile options (CPU and FPU flags).
+function(irkgen_add_integrator target)
+  cmake_parse_arguments(A "" "PREFIX" "" ${ARGN})
+  set(name ${target}_irkgen_${A_PREFIX})
+  string(MAKE_C_IDENTIFIER "${name}" name)
+  irkgen_generate(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE $<TARGET_PROPERTY:${target},COMPILE_OPTIONS>)
+  target_link_libraries(${target} PRIVATE ${name})
 endfunction()

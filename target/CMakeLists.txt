@@ -1,0 +1,46 @@
+# Cross build: the test firmware for one board (IRKGEN_BOARD), one ELF per
+# integrator listed in IRKGEN_FIRMWARE_LIST (written by tests/qemu in the
+# native build: name, model, options, and the test vector from the native
+# build of the same generated code).
+if(NOT IRKGEN_BOARD)
+  message(FATAL_ERROR "set IRKGEN_BOARD to a folder of boards/")
+endif()
+include(${PROJECT_SOURCE_DIR}/boards/${IRKGEN_BOARD}/board.cmake)
+
+set(target_flags ${IRKGEN_BOARD_CPU_FLAGS} -O2 -std=c89 -pedantic -Wall -Wextra -Werror)
+add_library(irkgen_target STATIC startup.c semihost.c counter.c)
+target_compile_options(irkgen_target PRIVATE ${target_flags})
+target_include_directories(irkgen_target PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+if(IRKGEN_FIRMWARE_LIST)
+  include(${IRKGEN_FIRMWARE_LIST})
+endif()
+foreach(fw ${IRKGEN_FIRMWARE})
+  set(args ${IRKGEN_FIRMWARE_${fw}})
+  cmake_parse_arguments(F "" "MODEL;VECTORS;PRECISION" "" ${args})
+  if(F_PRECISION STREQUAL "double" AND IRKGEN_BOARD_FPU STREQUAL "single")
+    continue()  # double on a single-precision FPU is soft float: not a configuration we test
+  endif()
+  list(FILTER args EXCLUDE REGEX "^VECTORS$")
+  list(REMOVE_ITEM args "${F_VECTORS}")
+  irkgen_generate(${fw} ${args} PREFIX ${fw}_)
+  target_compile_options(${fw} PRIVATE ${target_flags} -fstack-usage)
+  string(TOUPPER "${fw}_" MACRO)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/${fw}_config/firmware_config.h
+       "#include \"${fw}_integrator.h\"\n"
+       "#define TEST_NAME \"${fw}\"\n#define TEST_MEMORY ${fw}_memory\n#define TEST_REAL ${fw}_real\n"
+       "#define TEST_INIT ${fw}_init\n#define TEST_INTEGRATE ${fw}_integrate\n#define TEST_NX ${MACRO}NX\n"
+       "#define TEST_NW ${MACRO}NW\n#define TEST_SENSITIVITIES ${MACRO}SENSITIVITIES\n"
+       "#include \"${F_VECTORS}\"\n")
+  add_executable(${fw}.elf firmware.c)
+  target_compile_options(${fw}.elf PRIVATE ${target_flags})
+  target_include_directories(${fw}.elf PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/${fw}_config)
+  target_link_libraries(${fw}.elf PRIVATE irkgen_target ${fw})
+  target_link_options(${fw}.elf PRIVATE ${IRKGEN_BOARD_CPU_FLAGS} -T ${IRKGEN_BOARD_LINKER_SCRIPT}
+                      -L ${PROJECT_SOURCE_DIR}/boards -Wl,-Map=${fw}.map --specs=nosys.specs)
+  target_link_libraries(${fw}.elf PRIVATE m c gcc)
+  add_custom_command(TARGET ${fw}.elf POST_BUILD
+                     COMMAND arm-none-eabi-objcopy -O binary ${fw}.elf ${fw}.bin
+                     COMMAND arm-none-eabi-size ${fw}.elf $<TARGET_FILE:${fw}> > ${fw}.size
+                     VERBATIM)
+endforeach()

@@ -1,0 +1,87 @@
+/* Test and benchmark firmware: runs one generated integrator on the test
+   vector built into flash (inputs and the native build's results, from
+   tests/qemu/make_vectors.c.in), reports the results bit-exactly, the
+   instruction count between markers and the stack high-water mark, and exits
+   0 only if the results agree with the native build within the vector's
+   tolerance. firmware_config.h names the integrator (TEST_ macros) and includes its vector. */
+#include "counter.h"
+#include "firmware_config.h"
+#include "semihost.h"
+
+unsigned long irkgen_stack_high_water(void);
+
+static TEST_MEMORY memory;
+static TEST_REAL x_end[TEST_NX];
+static TEST_REAL dx_end[TEST_NX * TEST_NW];
+
+static TEST_REAL magnitude(TEST_REAL v)
+{
+    return v < 0 ? -v : v;
+}
+
+/* max |a_i - b_i| / max(|b_i|, floor) over n values */
+static TEST_REAL max_relative_difference(const TEST_REAL* a, const TEST_REAL* b, int n, TEST_REAL floor)
+{
+    TEST_REAL worst = 0;
+    int i;
+    for (i = 0; i < n; ++i) {
+        TEST_REAL scale = magnitude(b[i]) > floor ? magnitude(b[i]) : floor;
+        TEST_REAL d = magnitude(a[i] - b[i]) / scale;
+        if (!(d <= worst)) worst = d; /* also catches NaN */
+    }
+    return worst;
+}
+
+/* Writes the bits of each value as 32-bit words (two per double, low word
+   first: the target is little-endian), exactly and without printf. */
+static void write_reals(const char* label, const TEST_REAL* v, int n)
+{
+    static unsigned long words[2 * TEST_NX * TEST_NW + 2];
+    const unsigned char* bytes = (const unsigned char*)v;
+    int w, b, count = n * (int)(sizeof(TEST_REAL) / 4);
+    for (w = 0; w < count; ++w) {
+        words[w] = 0;
+        for (b = 3; b >= 0; --b) words[w] = (words[w] << 8) | bytes[4 * w + b];
+    }
+    semihost_write_hex32(label, words, count);
+}
+
+int main(void)
+{
+    int status, ok;
+    unsigned long ticks;
+    TEST_REAL error_x, error_dx = 0, dx_floor = 0;
+    int i;
+    (void)i;
+    (void)dx_floor;
+
+    semihost_write("firmware " TEST_NAME "\n");
+    TEST_INIT(&memory);
+    /* An empty region first: its count is the markers' own overhead. */
+    irkgen_marker_begin();
+    irkgen_marker_end();
+    counter_start();
+    irkgen_marker_begin();
+    status = TEST_INTEGRATE(&memory, test_t0, test_x0, test_u, test_p, x_end, dx_end);
+    irkgen_marker_end();
+    ticks = counter_read();
+    semihost_write_count("status", (unsigned long)status);
+    if (status != 0) return 1;
+    write_reals("x", x_end, TEST_NX);
+    write_reals("dx", dx_end, TEST_NX * TEST_NW);
+    semihost_write_count("ticks", ticks);
+    semihost_write_count("stack_bytes", irkgen_stack_high_water());
+
+    error_x = max_relative_difference(x_end, test_expected_x, TEST_NX, (TEST_REAL)1e-30);
+#if TEST_SENSITIVITIES
+    /* sensitivities relative to the largest one (structural zeros stay zero) */
+    for (i = 0; i < TEST_NX * TEST_NW; ++i)
+        if (magnitude(test_expected_dx[i]) > dx_floor) dx_floor = magnitude(test_expected_dx[i]);
+    error_dx = max_relative_difference(dx_end, test_expected_dx, TEST_NX * TEST_NW, dx_floor);
+#endif
+    write_reals("error_x", &error_x, 1);
+    write_reals("error_dx", &error_dx, 1);
+    ok = error_x <= test_tolerance && error_dx <= test_tolerance;
+    semihost_write(ok ? "agree\n" : "DISAGREE with the native build\n");
+    return ok ? 0 : 1;
+}

@@ -1,0 +1,94 @@
+# Firmware tests under qemu-system-arm (ctest label `qemu`): every board x
+# precision x integrator, built by a cross build of this same tree per board
+# (ExternalProject), checked against the native build of the same generated
+# code, with instruction counts from the project's own TCG plugin.
+find_program(IRKGEN_ARM_GCC arm-none-eabi-gcc)
+find_program(IRKGEN_QEMU qemu-system-arm)
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT IRKGEN_ARM_GCC OR NOT IRKGEN_QEMU OR NOT Python3_FOUND)
+  message(WARNING "qemu tests disabled: need arm-none-eabi-gcc, qemu-system-arm and python3")
+  return()
+endif()
+include(ExternalProject)
+
+set(IRKGEN_BOARDS mps2-an386 mps2-an500 mps2-an385 netduinoplus2)
+# name | model | options | inputs t0 x0 u p
+set(crane_inputs 0 0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3 0.1 -0.2)
+set(vanderpol_inputs 0 2 0)
+set(firmware_specs
+    "crane_gl4_n4_single|crane|METHOD,gl4,STEPS,4,PRECISION,single"
+    "crane_gl4_n4_double|crane|METHOD,gl4,STEPS,4,PRECISION,double"
+    "vanderpol_gl2_n4_single|vanderpol|METHOD,gl2,STEPS,4,PRECISION,single"
+    "vanderpol_gl2_n4_double|vanderpol|METHOD,gl2,STEPS,4,PRECISION,double"
+    "crane_main_single|crane|PRECISION,single")  # the main job: defaults, single precision
+
+set(list_file ${CMAKE_CURRENT_BINARY_DIR}/firmware_list.cmake)
+set(list_text "")
+set(vector_files "")
+foreach(spec ${firmware_specs})
+  string(REPLACE "|" ";" parts "${spec}")
+  list(GET parts 0 name)
+  list(GET parts 1 model)
+  list(GET parts 2 options)
+  string(REPLACE "," ";" options "${options}")
+  list(JOIN options " " options_text)
+  # The native build of the same generated code, and its test vector.
+  irkgen_generate(native_${name} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.irk ${options} PREFIX native_${name}_)
+  set(PREFIX native_${name}_)
+  string(TOUPPER "${PREFIX}" MACRO)
+  set(NAME ${name})
+  configure_file(make_vectors.c.in ${CMAKE_CURRENT_BINARY_DIR}/make_vectors_${name}.c @ONLY)
+  add_executable(make_vectors_${name} ${CMAKE_CURRENT_BINARY_DIR}/make_vectors_${name}.c)
+  target_link_libraries(make_vectors_${name} PRIVATE native_${name})
+  set(vectors ${CMAKE_CURRENT_BINARY_DIR}/vectors/${name}_vectors.h)
+  add_custom_command(OUTPUT ${vectors}
+                     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/vectors
+                     COMMAND make_vectors_${name} ${vectors} ${${model}_inputs}
+                     DEPENDS make_vectors_${name} VERBATIM)
+  list(APPEND vector_files ${vectors})
+  string(APPEND list_text "list(APPEND IRKGEN_FIRMWARE ${name})\n"
+         "set(IRKGEN_FIRMWARE_${name} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.irk ${options_text} VECTORS ${vectors})\n")
+endforeach()
+file(CONFIGURE OUTPUT ${list_file} CONTENT "${list_text}")
+add_custom_target(firmware_vectors DEPENDS ${vector_files})
+
+# The instruction-count plugin, a host shared library.
+add_library(insn_count MODULE ${PROJECT_SOURCE_DIR}/qemu/plugin/insn_count.c)
+set_target_properties(insn_count PROPERTIES PREFIX "" C_STANDARD 99)
+target_compile_options(insn_count PRIVATE -Wall -Wextra)
+
+set(runner ${PROJECT_SOURCE_DIR}/qemu/run.py)
+set(baseline ${CMAKE_CURRENT_SOURCE_DIR}/baseline.txt)
+foreach(board ${IRKGEN_BOARDS})
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/${board})
+  ExternalProject_Add(firmware_${board}
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${dir}
+    CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/toolchains/arm-none-eabi.cmake
+               -DCMAKE_BUILD_TYPE=Release -DIRKGEN_BOARD=${board}
+               -DIRKGEN_EXECUTABLE=$<TARGET_FILE:irkgen> -DIRKGEN_FIRMWARE_LIST=${list_file}
+    BUILD_ALWAYS ON
+    INSTALL_COMMAND ""
+    DEPENDS irkgen firmware_vectors)
+  include(${PROJECT_SOURCE_DIR}/boards/${board}/board.cmake)
+  foreach(spec ${firmware_specs})
+    string(REPLACE "|" ";" parts "${spec}")
+    list(GET parts 0 name)
+    if(name MATCHES "_double$" AND IRKGEN_BOARD_FPU STREQUAL "single")
+      continue()
+    endif()
+    if(name MATCHES "_main_")
+      continue()  # run by scripts/main.sh
+    endif()
+    set(elf ${dir}/target/${name}.elf)
+    set(common --board ${board} --machine ${IRKGEN_BOARD_QEMU_MACHINE} --core ${IRKGEN_BOARD_CORE}
+               --elf ${elf} --plugin $<TARGET_FILE:insn_count>)
+    add_test(NAME qemu.${board}.${name} COMMAND ${Python3_EXECUTABLE} ${runner} ${common} --baseline ${baseline})
+    add_test(NAME qemu.${board}.${name}.deterministic COMMAND ${Python3_EXECUTABLE} ${runner} ${common} --repeat 2)
+    add_test(NAME qemu.${board}.${name}.symbols COMMAND ${Python3_EXECUTABLE} ${runner} ${common} --symbols-only
+             --fpu ${IRKGEN_BOARD_FPU})
+    set_tests_properties(qemu.${board}.${name} qemu.${board}.${name}.deterministic qemu.${board}.${name}.symbols
+                         PROPERTIES LABELS qemu TIMEOUT 120)
+  endforeach()
+endforeach()
+
