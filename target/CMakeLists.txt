@@ -8,6 +8,9 @@ endif()
 include(${PROJECT_SOURCE_DIR}/boards/${IRKGEN_BOARD}/board.cmake)
 
 set(target_flags ${IRKGEN_BOARD_CPU_FLAGS} -O2 -std=c89 -pedantic -Wall -Wextra -Werror)
+# What the runners need to know about the board.
+file(WRITE ${CMAKE_BINARY_DIR}/board.txt
+     "board ${IRKGEN_BOARD}\nmachine ${IRKGEN_BOARD_QEMU_MACHINE}\ncore ${IRKGEN_BOARD_CORE}\nfpu ${IRKGEN_BOARD_FPU}\n")
 add_library(irkgen_target STATIC startup.c semihost.c counter.c)
 target_compile_options(irkgen_target PRIVATE ${target_flags})
 target_include_directories(irkgen_target PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -24,7 +27,8 @@ foreach(fw ${IRKGEN_FIRMWARE})
   list(FILTER args EXCLUDE REGEX "^VECTORS$")
   list(REMOVE_ITEM args "${F_VECTORS}")
   irkgen_generate(${fw} ${args} PREFIX ${fw}_)
-  target_compile_options(${fw} PRIVATE ${target_flags} -fstack-usage)
+  # Per-function stack (.su) and the call graph with it (.ci) for the worst case.
+  target_compile_options(${fw} PRIVATE ${target_flags} -fstack-usage -fcallgraph-info=su)
   string(TOUPPER "${fw}_" MACRO)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/${fw}_config/firmware_config.h
        "#include \"${fw}_integrator.h\"\n"

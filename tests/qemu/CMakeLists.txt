@@ -20,7 +20,8 @@ set(firmware_specs
     "crane_gl4_n4_double|crane|METHOD,gl4,STEPS,4,PRECISION,double"
     "vanderpol_gl2_n4_single|vanderpol|METHOD,gl2,STEPS,4,PRECISION,single"
     "vanderpol_gl2_n4_double|vanderpol|METHOD,gl2,STEPS,4,PRECISION,double"
-    "crane_main_single|crane|PRECISION,single")  # the main job: defaults, single precision
+    "crane_main_single|crane|PRECISION,single"    # the main job: defaults, single precision,
+    "crane_main_double|crane|PRECISION,double")   # and its double-precision twin
 
 set(list_file ${CMAKE_CURRENT_BINARY_DIR}/firmware_list.cmake)
 set(list_text "")
@@ -78,7 +79,7 @@ foreach(board ${IRKGEN_BOARDS})
       continue()
     endif()
     if(name MATCHES "_main_")
-      continue()  # run by scripts/main.sh
+      continue()  # run by scripts/main.sh (qemu/main_job.py)
     endif()
     set(elf ${dir}/target/${name}.elf)
     set(common --board ${board} --machine ${IRKGEN_BOARD_QEMU_MACHINE} --core ${IRKGEN_BOARD_CORE}
