@@ -24,6 +24,17 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(generator)
 
+# cmake --install: the generator, and what a firmware project needs to use it
+# (find_package(irkgen): irkgen_generate, irkgen_add_integrator,
+# irkgen_add_board_support; the boards, the toolchain file, the target code).
+install(TARGETS irkgen RUNTIME DESTINATION bin)
+configure_file(cmake/irkgenConfig.cmake.in ${CMAKE_BINARY_DIR}/irkgenConfig.cmake @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/irkgenConfig.cmake cmake/Irkgen.cmake cmake/IrkgenBoard.cmake
+        DESTINATION lib/cmake/irkgen)
+install(DIRECTORY boards toolchains DESTINATION share/irkgen)
+install(FILES target/startup.c target/semihost.c target/semihost.h target/counter.c target/counter.h
+        DESTINATION share/irkgen/target)
+
 if(IRKGEN_BUILD_TESTS OR IRKGEN_BUILD_BENCH)
   find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)
   add_subdirectory(tests/support)

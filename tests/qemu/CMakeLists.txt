@@ -93,3 +93,9 @@ foreach(board ${IRKGEN_BOARDS})
   endforeach()
 endforeach()
 
+
+# The out-of-tree example against the installed package (cmake --install).
+add_test(NAME qemu.netduinoplus2.example
+         COMMAND bash ${PROJECT_SOURCE_DIR}/examples/netduinoplus2/test.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/example)
+set_tests_properties(qemu.netduinoplus2.example PROPERTIES LABELS qemu TIMEOUT 300)
