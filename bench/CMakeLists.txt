@@ -21,3 +21,13 @@ foreach(spec gl2:30 gl4:4 gl6:3 gl2:900 gl4:22 gl6:7)
 endforeach()
 add_executable(bench_crane bench_crane.cpp)
 target_link_libraries(bench_crane PRIVATE ${bench_integrators} irkgen_reference)
+
+# Tight CVODES references for the precision study (qemu/study.py).
+foreach(model crane vanderpol)
+  irkgen_generate(reference_model_${model} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.irk PREFIX ref_${model}_)
+  add_executable(reference_${model} reference_cli.cpp)
+  string(TOUPPER "ref_${model}_" macro)
+  target_compile_definitions(reference_${model} PRIVATE REFERENCE_PREFIX=ref_${model}_ REFERENCE_MACRO=${macro}
+                                                        REFERENCE_HEADER="ref_${model}_integrator.h")
+  target_link_libraries(reference_${model} PRIVATE reference_model_${model} irkgen_reference)
+endforeach()

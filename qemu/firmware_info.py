@@ -16,9 +16,12 @@ def board(cross_build):
 
 def vector(path):
     """The arrays of a test vector header (tests/qemu/make_vectors.c.in)."""
+    text = open(path).read()
     arrays = {}
-    for name, body in re.findall(r"static const TEST_REAL (\w+)\[\d+\] = \{([^}]*)\}", open(path).read()):
+    for name, body in re.findall(r"static const TEST_REAL (\w+)\[\d+\] = \{([^}]*)\}", text):
         arrays[name] = [float(v.rstrip("f")) for v in body.split(",") if v.strip()]
+    nx, nu, np_ = (int(v) for v in re.search(r"sizes: nx (\d+) nu (\d+) np (\d+)", text).groups())
+    arrays["sizes"] = (nu, np_)
     return arrays
 
 

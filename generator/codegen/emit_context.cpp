@@ -48,6 +48,15 @@ void emit_stage_state(const EmitContext& ctx, int stage, const std::string& x, c
   }
 }
 
+void emit_state_update(const EmitContext& ctx, const std::string& x, const std::string& k, CodeWriter& out) {
+  for (int r = 0; r < ctx.nx(); ++r) {
+    LinearCombination v(ctx);
+    v.add(element(x, r));
+    for (int i = 0; i < ctx.stages(); ++i) v.add(ctx.h * ctx.tableau.b(i), element(k, i * ctx.nx() + r));
+    out.line(element(x, r) + " = " + v.str() + ";");
+  }
+}
+
 void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out) {
   LinearCombination sum(ctx);
   for (int i = 0; i < count; ++i) sum.add(ctx.lit(0) + " * " + array + "[" + std::to_string(i) + "]");

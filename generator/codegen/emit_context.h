@@ -54,6 +54,12 @@ class LinearCombination {
   long double constant_ = 0;
 };
 
+// "array[i]"
+inline std::string element(const std::string& array, int i) { return array + "[" + std::to_string(i) + "]"; }
+
+// Lines x[r] = x[r] + h sum_i b_i k_i[r] (thesis eq. 2.15), in place.
+void emit_state_update(const EmitContext& ctx, const std::string& x, const std::string& k, CodeWriter& out);
+
 // "t + c*h" for stage i: the stage time as a C expression.
 std::string stage_time(const EmitContext& ctx, int stage);
 

@@ -4,11 +4,6 @@
 #include "codegen/steps.h"
 
 namespace irkgen::codegen {
-namespace {
-
-std::string idx(const std::string& array, int i) { return array + "[" + std::to_string(i) + "]"; }
-
-}  // namespace
 
 StepCode emit_erk(const EmitContext& ctx) {
   const int nx = ctx.nx(), s = ctx.stages(), nw = ctx.nw();
@@ -42,7 +37,7 @@ StepCode emit_erk(const EmitContext& ctx) {
   }
   out.line(r + "* const x = mem->x;");
   out.line(r + "* const k = mem->k;");
-  auto dk_at = [&](int stage, int row, int w) { return idx("dk", (stage * nx + row) * nw + w); };
+  auto dk_at = [&](int stage, int row, int w) { return element("dk", (stage * nx + row) * nw + w); };
   for (int i = 0; i < s; ++i) {
     emit_stage_state(ctx, i, "x", "k", out);
     const std::string k_i = "k + " + std::to_string(i * nx);
@@ -55,34 +50,29 @@ StepCode emit_erk(const EmitContext& ctx) {
       for (int w = 0; w < nw; ++w) {
         if (!ctx.fns.sens[c][w]) continue;
         LinearCombination v(ctx);
-        v.add(idx("sens", c * nw + w));
+        v.add(element("sens", c * nw + w));
         for (int j = 0; j < i; ++j) v.add(ctx.h * ctx.tableau.a(i, j), dk_at(j, c, w));
-        out.line(idx("dX", c * nw + w) + " = " + v.str() + ";");
+        out.line(element("dX", c * nw + w) + " = " + v.str() + ";");
       }
     for (int row = 0; row < nx; ++row)
       for (int w = 0; w < nw; ++w) {
         if (!ctx.fns.sens[row][w]) continue;
         LinearCombination v(ctx);
         for (int c = 0; c < nx; ++c)
-          if (ctx.fns.sens[c][w]) v.add_jacobian(1, 0, row, c, idx("dX", c * nw + w));
+          if (ctx.fns.sens[c][w]) v.add_jacobian(1, 0, row, c, element("dX", c * nw + w));
         if (w >= nx) v.add_jacobian(1, 0, row, w);
         out.line(dk_at(i, row, w) + " = " + v.str() + ";");
       }
   }
-  for (int row = 0; row < nx; ++row) {
-    LinearCombination v(ctx);
-    v.add(idx("x", row));
-    for (int i = 0; i < s; ++i) v.add(ctx.h * ctx.tableau.b(i), idx("k", i * nx + row));
-    out.line(idx("x", row) + " = " + v.str() + ";");
-  }
+  emit_state_update(ctx, "x", "k", out);
   if (sens)
     for (int row = 0; row < nx; ++row)
       for (int w = 0; w < nw; ++w) {
         if (!ctx.fns.sens[row][w]) continue;
         LinearCombination v(ctx);
-        v.add(idx("sens", row * nw + w));
+        v.add(element("sens", row * nw + w));
         for (int i = 0; i < s; ++i) v.add(ctx.h * ctx.tableau.b(i), dk_at(i, row, w));
-        out.line(idx("sens", row * nw + w) + " = " + v.str() + ";");
+        out.line(element("sens", row * nw + w) + " = " + v.str() + ";");
       }
   emit_finite_check(ctx, "x", nx, out);
   out.line("return " + ctx.macro("STATUS_OK") + ";");

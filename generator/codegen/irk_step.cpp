@@ -7,8 +7,6 @@
 namespace irkgen::codegen {
 namespace {
 
-std::string idx(const std::string& array, int i) { return array + "[" + std::to_string(i) + "]"; }
-
 class IrkEmitter {
  public:
   explicit IrkEmitter(const EmitContext& ctx) : ctx_(ctx), newton_(analyse_newton(ctx)) {}
@@ -46,7 +44,7 @@ class IrkEmitter {
     code.before_loop.comment(
         "First step only (thesis Alg. 4.1, lines 2-6): K = 0, factorise M there and take " +
         std::to_string(ctx_.options.newton_init) + " extra Newton iteration(s).");
-    for (int i = 0; i < ctx_.nk(); ++i) code.before_loop.line(idx("mem->k", i) + " = " + ctx_.lit(0) + ";");
+    for (int i = 0; i < ctx_.nk(); ++i) code.before_loop.line(element("mem->k", i) + " = " + ctx_.lit(0) + ";");
     matrix_call(code.before_loop, "t0");
     for (int i = 0; i < ctx_.options.newton_init; ++i)
       code.before_loop.line(ctx_.name("newton_iteration") + "(mem, t0, u, p);");
@@ -126,9 +124,9 @@ class IrkEmitter {
       for (int row = 0; row < m; ++row)
         for (int col = 0; col < m; ++col)
           if (block.plan.fill[row][col])
-            out.line(idx("lu", block.lu_offset + row * m + col) + " = " + newton_entry(ctx_, block, row, col) + ";");
+            out.line(element("lu", block.lu_offset + row * m + col) + " = " + newton_entry(ctx_, block, row, col) + ";");
       for (int i = 0; i < m; ++i)
-        out.line(idx("mem->lu_perm", block.row_offset + i) + " = " + std::to_string(block.unknowns[i]) + ";");
+        out.line(element("mem->lu_perm", block.row_offset + i) + " = " + std::to_string(block.unknowns[i]) + ";");
       out.line("status = " + factorize_name(factorization_[b]) + "(lu + " + std::to_string(block.lu_offset) +
                ", mem->lu_perm + " + std::to_string(block.row_offset) + ", mem->lu_dinv + " +
                std::to_string(block.row_offset) + ");");
@@ -164,9 +162,9 @@ class IrkEmitter {
                 continue;
               coupled = true;
               uses.jac = uses.jac || !e->constant;
-              v.add_jacobian(ctx_.h * ctx_.tableau.a(i, j), i * ctx_.varying(), row, c, idx("b", j * nx + c));
+              v.add_jacobian(ctx_.h * ctx_.tableau.a(i, j), i * ctx_.varying(), row, c, element("b", j * nx + c));
             }
-          if (coupled) out.line(idx("b", i * nx + row) + " += " + v.str() + ";");
+          if (coupled) out.line(element("b", i * nx + row) + " += " + v.str() + ";");
         }
       if (block.constant) emit_lu_solve(constant_factors(block.constant_lu, block.unknowns, ctx_.pr), block.unknowns, ctx_.pr, out);
       if (block.runtime()) {
@@ -218,10 +216,10 @@ class IrkEmitter {
       emit_stage_state(ctx_, i, "mem->x", "k", out);
       out.line(ctx_.name("ode") + "(" + stage_time(ctx_, i) + ", X, u, p, f);");
       for (int rr = 0; rr < nx; ++rr)
-        out.line(idx("delta", i * nx + rr) + " = " + idx("k", i * nx + rr) + " - " + idx("f", rr) + ";");
+        out.line(element("delta", i * nx + rr) + " = " + element("k", i * nx + rr) + " - " + element("f", rr) + ";");
     }
     out.line(ctx_.name("newton_solve") + "(mem, delta);");
-    for (int i = 0; i < nk; ++i) out.line(idx("k", i) + " -= " + idx("delta", i) + ";");
+    for (int i = 0; i < nk; ++i) out.line(element("k", i) + " -= " + element("delta", i) + ";");
     out.close();
     out.line("");
   }
@@ -249,9 +247,9 @@ class IrkEmitter {
         for (int rr = 0; rr < nx; ++rr) {
           LinearCombination v(ctx_);
           for (int c = 0; c < nx; ++c)
-            if (ctx_.fns.sens[c][w]) v.add_jacobian(1, i * ctx_.varying(), rr, c, idx("sens", c * nw + w));
+            if (ctx_.fns.sens[c][w]) v.add_jacobian(1, i * ctx_.varying(), rr, c, element("sens", c * nw + w));
           if (w >= nx) v.add_jacobian(1, i * ctx_.varying(), rr, w);
-          out.line(idx("dk", w * nk + i * nx + rr) + " = " + v.str() + ";");
+          out.line(element("dk", w * nk + i * nx + rr) + " = " + v.str() + ";");
         }
     }
     // One solve per direction, specialised to the states that direction reaches.
@@ -273,8 +271,8 @@ class IrkEmitter {
       for (int w = 0; w < nw; ++w) {
         if (!ctx_.fns.sens[rr][w] || !direction_used(w)) continue;
         LinearCombination v(ctx_);
-        for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), idx("dk", w * nk + i * nx + rr));
-        out.line(idx("sens", rr * nw + w) + " += " + v.str() + ";");
+        for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), element("dk", w * nk + i * nx + rr));
+        out.line(element("sens", rr * nw + w) + " += " + v.str() + ";");
       }
     out.close();
     out.line("");
@@ -294,20 +292,15 @@ class IrkEmitter {
     out.line(r + "* const k = mem->k;");
     if (extrapolate) {
       out.line(r + " k_old[" + std::to_string(nk) + "];");
-      for (int i = 0; i < nk; ++i) out.line(idx("k_old", i) + " = " + idx("k", i) + ";");
+      for (int i = 0; i < nk; ++i) out.line(element("k_old", i) + " = " + element("k", i) + ";");
     }
-    for (int rr = 0; rr < nx; ++rr) {
-      LinearCombination v(ctx_);
-      v.add(idx("x", rr));
-      for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), idx("k", i * nx + rr));
-      out.line(idx("x", rr) + " = " + v.str() + ";");
-    }
+    emit_state_update(ctx_, "x", "k", out);
     if (extrapolate)
       for (int i = 0; i < s; ++i)
         for (int rr = 0; rr < nx; ++rr) {
           LinearCombination v(ctx_);
-          for (int j = 0; j < s; ++j) v.add(ctx_.tableau.extrapolation(i, j), idx("k_old", j * nx + rr));
-          out.line(idx("k", i * nx + rr) + " = " + v.str() + ";");
+          for (int j = 0; j < s; ++j) v.add(ctx_.tableau.extrapolation(i, j), element("k_old", j * nx + rr));
+          out.line(element("k", i * nx + rr) + " = " + v.str() + ";");
         }
     emit_finite_check(ctx_, "x", nx, out);
     out.line("return " + ctx_.macro("STATUS_OK") + ";");

@@ -23,6 +23,24 @@ set(firmware_specs
     "crane_main_single|crane|PRECISION,single"    # the main job: defaults, single precision,
     "crane_main_double|crane|PRECISION,double")   # and its double-precision twin
 
+# The single-versus-double study (scripts/study.sh): more models, methods and
+# step counts, in both precisions, not part of the test suite.
+option(IRKGEN_STUDY "Build the firmware of the single-versus-double study (scripts/study.sh)" OFF)
+if(IRKGEN_STUDY)
+  foreach(study crane:gl2:4:16:64 crane:gl4:2:8:32 crane:gl6:2:4:8
+                vanderpol:gl2:4:16:64 vanderpol:gl4:4:8:16 vanderpol:radau3:4:8:16)
+    string(REPLACE ":" ";" study "${study}")
+    list(GET study 0 model)
+    list(GET study 1 method)
+    list(SUBLIST study 2 -1 counts)
+    foreach(n ${counts})
+      foreach(precision single double)
+        list(APPEND firmware_specs "study_${model}_${method}_n${n}_${precision}|${model}|METHOD,${method},STEPS,${n},PRECISION,${precision}")
+      endforeach()
+    endforeach()
+  endforeach()
+endif()
+
 set(list_file ${CMAKE_CURRENT_BINARY_DIR}/firmware_list.cmake)
 set(list_text "")
 set(vector_files "")
@@ -78,8 +96,8 @@ foreach(board ${IRKGEN_BOARDS})
     if(name MATCHES "_double$" AND IRKGEN_BOARD_FPU STREQUAL "single")
       continue()
     endif()
-    if(name MATCHES "_main_")
-      continue()  # run by scripts/main.sh (qemu/main_job.py)
+    if(name MATCHES "_main_|^study_")
+      continue()  # run by scripts/main.sh (qemu/main_job.py) and scripts/study.sh (qemu/study.py)
     endif()
     set(elf ${dir}/target/${name}.elf)
     set(common --board ${board} --machine ${IRKGEN_BOARD_QEMU_MACHINE} --core ${IRKGEN_BOARD_CORE}
