@@ -56,14 +56,25 @@ function(irkgen_generate name)
   endif()
 endfunction()
 
-# irkgen_add_integrator(<target> MODEL <file.irk> [the options of irkgen_generate])
+# irkgen_add_integrator(<target> MODEL <file.irk> [the options of irkgen_generate]
+#                       [LIBRARY <name>])
 #
 # For firmware: generates the integrator at build time and links it into
-# <target>, compiled with <target>'s compile options (CPU and FPU flags).
+# <target>, compiled with <target>'s compile options (CPU and FPU flags). The
+# integrator is a static library named <name> (default: <prefix>integrator).
 function(irkgen_add_integrator target)
-  cmake_parse_arguments(A "" "PREFIX" "" ${ARGN})
-  set(name ${target}_irkgen_${A_PREFIX})
-  string(MAKE_C_IDENTIFIER "${name}" name)
+  cmake_parse_arguments(A "" "PREFIX;LIBRARY" "" ${ARGN})
+  if(NOT A_PREFIX)
+    message(FATAL_ERROR "irkgen_add_integrator(${target}): PREFIX is required")
+  endif()
+  set(name ${A_LIBRARY})
+  if(NOT name)
+    set(name ${A_PREFIX}integrator)
+  endif()
+  list(FILTER ARGN EXCLUDE REGEX "^LIBRARY$")
+  if(A_LIBRARY)
+    list(REMOVE_ITEM ARGN ${A_LIBRARY})
+  endif()
   irkgen_generate(${name} ${ARGN})
   target_compile_options(${name} PRIVATE $<TARGET_PROPERTY:${target},COMPILE_OPTIONS>)
   target_link_libraries(${target} PRIVATE ${name})

@@ -26,9 +26,6 @@ foreach(fw ${IRKGEN_FIRMWARE})
   endif()
   list(FILTER args EXCLUDE REGEX "^VECTORS$")
   list(REMOVE_ITEM args "${F_VECTORS}")
-  irkgen_generate(${fw} ${args} PREFIX ${fw}_)
-  # Per-function stack (.su) and the call graph with it (.ci) for the worst case.
-  target_compile_options(${fw} PRIVATE ${target_flags} -fstack-usage -fcallgraph-info=su)
   string(TOUPPER "${fw}_" MACRO)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/${fw}_config/firmware_config.h
        "#include \"${fw}_integrator.h\"\n"
@@ -39,7 +36,11 @@ foreach(fw ${IRKGEN_FIRMWARE})
   add_executable(${fw}.elf firmware.c)
   target_compile_options(${fw}.elf PRIVATE ${target_flags})
   target_include_directories(${fw}.elf PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/${fw}_config)
-  target_link_libraries(${fw}.elf PRIVATE irkgen_target ${fw})
+  target_link_libraries(${fw}.elf PRIVATE irkgen_target)
+  # The generated integrator, as a firmware project would add it; with the
+  # per-function stack (.su) and the call graph with it (.ci) for the worst case.
+  irkgen_add_integrator(${fw}.elf ${args} PREFIX ${fw}_ LIBRARY ${fw})
+  target_compile_options(${fw} PRIVATE -fstack-usage -fcallgraph-info=su)
   target_link_options(${fw}.elf PRIVATE ${IRKGEN_BOARD_CPU_FLAGS} -T ${IRKGEN_BOARD_LINKER_SCRIPT}
                       -L ${PROJECT_SOURCE_DIR}/boards -Wl,-Map=${fw}.map --specs=nosys.specs)
   target_link_libraries(${fw}.elf PRIVATE m c gcc)
