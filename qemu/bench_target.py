@@ -9,7 +9,6 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cycles  # noqa: E402
-import firmware_info  # noqa: E402
 import run  # noqa: E402
 
 # ACADO's exported gl4 crane integrator, counted exactly under QEMU at -O2
@@ -31,12 +30,7 @@ def main():
     print("{:<12} {:<9} {:>13} {:>13} {:>15} {:>16}".format("board", "precision", "instr/call", "instr/step",
                                                             "est.cycles/step", "ACADO instr/step"))
     for board, precision in [("mps2-an386", "single"), ("mps2-an500", "double"), ("mps2-an500", "single")]:
-        cross = os.path.join(qemu_dir, board)
-        info = firmware_info.board(cross)
-        elf = os.path.join(cross, "target", "crane_gl4_n4_{}.elf".format(precision))
-        args = argparse.Namespace(machine=info["machine"], plugin=os.path.join(qemu_dir, "insn_count.so"), elf=elf,
-                                  timeout=60)
-        _, instructions, histogram = run.measure(args)
+        _, instructions, histogram, info = run.measure_built(qemu_dir, board, "crane_gl4_n4_" + precision)
         est = cycles.estimate(histogram, info["core"])
         peer = PEERS.get(board) if (board, precision) != ("mps2-an500", "single") else None
         print("{:<12} {:<9} {:>13} {:>13.0f} {:>15.0f} {:>16}".format(board, precision, instructions,

@@ -22,12 +22,9 @@ def main():
     a = p.parse_args()
     qemu_dir = os.path.join(a.build, "tests", "qemu")
     cross = os.path.join(qemu_dir, a.board)
-    info = firmware_info.board(cross)
     name = "crane_main_single"
     elf = os.path.join(cross, "target", name + ".elf")
-    args = argparse.Namespace(machine=info["machine"], plugin=os.path.join(qemu_dir, "insn_count.so"), elf=elf,
-                              timeout=60)
-    output, instructions, histogram = run.measure(args)
+    output, instructions, histogram, info = run.measure_built(qemu_dir, a.board, name)
     result = run.parse(output, double=False)
     steps = int(open(os.path.join(cross, "target", name, name + "_integrator.h")).read().split(
         "#define CRANE_MAIN_SINGLE_STEPS ")[1].split()[0])

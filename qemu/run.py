@@ -102,6 +102,17 @@ def measure(args):
     return output, instructions, histogram
 
 
+def measure_built(qemu_dir, board, name, timeout=120):
+    """measure() for the firmware `name` of a board built by tests/qemu; also
+    returns the board's info (qemu/firmware_info.py)."""
+    import firmware_info
+    cross = os.path.join(qemu_dir, board)
+    info = firmware_info.board(cross)
+    args = argparse.Namespace(machine=info["machine"], plugin=os.path.join(qemu_dir, "insn_count.so"),
+                              elf=os.path.join(cross, "target", name + ".elf"), timeout=timeout)
+    return measure(args) + (info,)
+
+
 def baseline_key(args):
     return "{} {}".format(args.board, os.path.basename(args.elf))
 

@@ -34,11 +34,8 @@ def reference(build, model, vector):
 def measure(build, board, elf):
     qemu_dir = os.path.join(build, "tests", "qemu")
     cross = os.path.join(qemu_dir, board)
-    info = firmware_info.board(cross)
     name = os.path.basename(elf)[:-4]
-    args = argparse.Namespace(machine=info["machine"], plugin=os.path.join(qemu_dir, "insn_count.so"), elf=elf,
-                              timeout=120)
-    output, instructions, histogram = run.measure(args)
+    output, instructions, histogram, info = run.measure_built(qemu_dir, board, name)
     m = NAME.match(name)
     result = run.parse(output, double=m.group("precision") == "double")
     text, data, bss = firmware_info.integrator_sizes(cross, name)
