@@ -245,6 +245,7 @@ class IrkEmitter {
       if (!direction_used(w)) continue;
       for (int i = 0; i < s; ++i)
         for (int rr = 0; rr < nx; ++rr) {
+          if (!ctx_.fns.sens[rr][w]) continue;  // structurally zero, and never read
           LinearCombination v(ctx_);
           for (int c = 0; c < nx; ++c)
             if (ctx_.fns.sens[c][w]) v.add_jacobian(1, i * ctx_.varying(), rr, c, element("sens", c * nw + w));
