@@ -117,6 +117,7 @@ class IrkEmitter {
                std::to_string(i * ctx_.varying()) + ");");
     }
     if (ctx_.varying() == 0) out.line("(void)X; (void)t; (void)u; (void)p;");
+    if (ctx_.varying() == 0 && newton_.rows == 0) out.line("(void)mem;  /* M is constant: factorised at generation time */");
     for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
       const NewtonBlock& block = newton_.blocks[b];
       if (!block.runtime()) continue;
@@ -196,6 +197,7 @@ class IrkEmitter {
     out.open("");
     declare_factors(uses, out);
     if (!uses.factors && !uses.jac) out.line("(void)mem;");
+    if (body.str().empty()) out.line("(void)b;  /* M is the identity */");
     out.block(body.str());
     out.close();
     out.line("");
@@ -238,6 +240,14 @@ class IrkEmitter {
                 "df/dp_i], then dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw.");
     out.line("static void " + ctx_.name("sensitivities") + "(" + ctx_.name("memory") + "* mem)");
     out.open("");
+    bool any_direction = false;
+    for (int w = 0; w < nw; ++w) any_direction = any_direction || direction_used(w);
+    if (!any_direction) {
+      out.line("(void)mem;  /* f depends on no state, control or parameter: dx/dw stays [I 0 0] */");
+      out.close();
+      out.line("");
+      return;
+    }
     out.line(r + "* const sens = mem->sens;");
     out.line(r + "* const dk = mem->dk;");
     if (ctx_.varying() > 0) out.line("const " + r + "* const jac = mem->jac;");

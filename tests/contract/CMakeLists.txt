@@ -1,5 +1,6 @@
 # The generated-code contract (tests/contract/contract.sh), one ctest test per check.
 set(contract_env "IRKGEN=$<TARGET_FILE:irkgen>" "MODELS=${PROJECT_SOURCE_DIR}/models"
+                 "TEST_MODELS=${PROJECT_SOURCE_DIR}/tests/models"
                  "WORK=${CMAKE_CURRENT_BINARY_DIR}/work")
 function(irkgen_contract_test name)
   add_test(NAME contract.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/contract.sh ${ARGN})

@@ -8,10 +8,11 @@
 #   contract.sh determinism            byte-identical regeneration from another directory
 #   contract.sh cli                    exit codes and messages of the irkgen CLI
 #   contract.sh driver                 the --emit-driver output format and --bench
-# Environment: IRKGEN (the generator), MODELS (the models/ folder), WORK (scratch).
+# Environment: IRKGEN (the generator), MODELS (the models/ folder), TEST_MODELS
+# (tests/models: edge cases), WORK (scratch).
 set -euo pipefail
 
-: "${IRKGEN:?}" "${MODELS:?}" "${WORK:?}"
+: "${IRKGEN:?}" "${MODELS:?}" "${TEST_MODELS:?}" "${WORK:?}"
 METHODS="erk1 erk2 erk3 erk4 gl2 gl4 gl6 gl8 radau1 radau3 radau5"
 STRICT_C="-std=c89 -pedantic -Wall -Wextra -Wshadow -Wdouble-promotion -Werror"
 STRICT_CXX="-x c++ -std=c++11 -pedantic -Wall -Wextra -Wshadow -Wdouble-promotion -Werror"
@@ -22,34 +23,41 @@ floating_literals() {  # the floating-point literals of a C file, comments remov
   perl -0pe 's{/\*.*?\*/}{}gs' "$1" | grep -oE '\b[0-9]+\.[0-9]*([eE][-+]?[0-9]+)?f?' || true
 }
 
-generate() {  # generate MODEL OUTDIR PREFIX [options...]
+generate() {  # generate MODEL OUTDIR PREFIX [options...]; MODEL is a name in models/ or a path
   local model=$1 out=$2 prefix=$3
   shift 3
+  [[ -f $model ]] || model="$MODELS/$model.irk"
   mkdir -p "$out"
-  "$IRKGEN" "$MODELS/$model.irk" -o "$out" --prefix "$prefix" "$@"
+  "$IRKGEN" "$model" -o "$out" --prefix "$prefix" "$@"
 }
 
 cmd_compile() {
   local cc=$1 precision=$2 flags=$STRICT_C
   [[ $cc == g++ || $cc == clang++ ]] && flags=$STRICT_CXX
-  local dir="$WORK/compile-$cc-$precision" model method
+  local dir="$WORK/compile-$cc-$precision" model name method sens
   rm -rf "$dir"
   mkdir -p "$dir/obj"
-  for model in crane vanderpol powerkite; do
+  for model in crane vanderpol powerkite "$TEST_MODELS"/{constant_linear,time_only,functions}.irk; do
+    name=$(basename "$model" .irk)
     for method in $METHODS; do
-      generate $model "$dir" "${model}_${method}_" --method "$method" --steps 3 --precision "$precision" --emit-driver
-      # -O1 so that the flow-based warnings run, without the full -O2 compile time.
-      $cc $flags -O1 -c "$dir/${model}_${method}_integrator.c" -o "$dir/obj/$model-$method.o" ||
-        fail "$cc $precision $model $method does not compile cleanly"
+      for sens in ift-r none; do
+        # --sens none for the small edge-case models only: the shipped ones take long enough.
+        [[ $sens == none && $model != "$TEST_MODELS"/* ]] && continue
+        generate "$model" "$dir" "${name}_${method}_${sens//-/}_" --method "$method" --steps 3 \
+          --precision "$precision" --sens "$sens" --emit-driver
+        # -O1 so that the flow-based warnings run, without the full -O2 compile time.
+        $cc $flags -O1 -c "$dir/${name}_${method}_${sens//-/}_integrator.c" -o "$dir/obj/$name-$method-$sens.o" ||
+          fail "$cc $precision $name $method --sens $sens does not compile cleanly"
+      done
     done
   done
   # The driver (hosted code: printf promotes floats, so no -Wdouble-promotion),
   # linked with every integrator above into one program: distinct prefixes coexist.
-  $cc ${flags/-Wdouble-promotion/} -O1 -c "$dir/crane_gl4_driver.c" -o "$dir/driver.o" || fail "$cc driver"
+  $cc ${flags/-Wdouble-promotion/} -O1 -c "$dir/crane_gl4_iftr_driver.c" -o "$dir/driver.o" || fail "$cc driver"
   if [[ $cc != g++ && $cc != clang++ ]]; then
     $cc "$dir/driver.o" "$dir"/obj/*.o -lm -o "$dir/all" || fail "integrators do not link into one program"
   fi
-  echo "ok: $cc $precision, 3 models x $(echo $METHODS | wc -w) methods"
+  echo "ok: $cc $precision, 6 models x $(echo $METHODS | wc -w) methods"
 }
 
 cmd_symbols() {
