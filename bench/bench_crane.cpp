@@ -15,6 +15,7 @@
 #include "bench_crane_gl6_n3_integrator.h"
 #include "bench_crane_gl6_n7_integrator.h"
 #include "reference.h"
+#include "model_scenarios.h"
 #include "timing.h"
 
 namespace {
@@ -36,8 +37,8 @@ struct Integrator {
     }                                                                                               \
   }
 
-const Vector kX0{0.5, 0.1, 0.7, -0.1, 0.5, -0.07, 0.2, -0.3};
-const Vector kU{0.0, 0.0};
+const Vector kX0 = irkgen_test::scenario("crane").x0;  // thesis 6.1.2, u = 0 as in the table tests
+const Vector kU = irkgen_test::scenario("crane").u;
 constexpr double kHorizon = 0.1;
 
 irkgen_test::OdeProblem crane_problem() {

@@ -6,11 +6,12 @@
 
 #include "crane_integrator.h"
 #include "reference.h"
+#include "model_scenarios.h"
 #include "timing.h"
 
 int main() {
-  const std::vector<double> x0{0.5, 0.1, 0.7, -0.1, 0.5, -0.07, 0.2, -0.3};  // thesis 6.1.2
-  const std::vector<double> u{0.1, -0.2};
+  const std::vector<double> x0 = irkgen_test::scenario("crane").x0;  // thesis 6.1.2
+  const std::vector<double> u{0.1, -0.2};  // nonzero, so that d x / d u shows
   const char* const names[CRANE_NX] = {"xT", "vT", "xL", "vL", "phi", "omega", "uT", "uL"};
   static crane_memory mem;
   crane_real x[CRANE_NX], dx[CRANE_NX * CRANE_NW];

@@ -20,9 +20,14 @@ def vector(path):
     arrays = {}
     for name, body in re.findall(r"static const TEST_REAL (\w+)\[\d+\] = \{([^}]*)\}", text):
         arrays[name] = [float(v.rstrip("f")) for v in body.split(",") if v.strip()]
-    nx, nu, np_ = (int(v) for v in re.search(r"sizes: nx (\d+) nu (\d+) np (\d+)", text).groups())
+    _, nu, np_ = (int(v) for v in re.search(r"sizes: nx (\d+) nu (\d+) np (\d+)", text).groups())
     arrays["sizes"] = (nu, np_)
     return arrays
+
+
+def header_macro(path, name):
+    """The integer value of `#define NAME value` in a generated header."""
+    return int(re.search(r"#define {} (\d+)".format(name), open(path).read()).group(1))
 
 
 def integrator_sizes(cross_build, name):

@@ -26,8 +26,8 @@ def main():
     elf = os.path.join(cross, "target", name + ".elf")
     output, instructions, histogram, info = run.measure_built(qemu_dir, a.board, name)
     result = run.parse(output, double=False)
-    steps = int(open(os.path.join(cross, "target", name, name + "_integrator.h")).read().split(
-        "#define CRANE_MAIN_SINGLE_STEPS ")[1].split()[0])
+    steps = firmware_info.header_macro(os.path.join(cross, "target", name, name + "_integrator.h"),
+                                       name.upper() + "_STEPS")
     native = firmware_info.vector(os.path.join(qemu_dir, "vectors", "crane_main_double_vectors.h"))
     x, dx = result["x"], result["dx"]
     nw = len(dx) // len(x)

@@ -25,6 +25,11 @@ std::string CPrinter::literal(long double value) const {
   return s;
 }
 
+std::string CPrinter::operand(long double value) const {
+  const std::string lit = literal(value);
+  return value < 0 ? "(" + lit + ")" : lit;
+}
+
 bool CPrinter::needs_libm(graph::Op op) {
   using graph::Op;
   switch (op) {

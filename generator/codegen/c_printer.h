@@ -27,6 +27,8 @@ class CPrinter {
   // A literal of the real type that reads back to the same value: %.17g
   // (double) or %.9g with an f suffix (float); always with a '.' or exponent.
   std::string literal(long double value) const;
+  // The literal as an operand of * or -: parenthesised when negative.
+  std::string operand(long double value) const;
 
   // Overridable math macro for a graph function, e.g. CRANE_SIN, and the
   // function it maps to by default (sin or sinf).

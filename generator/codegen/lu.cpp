@@ -141,14 +141,8 @@ LuFactors constant_factors(const ConstantLu& c, const std::vector<int>& labels, 
   LuFactors f;
   f.m = static_cast<int>(c.lu.size());
   f.nonzero = [&c](int i, int j) { return c.lu[i][j] != 0; };
-  f.entry = [&c, &pr](int i, int j) {
-    const long double v = c.lu[i][j];
-    return v < 0 ? "(" + pr.literal(v) + ")" : pr.literal(v);
-  };
-  f.reciprocal = [&c, &pr](int i) {
-    const long double v = 1 / c.lu[i][i];
-    return v < 0 ? "(" + pr.literal(v) + ")" : pr.literal(v);
-  };
+  f.entry = [&c, &pr](int i, int j) { return pr.operand(c.lu[i][j]); };
+  f.reciprocal = [&c, &pr](int i) { return pr.operand(1 / c.lu[i][i]); };
   f.source = [&c, &labels](int i) { return std::to_string(labels[static_cast<std::size_t>(c.perm[i])]); };
   return f;
 }

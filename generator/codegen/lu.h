@@ -24,7 +24,7 @@ struct LuPlan {
   // matrix there, with explicit zeros where its own pattern has none.
   Pattern fill;
   std::vector<std::vector<int>> candidates;  // per column: rows the pivot may come from
-  long flops = 0;  // multiply-adds in the factorisation, for the header
+  long flops = 0;  // multiply-adds in the factorisation, for its comment
 };
 
 // Throws std::runtime_error if a column has no candidate pivot at all

@@ -99,19 +99,23 @@ NewtonStructure analyse_newton(const EmitContext& ctx) {
   return ns;
 }
 
-std::string block_name(const model::Model& m, const NewtonBlock& block) {
+namespace {
+
+std::string state_names(const model::Model& m, const NewtonBlock& block) {
   std::string names;
   for (int r : block.states) names += (names.empty() ? "" : " ") + m.states[static_cast<std::size_t>(r)].name;
-  return "{" + names + "}";
+  return names;
 }
+
+}  // namespace
+
+std::string block_name(const model::Model& m, const NewtonBlock& block) { return "{" + state_names(m, block) + "}"; }
 
 std::string NewtonStructure::describe(const model::Model& m) const {
   std::string out;
   for (const NewtonBlock& b : blocks) {
-    std::string name = block_name(m, b);
-    if (b.identity) name = "[" + name.substr(1, name.size() - 2) + "]";
-    if (b.constant) name = "(" + name.substr(1, name.size() - 2) + ")";
-    out += (out.empty() ? "" : " ") + name;
+    const char* brackets = b.identity ? "[]" : b.constant ? "()" : "{}";
+    out += (out.empty() ? "" : " ") + std::string(1, brackets[0]) + state_names(m, b) + brackets[1];
   }
   return out;
 }

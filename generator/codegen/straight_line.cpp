@@ -59,10 +59,7 @@ StraightLine lower(const graph::Graph& g, const std::vector<Assignment>& outputs
 
   auto ref = [&](NodeId id) -> std::string {
     const Node& n = g.node(id);
-    if (n.op == Op::Const) {
-      const std::string lit = printer.literal(n.value);
-      return n.value < 0 ? "(" + lit + ")" : lit;
-    }
+    if (n.op == Op::Const) return printer.operand(n.value);
     if (n.op == Op::Input) {
       out.reads[static_cast<int>(n.input_kind)] = true;
       return spell(n);
