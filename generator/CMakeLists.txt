@@ -3,19 +3,21 @@ add_library(irkgen_core STATIC
   model/lexer.cpp
   model/parser.cpp
   model/check.cpp
+  model/structure.cpp
   graph/graph.cpp
   graph/derivative.cpp
   methods/tableau.cpp
   codegen/c_printer.cpp
   codegen/code_writer.cpp
   codegen/straight_line.cpp
-  codegen/ode_functions.cpp
+  codegen/model_functions.cpp
   codegen/lu.cpp
   codegen/newton_blocks.cpp
   codegen/options.cpp
   codegen/emit_context.cpp
   codegen/erk_step.cpp
   codegen/irk_step.cpp
+  codegen/algebraic.cpp
   codegen/driver.cpp
   codegen/integrator.cpp
 )

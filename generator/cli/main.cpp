@@ -25,6 +25,9 @@ const char* const kUsage =
     "  --steps N         equal steps per call (default 1)\n"
     "  --newton L        Newton iterations per step, implicit methods (default 2)\n"
     "  --newton-init L0  extra iterations in a call's first step (default 1)\n"
+    "  --alg-newton L    DAEs: Newton iterations on g(t_n+1, x_n+1, z) = 0 per step (default 1;\n"
+    "                    Radau IIA takes z_n+1 = Z_s instead)\n"
+    "  --alg-init L      DAEs: Newton iterations making z0 consistent before the first step (default 5)\n"
     "  --init extrapolate|warm   initial guess of a step's stages (default extrapolate)\n"
     "  --sens ift-r|none          sensitivities d x(T) / d (x0, u, p) (default ift-r)\n"
     "  --precision double|single  real type of the generated code (default double)\n"
@@ -83,6 +86,8 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
     else if (a == "--steps") inv.options.steps = static_cast<int>(parse_integer(a, value()));
     else if (a == "--newton") inv.options.newton = static_cast<int>(parse_integer(a, value()));
     else if (a == "--newton-init") inv.options.newton_init = static_cast<int>(parse_integer(a, value()));
+    else if (a == "--alg-newton") inv.options.alg_newton = static_cast<int>(parse_integer(a, value()));
+    else if (a == "--alg-init") inv.options.alg_init = static_cast<int>(parse_integer(a, value()));
     else if (a == "--init") {
       const std::string& v = value();
       if (v == "extrapolate") inv.options.init = irkgen::codegen::Init::Extrapolate;

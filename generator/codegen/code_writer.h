@@ -25,4 +25,7 @@ class CodeWriter {
   int indent_ = 0;
 };
 
+// "array[i]"
+inline std::string element(const std::string& array, int i) { return array + "[" + std::to_string(i) + "]"; }
+
 }  // namespace irkgen::codegen

@@ -16,7 +16,7 @@ LinearCombination& LinearCombination::add(long double coefficient, const std::st
 
 LinearCombination& LinearCombination::add_jacobian(long double coefficient, int offset, int row, int col,
                                                    const std::string& factor) {
-  const OdeFunctions::Entry* e = ctx_.fns.entry(row, col);
+  const ModelFunctions::Entry* e = ctx_.fns.entry(row, col);
   if (!e) return *this;
   if (e->constant) {
     if (factor.empty()) return add_constant(coefficient * e->value);
@@ -43,7 +43,7 @@ void emit_stage_state(const EmitContext& ctx, int stage, const std::string& x, c
     LinearCombination sum(ctx);
     sum.add(x + "[" + std::to_string(r) + "]");
     for (int j = 0; j < ctx.stages(); ++j)
-      sum.add(ctx.h * ctx.tableau.a(stage, j), k + "[" + std::to_string(j * ctx.nx() + r) + "]");
+      sum.add(ctx.h * ctx.tableau.a(stage, j), element(k, j * ctx.ny() + r));
     out.line("X[" + std::to_string(r) + "] = " + sum.str() + ";");
   }
 }
@@ -52,7 +52,7 @@ void emit_state_update(const EmitContext& ctx, const std::string& x, const std::
   for (int r = 0; r < ctx.nx(); ++r) {
     LinearCombination v(ctx);
     v.add(element(x, r));
-    for (int i = 0; i < ctx.stages(); ++i) v.add(ctx.h * ctx.tableau.b(i), element(k, i * ctx.nx() + r));
+    for (int i = 0; i < ctx.stages(); ++i) v.add(ctx.h * ctx.tableau.b(i), element(k, i * ctx.ny() + r));
     out.line(element(x, r) + " = " + v.str() + ";");
   }
 }

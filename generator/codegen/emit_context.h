@@ -5,7 +5,7 @@
 #include <string>
 
 #include "codegen/c_printer.h"
-#include "codegen/ode_functions.h"
+#include "codegen/model_functions.h"
 #include "codegen/options.h"
 #include "methods/tableau.h"
 #include "model/model.h"
@@ -14,16 +14,18 @@ namespace irkgen::codegen {
 
 struct EmitContext {
   const model::Model& model;
-  const OdeFunctions& fns;
+  const ModelFunctions& fns;
   const methods::Tableau& tableau;
   const Options& options;
   const CPrinter& pr;
   long double h;  // step size, known at generation time
 
   int nx() const { return fns.nx; }
+  int nz() const { return fns.nz; }
+  int ny() const { return fns.ny(); }  // stage unknowns per stage: k_i, then Z_i
   int nw() const { return fns.nw(); }
   int stages() const { return tableau.stages(); }
-  int nk() const { return stages() * nx(); }
+  int nk() const { return stages() * ny(); }
   int varying() const { return fns.varying; }  // computed df/dw entries per stage
   bool sensitivities() const { return options.sens != Sensitivities::None; }
   std::string lit(long double v) const { return pr.literal(v); }
@@ -54,10 +56,8 @@ class LinearCombination {
   long double constant_ = 0;
 };
 
-// "array[i]"
-inline std::string element(const std::string& array, int i) { return array + "[" + std::to_string(i) + "]"; }
-
-// Lines x[r] = x[r] + h sum_i b_i k_i[r] (thesis eq. 2.15), in place.
+// Lines x[r] = x[r] + h sum_i b_i k_i[r] (thesis eq. 2.15), in place; k
+// holds the stage unknowns k[i*NY + r].
 void emit_state_update(const EmitContext& ctx, const std::string& x, const std::string& k, CodeWriter& out);
 
 // "t + c*h" for stage i: the stage time as a C expression.

@@ -22,6 +22,14 @@ std::string symbol_list(const std::vector<model::Symbol>& symbols) {
 // where the generator ran.
 std::string model_file(const model::Model& m) { return m.path.substr(m.path.find_last_of("/\\") + 1); }
 
+std::string integrate_signature(const EmitContext& ctx) {
+  const std::string r = ctx.pr.real();
+  const bool dae = ctx.nz() > 0;
+  return "int " + ctx.name("integrate") + "(" + ctx.name("memory") + "* mem, " + r + " t0, const " + r + "* x0, " +
+         (dae ? "const " + r + "* z0, " : "") + "const " + r + "* u, const " + r + "* p, " + r + "* x_end, " + r +
+         "* dx_end" + (dae ? ", " + r + "* z_end, " + r + "* dz_end" : "") + ")";
+}
+
 std::string member_type(const EmitContext& ctx, const MemoryMember& m) {
   return m.type == "real" ? ctx.pr.real() : m.type;
 }
@@ -42,23 +50,37 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const std::string
   out.line("");
   out.comment("Sizes.");
   out.line("#define " + ctx.macro("NX") + " " + std::to_string(ctx.nx()) + "  /* states: " + symbol_list(m.states) + " */");
+  out.line("#define " + ctx.macro("NZ") + " " + std::to_string(ctx.nz()) + "  /* algebraic states: " +
+           symbol_list(m.algebraics) + " */");
   out.line("#define " + ctx.macro("NU") + " " + std::to_string(m.nu()) + "  /* controls: " + symbol_list(m.controls) + " */");
   out.line("#define " + ctx.macro("NP") + " " + std::to_string(m.np()) + "  /* parameters: " + symbol_list(m.parameters) + " */");
   out.line("#define " + ctx.macro("NW") + " " + std::to_string(ctx.nw()) + "  /* sensitivity directions w = (x0, u, p) */");
   out.line("#define " + ctx.macro("STAGES") + " " + std::to_string(ctx.stages()) + "  /* Runge-Kutta stages, method order " +
            std::to_string(ctx.tableau.order) + " */");
-  out.line("#define " + ctx.macro("NK") + " " + std::to_string(ctx.nk()) + "  /* stage unknowns per step: STAGES*NX */");
+  if (!ctx.fns.ode_form)
+    out.line("#define " + ctx.macro("NV") + " " + std::to_string(2 * ctx.nx() + ctx.nz() + m.nu() + m.np()) +
+             "  /* residual Jacobian columns v = (xdot, x, z, u, p) */");
+  out.line("#define " + ctx.macro("NK") + " " + std::to_string(ctx.nk()) + "  /* stage unknowns per step: STAGES*(NX+NZ) */");
   out.line("#define " + ctx.macro("STEPS") + " " + std::to_string(ctx.options.steps) + "  /* steps per call */");
   out.line("#define " + ctx.macro("HORIZON") + " " + ctx.lit(ctx.options.horizon) + "  /* time integrated per call */");
   out.line("#define " + ctx.macro("STEP_SIZE") + " " + ctx.lit(ctx.h) + "  /* HORIZON / STEPS */");
   out.line("#define " + ctx.macro("SENSITIVITIES") + " " + (ctx.sensitivities() ? "1" : "0") + "  /* --sens " +
            to_string(ctx.options.sens) + " */");
   out.line("");
-  out.comment("Status codes returned by " + ctx.name("integrate") + ". On any nonzero status x_end and dx_end "
+  out.comment("Status codes returned by " + ctx.name("integrate") + ". On any nonzero status the outputs "
               "are left unchanged.");
   out.line("#define " + ctx.macro("STATUS_OK") + " 0");
   out.line("#define " + ctx.macro("STATUS_SINGULAR") + " 1  /* a Newton matrix had a zero (or NaN) pivot column */");
   out.line("#define " + ctx.macro("STATUS_NONFINITE") + " 2  /* the state became infinite or NaN */");
+  if (ctx.nz() > 0) {
+    out.line("#define " + ctx.macro("STATUS_INCONSISTENT") + " 3  /* z0 could not be made consistent: the last of " +
+             std::to_string(ctx.options.alg_init) + " Newton corrections was above CONSISTENCY_TOL */");
+    out.line("");
+    out.comment("Consistency of z0: max_i |dz_i| / (1 + |z_i|) of the last Newton correction on g(t0, x0, z) = 0 "
+                "must not exceed this (the square root of the real type's epsilon).");
+    out.line("#define " + ctx.macro("CONSISTENCY_TOL") + " " +
+             ctx.lit(ctx.pr.precision() == Precision::Single ? 3.4526698300124390840e-4L : 1.4901161193847656250e-8L));
+  }
   out.line("");
   out.line("typedef " + std::string(ctx.pr.c_type()) + " " + r + ";");
   out.line("");
@@ -75,18 +97,22 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const std::string
   out.line("void " + ctx.name("init") + "(" + mem + "* mem);");
   out.line("");
   std::string doc = "Integrates from t0 to t0 + HORIZON in STEPS steps of " + ctx.tableau.name +
-                    ". Inputs: x0[NX] initial state, u[NU] controls held constant, p[NP] parameters (u and p "
-                    "may be NULL when NU or NP is 0). Outputs: x_end[NX] = x(t0 + HORIZON)";
+                    ". Inputs: x0[NX] initial state, ";
+  if (ctx.nz() > 0) doc += "z0[NZ] a guess of the algebraic states, made consistent with x0 first, ";
+  doc += "u[NU] controls held constant, p[NP] parameters (u and p may be NULL when NU or NP is 0). Outputs: "
+         "x_end[NX] = x(t0 + HORIZON)";
   if (ctx.sensitivities())
     doc += " and dx_end[NX*NW], row-major: dx_end[i*NW + j] = d x_end[i] / d w[j] with w = (x0, u, p)";
   else
     doc += "; dx_end is not written (generated with --sens none) and may be NULL";
-  doc += ". x0 may alias x_end. Returns a STATUS_ code.";
+  if (ctx.nz() > 0)
+    doc += std::string("; z_end[NZ] = z(t0 + HORIZON), consistent with x_end") +
+           (ctx.sensitivities() ? ", and dz_end[NZ*NW] laid out like dx_end" : ", dz_end as dx_end");
+  doc += ". x0 may alias x_end" + std::string(ctx.nz() > 0 ? " and z0 z_end" : "") + ". Returns a STATUS_ code.";
   out.comment(doc);
-  out.line("int " + ctx.name("integrate") + "(" + mem + "* mem, " + r + " t0, const " + r + "* x0, const " + r +
-           "* u, const " + r + "* p, " + r + "* x_end, " + r + "* dx_end);");
+  out.line(integrate_signature(ctx) + ";");
   out.line("");
-  declare_public_ode_functions(ctx.pr, out);
+  declare_public_model_functions(ctx.fns, ctx.pr, out);
   out.line("#ifdef __cplusplus");
   out.line("}");
   out.line("#endif");
@@ -95,36 +121,39 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const std::string
 }
 
 void emit_integrate(const EmitContext& ctx, const StepCode& step, CodeWriter& out) {
-  const int nx = ctx.nx(), nw = ctx.nw();
-  const std::string r = ctx.pr.real();
+  const int nx = ctx.nx(), nz = ctx.nz(), nw = ctx.nw();
   out.line("void " + ctx.name("init") + "(" + ctx.name("memory") + "* mem)");
   out.open("");
   for (int i = 0; i < ctx.nk(); ++i) out.line("mem->k[" + std::to_string(i) + "] = " + ctx.lit(0) + ";");
   out.close();
   out.line("");
-  out.line("int " + ctx.name("integrate") + "(" + ctx.name("memory") + "* mem, " + r + " t0, const " + r +
-           "* x0, const " + r + "* u, const " + r + "* p, " + r + "* x_end, " + r + "* dx_end)");
+  out.line(integrate_signature(ctx));
   out.open("");
   out.line("int status;");
   out.line("int step;");
-  if (!ctx.sensitivities()) out.line("(void)dx_end;");
-  for (int i = 0; i < nx; ++i) out.line("mem->x[" + std::to_string(i) + "] = x0[" + std::to_string(i) + "];");
+  if (!ctx.sensitivities()) out.line(nz > 0 ? "(void)dx_end; (void)dz_end;" : "(void)dx_end;");
+  for (int i = 0; i < nx; ++i) out.line(element("mem->x", i) + " = " + element("x0", i) + ";");
+  for (int i = 0; i < nz; ++i) out.line(element("mem->z", i) + " = " + element("z0", i) + ";");
   if (ctx.sensitivities()) {
-    out.comment("dx_0/dw = [I 0 0]");
+    out.comment(nz > 0 ? "dx_0/dw = [I 0 0]; dz/dw is written by every step" : "dx_0/dw = [I 0 0]");
     for (int i = 0; i < nx; ++i)
-      for (int w = 0; w < nw; ++w)
-        out.line("mem->sens[" + std::to_string(i * nw + w) + "] = " + ctx.lit(i == w ? 1 : 0) + ";");
+      for (int w = 0; w < nw; ++w) out.line(element("mem->sens", i * nw + w) + " = " + ctx.lit(i == w ? 1 : 0) + ";");
+    for (int i = 0; i < nz * nw; ++i) out.line(element("mem->sens_z", i) + " = " + ctx.lit(0) + ";");
   }
   out.block(step.before_loop.str());
   out.open("for (step = 0; step < " + ctx.macro("STEPS") + "; ++step)");
+  const std::string r = ctx.pr.real();
   out.line("const " + r + " t = t0 + (" + r + ")step * " + ctx.macro("STEP_SIZE") + ";");
   out.block(step.loop_body.str());
   out.close();
   if (ctx.sensitivities()) emit_finite_check(ctx, "mem->sens", nx * nw, out);
-  for (int i = 0; i < nx; ++i) out.line("x_end[" + std::to_string(i) + "] = mem->x[" + std::to_string(i) + "];");
-  if (ctx.sensitivities())
-    for (int i = 0; i < nx * nw; ++i)
-      out.line("dx_end[" + std::to_string(i) + "] = mem->sens[" + std::to_string(i) + "];");
+  if (ctx.sensitivities() && nz > 0) emit_finite_check(ctx, "mem->sens_z", nz * nw, out);
+  for (int i = 0; i < nx; ++i) out.line(element("x_end", i) + " = " + element("mem->x", i) + ";");
+  for (int i = 0; i < nz; ++i) out.line(element("z_end", i) + " = " + element("mem->z", i) + ";");
+  if (ctx.sensitivities()) {
+    for (int i = 0; i < nx * nw; ++i) out.line(element("dx_end", i) + " = " + element("mem->sens", i) + ";");
+    for (int i = 0; i < nz * nw; ++i) out.line(element("dz_end", i) + " = " + element("mem->sens_z", i) + ";");
+  }
   out.line("return " + ctx.macro("STATUS_OK") + ";");
   out.close();
 }
@@ -134,7 +163,7 @@ void emit_source(const EmitContext& ctx, const StepCode& step, const std::string
   out.comment(ctx.name("integrator.c") + ": generated by irkgen " + generator_version() + " from " + model_file(m) +
               "; do not edit. Options: " + ctx.options.describe());
   out.line("#include \"" + header_name + "\"");
-  std::vector<graph::NodeId> roots = ctx.fns.rhs;
+  std::vector<graph::NodeId> roots = ctx.fns.values;
   for (const auto& e : ctx.fns.jac) roots.push_back(e.node);
   const std::vector<graph::Op> ops = ops_used(m.graph, roots);
   bool libm = false;
@@ -144,7 +173,8 @@ void emit_source(const EmitContext& ctx, const StepCode& step, const std::string
   out.block(ctx.pr.math_preamble(ops));
   out.line("#define " + ctx.macro("PIVOT_ABS") + "(v) ((v) < 0 ? -(v) : (v))");
   out.line("");
-  emit_ode_functions(m, ctx.fns, ctx.tableau.is_explicit() && ctx.sensitivities(), ctx.pr, out);
+  emit_model_functions(m, ctx.fns, ctx.tableau.is_explicit() && ctx.sensitivities(),
+                       ctx.nz() > 0 && !ctx.tableau.is_explicit(), ctx.pr, out);
   out.block(step.functions.str());
   emit_integrate(ctx, step, out);
 }
@@ -156,6 +186,8 @@ void validate(const Options& o, const methods::Tableau& t) {
     if (o.newton < 1 || o.newton > 100) throw std::invalid_argument("--newton must be between 1 and 100");
     if (o.newton_init < 0 || o.newton_init > 100)
       throw std::invalid_argument("--newton-init must be between 0 and 100");
+    if (o.alg_newton < 0 || o.alg_newton > 100) throw std::invalid_argument("--alg-newton must be between 0 and 100");
+    if (o.alg_init < 1 || o.alg_init > 100) throw std::invalid_argument("--alg-init must be between 1 and 100");
   }
 }
 
@@ -165,8 +197,13 @@ GeneratedIntegrator generate(model::Model& model, Options options) {
   if (options.prefix.empty()) options.prefix = model.name + "_";
   const methods::Tableau tableau = methods::make_tableau(options.method);
   validate(options, tableau);
+  if (tableau.is_explicit() && !model.is_ode())
+    throw model::ModelError(model.path, model.first_implicit_loc(),
+                            "the explicit method " + options.method +
+                                " integrates explicit ODEs only (der(x) = f, no algebraic states); this model "
+                                "needs an implicit method: gl2 gl4 gl6 gl8 radau1 radau3 radau5");
   const CPrinter printer(options.prefix, options.precision);
-  const OdeFunctions fns = analyse(model);
+  const ModelFunctions fns = analyse(model);
   const EmitContext ctx{model, fns, tableau, options, printer, options.horizon / options.steps};
   const StepCode step = tableau.is_explicit() ? emit_erk(ctx) : emit_irk(ctx);
 

@@ -1,6 +1,9 @@
 // Collocation step with IFT-R sensitivities (thesis Alg. 2.4, 3.1.1, 4.1).
 #include <algorithm>
 
+#include <memory>
+
+#include "codegen/algebraic.h"
 #include "codegen/newton_blocks.h"
 #include "codegen/steps.h"
 
@@ -9,15 +12,20 @@ namespace {
 
 class IrkEmitter {
  public:
-  explicit IrkEmitter(const EmitContext& ctx) : ctx_(ctx), newton_(analyse_newton(ctx)) {}
+  explicit IrkEmitter(const EmitContext& ctx) : ctx_(ctx), newton_(analyse_newton(ctx)) {
+    if (ctx.nz() > 0) algebraic_ = std::make_unique<AlgebraicSystem>(ctx);
+  }
 
   StepCode run() {
     StepCode code;
     const int nk = ctx_.nk();
     code.memory = {
         {"real", "x", ctx_.nx(), "state x_n at the start of the current step"},
-        {"real", "k", nk, "stage derivatives k_i (thesis eq. 2.15): k[i*NX + r]"},
+        {"real", "k", nk, ctx_.nz() == 0 ? "stage derivatives k_i (thesis eq. 2.15): k[i*NX + r]"
+                                          : "stage unknowns K_i = (k_i, Z_i) (thesis 4.1.2): k[i*(NX+NZ) + r], "
+                                            "der(x) for r < NX, z after"},
     };
+    if (ctx_.nz() > 0) code.memory.push_back({"real", "z", ctx_.nz(), "algebraic state z_n"});
     if (newton_.rows > 0) {
       code.memory.push_back({"real", "lu", newton_.lu_size,
                              "LU factors of the diagonal blocks of M = dF/dK, block-triangular over " +
@@ -32,19 +40,29 @@ class IrkEmitter {
                                  std::to_string(ctx_.varying()) + " + slot]"});
     if (ctx_.sensitivities()) {
       code.memory.push_back({"real", "sens", ctx_.nx() * ctx_.nw(), "dx_n/dw, row-major: sens[r*NW + w]"});
-      code.memory.push_back({"real", "dk", nk * ctx_.nw(), "dK/dw, column-major: dk[w*NK + i*NX + r]"});
+      code.memory.push_back({"real", "dk", nk * ctx_.nw(), "dK/dw, column-major: dk[w*NK + k index]"});
+      if (ctx_.nz() > 0) code.memory.push_back({"real", "sens_z", ctx_.nz() * ctx_.nw(), "dz_n/dw, row-major: sens_z[r*NW + w]"});
     }
+    if (algebraic_) algebraic_->add_memory(code.memory);
     emit_factorizations(code.functions);
     newton_matrix(code.functions);
     newton_solve(code.functions);
     newton_iteration(code.functions);
     if (ctx_.sensitivities()) sensitivities(code.functions);
     advance(code.functions);
+    if (algebraic_) {
+      algebraic_->emit_functions(code.functions);
+      algebraic_->emit_consistency(code.before_loop);
+    }
 
     code.before_loop.comment(
-        "First step only (thesis Alg. 4.1, lines 2-6): K = 0, factorise M there and take " +
+        std::string("First step only (thesis Alg. 4.1, lines 2-6): ") +
+        (ctx_.nz() > 0 ? "k_i = 0, Z_i = z0" : "K = 0") + ", factorise M there and take " +
         std::to_string(ctx_.options.newton_init) + " extra Newton iteration(s).");
-    for (int i = 0; i < ctx_.nk(); ++i) code.before_loop.line(element("mem->k", i) + " = " + ctx_.lit(0) + ";");
+    for (int i = 0; i < ctx_.stages(); ++i)
+      for (int q = 0; q < ctx_.ny(); ++q)
+        code.before_loop.line(element("mem->k", i * ctx_.ny() + q) + " = " +
+                              (q < ctx_.nx() ? ctx_.lit(0) : element("mem->z", q - ctx_.nx())) + ";");
     matrix_call(code.before_loop, "t0");
     for (int i = 0; i < ctx_.options.newton_init; ++i)
       code.before_loop.line(ctx_.name("newton_iteration") + "(mem, t0, u, p);");
@@ -64,6 +82,7 @@ class IrkEmitter {
     }
     body.line("status = " + ctx_.name("advance") + "(mem);");
     body.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+    if (algebraic_) algebraic_->emit_end_point(body);
     return code;
   }
 
@@ -103,8 +122,10 @@ class IrkEmitter {
   void newton_matrix(CodeWriter& out) const {
     const int s = ctx_.stages();
     const std::string r = ctx_.pr.real();
-    out.comment("Evaluates df/dw at the stages X_i = x_n + h sum_j a_ij k_j, assembles the diagonal blocks of "
-                "M = I - h A (x) df/dx (thesis eq. 2.48) and factorises them.");
+    out.comment(std::string("Evaluates the Jacobian at the stages X_i = x_n + h sum_j a_ij k_j, assembles the "
+                            "diagonal blocks of ") +
+                (ctx_.fns.ode_form ? "M = I - h A (x) df/dx (thesis eq. 2.48)" : "M = dF/dK (thesis eq. 4.5)") +
+                " and factorises them.");
     out.line("static int " + ctx_.name("newton_matrix") + params());
     out.open("");
     out.line(r + " X[" + std::to_string(ctx_.nx()) + "];");
@@ -113,7 +134,7 @@ class IrkEmitter {
     if (newton_.rows > 0) out.line("int status;");
     for (int i = 0; i < s && ctx_.varying() > 0; ++i) {
       emit_stage_state(ctx_, i, "mem->x", "mem->k", out);
-      out.line(ctx_.name("ode_jac") + "(" + stage_time(ctx_, i) + ", X, u, p, jac + " +
+      out.line(jacobian_function(ctx_.fns, ctx_.pr) + "(" + stage_arguments(i, "mem->k") + ", jac + " +
                std::to_string(i * ctx_.varying()) + ");");
     }
     if (ctx_.varying() == 0) out.line("(void)X; (void)t; (void)u; (void)p;");
@@ -147,25 +168,26 @@ class IrkEmitter {
     bool factors = false;  // reads lu, perm and dinv
   };
   SolveUses emit_solve(const std::vector<bool>& active, CodeWriter& out) const {
-    const int s = ctx_.stages(), nx = ctx_.nx();
+    const int s = ctx_.stages(), ny = ctx_.ny();
     SolveUses uses;
     for (const NewtonBlock& block : newton_.blocks) {
-      if (!active[static_cast<std::size_t>(block.states.front())]) continue;
+      if (!active[static_cast<std::size_t>(block.members.front())]) continue;
       for (int i = 0; i < s; ++i)
-        for (int row : block.states) {
+        for (int row : block.members) {
           LinearCombination v(ctx_);
           bool coupled = false;
           for (int j = 0; j < s; ++j)
-            for (int c = 0; c < nx; ++c) {
-              const OdeFunctions::Entry* e = ctx_.fns.entry(row, c);
-              if (!e || !active[static_cast<std::size_t>(c)] || ctx_.tableau.a(i, j) == 0 ||
-                  std::find(block.states.begin(), block.states.end(), c) != block.states.end())
+            for (int c = 0; c < ny; ++c) {
+              if (!active[static_cast<std::size_t>(c)] ||
+                  std::find(block.members.begin(), block.members.end(), c) != block.members.end())
                 continue;
-              coupled = true;
-              uses.jac = uses.jac || !e->constant;
-              v.add_jacobian(ctx_.h * ctx_.tableau.a(i, j), i * ctx_.varying(), row, c, element("b", j * nx + c));
+              newton_terms(ctx_, i, j, row, c, [&](long double coefficient, const ModelFunctions::Entry* e) {
+                coupled = true;
+                uses.jac = uses.jac || !e->constant;
+                v.add_jacobian(-coefficient, i * ctx_.varying(), e->row, e->col, element("b", j * ny + c));
+              });
             }
-          if (coupled) out.line(element("b", i * nx + row) + " += " + v.str() + ";");
+          if (coupled) out.line(element("b", i * ny + row) + " += " + v.str() + ";");
         }
       if (block.constant) emit_lu_solve(constant_factors(block.constant_lu, block.unknowns, ctx_.pr), block.unknowns, ctx_.pr, out);
       if (block.runtime()) {
@@ -190,7 +212,7 @@ class IrkEmitter {
   void newton_solve(CodeWriter& out) const {
     const std::string r = ctx_.pr.real();
     CodeWriter body;
-    const SolveUses uses = emit_solve(std::vector<bool>(static_cast<std::size_t>(ctx_.nx()), true), body);
+    const SolveUses uses = emit_solve(std::vector<bool>(static_cast<std::size_t>(ctx_.ny()), true), body);
     out.comment("Solves M y = b in place (thesis Alg. 2.5) by block forward substitution over the components " +
                 newton_.describe(ctx_.model) + ".");
     out.line("static void " + ctx_.name("newton_solve") + "(const " + ctx_.name("memory") + "* mem, " + r + "* b)");
@@ -203,22 +225,35 @@ class IrkEmitter {
     out.line("");
   }
 
+  // The model function's arguments at stage i of the unknowns in array k.
+  std::string stage_arguments(int i, const std::string& k) const {
+    const int ny = ctx_.ny();
+    return model_arguments(ctx_.fns, stage_time(ctx_, i), k + " + " + std::to_string(i * ny), "X",
+                           k + " + " + std::to_string(i * ny + ctx_.nx()));
+  }
+
   void newton_iteration(CodeWriter& out) const {
-    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk();
+    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), ny = ctx_.ny();
     const std::string r = ctx_.pr.real();
-    out.comment("One modified Newton iteration on F(K) = 0, F_i = k_i - f(t_n + c_i h, X_i) (thesis eq. 2.46 and "
-                "Alg. 2.4), with the factors of M already in memory.");
+    out.comment(ctx_.fns.ode_form
+                    ? "One modified Newton iteration on F(K) = 0, F_i = k_i - f(t_n + c_i h, X_i) (thesis eq. 2.46 "
+                      "and Alg. 2.4), with the factors of M already in memory."
+                    : "One modified Newton iteration on F(K) = 0, rows F_i = (f(t_n + c_i h, k_i, X_i, Z_i), "
+                      "g(t_n + c_i h, X_i, Z_i)) (thesis eq. 4.3a-b and Alg. 2.4; explicit rows as k_i - f), with "
+                      "the factors of M already in memory.");
     out.line("static void " + ctx_.name("newton_iteration") + params());
     out.open("");
     out.line(r + " X[" + std::to_string(nx) + "];");
-    out.line(r + " f[" + std::to_string(nx) + "];");
+    out.line(r + " f[" + std::to_string(ny) + "];");
     out.line(r + " delta[" + std::to_string(nk) + "];");
     out.line(r + "* const k = mem->k;");
     for (int i = 0; i < s; ++i) {
       emit_stage_state(ctx_, i, "mem->x", "k", out);
-      out.line(ctx_.name("ode") + "(" + stage_time(ctx_, i) + ", X, u, p, f);");
-      for (int rr = 0; rr < nx; ++rr)
-        out.line(element("delta", i * nx + rr) + " = " + element("k", i * nx + rr) + " - " + element("f", rr) + ";");
+      out.line(values_function(ctx_.fns, ctx_.pr) + "(" + stage_arguments(i, "k") + ", f);");
+      for (int q = 0; q < ny; ++q)
+        out.line(element("delta", i * ny + q) + " = " +
+                 (ctx_.fns.explicit_row[static_cast<std::size_t>(q)] ? element("k", i * ny + q) + " - " : "") +
+                 element("f", q) + ";");
     }
     out.line(ctx_.name("newton_solve") + "(mem, delta);");
     for (int i = 0; i < nk; ++i) out.line(element("k", i) + " -= " + element("delta", i) + ";");
@@ -228,22 +263,24 @@ class IrkEmitter {
 
   // Whether the right-hand side for direction w (and so dK/dw) is structurally nonzero.
   bool direction_used(int w) const {
-    for (const OdeFunctions::Entry& e : ctx_.fns.jac)
-      if (e.col < ctx_.nx() ? ctx_.fns.sens[e.col][w] : e.col == w) return true;
+    for (const ModelFunctions::Entry& e : ctx_.fns.jac)
+      if (ctx_.fns.reaches(e.col, w)) return true;
     return false;
   }
 
   void sensitivities(CodeWriter& out) const {
-    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw();
+    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
+    const ModelFunctions& f = ctx_.fns;
     const std::string r = ctx_.pr.real();
-    out.comment("IFT sensitivities (thesis eq. 3.7): solve M dK/dw = blkdiag(df/dx_i) dx_n/dw + [0 df/du_i "
-                "df/dp_i], then dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw.");
+    out.comment(std::string("IFT sensitivities (thesis eq. 3.7, 4.17): solve M dK/dw = -dF/dx_n dx_n/dw - dF/d(u, p), "
+                            "then dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw") +
+                (ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate() ? "; dz_{n+1}/dw = dZ_s/dw (thesis eq. 4.4)." : "."));
     out.line("static void " + ctx_.name("sensitivities") + "(" + ctx_.name("memory") + "* mem)");
     out.open("");
     bool any_direction = false;
     for (int w = 0; w < nw; ++w) any_direction = any_direction || direction_used(w);
     if (!any_direction) {
-      out.line("(void)mem;  /* f depends on no state, control or parameter: dx/dw stays [I 0 0] */");
+      out.line("(void)mem;  /* the model depends on no state, control or parameter: dx/dw stays [I 0 0] */");
       out.close();
       out.line("");
       return;
@@ -254,20 +291,20 @@ class IrkEmitter {
     for (int w = 0; w < nw; ++w) {
       if (!direction_used(w)) continue;
       for (int i = 0; i < s; ++i)
-        for (int rr = 0; rr < nx; ++rr) {
-          if (!ctx_.fns.sens[rr][w]) continue;  // structurally zero, and never read
+        for (int q = 0; q < ny; ++q) {
+          if (!f.sens[q][w]) continue;  // structurally zero, and never read
           LinearCombination v(ctx_);
           for (int c = 0; c < nx; ++c)
-            if (ctx_.fns.sens[c][w]) v.add_jacobian(1, i * ctx_.varying(), rr, c, element("sens", c * nw + w));
-          if (w >= nx) v.add_jacobian(1, i * ctx_.varying(), rr, w);
-          out.line(element("dk", w * nk + i * nx + rr) + " = " + v.str() + ";");
+            if (f.sens[c][w]) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, c, element("sens", c * nw + w));
+          if (w >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, w);
+          out.line(element("dk", w * nk + i * ny + q) + " = " + v.str() + ";");
         }
     }
-    // One solve per direction, specialised to the states that direction reaches.
+    // One solve per direction, specialised to the unknowns that direction reaches.
     for (int w = 0; w < nw; ++w) {
       if (!direction_used(w)) continue;
-      std::vector<bool> active(static_cast<std::size_t>(nx));
-      for (int rr = 0; rr < nx; ++rr) active[static_cast<std::size_t>(rr)] = ctx_.fns.sens[rr][w];
+      std::vector<bool> active(static_cast<std::size_t>(ny));
+      for (int q = 0; q < ny; ++q) active[static_cast<std::size_t>(q)] = f.sens[q][w];
       CodeWriter solve;
       SolveUses uses = emit_solve(active, solve);
       uses.jac = false;  // declared for the whole function above
@@ -280,23 +317,34 @@ class IrkEmitter {
     }
     for (int rr = 0; rr < nx; ++rr)
       for (int w = 0; w < nw; ++w) {
-        if (!ctx_.fns.sens[rr][w] || !direction_used(w)) continue;
+        if (!f.sens[rr][w] || !direction_used(w)) continue;
         LinearCombination v(ctx_);
-        for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), element("dk", w * nk + i * nx + rr));
+        for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), element("dk", w * nk + i * ny + rr));
         out.line(element("sens", rr * nw + w) + " += " + v.str() + ";");
       }
+    if (ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate())
+      for (int c = 0; c < ctx_.nz(); ++c)
+        for (int w = 0; w < nw; ++w)
+          if (f.sens[nx + c][w] && direction_used(w))
+            out.line(element("mem->sens_z", c * nw + w) + " = " + element("dk", w * nk + (s - 1) * ny + nx + c) + ";");
     out.close();
     out.line("");
   }
 
   void advance(CodeWriter& out) const {
-    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk();
+    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), ny = ctx_.ny(), nz = ctx_.nz();
     const std::string r = ctx_.pr.real();
     const bool extrapolate = ctx_.options.init == Init::Extrapolate && s > 1;
-    out.comment(std::string("x_{n+1} = x_n + h sum_i b_i k_i (thesis eq. 2.15); ") +
-                (extrapolate ? "next step's stages extrapolated from the collocation polynomial, k_i <- sum_j "
-                               "D_ij k_j (thesis eq. 2.50-2.51)."
-                             : "the next step starts from these stages (warm start, thesis 2.5.2)."));
+    std::string doc = "x_{n+1} = x_n + h sum_i b_i k_i (thesis eq. 2.15); ";
+    if (nz > 0)
+      doc += ctx_.tableau.stiffly_accurate()
+                 ? "z_{n+1} = Z_s (stiffly accurate, thesis eq. 4.4); "
+                 : "z_{n+1} predicted by the polynomial through (t_n, z_n), (t_n + c_i h, Z_i) at t_{n+1} (thesis "
+                   "eq. 4.10); ";
+    doc += extrapolate ? "next step's stages extrapolated from the collocation polynomial, K_i <- sum_j "
+                         "D_ij K_j (thesis eq. 2.50-2.51)."
+                       : "the next step starts from these stages (warm start, thesis 2.5.2).";
+    out.comment(doc);
     out.line("static int " + ctx_.name("advance") + "(" + ctx_.name("memory") + "* mem)");
     out.open("");
     out.line(r + "* const x = mem->x;");
@@ -306,14 +354,28 @@ class IrkEmitter {
       for (int i = 0; i < nk; ++i) out.line(element("k_old", i) + " = " + element("k", i) + ";");
     }
     emit_state_update(ctx_, "x", "k", out);
+    if (nz > 0) {
+      const methods::Vector weights = methods::interpolation_weights(ctx_.tableau.c, 1);
+      for (int c = 0; c < nz; ++c) {
+        LinearCombination v(ctx_);
+        if (ctx_.tableau.stiffly_accurate()) {
+          v.add(element("k", (s - 1) * ny + nx + c));
+        } else {
+          v.add(weights(0), element("mem->z", c));
+          for (int i = 0; i < s; ++i) v.add(weights(i + 1), element("k", i * ny + nx + c));
+        }
+        out.line(element("mem->z", c) + " = " + v.str() + ";");
+      }
+    }
     if (extrapolate)
       for (int i = 0; i < s; ++i)
-        for (int rr = 0; rr < nx; ++rr) {
+        for (int q = 0; q < ny; ++q) {
           LinearCombination v(ctx_);
-          for (int j = 0; j < s; ++j) v.add(ctx_.tableau.extrapolation(i, j), element("k_old", j * nx + rr));
-          out.line(element("k", i * nx + rr) + " = " + v.str() + ";");
+          for (int j = 0; j < s; ++j) v.add(ctx_.tableau.extrapolation(i, j), element("k_old", j * ny + q));
+          out.line(element("k", i * ny + q) + " = " + v.str() + ";");
         }
     emit_finite_check(ctx_, "x", nx, out);
+    if (nz > 0 && ctx_.tableau.stiffly_accurate()) emit_finite_check(ctx_, "mem->z", nz, out);
     out.line("return " + ctx_.macro("STATUS_OK") + ";");
     out.close();
     out.line("");
@@ -322,6 +384,7 @@ class IrkEmitter {
   const EmitContext& ctx_;
   NewtonStructure newton_;
   std::vector<std::size_t> factorization_;  // per block: its factorisation function
+  std::unique_ptr<AlgebraicSystem> algebraic_;  // DAEs only
 };
 
 }  // namespace

@@ -14,7 +14,7 @@
 
 #include "codegen/c_printer.h"
 #include "codegen/code_writer.h"
-#include "codegen/ode_functions.h"
+#include "codegen/model_functions.h"
 
 namespace irkgen::codegen {
 

@@ -7,10 +7,10 @@
 namespace irkgen::codegen {
 namespace {
 
-// Tarjan's strongly connected components of "der(x_r) depends on x_c"; a
+// Tarjan's strongly connected components of "row q contains unknown c"; a
 // component is emitted after every component it depends on.
-std::vector<std::vector<int>> components(const OdeFunctions& fns) {
-  const int n = fns.nx;
+std::vector<std::vector<int>> components(const ModelFunctions& fns) {
+  const int n = fns.ny();
   std::vector<int> index(static_cast<std::size_t>(n), -1), low(static_cast<std::size_t>(n), 0);
   std::vector<bool> on_stack(static_cast<std::size_t>(n), false);
   std::vector<int> stack;
@@ -21,7 +21,7 @@ std::vector<std::vector<int>> components(const OdeFunctions& fns) {
     stack.push_back(v);
     on_stack[v] = true;
     for (int w = 0; w < n; ++w) {
-      if (!fns.entry(v, w)) continue;
+      if (w == v || !fns.depends(v, w)) continue;
       if (index[w] < 0) {
         visit(w);
         low[v] = std::min(low[v], low[w]);
@@ -51,43 +51,34 @@ std::vector<std::vector<int>> components(const OdeFunctions& fns) {
 
 NewtonStructure analyse_newton(const EmitContext& ctx) {
   NewtonStructure ns;
-  const int s = ctx.stages(), nx = ctx.nx();
+  const int s = ctx.stages(), ny = ctx.ny();
   for (const std::vector<int>& comp : components(ctx.fns)) {
     NewtonBlock b;
-    b.states = comp;
+    b.members = comp;
     for (int i = 0; i < s; ++i)
-      for (int r : comp) b.unknowns.push_back(i * nx + r);
+      for (int q : comp) b.unknowns.push_back(i * ny + q);
+    const int q = static_cast<int>(comp.size()), m = s * q;
+    // The block's entries, with their values where all are constant.
+    Pattern p(static_cast<std::size_t>(m), std::vector<bool>(static_cast<std::size_t>(m), false));
+    std::vector<std::vector<long double>> a(static_cast<std::size_t>(m), std::vector<long double>(static_cast<std::size_t>(m), 0));
     b.identity = true;
     b.constant = true;
-    for (int r : comp)
-      for (int c : comp) {
-        const OdeFunctions::Entry* e = ctx.fns.entry(r, c);
-        b.identity = b.identity && !e;
-        b.constant = b.constant && (!e || e->constant);
-      }
+    for (int i = 0; i < s; ++i)
+      for (int j = 0; j < s; ++j)
+        for (int t = 0; t < q; ++t)
+          for (int u = 0; u < q; ++u)
+            newton_terms(ctx, i, j, comp[t], comp[u], [&](long double coefficient, const ModelFunctions::Entry* e) {
+              p[i * q + t][j * q + u] = true;
+              b.identity = b.identity && !e;
+              b.constant = b.constant && (!e || e->constant);
+              a[i * q + t][j * q + u] += coefficient * (e ? e->value : 1);
+            });
     if (b.identity) b.constant = false;
     if (b.constant) {
-      const int q = static_cast<int>(comp.size()), m = s * q;
-      std::vector<std::vector<long double>> a(static_cast<std::size_t>(m), std::vector<long double>(static_cast<std::size_t>(m), 0));
-      for (int i = 0; i < s; ++i)
-        for (int j = 0; j < s; ++j)
-          for (int t = 0; t < q; ++t)
-            for (int u = 0; u < q; ++u) {
-              const OdeFunctions::Entry* e = ctx.fns.entry(comp[t], comp[u]);
-              a[i * q + t][j * q + u] = (i == j && t == u ? 1 : 0) - (e ? ctx.h * ctx.tableau.a(i, j) * e->value : 0);
-            }
       if (!b.constant_lu.factorise(a))
         throw std::invalid_argument("the Newton matrix block of " + block_name(ctx.model, b) +
                                     " is singular at this step size; change --steps or --horizon");
     } else if (!b.identity) {
-      const int q = static_cast<int>(comp.size()), m = s * q;
-      Pattern p(static_cast<std::size_t>(m), std::vector<bool>(static_cast<std::size_t>(m), false));
-      for (int i = 0; i < s; ++i)
-        for (int j = 0; j < s; ++j)
-          for (int t = 0; t < q; ++t)
-            for (int u = 0; u < q; ++u)
-              p[i * q + t][j * q + u] = (i == j && t == u) ||
-                                        (ctx.tableau.a(i, j) != 0 && ctx.fns.entry(comp[t], comp[u]) != nullptr);
       b.plan = plan_lu(p);
       b.lu_offset = ns.lu_size;
       b.row_offset = ns.rows;
@@ -103,7 +94,12 @@ namespace {
 
 std::string state_names(const model::Model& m, const NewtonBlock& block) {
   std::string names;
-  for (int r : block.states) names += (names.empty() ? "" : " ") + m.states[static_cast<std::size_t>(r)].name;
+  for (int q : block.members) {
+    const bool state = q < m.nx();
+    const std::string& name = state ? m.states[static_cast<std::size_t>(q)].name
+                                    : m.algebraics[static_cast<std::size_t>(q - m.nx())].name;
+    names += (names.empty() ? "" : " ") + name;
+  }
   return names;
 }
 
@@ -121,12 +117,16 @@ std::string NewtonStructure::describe(const model::Model& m) const {
 }
 
 std::string newton_entry(const EmitContext& ctx, const NewtonBlock& block, int row, int col) {
-  const int q = static_cast<int>(block.states.size());
+  const int q = static_cast<int>(block.members.size());
   const int i = row / q, j = col / q;
-  const int r = block.states[static_cast<std::size_t>(row % q)], c = block.states[static_cast<std::size_t>(col % q)];
   LinearCombination v(ctx);
-  if (row == col) v.add_constant(1);
-  v.add_jacobian(-ctx.h * ctx.tableau.a(i, j), i * ctx.varying(), r, c);
+  newton_terms(ctx, i, j, block.members[static_cast<std::size_t>(row % q)], block.members[static_cast<std::size_t>(col % q)],
+               [&](long double coefficient, const ModelFunctions::Entry* e) {
+                 if (e)
+                   v.add_jacobian(coefficient, i * ctx.varying(), e->row, e->col);
+                 else
+                   v.add_constant(coefficient);
+               });
   return v.str();
 }
 

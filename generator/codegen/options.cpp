@@ -13,6 +13,7 @@ std::string Options::describe() const {
   std::snprintf(horizon_text, sizeof horizon_text, "%.17Lg", horizon);
   return "--method " + method + " --horizon " + horizon_text + " --steps " + std::to_string(steps) +
          " --newton " + std::to_string(newton) + " --newton-init " + std::to_string(newton_init) +
+         " --alg-newton " + std::to_string(alg_newton) + " --alg-init " + std::to_string(alg_init) +
          " --init " + to_string(init) + " --sens " + to_string(sens) + " --precision " +
          to_string(precision) + " --prefix " + prefix + (emit_driver ? " --emit-driver" : "");
 }

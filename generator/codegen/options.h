@@ -16,6 +16,8 @@ struct Options {
   int steps = 1;
   int newton = 2;       // Newton iterations per step
   int newton_init = 1;  // extra iterations in a call's first step
+  int alg_newton = 1;   // DAEs: Newton iterations on g(t_{n+1}, x_{n+1}, z) = 0 per step (thesis eq. 4.3d)
+  int alg_init = 5;     // DAEs: Newton iterations making z0 consistent before the first step
   Init init = Init::Extrapolate;
   Sensitivities sens = Sensitivities::IftR;
   Precision precision = Precision::Double;

@@ -31,7 +31,7 @@ std::vector<graph::Op> ops_used(const graph::Graph& g, const std::vector<graph::
 struct StraightLine {
   CodeWriter declarations;
   CodeWriter assignments;
-  bool reads[4] = {false, false, false, false};  // indexed by graph::InputKind
+  bool reads[graph::kInputKinds] = {};  // indexed by graph::InputKind
 };
 
 StraightLine lower(const graph::Graph& g, const std::vector<Assignment>& outputs,

@@ -199,7 +199,7 @@ std::string Graph::to_string(NodeId id) const {
       os << static_cast<double>(n.value);
       break;
     case Op::Input: {
-      static const char* kinds[] = {"t", "x", "u", "p"};
+      static const char* kinds[] = {"t", "x", "u", "p", "xdot", "z"};
       os << kinds[static_cast<int>(n.input_kind)];
       if (n.input_kind != InputKind::Time) os << '[' << n.input_index << ']';
       break;

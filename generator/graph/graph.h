@@ -33,7 +33,8 @@ bool is_binary(Op op);
 
 // What an Input node stands for. The integrator emitters map each kind to a
 // C array (or scalar for Time).
-enum class InputKind : std::uint8_t { Time, State, Control, Parameter };
+enum class InputKind : std::uint8_t { Time, State, Control, Parameter, StateDerivative, Algebraic };
+constexpr int kInputKinds = 6;
 
 struct Node {
   Op op = Op::Const;

@@ -133,6 +133,15 @@ Real lagrange(const Vector& nodes, int j, Real tau) {
   return v;
 }
 
+Vector interpolation_weights(const Vector& nodes, Real tau) {
+  const int s = static_cast<int>(nodes.size());
+  Vector w(s + 1);
+  w(0) = 1;
+  for (int j = 0; j < s; ++j) w(0) *= (tau - nodes(j)) / (0 - nodes(j));
+  for (int i = 0; i < s; ++i) w(i + 1) = tau / nodes(i) * lagrange(nodes, i, tau);
+  return w;
+}
+
 Vector gauss_legendre_nodes(int s) { return real_roots(shifted_legendre(s)); }
 
 Vector radau_iia_nodes(int s) {

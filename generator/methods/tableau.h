@@ -31,6 +31,9 @@ struct Tableau {
 
   int stages() const { return static_cast<int>(b.size()); }
   bool is_explicit() const { return family == Family::Explicit; }
+  // c_s = 1 and a_sj = b_j (Radau IIA): the last stage is the step's end
+  // point (thesis eq. 4.4).
+  bool stiffly_accurate() const { return family == Family::RadauIIA; }
 };
 
 // Names accepted by --method, in the order --help lists them.
@@ -49,5 +52,10 @@ Vector radau_iia_nodes(int s);
 
 // Evaluates the Lagrange basis polynomial l_j on `nodes` at tau.
 Real lagrange(const Vector& nodes, int j, Real tau);
+
+// Weights of the polynomial through (0, v_0), (c_1, v_1) .. (c_s, v_s) at
+// tau: v(tau) = sum_i w_i v_i with w_0 = P_0(tau), w_i = P_i(tau) of thesis
+// eq. 4.8 (nodes must be nonzero).
+Vector interpolation_weights(const Vector& nodes, Real tau);
 
 }  // namespace irkgen::methods

@@ -8,6 +8,7 @@
 
 #include "model/model.h"
 #include "model/parser.h"
+#include "model/structure.h"
 
 namespace irkgen::model {
 namespace {
@@ -70,15 +71,13 @@ class Checker {
     collect_declared_names();
     for (const ast::Statement& s : file_.statements) statement(s);
     if (model_.states.empty()) fail(SourceLoc{1, 1}, "the model declares no state");
-    for (std::size_t i = 0; i < model_.states.size(); ++i)
-      if (model_.ode_rhs[i] < 0)
-        fail(model_.states[i].loc,
-             "no equation determines der(" + model_.states[i].name + ")");
+    check_equation_counts();
+    match_unknowns(model_);
     return std::move(model_);
   }
 
  private:
-  enum class Kind { State, Control, Parameter, Const, Let };
+  enum class Kind { State, Algebraic, Control, Parameter, Const, Let };
   struct Binding {
     Kind kind;
     int index = 0;     // State/Control/Parameter
@@ -88,6 +87,43 @@ class Checker {
 
   [[noreturn]] void fail(SourceLoc loc, const std::string& message) const {
     throw ModelError(file_.path, loc, message);
+  }
+
+  // One differential equation per state, one algebraic equation per
+  // algebraic state; which equation determines which unknown is left to the
+  // structural analysis.
+  void check_equation_counts() const {
+    std::vector<bool> in_der(model_.states.size(), false);
+    for (const ast::Statement& s : file_.statements)
+      if (s.kind == ast::Statement::Kind::Equation) {
+        mark_der(*s.equation.lhs, in_der);
+        mark_der(*s.equation.rhs, in_der);
+      }
+    for (std::size_t i = 0; i < model_.states.size(); ++i)
+      if (!in_der[i]) fail(model_.states[i].loc, "no equation determines der(" + model_.states[i].name + ")");
+    std::vector<const Equation*> differential, algebraic;
+    for (const Equation& e : model_.equations) (e.differential ? differential : algebraic).push_back(&e);
+    count_check(differential, model_.states, "differential equations", "states", "der()");
+    count_check(algebraic, model_.algebraics, "algebraic equations", "algebraic states", "no der()");
+  }
+
+  void mark_der(const ast::Expr& e, std::vector<bool>& in_der) const {
+    if (e.kind == ast::Expr::Kind::Call && e.name == "der" && e.args.size() == 1 &&
+        e.args[0]->kind == ast::Expr::Kind::Name) {
+      auto it = scope_.find(e.args[0]->name);
+      if (it != scope_.end() && it->second.kind == Kind::State) in_der[static_cast<std::size_t>(it->second.index)] = true;
+    }
+    for (const auto& a : e.args) mark_der(*a, in_der);
+  }
+
+  void count_check(const std::vector<const Equation*>& eqs, const std::vector<Symbol>& unknowns,
+                   const std::string& what, const std::string& of, const std::string& with) const {
+    const std::string counts = std::to_string(eqs.size()) + " " + what + " (with " + with + ") for " +
+                               std::to_string(unknowns.size()) + " " + of;
+    if (eqs.size() > unknowns.size())
+      fail(eqs[unknowns.size()]->loc, "more " + what + " than " + of + ": " + counts);
+    if (eqs.size() < unknowns.size())
+      fail(unknowns[eqs.size()].loc, "fewer " + what + " than " + of + ": " + counts);
   }
 
   static std::string default_model_name(const std::string& path) {
@@ -136,14 +172,13 @@ class Checker {
   }
 
   void declaration(const ast::Declaration& d) {
-    if (d.kind == ast::DeclKind::Algebraic)
-      fail(d.loc, "algebraic states are not supported yet (DAEs are a later feature)");
     for (const ast::Name& n : d.names) {
       Binding b;
       std::vector<Symbol>* list = nullptr;
       InputKind input = InputKind::State;
       switch (d.kind) {
         case ast::DeclKind::State: b.kind = Kind::State; list = &model_.states; input = InputKind::State; break;
+        case ast::DeclKind::Algebraic: b.kind = Kind::Algebraic; list = &model_.algebraics; input = InputKind::Algebraic; break;
         case ast::DeclKind::Control: b.kind = Kind::Control; list = &model_.controls; input = InputKind::Control; break;
         default: b.kind = Kind::Parameter; list = &model_.parameters; input = InputKind::Parameter; break;
       }
@@ -153,7 +188,6 @@ class Checker {
       b.node = model_.graph.input(input, b.index);
       declare(n, b);
       list->push_back(Symbol{n.text, n.loc});
-      if (d.kind == ast::DeclKind::State) model_.ode_rhs.push_back(-1);
     }
   }
 
@@ -172,29 +206,25 @@ class Checker {
 
   void equation(const ast::Equation& eq) {
     const ast::Expr& lhs = *eq.lhs;
-    const bool explicit_lhs = lhs.kind == ast::Expr::Kind::Call && lhs.name == "der";
-    if (!explicit_lhs || contains_der(*eq.rhs)) {
-      if (contains_der(lhs) || contains_der(*eq.rhs)) {
-        // Check the der() arguments first, so misuse gets its own message.
-        build_residual_for_diagnostics(eq);
-        fail(eq.loc, "implicit equations are not supported yet (write der(x) = ... )");
-      }
-      build_residual_for_diagnostics(eq);
-      fail(eq.loc, "algebraic equations (without der()) are not supported yet");
+    Equation e;
+    e.loc = eq.loc;
+    if (lhs.kind == ast::Expr::Kind::Call && lhs.name == "der" && !contains_der(*eq.rhs)) {
+      e.explicit_state = der_state(lhs);
+      auto first = explicit_loc_.find(e.explicit_state);
+      if (first != explicit_loc_.end())
+        fail(eq.loc, "der(" + model_.states[static_cast<std::size_t>(e.explicit_state)].name +
+                         ") is already determined by the equation at " + at(first->second));
+      explicit_loc_.emplace(e.explicit_state, eq.loc);
+      e.value = build(*eq.rhs);
+    } else {
+      e.differential = contains_der(lhs) || contains_der(*eq.rhs);
+      allow_der_ = true;
+      const NodeId l = build(lhs);
+      const NodeId r = build(*eq.rhs);
+      allow_der_ = false;
+      e.value = model_.graph.sub(r, l);
     }
-    const int state = der_state(lhs);
-    if (model_.ode_rhs[state] >= 0)
-      fail(eq.loc, "der(" + model_.states[state].name + ") is already determined by the equation at " +
-                       at(rhs_loc_[state]));
-    model_.ode_rhs[state] = build(*eq.rhs);
-    rhs_loc_[state] = eq.loc;
-  }
-
-  void build_residual_for_diagnostics(const ast::Equation& eq) {
-    allow_der_ = true;
-    build(*eq.lhs);
-    build(*eq.rhs);
-    allow_der_ = false;
+    model_.equations.push_back(e);
   }
 
   // The state index in der(NAME); reports every misuse of der().
@@ -206,6 +236,9 @@ class Checker {
       fail(arg.loc, "der(der(...)) is not allowed: introduce a state for the first derivative");
     if (arg.kind != ast::Expr::Kind::Name) fail(start_of(arg), "der() takes a state name, not an expression");
     const Binding& b = lookup(arg.name, arg.loc);
+    if (b.kind == Kind::Algebraic)
+      fail(arg.loc, "der() of the algebraic state '" + arg.name +
+                        "': algebraic states have no derivative (declare it as a state if it needs one)");
     if (b.kind != Kind::State) fail(arg.loc, "der() of '" + arg.name + "', which is not a state");
     return b.index;
   }
@@ -258,9 +291,9 @@ class Checker {
     if (e.name == "der") {
       const int state = der_state(e);
       if (!allow_der_)
-        fail(e.loc, "der(" + model_.states[state].name +
-                        ") may only stand alone on the left of an explicit equation for now");
-      return model_.graph.constant(0);  // diagnostics only: the equation is refused
+        fail(e.loc, "der(" + model_.states[static_cast<std::size_t>(state)].name +
+                        ") may only appear in equations, not in let, const or output definitions");
+      return model_.graph.input(InputKind::StateDerivative, state);
     }
     const Function* f = find_function(e.name);
     if (!f) {
@@ -283,7 +316,7 @@ class Checker {
   Model model_;
   std::map<std::string, Binding> scope_;
   std::multimap<std::string, SourceLoc> later_;
-  std::map<int, SourceLoc> rhs_loc_;
+  std::map<int, SourceLoc> explicit_loc_;
   const ast::Name* defining_ = nullptr;
   bool allow_der_ = false;
   bool model_name_seen_ = false;
@@ -292,6 +325,19 @@ class Checker {
 }  // namespace
 
 Model check(const ast::File& file) { return Checker(file).run(); }
+
+bool Model::is_ode() const {
+  for (const Equation& e : equations)
+    if (e.explicit_state < 0) return false;
+  return algebraics.empty();
+}
+
+SourceLoc Model::first_implicit_loc() const {
+  if (!algebraics.empty()) return algebraics.front().loc;
+  for (const Equation& e : equations)
+    if (e.explicit_state < 0) return e.loc;
+  return SourceLoc{1, 1};
+}
 
 Model load(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

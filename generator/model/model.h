@@ -15,20 +15,41 @@ struct Symbol {
   SourceLoc loc;
 };
 
+// One model equation, over Input nodes of every kind (Time, State,
+// StateDerivative and Algebraic indexed like states/algebraics, Control,
+// Parameter).
+struct Equation {
+  SourceLoc loc;
+  // Explicit `der(x_s) = f`: the state s, and value is f. Otherwise -1, and
+  // value is rhs - lhs, which the equation sets to 0.
+  int explicit_state = -1;
+  bool differential = true;  // contains der(); algebraic equations do not
+  graph::NodeId value = -1;
+};
+
 struct Model {
   std::string name;
   std::string path;
   std::vector<Symbol> states;
+  std::vector<Symbol> algebraics;
   std::vector<Symbol> controls;
   std::vector<Symbol> parameters;
   graph::Graph graph;
-  // Explicit ODE: der(states[i]) = ode_rhs[i], over Input nodes of kinds
-  // Time, State (index into states), Control and Parameter.
-  std::vector<graph::NodeId> ode_rhs;
+  std::vector<Equation> equations;  // in file order
+  // The index-1 structure (model/structure.h): stage unknown q, which is
+  // der(x_q) for q < nx and z_{q-nx} otherwise, is determined by
+  // equations[matching[q]]; differential equations take the der() unknowns.
+  std::vector<int> matching;
 
   int nx() const { return static_cast<int>(states.size()); }
+  int nz() const { return static_cast<int>(algebraics.size()); }
   int nu() const { return static_cast<int>(controls.size()); }
   int np() const { return static_cast<int>(parameters.size()); }
+  // An explicit ODE: no algebraic state and every equation der(x) = f.
+  bool is_ode() const;
+  // Where the model first needs an implicit method (an algebraic state or an
+  // implicit equation); only meaningful when !is_ode().
+  SourceLoc first_implicit_loc() const;
 };
 
 // Resolves names, checks the rules of the language and builds the graph.

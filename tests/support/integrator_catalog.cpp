@@ -18,6 +18,17 @@ OdeProblem GeneratedIntegrator::problem() const {
   return p;
 }
 
+DaeProblem GeneratedIntegrator::dae_problem() const {
+  DaeProblem p;
+  p.nx = nx;
+  p.nz = nz;
+  p.nu = nu;
+  p.np = np;
+  p.residual = residual;
+  p.jacobian = residual_jacobian;
+  return p;
+}
+
 const std::vector<const GeneratedIntegrator*>& all_integrators() {
   static const std::vector<const GeneratedIntegrator*> all = {
 #define IRKGEN_INTEGRATOR(name) &name##_info,

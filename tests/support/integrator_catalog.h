@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "dae_reference.h"
 #include "reference.h"
 
 namespace irkgen_test {
@@ -16,17 +17,27 @@ struct GeneratedIntegrator {
   int steps;
   int single;          // 1: --precision single
   int sensitivities;   // 0: --sens none
-  int nx, nu, np;
+  int nx, nz, nu, np;
   double horizon;
   // One call of <prefix>integrate on fresh memory; dx may be null without
   // sensitivities. Inputs and outputs are converted from/to double.
+  // Explicit ODEs only (null otherwise):
   int (*integrate)(double t0, const double* x0, const double* u, const double* p, double* x, double* dx);
   void (*rhs)(double t, const double* x, const double* u, const double* p, double* f);
   void (*rhs_jacobian)(double t, const double* x, const double* u, const double* p, double* jac);
+  // Every model; z0, z and dz are ignored when nz is 0:
+  int (*integrate_dae)(double t0, const double* x0, const double* z0, const double* u, const double* p, double* x,
+                       double* dx, double* z, double* dz);
+  // DAE-form models (algebraic states or implicit equations; null otherwise):
+  void (*residual)(double t, const double* xdot, const double* x, const double* z, const double* u, const double* p,
+                   double* res);
+  void (*residual_jacobian)(double t, const double* xdot, const double* x, const double* z, const double* u,
+                            const double* p, double* jac);
 
   int nw() const { return nx + nu + np; }
-  // The model as a problem for cvodes_solve.
+  // The model as a problem for cvodes_solve (explicit ODEs) or idas_solve.
   OdeProblem problem() const;
+  DaeProblem dae_problem() const;
 };
 
 const std::vector<const GeneratedIntegrator*>& all_integrators();

@@ -60,11 +60,29 @@ const Malformed kMalformed[] = {
     {"overflowing constant", "state x\nconst c = 1e300*1e300\nder(x) = c*x\n", 2, 16, "non-finite constant"},
     {"function used as a value", "state x\nder(x) = sin\n", 2, 10, "'sin' is a function"},
     {"name used as a function", "state x\nder(x) = x(1)\n", 2, 10, "'x' is not a function"},
-    {"implicit equation", "state x\n0 = der(x) - x\n", 2, 1, "implicit equations are not supported yet"},
-    {"algebraic equation", "state x\nder(x) = 1\n0 = x - 1\n", 3, 1, "algebraic equations (without der()) are not supported yet"},
-    {"algebraic state", "state x\nalgebraic z\nder(x) = 1\n", 2, 1, "algebraic states are not supported yet"},
+    {"algebraic equation without algebraic state", "state x\nder(x) = 1\n0 = x - 1\n", 3, 1,
+     "more algebraic equations than algebraic states: 1 algebraic equations (with no der()) for 0"},
+    {"algebraic state without equation", "state x\nalgebraic z\nder(x) = 1\n", 2, 11,
+     "fewer algebraic equations than algebraic states"},
+    {"more algebraic equations than unknowns", "state x\nalgebraic z\nder(x) = z\n0 = z - 1\n0 = z + x\n", 5, 1,
+     "more algebraic equations than algebraic states: 2 algebraic equations"},
+    {"fewer algebraic equations than unknowns", "state x\nalgebraic z w\nder(x) = z\n0 = z - w\n", 2, 13,
+     "fewer algebraic equations than algebraic states"},
+    {"more differential equations than states", "state x\nder(x) = 1\n2*der(x) = 2\n", 3, 1,
+     "more differential equations than states: 2 differential equations"},
+    {"algebraic state inside der", "state x\nalgebraic z\nder(x) = z\nder(z) = 1\n", 4, 5,
+     "der() of the algebraic state 'z'"},
+    {"der in a let", "state x\nlet a = der(x)\nder(x) = a\n", 2, 9, "may only appear in equations"},
+    {"index 3 pendulum", "state px py vx vy\nalgebraic lambda\nder(px) = vx\nder(py) = vy\n"
+     "der(vx) = -lambda*px\nder(vy) = -lambda*py - 9.81\n0 = px^2 + py^2 - 1\n", 2, 11,
+     "not index 1: lambda appears in no algebraic equations, so d g/d z is structurally singular; reduce the index"},
+    {"algebraic states one equation short", "state x\nalgebraic a b\nder(x) = a + b\n0 = a + b - x\n0 = x - 1\n", 4, 1,
+     "a, b appear only in the equation at 4:1 (1 for 2 unknowns) among the algebraic equations"},
+    {"singular mass matrix", "state x y w\nder(x) + der(y) + der(w) = 1\n2*der(x) = y\n3*der(x) = w\n", 2, 1,
+     "der(y), der(w) appear only in the equation at 2:1 (1 for 2 unknowns) among the differential equations, so d "
+     "f/d der(x) is structurally singular"},
+    {"der cancelling out", "state x\nder(x) = 1 + der(x)\n", 1, 7, "not index 1: der(x) appears in no differential"},
     {"output group", "state x\nder(x) = 1\noutput y = x\n", 3, 1, "output groups are not supported yet"},
-    {"der inside expression", "state x\nder(x) = 1 + der(x)\n", 2, 1, "implicit equations are not supported yet"},
     {"model name twice", "model a\nmodel b\nstate x\nder(x) = 1\n", 2, 7, "model name is given twice"},
     {"declaration without names", "state\n", 1, 6, "expected a name after 'state'"},
     {"deep nesting", std::string("state x\nder(x) = ") + std::string(300, '(') + "x" + std::string(300, ')') + "\n", 2,
@@ -132,8 +150,8 @@ TEST(Frontend, ShippedModelsLoad) {
 TEST(Frontend, PrecedenceOfPowerAndUnaryMinus) {
   // -x^2 is -(x^2) and 2^3^2 is 2^(3^2) = 512.
   const auto m = irkgen::model::check(irkgen::model::parse("m.irk", "state x\nconst c = -2^3^2\nder(x) = c\n"));
-  ASSERT_TRUE(m.graph.is_constant(m.ode_rhs[0]));
-  EXPECT_EQ(m.graph.node(m.ode_rhs[0]).value, -512);
+  ASSERT_TRUE(m.graph.is_constant(m.equations[0].value));
+  EXPECT_EQ(m.graph.node(m.equations[0].value).value, -512);
 }
 
 TEST(Frontend, DefaultModelNameIsTheFileStem) {

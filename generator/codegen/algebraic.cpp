@@ -1,0 +1,206 @@
+#include "codegen/algebraic.h"
+
+#include <stdexcept>
+
+namespace irkgen::codegen {
+
+AlgebraicSystem::AlgebraicSystem(const EmitContext& ctx) : ctx_(ctx) {
+  const ModelFunctions& f = ctx.fns;
+  const int nz = f.nz;
+  varying_ = f.varying - f.algebraic_slots_begin;
+  Pattern p(static_cast<std::size_t>(nz), std::vector<bool>(static_cast<std::size_t>(nz), false));
+  std::vector<std::vector<long double>> a(static_cast<std::size_t>(nz), std::vector<long double>(static_cast<std::size_t>(nz), 0));
+  constant_ = true;
+  for (int q = 0; q < nz; ++q) {
+    labels_.push_back(q);
+    for (int c = 0; c < nz; ++c)
+      if (const ModelFunctions::Entry* e = f.entry(f.nx + q, f.z_column(c))) {
+        p[q][c] = true;
+        constant_ = constant_ && e->constant;
+        a[q][c] = e->value;
+      }
+  }
+  if (constant_) {
+    if (!constant_lu_.factorise(a)) throw std::invalid_argument("d g/d z of the algebraic equations is singular");
+  } else {
+    plan_ = plan_lu(p);
+  }
+}
+
+bool AlgebraicSystem::corrects_end_point() const { return !ctx_.tableau.stiffly_accurate(); }
+
+void AlgebraicSystem::add_memory(std::vector<MemoryMember>& memory) const {
+  const int nz = ctx_.nz();
+  if (!constant_) {
+    memory.push_back({"real", "alg_lu", nz * nz, "LU factors of N = dg/dz (thesis Alg. 4.1, line 14)"});
+    memory.push_back({"int", "alg_perm", nz, "row permutation of N's factors"});
+    memory.push_back({"real", "alg_dinv", nz, "reciprocals of the diagonal of N's U"});
+  }
+  if (varying_ > 0)
+    memory.push_back({"real", "alg_jac", varying_, "varying entries of dg/d(x, u, p, z) where N was evaluated"});
+  memory.push_back({"real", "alg_correction", 1,
+                    "size of the last consistency correction of z0, max |dz_i| / (1 + |z_i|)"});
+}
+
+void AlgebraicSystem::matrix_call(CodeWriter& out, const std::string& t) const {
+  if (varying_ == 0) return;  // N and dg/dw are constants
+  out.line("status = " + ctx_.name("alg_matrix") + "(mem, " + t + ", u, p);");
+  out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+}
+
+void AlgebraicSystem::emit_matrix(CodeWriter& out) const {
+  if (varying_ == 0) return;
+  const int nz = ctx_.nz(), nx = ctx_.nx();
+  const std::string r = ctx_.pr.real();
+  out.comment(std::string("Evaluates dg/d(x, u, p, z) at (t, x, z)") +
+              (constant_ ? " (N itself is constant)." : " and factorises N = dg/dz."));
+  out.line("static int " + ctx_.name("alg_matrix") + "(" + ctx_.name("memory") + "* mem, " + r + " t, const " + r +
+           "* u, const " + r + "* p)");
+  out.open("");
+  out.line(r + "* const jac = mem->alg_jac;");
+  out.line(ctx_.name("alg_jac") + "(t, mem->x, mem->z, u, p, jac);");
+  if (!constant_) {
+    for (int q = 0; q < nz; ++q)
+      for (int c = 0; c < nz; ++c)
+        if (plan_.fill[q][c]) {
+          LinearCombination v(ctx_);
+          v.add_jacobian(1, -ctx_.fns.algebraic_slots_begin, nx + q, ctx_.fns.z_column(c));
+          out.line(element("mem->alg_lu", q * nz + c) + " = " + v.str() + ";");
+        }
+    for (int q = 0; q < nz; ++q) out.line(element("mem->alg_perm", q) + " = " + std::to_string(q) + ";");
+    out.line("return " + ctx_.name("alg_lu_factorize") + "(mem->alg_lu, mem->alg_perm, mem->alg_dinv);");
+  } else {
+    out.line("return " + ctx_.macro("STATUS_OK") + ";");
+  }
+  out.close();
+  out.line("");
+}
+
+void AlgebraicSystem::emit_solve(CodeWriter& out) const {
+  const std::string r = ctx_.pr.real();
+  if (constant_) {
+    emit_lu_solve(constant_factors(constant_lu_, labels_, ctx_.pr), labels_, ctx_.pr, out);
+    return;
+  }
+  out.open("");
+  out.line("const " + r + "* const lu = mem->alg_lu;");
+  out.line("const int* const perm = mem->alg_perm;");
+  out.line("const " + r + "* const dinv = mem->alg_dinv;");
+  emit_lu_solve(runtime_factors(plan_, 0, 0), labels_, ctx_.pr, out);
+  out.close();
+}
+
+void AlgebraicSystem::emit_newton(CodeWriter& out) const {
+  const int nz = ctx_.nz();
+  const std::string r = ctx_.pr.real();
+  out.comment("One Newton iteration on 0 = g(t, x, z) for z with the factors of N in memory; returns the "
+              "correction's size max |dz_i| / (1 + |z_i|) (NaN if it is not finite).");
+  out.line("static " + r + " " + ctx_.name("alg_newton") + "(" + ctx_.name("memory") + "* mem, " + r + " t, const " +
+           r + "* u, const " + r + "* p)");
+  out.open("");
+  out.line(r + " b[" + std::to_string(nz) + "];");
+  out.line(r + " size, correction = " + ctx_.lit(0) + ";");
+  out.line("int i;");
+  out.line(ctx_.name("alg") + "(t, mem->x, mem->z, u, p, b);");
+  emit_solve(out);
+  out.open("for (i = 0; i < " + std::to_string(nz) + "; ++i)");
+  out.line("mem->z[i] -= b[i];");
+  out.line("size = " + ctx_.macro("PIVOT_ABS") + "(b[i]) / (" + ctx_.lit(1) + " + " + ctx_.macro("PIVOT_ABS") +
+           "(mem->z[i]));");
+  out.line("if (!(size <= correction)) correction = size;");
+  out.close();
+  out.line("return correction;");
+  out.close();
+  out.line("");
+}
+
+void AlgebraicSystem::emit_sensitivities(CodeWriter& out) const {
+  const int nx = ctx_.nx(), nz = ctx_.nz(), nw = ctx_.nw();
+  const ModelFunctions& f = ctx_.fns;
+  const std::string r = ctx_.pr.real();
+  out.comment("dz_{n+1}/dw = -N^-1 (dg/dx dx_{n+1}/dw + dg/dw) (thesis eq. 4.17), N and dg at the corrected end "
+              "point.");
+  out.line("static void " + ctx_.name("alg_sensitivities") + "(" + ctx_.name("memory") + "* mem)");
+  out.open("");
+  if (varying_ > 0) out.line("const " + r + "* const jac = mem->alg_jac;");
+  out.line("const " + r + "* const sens = mem->sens;");
+  for (int w = 0; w < nw; ++w) {
+    bool used = false;
+    for (int q = 0; q < nz; ++q) used = used || f.sens[static_cast<std::size_t>(nx + q)][static_cast<std::size_t>(w)];
+    if (!used) continue;
+    out.open("");
+    out.comment("direction w = " + std::to_string(w));
+    out.line(r + " b[" + std::to_string(nz) + "];");
+    for (int q = 0; q < nz; ++q) {
+      LinearCombination v(ctx_);
+      for (int c = 0; c < nx; ++c)
+        if (f.sens[static_cast<std::size_t>(c)][static_cast<std::size_t>(w)])
+          v.add_jacobian(-1, -f.algebraic_slots_begin, nx + q, c, element("sens", c * nw + w));
+      if (w >= nx) v.add_jacobian(-1, -f.algebraic_slots_begin, nx + q, w);
+      out.line(element("b", q) + " = " + v.str() + ";");
+    }
+    emit_solve(out);
+    for (int q = 0; q < nz; ++q) out.line(element("mem->sens_z", q * nw + w) + " = " + element("b", q) + ";");
+    out.close();
+  }
+  out.close();
+  out.line("");
+}
+
+void AlgebraicSystem::emit_functions(CodeWriter& out) const {
+  if (!constant_) emit_lu_factorize(plan_, ctx_.pr, ctx_.name("alg_lu_factorize"), "N = dg/dz", out);
+  emit_matrix(out);
+  emit_newton(out);
+  const std::string r = ctx_.pr.real();
+  out.comment("Makes z consistent at (t0, x0) before the first step: " + std::to_string(ctx_.options.alg_init) +
+              " Newton iterations on 0 = g(t0, x0, z) from the caller's z0, N refactorised in each; "
+              "STATUS_INCONSISTENT unless the last correction is below CONSISTENCY_TOL.");
+  out.line("static int " + ctx_.name("consistent_z") + "(" + ctx_.name("memory") + "* mem, " + r + " t, const " + r +
+           "* u, const " + r + "* p)");
+  out.open("");
+  out.line(r + " correction = " + ctx_.lit(0) + ";");
+  out.line("int i;");
+  if (varying_ > 0) out.line("int status;");
+  out.open("for (i = 0; i < " + std::to_string(ctx_.options.alg_init) + "; ++i)");
+  matrix_call(out, "t");
+  out.line("correction = " + ctx_.name("alg_newton") + "(mem, t, u, p);");
+  out.close();
+  out.line("mem->alg_correction[0] = correction;");
+  out.line("if (correction != correction) return " + ctx_.macro("STATUS_NONFINITE") + ";");
+  out.line("return correction <= " + ctx_.macro("CONSISTENCY_TOL") + " ? " + ctx_.macro("STATUS_OK") + " : " +
+           ctx_.macro("STATUS_INCONSISTENT") + ";");
+  out.close();
+  out.line("");
+  if (ctx_.sensitivities() && corrects_end_point()) emit_sensitivities(out);
+}
+
+void AlgebraicSystem::emit_consistency(CodeWriter& out) const {
+  out.line("status = " + ctx_.name("consistent_z") + "(mem, t0, u, p);");
+  out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+}
+
+void AlgebraicSystem::emit_end_point(CodeWriter& out) const {
+  const std::string t_end = "t + " + ctx_.macro("STEP_SIZE");
+  const int iterations = ctx_.options.alg_newton;
+  if (!corrects_end_point()) return;
+  out.comment("z_{n+1}: " + std::to_string(iterations) + " Newton iteration(s) on 0 = g(t_{n+1}, x_{n+1}, z) from "
+              "the prediction (thesis eq. 4.3d, Alg. 4.1 lines 12-16)" +
+              (ctx_.sensitivities() ? ", N from the previous step's end (this call's first step: here)." : "."));
+  if (iterations > 0) {
+    if (ctx_.sensitivities() && varying_ > 0) {
+      out.open("if (step == 0)");
+      matrix_call(out, t_end);
+      out.close();
+    } else {
+      matrix_call(out, t_end);
+    }
+  }
+  for (int i = 0; i < iterations; ++i) out.line("(void)" + ctx_.name("alg_newton") + "(mem, " + t_end + ", u, p);");
+  emit_finite_check(ctx_, "mem->z", ctx_.nz(), out);
+  if (ctx_.sensitivities()) {
+    matrix_call(out, t_end);
+    out.line(ctx_.name("alg_sensitivities") + "(mem);");
+  }
+}
+
+}  // namespace irkgen::codegen

@@ -1,0 +1,310 @@
+#include "codegen/model_functions.h"
+
+#include "codegen/straight_line.h"
+#include "graph/derivative.h"
+
+namespace irkgen::codegen {
+
+using graph::InputKind;
+using graph::NodeId;
+
+bool ModelFunctions::reaches(int col, int w) const {
+  if (col < nx) return sens[static_cast<std::size_t>(col)][static_cast<std::size_t>(w)];
+  if (col < nw()) return col == w;
+  // der(x_c) and z_c: columns nw + c and nw + nx + c, sens rows c and nx + c.
+  return sens[static_cast<std::size_t>(col - nw())][static_cast<std::size_t>(w)];
+}
+
+ModelFunctions analyse(model::Model& m) {
+  ModelFunctions fns;
+  fns.nx = m.nx();
+  fns.nz = m.nz();
+  fns.nu = m.nu();
+  fns.np = m.np();
+  fns.ode_form = m.is_ode();
+  for (int q = 0; q < fns.ny(); ++q) {
+    const int e = m.matching[static_cast<std::size_t>(q)];
+    const model::Equation& eq = m.equations[static_cast<std::size_t>(e)];
+    fns.values.push_back(eq.value);
+    fns.explicit_row.push_back(eq.explicit_state >= 0);
+    fns.equation.push_back(e);
+  }
+  std::vector<NodeId> vars;
+  for (int i = 0; i < fns.nx; ++i) vars.push_back(m.graph.input(InputKind::State, i));
+  for (int i = 0; i < fns.nu; ++i) vars.push_back(m.graph.input(InputKind::Control, i));
+  for (int i = 0; i < fns.np; ++i) vars.push_back(m.graph.input(InputKind::Parameter, i));
+  for (int i = 0; i < fns.nx; ++i) vars.push_back(m.graph.input(InputKind::StateDerivative, i));
+  for (int i = 0; i < fns.nz; ++i) vars.push_back(m.graph.input(InputKind::Algebraic, i));
+  const auto jac = graph::jacobian(m.graph, fns.values, vars);
+  const int ny = fns.ny(), cols = fns.columns();
+  fns.jac_index.assign(static_cast<std::size_t>(ny), std::vector<int>(static_cast<std::size_t>(cols), -1));
+  for (int r = 0; r < ny; ++r) {
+    if (r == fns.nx) fns.algebraic_slots_begin = fns.varying;
+    for (int c = 0; c < cols; ++c)
+      if (!m.graph.is_zero(jac[r][c])) {
+        const NodeId node = jac[r][c];
+        const bool constant = m.graph.is_constant(node);
+        fns.jac_index[r][c] = static_cast<int>(fns.jac.size());
+        fns.jac.push_back({r, c, node, constant, constant ? m.graph.node(node).value : 0,
+                           constant ? -1 : fns.varying++});
+      }
+  }
+  if (fns.nz == 0) fns.algebraic_slots_begin = fns.varying;
+
+  // Fixed point of "row q's unknown reaches what its equation's columns
+  // reach", starting from dx/dw = [I 0 0]; x_q reaches what k_q does.
+  const int nw = fns.nw();
+  fns.sens.assign(static_cast<std::size_t>(ny), std::vector<bool>(static_cast<std::size_t>(nw), false));
+  for (int i = 0; i < fns.nx; ++i) fns.sens[i][i] = true;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const ModelFunctions::Entry& e : fns.jac)
+      for (int w = 0; w < nw; ++w)
+        if (fns.reaches(e.col, w) && !fns.sens[e.row][w]) {
+          fns.sens[e.row][w] = true;
+          changed = true;
+        }
+  }
+  return fns;
+}
+
+namespace {
+
+struct Input {
+  InputKind kind;
+  const char* name;
+};
+
+// The inputs of the model functions, in argument order.
+std::vector<Input> inputs(const ModelFunctions& fns, bool algebraic_rows) {
+  if (fns.ode_form) return {{InputKind::Time, "t"}, {InputKind::State, "x"}, {InputKind::Control, "u"}, {InputKind::Parameter, "p"}};
+  std::vector<Input> in = {{InputKind::Time, "t"}};
+  if (!algebraic_rows) in.push_back({InputKind::StateDerivative, "xdot"});
+  for (const Input& i : std::vector<Input>{{InputKind::State, "x"}, {InputKind::Algebraic, "z"},
+                                           {InputKind::Control, "u"}, {InputKind::Parameter, "p"}})
+    in.push_back(i);
+  return in;
+}
+
+std::string input_spelling(const graph::Node& n) {
+  const std::string i = std::to_string(n.input_index);
+  switch (n.input_kind) {
+    case InputKind::Time: return "t";
+    case InputKind::State: return "x[" + i + "]";
+    case InputKind::Control: return "u[" + i + "]";
+    case InputKind::Parameter: return "p[" + i + "]";
+    case InputKind::StateDerivative: return "xdot[" + i + "]";
+    case InputKind::Algebraic: return "z[" + i + "]";
+  }
+  return "?";
+}
+
+std::string signature(const CPrinter& pr, const std::vector<Input>& in, const std::string& name,
+                      const std::string& outputs) {
+  const std::string r = pr.real();
+  std::string s = name + "(";
+  for (const Input& i : in) s += i.kind == InputKind::Time ? r + " t, " : "const " + r + "* " + i.name + ", ";
+  return s + outputs + ")";
+}
+
+void function(const model::Model& m, const CPrinter& pr, const std::vector<Input>& in, const std::string& head,
+              const std::vector<Assignment>& outputs, CodeWriter& out) {
+  const StraightLine body = lower(m.graph, outputs, input_spelling, pr);
+  out.line(head);
+  out.open("");
+  out.block(body.declarations.str());
+  // One signature for all model functions; inputs a model does not read are
+  // cast away to keep -Wunused-parameter quiet.
+  for (const Input& i : in)
+    if (!body.reads[static_cast<int>(i.kind)]) out.line(std::string("(void)") + i.name + ";");
+  out.block(body.assignments.str());
+  out.close();
+  out.line("");
+}
+
+std::string row_list(const ModelFunctions& fns, int first, int last) {
+  std::string s;
+  for (int r = first; r < last; ++r)
+    s += (s.empty() ? "" : ", ") + std::to_string(fns.equation[static_cast<std::size_t>(r)]);
+  return s;
+}
+
+std::string entry_layout(const ModelFunctions& fns, int first_row, int slot_offset) {
+  std::string layout;
+  for (const auto& e : fns.jac)
+    if (!e.constant && e.row >= first_row)
+      layout += " " + std::to_string(e.slot - slot_offset) + ":(" + std::to_string(e.row) + "," + std::to_string(e.col) + ")";
+  return layout;
+}
+
+void emit_public_ode(const ModelFunctions& fns, bool jac_with_f, const CPrinter& pr, CodeWriter& out) {
+  const std::string r = pr.real();
+  const auto in = inputs(fns, false);
+  out.line("void " + signature(pr, in, pr.name("rhs"), r + "* f"));
+  out.open("");
+  out.line(pr.name("ode") + "(t, x, u, p, f);");
+  out.close();
+  out.line("");
+  out.line("void " + signature(pr, in, pr.name("rhs_jacobian"), r + "* jac"));
+  out.open("");
+  const int nw = fns.nw();
+  if (fns.varying == 0) {
+    out.line("(void)t; (void)x; (void)u; (void)p;");
+  } else {
+    if (jac_with_f) out.line(r + " f[" + pr.macro("NX") + "];");
+    out.line(r + " nz[" + std::to_string(fns.varying) + "];");
+    out.line(pr.name("ode_jac") + "(t, x, u, p, " + (jac_with_f ? "f, " : "") + "nz);");
+  }
+  for (int i = 0; i < fns.nx; ++i)
+    for (int j = 0; j < nw; ++j) {
+      const ModelFunctions::Entry* e = fns.entry(i, j);
+      const std::string v = !e ? pr.literal(0) : e->constant ? pr.literal(e->value) : "nz[" + std::to_string(e->slot) + "]";
+      out.line("jac[" + std::to_string(i * nw + j) + "] = " + v + ";");
+    }
+  out.close();
+  out.line("");
+}
+
+// The residual lhs - rhs of every equation in file order: -value for
+// implicit rows, xdot - f for explicit ones; its Jacobian by the same signs.
+void emit_public_dae(const model::Model& m, const ModelFunctions& fns, const CPrinter& pr, CodeWriter& out) {
+  const std::string r = pr.real();
+  const auto in = inputs(fns, false);
+  const int ny = fns.ny(), nv = 2 * fns.nx + fns.nz + fns.nu + fns.np;
+  out.line("void " + signature(pr, in, pr.name("residual"), r + "* res"));
+  out.open("");
+  out.line(r + " f[" + std::to_string(ny) + "];");
+  out.line(pr.name("dae") + "(t, xdot, x, z, u, p, f);");
+  for (int q = 0; q < ny; ++q) {
+    const int eq = fns.equation[static_cast<std::size_t>(q)];
+    const int s = m.equations[static_cast<std::size_t>(eq)].explicit_state;
+    out.line(element("res", eq) + " = " + (s >= 0 ? element("xdot", s) + " - " : "-") + element("f", q) + ";");
+  }
+  out.close();
+  out.line("");
+  out.line("void " + signature(pr, in, pr.name("residual_jacobian"), r + "* jac"));
+  out.open("");
+  if (fns.varying == 0) {
+    out.line("(void)t; (void)xdot; (void)x; (void)z; (void)u; (void)p;");
+  } else {
+    out.line(r + " nz[" + std::to_string(fns.varying) + "];");
+    out.line(pr.name("dae_jac") + "(t, xdot, x, z, u, p, nz);");
+  }
+  // Public column v of (xdot, x, z, u, p) -> internal column.
+  std::vector<int> column;
+  for (int c = 0; c < fns.nx; ++c) column.push_back(fns.xdot_column(c));
+  for (int c = 0; c < fns.nx; ++c) column.push_back(c);
+  for (int c = 0; c < fns.nz; ++c) column.push_back(fns.z_column(c));
+  for (int c = 0; c < fns.nu + fns.np; ++c) column.push_back(fns.nx + c);
+  for (int q = 0; q < ny; ++q) {
+    const int eq = fns.equation[static_cast<std::size_t>(q)];
+    const int s = m.equations[static_cast<std::size_t>(eq)].explicit_state;
+    for (int v = 0; v < nv; ++v) {
+      const ModelFunctions::Entry* e = fns.entry(q, column[static_cast<std::size_t>(v)]);
+      std::string value = !e ? "" : e->constant ? pr.literal(-e->value) : "-nz[" + std::to_string(e->slot) + "]";
+      if (s >= 0 && v == s) value = pr.literal(1);  // explicit rows' values do not contain der()
+      out.line(element("jac", eq * nv + v) + " = " + (value.empty() ? pr.literal(0) : value) + ";");
+    }
+  }
+  out.close();
+  out.line("");
+}
+
+}  // namespace
+
+std::string values_function(const ModelFunctions& fns, const CPrinter& pr) {
+  return pr.name(fns.ode_form ? "ode" : "dae");
+}
+
+std::string jacobian_function(const ModelFunctions& fns, const CPrinter& pr) {
+  return pr.name(fns.ode_form ? "ode_jac" : "dae_jac");
+}
+
+std::string model_arguments(const ModelFunctions& fns, const std::string& t, const std::string& xdot,
+                            const std::string& x, const std::string& z) {
+  return fns.ode_form ? t + ", " + x + ", u, p" : t + ", " + xdot + ", " + x + ", " + z + ", u, p";
+}
+
+void emit_model_functions(const model::Model& m, const ModelFunctions& fns, bool jac_with_f, bool algebraic,
+                          const CPrinter& pr, CodeWriter& out) {
+  const std::string r = pr.real();
+  const int ny = fns.ny();
+  std::vector<Assignment> f;
+  for (int q = 0; q < ny; ++q) f.push_back({element("f", q), fns.values[static_cast<std::size_t>(q)]});
+  std::vector<Assignment> jac;
+  for (const auto& e : fns.jac)
+    if (!e.constant) jac.push_back({element("jac", e.slot), e.node});
+  const auto in = inputs(fns, false);
+
+  if (fns.ode_form) {
+    out.comment("Right-hand side f(t, x, u, p) of der(x) = f.");
+  } else {
+    std::string doc = "Row q of the model's equations (file order: equations " + row_list(fns, 0, ny) +
+                      "), ordered so that row q determines stage unknown q (der(x_q), then z): f[q] is the "
+                      "right-hand side of der(x_q) = f for the explicit rows";
+    std::string explicit_rows;
+    for (int q = 0; q < ny; ++q)
+      if (fns.explicit_row[static_cast<std::size_t>(q)]) explicit_rows += " " + std::to_string(q);
+    out.comment(doc + (explicit_rows.empty() ? " (none)" : " (" + explicit_rows.substr(1) + ")") +
+                ", rhs - lhs of the equation otherwise.");
+  }
+  function(m, pr, in, "static void " + signature(pr, in, values_function(fns, pr), r + "* f"), f, out);
+
+  if (!jac.empty()) {
+    const std::string cols = fns.ode_form ? "(x, u, p)" : "(x, u, p, xdot, z)";
+    out.comment("Entries of d f/d" + cols + " that vary, slot:(row,column):" + entry_layout(fns, 0, 0) +
+                (jac_with_f ? "; f as in " + values_function(fns, pr) + "." : "."));
+    std::vector<Assignment> both = jac;
+    if (jac_with_f) both.insert(both.begin(), f.begin(), f.end());
+    const std::string outs = jac_with_f ? r + "* f, " + r + "* jac" : r + "* jac";
+    function(m, pr, in, "static void " + signature(pr, in, jacobian_function(fns, pr), outs), both, out);
+  }
+
+  if (algebraic) {
+    const auto alg_in = inputs(fns, true);
+    std::vector<Assignment> g, g_jac;
+    for (int q = fns.nx; q < ny; ++q)
+      g.push_back({element("g", q - fns.nx), fns.values[static_cast<std::size_t>(q)]});
+    for (const auto& e : fns.jac)
+      if (!e.constant && e.row >= fns.nx) g_jac.push_back({element("jac", e.slot - fns.algebraic_slots_begin), e.node});
+    out.comment("The algebraic rows alone, g = rows " + std::to_string(fns.nx) + ".." + std::to_string(ny - 1) +
+                " of " + values_function(fns, pr) + ", for the end-point consistency (thesis eq. 4.3d).");
+    function(m, pr, alg_in, "static void " + signature(pr, alg_in, pr.name("alg"), r + "* g"), g, out);
+    if (!g_jac.empty()) {
+      out.comment("Their varying Jacobian entries, slot:(row,column) as in " + jacobian_function(fns, pr) + ":" +
+                  entry_layout(fns, fns.nx, fns.algebraic_slots_begin) + ".");
+      function(m, pr, alg_in, "static void " + signature(pr, alg_in, pr.name("alg_jac"), r + "* jac"), g_jac, out);
+    }
+  }
+
+  // Public, dense versions for callers (references, MPC cost terms).
+  if (fns.ode_form)
+    emit_public_ode(fns, jac_with_f, pr, out);
+  else
+    emit_public_dae(m, fns, pr, out);
+}
+
+void declare_public_model_functions(const ModelFunctions& fns, const CPrinter& pr, CodeWriter& out) {
+  const std::string r = pr.real();
+  const auto in = inputs(fns, false);
+  if (fns.ode_form) {
+    out.comment("Evaluates the model's right-hand side: f[i] = der(x_i) at (t, x, u, p).");
+    out.line("void " + signature(pr, in, pr.name("rhs"), r + "* f") + ";");
+    out.line("");
+    out.comment("Evaluates df/d(x, u, p) densely: jac[i*" + pr.macro("NW") +
+                " + j] = d f_i / d w_j, w = (x, u, p).");
+    out.line("void " + signature(pr, in, pr.name("rhs_jacobian"), r + "* jac") + ";");
+    out.line("");
+    return;
+  }
+  out.comment("Evaluates the residuals res[e] = lhs - rhs of the model's NX + NZ equations in file order "
+              "(0 on a solution; der(x) is xdot).");
+  out.line("void " + signature(pr, in, pr.name("residual"), r + "* res") + ";");
+  out.line("");
+  out.comment("Evaluates d res/d v densely, v = (xdot, x, z, u, p): jac[e*" + pr.macro("NV") +
+              " + j] = d res_e / d v_j.");
+  out.line("void " + signature(pr, in, pr.name("residual_jacobian"), r + "* jac") + ";");
+  out.line("");
+}
+
+}  // namespace irkgen::codegen
