@@ -1,13 +1,14 @@
 # irkgen_generate(<name> MODEL <file.irk> [METHOD m] [STEPS n] [HORIZON T]
 #                 [PRECISION double|single] [PREFIX p] [SENS ift-r|none]
-#                 [NEWTON L] [NEWTON_INIT L0] [INIT extrapolate|warm] [DRIVER])
+#                 [NEWTON L] [NEWTON_INIT L0] [ALG_NEWTON L] [ALG_INIT L0]
+#                 [INIT extrapolate|warm] [DRIVER])
 #
 # Runs the generator at build time into ${CMAKE_CURRENT_BINARY_DIR}/<name>/ and
 # creates a static library <name> with the integrator (plus <name>_driver, an
 # executable, with DRIVER). Regenerates when the model, the options or the
 # generator change.
 function(irkgen_generate name)
-  cmake_parse_arguments(G "DRIVER" "MODEL;METHOD;STEPS;HORIZON;PRECISION;PREFIX;SENS;NEWTON;NEWTON_INIT;INIT" "" ${ARGN})
+  cmake_parse_arguments(G "DRIVER" "MODEL;METHOD;STEPS;HORIZON;PRECISION;PREFIX;SENS;NEWTON;NEWTON_INIT;ALG_NEWTON;ALG_INIT;INIT" "" ${ARGN})
   if(NOT G_MODEL)
     message(FATAL_ERROR "irkgen_generate(${name}): MODEL is required")
   endif()
@@ -17,7 +18,7 @@ function(irkgen_generate name)
   get_filename_component(model "${G_MODEL}" ABSOLUTE)
   set(out "${CMAKE_CURRENT_BINARY_DIR}/${name}")
   set(args "${model}" -o "${out}" --prefix "${G_PREFIX}")
-  foreach(opt METHOD STEPS HORIZON PRECISION SENS NEWTON NEWTON_INIT INIT)
+  foreach(opt METHOD STEPS HORIZON PRECISION SENS NEWTON NEWTON_INIT ALG_NEWTON ALG_INIT INIT)
     if(DEFINED G_${opt})
       string(TOLOWER "${opt}" flag)
       string(REPLACE "_" "-" flag "${flag}")

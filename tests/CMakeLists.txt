@@ -96,6 +96,48 @@ foreach(n 2 4 8)
   irkgen_test_integrator(powerkite_gl4_n${n} MODEL ${IRKGEN_MODELS}/powerkite.irk METHOD gl4 STEPS ${n} HORIZON 1)
 endforeach()
 
+# DAEs (thesis chapter 4). Orders on the pendulum, Newton iterated to
+# convergence, at step counts in each method's asymptotic range.
+foreach(spec gl2:8:16:32 gl4:2:4:8 gl6:2:4:8 gl8:2:4:8 radau1:16:32:64 radau3:4:8:16 radau5:2:4:8)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 method)
+  list(SUBLIST spec 1 -1 counts)
+  foreach(n ${counts})
+    irkgen_test_integrator(pendulum_${method}_n${n}_converged MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD ${method}
+                           STEPS ${n} HORIZON 1 NEWTON 8 NEWTON_INIT 4)
+  endforeach()
+endforeach()
+# Against IDAS and central differences, Newton iterated to convergence (six
+# per step; the first step's three extra ones, each with a fresh Newton
+# matrix, start the fully implicit model's der(x) from 0). The kite turns
+# fast: its finite-difference runs take 20 steps.
+foreach(spec pendulum:gl4:50:5 pendulum:gl6:10:5 pendulum:radau5:50:5 mass_matrix:gl4:20:5 mass_matrix:radau3:40:5
+             fully_implicit:gl4:20:5 fully_implicit:radau5:20:5 kite_dae:gl4:100:20 kite_dae:radau5:100:20)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 model)
+  list(GET spec 1 method)
+  list(GET spec 2 n)
+  list(GET spec 3 n_fd)
+  set(file ${IRKGEN_MODELS}/${model}.irk)
+  if(NOT EXISTS ${file})
+    set(file ${IRKGEN_TEST_MODELS}/${model}.irk)
+  endif()
+  foreach(steps ${n} ${n_fd})
+    irkgen_test_integrator(${model}_${method}_n${steps}_newton6 MODEL ${file} METHOD ${method} STEPS ${steps}
+                           HORIZON 1 NEWTON 6 NEWTON_INIT 3)
+  endforeach()
+endforeach()
+irkgen_test_integrator(kite_dae_gl4_n100 MODEL ${IRKGEN_MODELS}/kite_dae.irk METHOD gl4 STEPS 100 HORIZON 1)
+irkgen_test_integrator(pendulum_gl4_n50 MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD gl4 STEPS 50 HORIZON 1)
+irkgen_test_integrator(pendulum_radau5_n10_newton8 MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD radau5 STEPS 10
+                       HORIZON 1 NEWTON 8)
+irkgen_test_integrator(pendulum_gl4_n10 MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD gl4 STEPS 10 HORIZON 1)
+irkgen_test_integrator(pendulum_gl4_n10_single MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD gl4 STEPS 10 HORIZON 1
+                       PRECISION single)
+irkgen_test_integrator(pendulum_gl4_n10_nosens MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD gl4 STEPS 10 HORIZON 1
+                       SENS none)
+irkgen_test_integrator(no_consistent_z_gl2_n1 MODEL ${IRKGEN_TEST_MODELS}/no_consistent_z.irk METHOD gl2 STEPS 1)
+
 # The catalog of everything generated above.
 get_property(catalog GLOBAL PROPERTY IRKGEN_CATALOG)
 set(catalog_text "")
@@ -126,7 +168,7 @@ irkgen_gtest(test_methods unit/test_tableau.cpp unit/test_lu_plan.cpp)
 target_link_libraries(test_methods PRIVATE irkgen_core)
 
 irkgen_gtest(test_accuracy accuracy/test_orders.cpp accuracy/test_thesis_tables.cpp
-             accuracy/test_sensitivities.cpp accuracy/test_models.cpp)
+             accuracy/test_sensitivities.cpp accuracy/test_models.cpp accuracy/test_dae.cpp)
 target_link_libraries(test_accuracy PRIVATE irkgen_test_catalog)
 
 add_subdirectory(contract)

@@ -184,17 +184,10 @@ void AlgebraicSystem::emit_end_point(CodeWriter& out) const {
   const int iterations = ctx_.options.alg_newton;
   if (!corrects_end_point()) return;
   out.comment("z_{n+1}: " + std::to_string(iterations) + " Newton iteration(s) on 0 = g(t_{n+1}, x_{n+1}, z) from "
-              "the prediction (thesis eq. 4.3d, Alg. 4.1 lines 12-16)" +
-              (ctx_.sensitivities() ? ", N from the previous step's end (this call's first step: here)." : "."));
-  if (iterations > 0) {
-    if (ctx_.sensitivities() && varying_ > 0) {
-      out.open("if (step == 0)");
-      matrix_call(out, t_end);
-      out.close();
-    } else {
-      matrix_call(out, t_end);
-    }
-  }
+              "the prediction (thesis eq. 4.3d, Alg. 4.1 lines 12-16), N factorised at the prediction: the "
+              "previous step's N would converge only linearly." +
+              (ctx_.sensitivities() ? " N at the corrected point then gives dz/dw (lines 17-19)." : ""));
+  if (iterations > 0) matrix_call(out, t_end);
   for (int i = 0; i < iterations; ++i) out.line("(void)" + ctx_.name("alg_newton") + "(mem, " + t_end + ", u, p);");
   emit_finite_check(ctx_, "mem->z", ctx_.nz(), out);
   if (ctx_.sensitivities()) {

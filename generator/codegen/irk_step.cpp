@@ -57,15 +57,16 @@ class IrkEmitter {
 
     code.before_loop.comment(
         std::string("First step only (thesis Alg. 4.1, lines 2-6): ") +
-        (ctx_.nz() > 0 ? "k_i = 0, Z_i = z0" : "K = 0") + ", factorise M there and take " +
-        std::to_string(ctx_.options.newton_init) + " extra Newton iteration(s).");
+        (ctx_.nz() > 0 ? "k_i = 0, Z_i = z0" : "K = 0") + ", then " + std::to_string(ctx_.options.newton_init) +
+        " extra Newton iteration(s), each with M factorised at the current K.");
     for (int i = 0; i < ctx_.stages(); ++i)
       for (int q = 0; q < ctx_.ny(); ++q)
         code.before_loop.line(element("mem->k", i * ctx_.ny() + q) + " = " +
                               (q < ctx_.nx() ? ctx_.lit(0) : element("mem->z", q - ctx_.nx())) + ";");
-    matrix_call(code.before_loop, "t0");
-    for (int i = 0; i < ctx_.options.newton_init; ++i)
-      code.before_loop.line(ctx_.name("newton_iteration") + "(mem, t0, u, p);");
+    for (int i = 0; i < std::max(ctx_.options.newton_init, 1); ++i) {
+      matrix_call(code.before_loop, "t0");
+      if (i < ctx_.options.newton_init) code.before_loop.line(ctx_.name("newton_iteration") + "(mem, t0, u, p);");
+    }
 
     CodeWriter& body = code.loop_body;
     if (!ctx_.sensitivities()) {

@@ -1,6 +1,8 @@
 // Empirical convergence orders of the generated code: for step counts N, 2N,
 // 4N the order estimate is log2(|x_N - x_2N| / |x_2N - x_4N|), which needs no
-// reference solution. Each method must come within 0.3 of its order.
+// reference solution. Each method must come within 0.3 of its order, on the
+// smooth ODE and, for the implicit methods, on the differential states of
+// the pendulum DAE.
 #include <cmath>
 
 #include "scenarios.h"
@@ -9,6 +11,8 @@ namespace irkgen_test {
 namespace {
 
 struct OrderCase {
+  const char* model;
+  const char* suffix;  // of the integrators' names after the step count
   const char* method;
   int order;
   int n;  // smallest step count generated for it (tests/CMakeLists.txt)
@@ -24,10 +28,10 @@ double max_abs_difference(const std::vector<double>& a, const std::vector<double
 
 TEST_P(ConvergenceOrder, WithinThreeTenthsOfTheory) {
   const OrderCase& c = GetParam();
-  const std::string base = std::string("smooth_") + c.method + "_n";
-  const RunResult coarse = run(integrator(base + std::to_string(c.n)));
-  const RunResult middle = run(integrator(base + std::to_string(2 * c.n)));
-  const RunResult fine = run(integrator(base + std::to_string(4 * c.n)));
+  const std::string base = std::string(c.model) + "_" + c.method + "_n";
+  const RunResult coarse = run(integrator(base + std::to_string(c.n) + c.suffix));
+  const RunResult middle = run(integrator(base + std::to_string(2 * c.n) + c.suffix));
+  const RunResult fine = run(integrator(base + std::to_string(4 * c.n) + c.suffix));
   const double d1 = max_abs_difference(coarse.x, middle.x);
   const double d2 = max_abs_difference(middle.x, fine.x);
   ASSERT_GT(d2, 1e-13) << "differences at round-off level: the test cannot measure the order";
@@ -37,12 +41,24 @@ TEST_P(ConvergenceOrder, WithinThreeTenthsOfTheory) {
 }
 
 const OrderCase kOrders[] = {
-    {"erk1", 1, 40}, {"erk2", 2, 20}, {"erk3", 3, 10}, {"erk4", 4, 8},   {"gl2", 2, 16},    {"gl4", 4, 4},
-    {"gl6", 6, 2},   {"gl8", 8, 2},   {"radau1", 1, 40}, {"radau3", 3, 8}, {"radau5", 5, 3},
+    {"smooth", "", "erk1", 1, 40},  {"smooth", "", "erk2", 2, 20},   {"smooth", "", "erk3", 3, 10},
+    {"smooth", "", "erk4", 4, 8},   {"smooth", "", "gl2", 2, 16},    {"smooth", "", "gl4", 4, 4},
+    {"smooth", "", "gl6", 6, 2},    {"smooth", "", "gl8", 8, 2},     {"smooth", "", "radau1", 1, 40},
+    {"smooth", "", "radau3", 3, 8}, {"smooth", "", "radau5", 5, 3},
 };
 
-INSTANTIATE_TEST_SUITE_P(Methods, ConvergenceOrder, ::testing::ValuesIn(kOrders),
-                         [](const ::testing::TestParamInfo<OrderCase>& i) { return std::string(i.param.method); });
+// Index-1 DAE: the collocation methods keep their order on x (thesis 4.1).
+const OrderCase kDaeOrders[] = {
+    {"pendulum", "_converged", "gl2", 2, 8},      {"pendulum", "_converged", "gl4", 4, 2},
+    {"pendulum", "_converged", "gl6", 6, 2},      {"pendulum", "_converged", "gl8", 8, 2},
+    {"pendulum", "_converged", "radau1", 1, 16},  {"pendulum", "_converged", "radau3", 3, 4},
+    {"pendulum", "_converged", "radau5", 5, 2},
+};
+
+std::string case_name(const ::testing::TestParamInfo<OrderCase>& i) { return std::string(i.param.method); }
+
+INSTANTIATE_TEST_SUITE_P(Methods, ConvergenceOrder, ::testing::ValuesIn(kOrders), case_name);
+INSTANTIATE_TEST_SUITE_P(PendulumDae, ConvergenceOrder, ::testing::ValuesIn(kDaeOrders), case_name);
 
 }  // namespace
 }  // namespace irkgen_test

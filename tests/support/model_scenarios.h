@@ -11,6 +11,7 @@ namespace irkgen_test {
 
 struct Scenario {
   std::vector<double> x0, u, p;
+  std::vector<double> z0 = {};  // DAEs: the guess of the algebraic states
 };
 
 inline Scenario scenario(const std::string& model) {
@@ -24,6 +25,12 @@ inline Scenario scenario(const std::string& model) {
              0.0},
             {1.5862461986409171e+00, 1.4902492591136915e-02, 2.2292400910763355e-15},
             {}};
+  if (model == "pendulum") return {{1.0, -5.0, 1.0, 0.1, -0.5, 0.1}, {0.0}, {}, {-1.5, -0.3, -0.3, -3.0, 19.0}};
+  if (model == "mass_matrix") return {{0.5, -0.2, 0.3}, {}, {1.5}, {0.1}};
+  if (model == "fully_implicit") return {{0.4, -0.3}, {0.2}, {}};
+  if (model == "kite_dae")
+    return {{43.30127018922193, 0.0, 25.0, 0.0, 10.0, 0.0, 50.0, 0.0, 0.0, 0.8, 0.0}, {0.0, 0.0, 0.8}, {}, {0.4}};
+  if (model == "no_consistent_z") return {{1.0}, {}, {}, {0.7}};
   throw std::invalid_argument("no scenario for model " + model);
 }
 
