@@ -82,8 +82,11 @@ void AlgebraicSystem::emit_solve(CodeWriter& out) const {
     emit_lu_solve(constant_factors(constant_lu_, labels_, ctx_.pr), labels_, ctx_.pr, out);
     return;
   }
+  bool off_diagonal = false;
+  for (int q = 0; q < plan_.m; ++q)
+    for (int c = 0; c < plan_.m; ++c) off_diagonal = off_diagonal || (q != c && plan_.fill[q][c]);
   out.open("");
-  out.line("const " + r + "* const lu = mem->alg_lu;");
+  if (off_diagonal) out.line("const " + r + "* const lu = mem->alg_lu;");
   out.line("const int* const perm = mem->alg_perm;");
   out.line("const " + r + "* const dinv = mem->alg_dinv;");
   emit_lu_solve(runtime_factors(plan_, 0, 0), labels_, ctx_.pr, out);

@@ -288,7 +288,27 @@ class IrkEmitter {
     }
     out.line(r + "* const sens = mem->sens;");
     out.line(r + "* const dk = mem->dk;");
-    if (ctx_.varying() > 0) out.line("const " + r + "* const jac = mem->jac;");
+    // The right-hand sides read the varying entries of dF/d(x, u, p), the
+    // solves' couplings maybe those of dF/d(xdot, z) too.
+    bool reads_jac = false;
+    for (const ModelFunctions::Entry& e : f.jac) reads_jac = reads_jac || (!e.constant && e.col < nw);
+    CodeWriter solves;
+    for (int w = 0; w < nw; ++w) {
+      if (!direction_used(w)) continue;
+      std::vector<bool> active(static_cast<std::size_t>(ny));
+      for (int q = 0; q < ny; ++q) active[static_cast<std::size_t>(q)] = f.sens[q][w];
+      CodeWriter solve;
+      SolveUses uses = emit_solve(active, solve);
+      reads_jac = reads_jac || uses.jac;
+      uses.jac = false;  // declared for the whole function
+      solves.open("");
+      solves.comment("direction w = " + std::to_string(w));
+      solves.line(r + "* const b = dk + " + std::to_string(w * nk) + ";");
+      declare_factors(uses, solves);
+      solves.block(solve.str());
+      solves.close();
+    }
+    if (reads_jac) out.line("const " + r + "* const jac = mem->jac;");
     for (int w = 0; w < nw; ++w) {
       if (!direction_used(w)) continue;
       for (int i = 0; i < s; ++i)
@@ -302,20 +322,7 @@ class IrkEmitter {
         }
     }
     // One solve per direction, specialised to the unknowns that direction reaches.
-    for (int w = 0; w < nw; ++w) {
-      if (!direction_used(w)) continue;
-      std::vector<bool> active(static_cast<std::size_t>(ny));
-      for (int q = 0; q < ny; ++q) active[static_cast<std::size_t>(q)] = f.sens[q][w];
-      CodeWriter solve;
-      SolveUses uses = emit_solve(active, solve);
-      uses.jac = false;  // declared for the whole function above
-      out.open("");
-      out.comment("direction w = " + std::to_string(w));
-      out.line(r + "* const b = dk + " + std::to_string(w * nk) + ";");
-      declare_factors(uses, out);
-      out.block(solve.str());
-      out.close();
-    }
+    out.block(solves.str());
     for (int rr = 0; rr < nx; ++rr)
       for (int w = 0; w < nw; ++w) {
         if (!f.sens[rr][w] || !direction_used(w)) continue;

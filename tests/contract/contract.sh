@@ -37,9 +37,12 @@ cmd_compile() {
   local dir="$WORK/compile-$cc-$precision" model name method sens
   rm -rf "$dir"
   mkdir -p "$dir/obj"
-  for model in crane vanderpol powerkite "$TEST_MODELS"/{constant_linear,time_only,functions}.irk; do
+  for model in crane vanderpol powerkite pendulum kite_dae \
+      "$TEST_MODELS"/{constant_linear,time_only,functions,mass_matrix,fully_implicit}.irk; do
     name=$(basename "$model" .irk)
     for method in $METHODS; do
+      # Explicit methods refuse DAEs (cmd_cli checks the message).
+      [[ $method == erk* && $name =~ ^(pendulum|kite_dae|mass_matrix|fully_implicit)$ ]] && continue
       for sens in ift-r none; do
         # --sens none for the small edge-case models only: the shipped ones take long enough.
         [[ $sens == none && $model != "$TEST_MODELS"/* ]] && continue
@@ -57,7 +60,7 @@ cmd_compile() {
   if [[ $cc != g++ && $cc != clang++ ]]; then
     $cc "$dir/driver.o" "$dir"/obj/*.o -lm -o "$dir/all" || fail "integrators do not link into one program"
   fi
-  echo "ok: $cc $precision, 6 models x $(echo $METHODS | wc -w) methods"
+  echo "ok: $cc $precision, 10 models (4 DAEs) x $(echo $METHODS | wc -w) methods"
 }
 
 cmd_symbols() {
@@ -157,6 +160,10 @@ cmd_cli() {
   printf 'state x\nconst k = 20\nder(x) = k*x\n' > "$dir/singular.irk"
   "$IRKGEN" "$dir/singular.irk" -o "$dir" --method gl2 2> "$dir/err"; [[ $? == 1 ]] || fail "singular block exit code"
   grep -q "block of {x} is singular at this step size" "$dir/err" || fail "singular block message: $(cat "$dir/err")"
+  "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --method erk4 2> "$dir/err"; [[ $? == 1 ]] || fail "erk on a DAE exit code"
+  grep -q "pendulum.irk:10:11: error: the explicit method erk4 integrates explicit ODEs only" "$dir/err" ||
+    fail "erk on a DAE message: $(cat "$dir/err")"
+  "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --alg-init 0 2> "$dir/err"; [[ $? == 1 ]] || fail "--alg-init 0 exit code"
   set -e
   echo "ok: CLI exit codes and messages"
 }
@@ -180,6 +187,15 @@ cmd_driver() {
   out=$(echo "0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0 0" | "$dir/driver" --bench 200)
   grep -qE '^us_per_call [0-9.e+-]+$' <<< "$out" || fail "bench output: $out"
   grep -qE '^us_per_step [0-9.e+-]+$' <<< "$out" || fail "bench output: $out"
+  # A DAE: z0 after x0 on input, z and dz lines after x and dx.
+  generate pendulum "$dir" pendulum_ --emit-driver --steps 5 --horizon 1
+  gcc -std=c89 -O2 "$dir/pendulum_integrator.c" "$dir/pendulum_driver.c" -lm -o "$dir/dae_driver"
+  out=$(echo "0  1 -5 1 0.1 -0.5 0.1  -1.5 -0.3 -0.3 -3 19  0" | "$dir/dae_driver")
+  [[ $(sed -n 1p <<< "$out") == "status 0" ]] || fail "DAE status line: $out"
+  [[ $(sed -n 2p <<< "$out" | awk '$1 == "x" {print NF - 1}') == 6 ]] || fail "DAE x line"
+  [[ $(sed -n 3p <<< "$out" | awk '$1 == "dx" {print NF - 1}') == 42 ]] || fail "DAE dx line"
+  [[ $(sed -n 4p <<< "$out" | awk '$1 == "z" {print NF - 1}') == 5 ]] || fail "DAE z line"
+  [[ $(sed -n 5p <<< "$out" | awk '$1 == "dz" {print NF - 1}') == 35 ]] || fail "DAE dz line"
   echo "ok: driver output"
 }
 
