@@ -31,3 +31,21 @@ foreach(model crane vanderpol)
                                                         REFERENCE_HEADER="ref_${model}_integrator.h")
   target_link_libraries(reference_${model} PRIVATE reference_model_${model} irkgen_reference)
 endforeach()
+
+# DAEs (thesis Tables 6.6-6.7 at 1e-3 and 1e-6): pendulum and kite DAE with
+# gl2/gl4/gl6 at the step counts that reach each accuracy with the default
+# iterations (found by bench_dae's own error column against IDAS).
+set(bench_dae_integrators "")
+foreach(spec pendulum:gl2:20 pendulum:gl4:3 pendulum:gl6:2 pendulum:gl2:640 pendulum:gl4:14 pendulum:gl6:8
+             kite_dae:gl2:55 kite_dae:gl4:17 kite_dae:gl6:8 kite_dae:gl2:1700 kite_dae:gl4:75 kite_dae:gl6:27)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 model)
+  list(GET spec 1 method)
+  list(GET spec 2 n)
+  set(name bench_${model}_${method}_n${n})
+  irkgen_generate(${name} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.irk METHOD ${method} STEPS ${n} HORIZON 1)
+  target_compile_options(${name} PRIVATE ${bench_cflags})
+  list(APPEND bench_dae_integrators ${name})
+endforeach()
+add_executable(bench_dae bench_dae.cpp)
+target_link_libraries(bench_dae PRIVATE ${bench_dae_integrators} irkgen_reference)

@@ -1,0 +1,129 @@
+// DAE benchmark (thesis Tables 6.6-6.7 at 1e-3 and 1e-6): the generated gl2,
+// gl4 and gl6 integrators with IFT-R sensitivities of (x, z) for the pendulum
+// and the kite DAE over 1 s, timed natively, next to IDAS with forward
+// sensitivities at the loosest tolerance that reaches the same accuracy.
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bench_pendulum_gl2_n20_integrator.h"
+#include "bench_pendulum_gl4_n3_integrator.h"
+#include "bench_pendulum_gl6_n2_integrator.h"
+#include "bench_pendulum_gl2_n640_integrator.h"
+#include "bench_pendulum_gl4_n14_integrator.h"
+#include "bench_pendulum_gl6_n8_integrator.h"
+#include "bench_kite_dae_gl2_n55_integrator.h"
+#include "bench_kite_dae_gl4_n17_integrator.h"
+#include "bench_kite_dae_gl6_n8_integrator.h"
+#include "bench_kite_dae_gl2_n1700_integrator.h"
+#include "bench_kite_dae_gl4_n75_integrator.h"
+#include "bench_kite_dae_gl6_n27_integrator.h"
+#include "dae_reference.h"
+#include "model_scenarios.h"
+#include "timing.h"
+
+namespace {
+
+using Vector = std::vector<double>;
+using irkgen_test::Scenario;
+
+struct Integrator {
+  const char* model;
+  const char* method;
+  int steps;
+  double accuracy;
+  int nx, nz, nw;
+  std::function<int(const Scenario& s, double* x, double* dx, double* z, double* dz)> call;
+  irkgen_test::DaeProblem problem;
+};
+
+// The problem's residual functions are those of the integrator itself.
+#define IRKGEN_DAE_ENTRY(prefix, MACRO, model, method, steps, accuracy)                                                     \
+  Integrator {                                                                                                       \
+    model, method, steps, accuracy, MACRO##NX, MACRO##NZ, MACRO##NW,                                              \
+        [](const Scenario& s, double* x, double* dx, double* z, double* dz) {                                        \
+          static prefix##memory mem;                                                                                 \
+          return prefix##integrate(&mem, 0.0, s.x0.data(), s.z0.data(), s.u.data(), nullptr, x, dx, z, dz);          \
+        },                                                                                                           \
+        irkgen_test::DaeProblem {                                                                                    \
+      MACRO##NX, MACRO##NZ, MACRO##NU, MACRO##NP, prefix##residual, prefix##residual_jacobian                    \
+    }                                                                                                                \
+  }
+
+struct IdasPoint {
+  double tolerance = 0, error = 0, us = 0;
+  long steps = 0;
+};
+
+// Loosest rtol = atol = 10^(-k/4) whose state error reaches the accuracy.
+IdasPoint idas_at(const irkgen_test::DaeProblem& problem, const Scenario& s, double accuracy, const Vector& ref) {
+  for (int k = 4; k <= 52; ++k) {
+    irkgen_test::ReferenceOptions o;
+    o.rtol = o.atol = std::pow(10.0, -k / 4.0);
+    o.sensitivity_error_control = false;  // the accuracy is defined on the states
+    irkgen_test::IdasSolver solver(problem, o);
+    const irkgen_test::DaeReferenceResult r = solver.solve(0.0, 1.0, s.x0, s.z0, s.u, s.p);
+    const double error = irkgen_test::max_relative_error(r.x, ref);
+    if (error > accuracy) continue;
+    IdasPoint p;
+    p.tolerance = o.rtol;
+    p.error = error;
+    p.steps = r.steps;
+    p.us = irkgen_bench::median_us([&] { solver.solve(0.0, 1.0, s.x0, s.z0, s.u, s.p); }, 7, 50000);
+    return p;
+  }
+  return {};
+}
+
+}  // namespace
+
+int main() {
+  const std::vector<Integrator> integrators{
+      IRKGEN_DAE_ENTRY(bench_pendulum_gl2_n20_, BENCH_PENDULUM_GL2_N20_, "pendulum", "gl2", 20, 1e-3),
+      IRKGEN_DAE_ENTRY(bench_pendulum_gl4_n3_, BENCH_PENDULUM_GL4_N3_, "pendulum", "gl4", 3, 1e-3),
+      IRKGEN_DAE_ENTRY(bench_pendulum_gl6_n2_, BENCH_PENDULUM_GL6_N2_, "pendulum", "gl6", 2, 1e-3),
+      IRKGEN_DAE_ENTRY(bench_pendulum_gl2_n640_, BENCH_PENDULUM_GL2_N640_, "pendulum", "gl2", 640, 1e-6),
+      IRKGEN_DAE_ENTRY(bench_pendulum_gl4_n14_, BENCH_PENDULUM_GL4_N14_, "pendulum", "gl4", 14, 1e-6),
+      IRKGEN_DAE_ENTRY(bench_pendulum_gl6_n8_, BENCH_PENDULUM_GL6_N8_, "pendulum", "gl6", 8, 1e-6),
+      IRKGEN_DAE_ENTRY(bench_kite_dae_gl2_n55_, BENCH_KITE_DAE_GL2_N55_, "kite_dae", "gl2", 55, 1e-3),
+      IRKGEN_DAE_ENTRY(bench_kite_dae_gl4_n17_, BENCH_KITE_DAE_GL4_N17_, "kite_dae", "gl4", 17, 1e-3),
+      IRKGEN_DAE_ENTRY(bench_kite_dae_gl6_n8_, BENCH_KITE_DAE_GL6_N8_, "kite_dae", "gl6", 8, 1e-3),
+      IRKGEN_DAE_ENTRY(bench_kite_dae_gl2_n1700_, BENCH_KITE_DAE_GL2_N1700_, "kite_dae", "gl2", 1700, 1e-6),
+      IRKGEN_DAE_ENTRY(bench_kite_dae_gl4_n75_, BENCH_KITE_DAE_GL4_N75_, "kite_dae", "gl4", 75, 1e-6),
+      IRKGEN_DAE_ENTRY(bench_kite_dae_gl6_n27_, BENCH_KITE_DAE_GL6_N27_, "kite_dae", "gl6", 27, 1e-6),
+  };
+  std::printf("DAEs over 1 s with sensitivities d(x, z)(T)/d(x0, u) (thesis Tables 6.6-6.7); generated code at -O2\n");
+  std::printf("%-9s %-8s %-6s %6s %10s %12s %12s\n", "model", "accuracy", "method", "steps", "error", "us/call", "us/step");
+  for (const char* model : {"pendulum", "kite_dae"}) {
+    const Scenario s = irkgen_test::scenario(model);
+    const Integrator* any = nullptr;
+    for (const Integrator& g : integrators)
+      if (std::string(g.model) == model) any = &g;
+    irkgen_test::ReferenceOptions tight;
+    tight.rtol = tight.atol = 1e-12;
+    tight.sensitivities = false;
+    const Vector ref = irkgen_test::idas_solve(any->problem, 0.0, 1.0, s.x0, s.z0, s.u, s.p, tight).x;
+    for (double accuracy : {1e-3, 1e-6}) {
+      double best = 1e300;
+      for (const Integrator& g : integrators) {
+        if (g.accuracy != accuracy || std::string(g.model) != model) continue;
+        Vector x(static_cast<std::size_t>(g.nx)), dx(static_cast<std::size_t>(g.nx * g.nw));
+        Vector z(static_cast<std::size_t>(g.nz)), dz(static_cast<std::size_t>(g.nz * g.nw));
+        if (g.call(s, x.data(), dx.data(), z.data(), dz.data()) != 0) return 1;
+        const double error = irkgen_test::max_relative_error(x, ref);
+        const double us = irkgen_bench::median_us([&] { g.call(s, x.data(), dx.data(), z.data(), dz.data()); });
+        best = std::fmin(best, us);
+        std::printf("%-9s %-8.0e %-6s %6d %10.2e %12.3f %12.4f\n", model, accuracy, g.method, g.steps, error, us,
+                    us / g.steps);
+      }
+      const IdasPoint c = idas_at(any->problem, s, accuracy, ref);
+      std::printf("%-9s %-8.0e %-6s %6ld %10.2e %12.3f %12s   (rtol = atol = %.1e, simultaneous sensitivities)\n",
+                  model, accuracy, "IDAS", c.steps, c.error, c.us, "-", c.tolerance);
+      std::printf("%-9s %-8.0e speed-up of the fastest irkgen integrator over IDAS: %.0fx\n\n", model, accuracy,
+                  c.us / best);
+    }
+  }
+  return 0;
+}
