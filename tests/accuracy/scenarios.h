@@ -29,7 +29,9 @@ inline RunResult run(const GeneratedIntegrator& g, const Scenario& s, double t0 
   r.dz.assign(static_cast<std::size_t>(g.nz * g.nw()), 0.0);
   r.status = g.integrate_dae(t0, s.x0.data(), s.z0.data(), s.u.data(), s.p.data(), r.x.data(), r.dx.data(),
                              r.z.data(), r.dz.data());
-  if (!status_may_fail) EXPECT_EQ(r.status, 0) << g.name;
+  if (!status_may_fail) {
+    EXPECT_EQ(r.status, 0) << g.name;
+  }
   return r;
 }
 

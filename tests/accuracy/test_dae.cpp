@@ -2,6 +2,7 @@
 // algebraic states after every call, sensitivities of x and z against
 // central differences and IDAS, single precision and the status codes.
 #include <cmath>
+#include <cstdio>
 
 #include "scenarios.h"
 
@@ -47,7 +48,9 @@ TEST_P(Idas, StatesAgree) {
   const GeneratedIntegrator& g = integrator(GetParam().name);
   const DaeReferenceResult ref = dae_reference(g);
   const RunResult r = run(g);
-  RecordProperty("x_error", std::to_string(max_error(r.x, ref.x)));
+  char error[32];
+  std::snprintf(error, sizeof error, "%.2e", max_error(r.x, ref.x));
+  RecordProperty("x_error", error);
   EXPECT_LE(max_error(r.x, ref.x), GetParam().tol) << g.name;
   EXPECT_LE(max_error(r.z, ref.z), GetParam().tol) << g.name;
 }
