@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,7 @@
 #include "bench_crane_gl6_n7_integrator.h"
 #include "reference.h"
 #include "model_scenarios.h"
-#include "timing.h"
+#include "tolerance_sweep.h"
 
 namespace {
 
@@ -54,30 +55,11 @@ irkgen_test::OdeProblem crane_problem() {
   return p;
 }
 
-struct CvodesPoint {
-  double tolerance = 0, error = 0, us = 0;
-  long steps = 0;
-};
-
-// Loosest rtol = atol = 10^(-k/4) whose state error reaches the accuracy.
-CvodesPoint cvodes_at(double accuracy, const Vector& ref) {
-  irkgen_test::OdeProblem problem = crane_problem();
-  for (int k = 4; k <= 52; ++k) {
-    irkgen_test::ReferenceOptions o;
-    o.rtol = o.atol = std::pow(10.0, -k / 4.0);
-    o.sensitivity_error_control = false;  // the accuracy is defined on the states
-    irkgen_test::CvodesSolver solver(problem, o);
-    const irkgen_test::ReferenceResult r = solver.solve(0.0, kHorizon, kX0, kU, {});
-    const double error = irkgen_test::max_relative_error(r.x, ref);
-    if (error > accuracy) continue;
-    CvodesPoint p;
-    p.tolerance = o.rtol;
-    p.error = error;
-    p.steps = r.steps;
-    p.us = irkgen_bench::median_us([&] { solver.solve(0.0, kHorizon, kX0, kU, {}); }, 7, 50000);
-    return p;
-  }
-  return {};
+irkgen_bench::SweepPoint cvodes_at(double accuracy, const Vector& ref) {
+  return irkgen_bench::loosest_tolerance(accuracy, ref, [](const irkgen_test::ReferenceOptions& o) {
+    auto solver = std::make_shared<irkgen_test::CvodesSolver>(crane_problem(), o);
+    return [solver] { return solver->solve(0.0, kHorizon, kX0, kU, {}); };
+  });
 }
 
 }  // namespace
@@ -106,7 +88,7 @@ int main() {
       best = std::fmin(best, us);
       std::printf("%-8.0e %-6s %6d %10.2e %12.3f %12.4f\n", accuracy, g.method, g.steps, error, us, us / g.steps);
     }
-    const CvodesPoint c = cvodes_at(accuracy, ref);
+    const irkgen_bench::SweepPoint c = cvodes_at(accuracy, ref);
     std::printf("%-8.0e %-6s %6ld %10.2e %12.3f %12s   (rtol = atol = %.1e, simultaneous sensitivities)\n", accuracy,
                 "CVODES", c.steps, c.error, c.us, "-", c.tolerance);
     std::printf("%-8.0e speed-up of the fastest irkgen integrator over CVODES: %.0fx\n\n", accuracy, c.us / best);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,7 +23,7 @@
 #include "bench_kite_dae_gl6_n27_integrator.h"
 #include "dae_reference.h"
 #include "model_scenarios.h"
-#include "timing.h"
+#include "tolerance_sweep.h"
 
 namespace {
 
@@ -52,29 +53,12 @@ struct Integrator {
     }                                                                                                                \
   }
 
-struct IdasPoint {
-  double tolerance = 0, error = 0, us = 0;
-  long steps = 0;
-};
-
-// Loosest rtol = atol = 10^(-k/4) whose state error reaches the accuracy.
-IdasPoint idas_at(const irkgen_test::DaeProblem& problem, const Scenario& s, double accuracy, const Vector& ref) {
-  for (int k = 4; k <= 52; ++k) {
-    irkgen_test::ReferenceOptions o;
-    o.rtol = o.atol = std::pow(10.0, -k / 4.0);
-    o.sensitivity_error_control = false;  // the accuracy is defined on the states
-    irkgen_test::IdasSolver solver(problem, o);
-    const irkgen_test::DaeReferenceResult r = solver.solve(0.0, 1.0, s.x0, s.z0, s.u, s.p);
-    const double error = irkgen_test::max_relative_error(r.x, ref);
-    if (error > accuracy) continue;
-    IdasPoint p;
-    p.tolerance = o.rtol;
-    p.error = error;
-    p.steps = r.steps;
-    p.us = irkgen_bench::median_us([&] { solver.solve(0.0, 1.0, s.x0, s.z0, s.u, s.p); }, 7, 50000);
-    return p;
-  }
-  return {};
+irkgen_bench::SweepPoint idas_at(const irkgen_test::DaeProblem& problem, const Scenario& s, double accuracy,
+                                 const Vector& ref) {
+  return irkgen_bench::loosest_tolerance(accuracy, ref, [&](const irkgen_test::ReferenceOptions& o) {
+    auto solver = std::make_shared<irkgen_test::IdasSolver>(problem, o);
+    return [solver, &s] { return solver->solve(0.0, 1.0, s.x0, s.z0, s.u, s.p); };
+  });
 }
 
 }  // namespace
@@ -118,7 +102,7 @@ int main() {
         std::printf("%-9s %-8.0e %-6s %6d %10.2e %12.3f %12.4f\n", model, accuracy, g.method, g.steps, error, us,
                     us / g.steps);
       }
-      const IdasPoint c = idas_at(any->problem, s, accuracy, ref);
+      const irkgen_bench::SweepPoint c = idas_at(any->problem, s, accuracy, ref);
       std::printf("%-9s %-8.0e %-6s %6ld %10.2e %12.3f %12s   (rtol = atol = %.1e, simultaneous sensitivities)\n",
                   model, accuracy, "IDAS", c.steps, c.error, c.us, "-", c.tolerance);
       std::printf("%-9s %-8.0e speed-up of the fastest irkgen integrator over IDAS: %.0fx\n\n", model, accuracy,

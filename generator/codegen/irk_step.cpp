@@ -36,7 +36,8 @@ class IrkEmitter {
     }
     if (ctx_.varying() > 0)
       code.memory.push_back({"real", "jac", ctx_.stages() * ctx_.varying(),
-                             "varying entries of df/d(x, u, p) at each stage: jac[i*" +
+                             std::string("varying entries of df/d") +
+                                 (ctx_.fns.ode_form ? "(x, u, p)" : "(x, u, p, xdot, z)") + " at each stage: jac[i*" +
                                  std::to_string(ctx_.varying()) + " + slot]"});
     if (ctx_.sensitivities()) {
       code.memory.push_back({"real", "sens", ctx_.nx() * ctx_.nw(), "dx_n/dw, row-major: sens[r*NW + w]"});

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "model/model.h"
@@ -93,27 +94,13 @@ class Checker {
   // algebraic state; which equation determines which unknown is left to the
   // structural analysis.
   void check_equation_counts() const {
-    std::vector<bool> in_der(model_.states.size(), false);
-    for (const ast::Statement& s : file_.statements)
-      if (s.kind == ast::Statement::Kind::Equation) {
-        mark_der(*s.equation.lhs, in_der);
-        mark_der(*s.equation.rhs, in_der);
-      }
     for (std::size_t i = 0; i < model_.states.size(); ++i)
-      if (!in_der[i]) fail(model_.states[i].loc, "no equation determines der(" + model_.states[i].name + ")");
+      if (!in_der_.count(static_cast<int>(i)))
+        fail(model_.states[i].loc, "no equation determines der(" + model_.states[i].name + ")");
     std::vector<const Equation*> differential, algebraic;
     for (const Equation& e : model_.equations) (e.differential ? differential : algebraic).push_back(&e);
     count_check(differential, model_.states, "differential equations", "states", "der()");
     count_check(algebraic, model_.algebraics, "algebraic equations", "algebraic states", "no der()");
-  }
-
-  void mark_der(const ast::Expr& e, std::vector<bool>& in_der) const {
-    if (e.kind == ast::Expr::Kind::Call && e.name == "der" && e.args.size() == 1 &&
-        e.args[0]->kind == ast::Expr::Kind::Name) {
-      auto it = scope_.find(e.args[0]->name);
-      if (it != scope_.end() && it->second.kind == Kind::State) in_der[static_cast<std::size_t>(it->second.index)] = true;
-    }
-    for (const auto& a : e.args) mark_der(*a, in_der);
   }
 
   void count_check(const std::vector<const Equation*>& eqs, const std::vector<Symbol>& unknowns,
@@ -240,6 +227,7 @@ class Checker {
       fail(arg.loc, "der() of the algebraic state '" + arg.name +
                         "': algebraic states have no derivative (declare it as a state if it needs one)");
     if (b.kind != Kind::State) fail(arg.loc, "der() of '" + arg.name + "', which is not a state");
+    in_der_.insert(b.index);
     return b.index;
   }
 
@@ -317,6 +305,7 @@ class Checker {
   std::map<std::string, Binding> scope_;
   std::multimap<std::string, SourceLoc> later_;
   std::map<int, SourceLoc> explicit_loc_;
+  std::set<int> in_der_;  // states whose der() some equation contains
   const ast::Name* defining_ = nullptr;
   bool allow_der_ = false;
   bool model_name_seen_ = false;
