@@ -1,14 +1,15 @@
 # irkgen_generate(<name> MODEL <file.irk> [METHOD m] [STEPS n] [HORIZON T]
 #                 [PRECISION double|single] [PREFIX p] [SENS ift-r|none]
 #                 [NEWTON L] [NEWTON_INIT L0] [ALG_NEWTON L] [ALG_INIT L0]
-#                 [INIT extrapolate|warm] [DRIVER])
+#                 [INIT extrapolate|warm] [OUTPUT NAME:GRID ...] [DRIVER])
 #
 # Runs the generator at build time into ${CMAKE_CURRENT_BINARY_DIR}/<name>/ and
 # creates a static library <name> with the integrator (plus <name>_driver, an
 # executable, with DRIVER). Regenerates when the model, the options or the
 # generator change.
 function(irkgen_generate name)
-  cmake_parse_arguments(G "DRIVER" "MODEL;METHOD;STEPS;HORIZON;PRECISION;PREFIX;SENS;NEWTON;NEWTON_INIT;ALG_NEWTON;ALG_INIT;INIT" "" ${ARGN})
+  cmake_parse_arguments(G "DRIVER" "MODEL;METHOD;STEPS;HORIZON;PRECISION;PREFIX;SENS;NEWTON;NEWTON_INIT;ALG_NEWTON;ALG_INIT;INIT"
+                        "OUTPUT" ${ARGN})
   if(NOT G_MODEL)
     message(FATAL_ERROR "irkgen_generate(${name}): MODEL is required")
   endif()
@@ -24,6 +25,9 @@ function(irkgen_generate name)
       string(REPLACE "_" "-" flag "${flag}")
       list(APPEND args "--${flag}" "${G_${opt}}")
     endif()
+  endforeach()
+  foreach(spec ${G_OUTPUT})
+    list(APPEND args --output "${spec}")
   endforeach()
   set(outputs "${out}/${G_PREFIX}integrator.h" "${out}/${G_PREFIX}integrator.c")
   if(G_DRIVER)

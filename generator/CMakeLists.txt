@@ -18,6 +18,7 @@ add_library(irkgen_core STATIC
   codegen/erk_step.cpp
   codegen/irk_step.cpp
   codegen/algebraic.cpp
+  codegen/continuous_output.cpp
   codegen/driver.cpp
   codegen/integrator.cpp
 )

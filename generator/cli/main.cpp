@@ -32,6 +32,10 @@ const char* const kUsage =
     "  --sens ift-r|none          sensitivities d x(T) / d (x0, u, p) (default ift-r)\n"
     "  --precision double|single  real type of the generated code (default double)\n"
     "  --prefix NAME     prefix of every file and symbol (default: model name + '_')\n"
+    "  --output NAME:N   evaluate the model's output group NAME at N equidistant points\n"
+    "                    t0 + j*T/N, j = 1..N, from the collocation polynomial (thesis ch. 5)\n"
+    "  --output NAME:t1,t2,...   ... at increasing times t0 + t_j, 0 < t_j <= T (a single\n"
+    "                    time needs a '.' or exponent: NAME:1 is one point); repeatable\n"
     "  --emit-driver     also write <prefix>driver.c, a command-line test driver\n"
     "  --help, --version\n";
 
@@ -53,13 +57,6 @@ long double parse_real(const std::string& flag, const std::string& text) {
   const long double v = std::strtold(text.c_str(), &end);
   if (text.empty() || *end != '\0' || errno == ERANGE) throw UsageError{flag + " expects a number, got '" + text + "'"};
   return v;
-}
-
-bool is_identifier_prefix(const std::string& s) {
-  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
-  for (char c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
-  return true;
 }
 
 struct Invocation {
@@ -105,8 +102,14 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
       else throw UsageError{"--precision expects double or single, got '" + v + "'"};
     } else if (a == "--prefix") {
       inv.options.prefix = value();
-      if (!is_identifier_prefix(inv.options.prefix))
+      if (!irkgen::codegen::is_identifier(inv.options.prefix))
         throw UsageError{"--prefix must start a C identifier (letters, digits, '_'), got '" + inv.options.prefix + "'"};
+    } else if (a == "--output") {
+      try {
+        inv.options.outputs.push_back(irkgen::codegen::parse_output_request(value()));
+      } catch (const std::invalid_argument& e) {
+        throw UsageError{e.what()};
+      }
     } else if (a == "--emit-driver") inv.options.emit_driver = true;
     else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option '" + a + "' (see --help)"};
     else if (inv.model.empty()) inv.model = a;

@@ -121,8 +121,8 @@ void AlgebraicSystem::emit_sensitivities(CodeWriter& out) const {
   const int nx = ctx_.nx(), nz = ctx_.nz(), nw = ctx_.nw();
   const ModelFunctions& f = ctx_.fns;
   const std::string r = ctx_.pr.real();
-  out.comment("dz_{n+1}/dw = -N^-1 (dg/dx dx_{n+1}/dw + dg/dw) (thesis eq. 4.17), N and dg at the corrected end "
-              "point.");
+  out.comment("dz/dw = -N^-1 (dg/dx dx/dw + dg/dw) (thesis eq. 4.17) with N and dg where alg_matrix evaluated "
+              "them: the corrected end point, or the consistent z0.");
   out.line("static void " + ctx_.name("alg_sensitivities") + "(" + ctx_.name("memory") + "* mem)");
   out.open("");
   if (varying_ > 0) out.line("const " + r + "* const jac = mem->alg_jac;");
@@ -174,12 +174,17 @@ void AlgebraicSystem::emit_functions(CodeWriter& out) const {
            ctx_.macro("STATUS_INCONSISTENT") + ";");
   out.close();
   out.line("");
-  if (ctx_.sensitivities() && corrects_end_point()) emit_sensitivities(out);
+  if (ctx_.sensitivities() && (corrects_end_point() || ctx_.z0_sensitivities)) emit_sensitivities(out);
 }
 
 void AlgebraicSystem::emit_consistency(CodeWriter& out) const {
   out.line("status = " + ctx_.name("consistent_z") + "(mem, t0, u, p);");
   out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+  if (!ctx_.z0_sensitivities) return;
+  out.comment("dz_0/dw of the consistent z0 (thesis eq. 4.17 at t0): the first step's continuous output of z "
+              "interpolates from it.");
+  matrix_call(out, "t0");
+  out.line(ctx_.name("alg_sensitivities") + "(mem);");
 }
 
 void AlgebraicSystem::emit_end_point(CodeWriter& out) const {

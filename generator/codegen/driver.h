@@ -2,13 +2,16 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "codegen/continuous_output.h"
 #include "codegen/emit_context.h"
 
 namespace irkgen::codegen {
 
-// Reads t0, x0, u, p from stdin and prints the result of one call (or, with
-// --bench N, the median time per call).
-std::string emit_driver(const EmitContext& ctx, const std::string& header_name);
+// Reads t0, x0, u, p from stdin and prints the result of one call, output
+// groups included (or, with --bench N, the median time per call).
+std::string emit_driver(const EmitContext& ctx, const std::vector<OutputGroupPlan>& outputs,
+                        const std::string& header_name);
 
 }  // namespace irkgen::codegen

@@ -19,6 +19,8 @@ struct EmitContext {
   const Options& options;
   const CPrinter& pr;
   long double h;  // step size, known at generation time
+  // The continuous output reads z: dz_0/dw of the consistent z0 is needed.
+  bool z0_sensitivities = false;
 
   int nx() const { return fns.nx; }
   int nz() const { return fns.nz; }

@@ -79,8 +79,8 @@ StepCode emit_erk(const EmitContext& ctx) {
   out.close();
   out.line("");
 
-  code.loop_body.line("status = " + ctx.name("erk_step") + "(mem, t, u, p);");
-  code.loop_body.line("if (status != " + ctx.macro("STATUS_OK") + ") return status;");
+  code.advance.line("status = " + ctx.name("erk_step") + "(mem, t, u, p);");
+  code.advance.line("if (status != " + ctx.macro("STATUS_OK") + ") return status;");
   return code;
 }
 

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "codegen/continuous_output.h"
 #include "codegen/driver.h"
 #include "codegen/steps.h"
 #include "codegen/straight_line.h"
@@ -22,19 +23,20 @@ std::string symbol_list(const std::vector<model::Symbol>& symbols) {
 // where the generator ran.
 std::string model_file(const model::Model& m) { return m.path.substr(m.path.find_last_of("/\\") + 1); }
 
-std::string integrate_signature(const EmitContext& ctx) {
+std::string integrate_signature(const EmitContext& ctx, const ContinuousOutput& outputs) {
   const std::string r = ctx.pr.real();
   const bool dae = ctx.nz() > 0;
   return "int " + ctx.name("integrate") + "(" + ctx.name("memory") + "* mem, " + r + " t0, const " + r + "* x0, " +
          (dae ? "const " + r + "* z0, " : "") + "const " + r + "* u, const " + r + "* p, " + r + "* x_end, " + r +
-         "* dx_end" + (dae ? ", " + r + "* z_end, " + r + "* dz_end" : "") + ")";
+         "* dx_end" + (dae ? ", " + r + "* z_end, " + r + "* dz_end" : "") + outputs.parameters() + ")";
 }
 
 std::string member_type(const EmitContext& ctx, const MemoryMember& m) {
   return m.type == "real" ? ctx.pr.real() : m.type;
 }
 
-void emit_header(const EmitContext& ctx, const StepCode& step, const std::string& guard, CodeWriter& out) {
+void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousOutput& outputs,
+                 const std::string& guard, CodeWriter& out) {
   const model::Model& m = ctx.model;
   const std::string r = ctx.pr.real();
   const std::string mem = ctx.name("memory");
@@ -67,6 +69,7 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const std::string
   out.line("#define " + ctx.macro("SENSITIVITIES") + " " + (ctx.sensitivities() ? "1" : "0") + "  /* --sens " +
            to_string(ctx.options.sens) + " */");
   out.line("");
+  outputs.emit_header(out);
   out.comment("Status codes returned by " + ctx.name("integrate") + ". On any nonzero status the outputs "
               "are left unchanged.");
   out.line("#define " + ctx.macro("STATUS_OK") + " 0");
@@ -108,11 +111,13 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const std::string
   if (ctx.nz() > 0)
     doc += std::string("; z_end[NZ] = z(t0 + HORIZON), consistent with x_end") +
            (ctx.sensitivities() ? ", and dz_end[NZ*NW] laid out like dx_end" : ", dz_end as dx_end");
-  doc += ". x0 may alias x_end" + std::string(ctx.nz() > 0 ? " and z0 z_end" : "") + ". Returns a STATUS_ code.";
+  doc += ". x0 may alias x_end" + std::string(ctx.nz() > 0 ? " and z0 z_end" : "") + "." + outputs.documentation() +
+         " Returns a STATUS_ code.";
   out.comment(doc);
-  out.line(integrate_signature(ctx) + ";");
+  out.line(integrate_signature(ctx, outputs) + ";");
   out.line("");
   declare_public_model_functions(ctx.fns, ctx.pr, out);
+  outputs.declare_functions(out);
   out.line("#ifdef __cplusplus");
   out.line("}");
   out.line("#endif");
@@ -120,18 +125,24 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const std::string
   out.line("#endif");
 }
 
-void emit_integrate(const EmitContext& ctx, const StepCode& step, CodeWriter& out) {
+void emit_integrate(const EmitContext& ctx, const StepCode& step, const ContinuousOutput& outputs,
+                    const std::vector<OutputGroupPlan>& plans, CodeWriter& out) {
   const int nx = ctx.nx(), nz = ctx.nz(), nw = ctx.nw();
   out.line("void " + ctx.name("init") + "(" + ctx.name("memory") + "* mem)");
   out.open("");
   for (int i = 0; i < ctx.nk(); ++i) out.line("mem->k[" + std::to_string(i) + "] = " + ctx.lit(0) + ";");
   out.close();
   out.line("");
-  out.line(integrate_signature(ctx));
+  out.line(integrate_signature(ctx, outputs));
   out.open("");
   out.line("int status;");
   out.line("int step;");
-  if (!ctx.sensitivities()) out.line(nz > 0 ? "(void)dx_end; (void)dz_end;" : "(void)dx_end;");
+  outputs.emit_declarations(out);
+  if (!ctx.sensitivities()) {
+    std::string unused = nz > 0 ? "(void)dx_end; (void)dz_end;" : "(void)dx_end;";
+    for (const OutputGroupPlan& g : plans) unused += " (void)dy_" + g.group->name + ";";
+    out.line(unused);
+  }
   for (int i = 0; i < nx; ++i) out.line(element("mem->x", i) + " = " + element("x0", i) + ";");
   for (int i = 0; i < nz; ++i) out.line(element("mem->z", i) + " = " + element("z0", i) + ";");
   if (ctx.sensitivities()) {
@@ -144,7 +155,11 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, CodeWriter& ou
   out.open("for (step = 0; step < " + ctx.macro("STEPS") + "; ++step)");
   const std::string r = ctx.pr.real();
   out.line("const " + r + " t = t0 + (" + r + ")step * " + ctx.macro("STEP_SIZE") + ";");
-  out.block(step.loop_body.str());
+  out.block(step.solve.str());
+  outputs.emit_inside_step(out);
+  out.block(step.advance.str());
+  outputs.emit_step_end(out);
+  out.block(step.next.str());
   out.close();
   if (ctx.sensitivities()) emit_finite_check(ctx, "mem->sens", nx * nw, out);
   if (ctx.sensitivities() && nz > 0) emit_finite_check(ctx, "mem->sens_z", nz * nw, out);
@@ -158,13 +173,18 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, CodeWriter& ou
   out.close();
 }
 
-void emit_source(const EmitContext& ctx, const StepCode& step, const std::string& header_name, CodeWriter& out) {
+void emit_source(const EmitContext& ctx, const StepCode& step, const ContinuousOutput& outputs,
+                 const std::vector<OutputGroupPlan>& plans, const std::string& header_name, CodeWriter& out) {
   const model::Model& m = ctx.model;
   out.comment(ctx.name("integrator.c") + ": generated by irkgen " + generator_version() + " from " + model_file(m) +
               "; do not edit. Options: " + ctx.options.describe());
   out.line("#include \"" + header_name + "\"");
   std::vector<graph::NodeId> roots = ctx.fns.values;
   for (const auto& e : ctx.fns.jac) roots.push_back(e.node);
+  for (const OutputGroupPlan& g : plans) {
+    roots.insert(roots.end(), g.group->values.begin(), g.group->values.end());
+    for (const auto& e : g.jac) roots.push_back(e.node);
+  }
   const std::vector<graph::Op> ops = ops_used(m.graph, roots);
   bool libm = false;
   for (graph::Op op : ops) libm = libm || CPrinter::needs_libm(op);
@@ -176,7 +196,8 @@ void emit_source(const EmitContext& ctx, const StepCode& step, const std::string
   emit_model_functions(m, ctx.fns, ctx.tableau.is_explicit() && ctx.sensitivities(),
                        ctx.nz() > 0 && !ctx.tableau.is_explicit(), ctx.pr, out);
   out.block(step.functions.str());
-  emit_integrate(ctx, step, out);
+  outputs.emit_functions(out);
+  emit_integrate(ctx, step, outputs, plans, out);
 }
 
 void validate(const Options& o, const methods::Tableau& t) {
@@ -204,21 +225,24 @@ GeneratedIntegrator generate(model::Model& model, Options options) {
                                 "needs an implicit method: gl2 gl4 gl6 gl8 radau1 radau3 radau5");
   const CPrinter printer(options.prefix, options.precision);
   const ModelFunctions fns = analyse(model);
-  const EmitContext ctx{model, fns, tableau, options, printer, options.horizon / options.steps};
+  const std::vector<OutputGroupPlan> plans = plan_outputs(model, fns, options, !tableau.is_explicit());
+  const EmitContext ctx{model, fns, tableau, options, printer, options.horizon / options.steps,
+                        options.sens != Sensitivities::None && reads_algebraic(plans, fns)};
   const StepCode step = tableau.is_explicit() ? emit_erk(ctx) : emit_irk(ctx);
+  const ContinuousOutput outputs(ctx, plans);
 
   GeneratedIntegrator out;
   out.header.name = options.prefix + "integrator.h";
   out.source.name = options.prefix + "integrator.c";
   std::string guard = printer.macro("INTEGRATOR_H");
   CodeWriter header, source;
-  emit_header(ctx, step, guard, header);
-  emit_source(ctx, step, out.header.name, source);
+  emit_header(ctx, step, outputs, guard, header);
+  emit_source(ctx, step, outputs, plans, out.header.name, source);
   out.header.text = header.str();
   out.source.text = source.str();
   if (options.emit_driver) {
     out.driver.name = options.prefix + "driver.c";
-    out.driver.text = emit_driver(ctx, out.header.name);
+    out.driver.text = emit_driver(ctx, plans, out.header.name);
   }
   return out;
 }

@@ -51,6 +51,7 @@ class IrkEmitter {
     newton_iteration(code.functions);
     if (ctx_.sensitivities()) sensitivities(code.functions);
     advance(code.functions);
+    if (extrapolates()) extrapolate_stages(code.functions);
     if (algebraic_) {
       algebraic_->emit_functions(code.functions);
       algebraic_->emit_consistency(code.before_loop);
@@ -69,7 +70,7 @@ class IrkEmitter {
       if (i < ctx_.options.newton_init) code.before_loop.line(ctx_.name("newton_iteration") + "(mem, t0, u, p);");
     }
 
-    CodeWriter& body = code.loop_body;
+    CodeWriter& body = code.solve;
     if (!ctx_.sensitivities()) {
       body.comment("Modified Newton (thesis Alg. 2.4): M at the initial guess of this step.");
       matrix_call(body, "t");
@@ -82,9 +83,10 @@ class IrkEmitter {
       matrix_call(body, "t");
       body.line(ctx_.name("sensitivities") + "(mem);");
     }
-    body.line("status = " + ctx_.name("advance") + "(mem);");
-    body.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
-    if (algebraic_) algebraic_->emit_end_point(body);
+    code.advance.line("status = " + ctx_.name("advance") + "(mem);");
+    code.advance.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+    if (algebraic_) algebraic_->emit_end_point(code.advance);
+    if (extrapolates()) code.next.line(ctx_.name("extrapolate_stages") + "(mem);");
     return code;
   }
 
@@ -263,31 +265,23 @@ class IrkEmitter {
     out.line("");
   }
 
-  // Whether the right-hand side for direction w (and so dK/dw) is structurally nonzero.
-  bool direction_used(int w) const {
-    for (const ModelFunctions::Entry& e : ctx_.fns.jac)
-      if (ctx_.fns.reaches(e.col, w)) return true;
-    return false;
-  }
-
   void sensitivities(CodeWriter& out) const {
     const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
     const ModelFunctions& f = ctx_.fns;
     const std::string r = ctx_.pr.real();
-    out.comment(std::string("IFT sensitivities (thesis eq. 3.7, 4.17): solve M dK/dw = -dF/dx_n dx_n/dw - dF/d(u, p), "
-                            "then dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw") +
-                (ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate() ? "; dz_{n+1}/dw = dZ_s/dw (thesis eq. 4.4)." : "."));
+    out.comment("IFT sensitivities of the stages (thesis eq. 3.7, 4.17): solve M dK/dw = -dF/dx_n dx_n/dw - "
+                "dF/d(u, p); advance() takes them to the step's end.");
     out.line("static void " + ctx_.name("sensitivities") + "(" + ctx_.name("memory") + "* mem)");
     out.open("");
     bool any_direction = false;
-    for (int w = 0; w < nw; ++w) any_direction = any_direction || direction_used(w);
+    for (int w = 0; w < nw; ++w) any_direction = any_direction || ctx_.fns.direction_used(w);
     if (!any_direction) {
       out.line("(void)mem;  /* the model depends on no state, control or parameter: dx/dw stays [I 0 0] */");
       out.close();
       out.line("");
       return;
     }
-    out.line(r + "* const sens = mem->sens;");
+    out.line("const " + r + "* const sens = mem->sens;");
     out.line(r + "* const dk = mem->dk;");
     // The right-hand sides read the varying entries of dF/d(x, u, p), the
     // solves' couplings maybe those of dF/d(xdot, z) too.
@@ -295,7 +289,7 @@ class IrkEmitter {
     for (const ModelFunctions::Entry& e : f.jac) reads_jac = reads_jac || (!e.constant && e.col < nw);
     CodeWriter solves;
     for (int w = 0; w < nw; ++w) {
-      if (!direction_used(w)) continue;
+      if (!ctx_.fns.direction_used(w)) continue;
       std::vector<bool> active(static_cast<std::size_t>(ny));
       for (int q = 0; q < ny; ++q) active[static_cast<std::size_t>(q)] = f.sens[q][w];
       CodeWriter solve;
@@ -311,7 +305,7 @@ class IrkEmitter {
     }
     if (reads_jac) out.line("const " + r + "* const jac = mem->jac;");
     for (int w = 0; w < nw; ++w) {
-      if (!direction_used(w)) continue;
+      if (!ctx_.fns.direction_used(w)) continue;
       for (int i = 0; i < s; ++i)
         for (int q = 0; q < ny; ++q) {
           if (!f.sens[q][w]) continue;  // structurally zero, and never read
@@ -324,45 +318,48 @@ class IrkEmitter {
     }
     // One solve per direction, specialised to the unknowns that direction reaches.
     out.block(solves.str());
-    for (int rr = 0; rr < nx; ++rr)
-      for (int w = 0; w < nw; ++w) {
-        if (!f.sens[rr][w] || !direction_used(w)) continue;
-        LinearCombination v(ctx_);
-        for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), element("dk", w * nk + i * ny + rr));
-        out.line(element("sens", rr * nw + w) + " += " + v.str() + ";");
-      }
-    if (ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate())
-      for (int c = 0; c < ctx_.nz(); ++c)
-        for (int w = 0; w < nw; ++w)
-          if (f.sens[nx + c][w] && direction_used(w))
-            out.line(element("mem->sens_z", c * nw + w) + " = " + element("dk", w * nk + (s - 1) * ny + nx + c) + ";");
     out.close();
     out.line("");
   }
 
+  // dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw and, for Radau IIA DAEs,
+  // dz_{n+1}/dw = dZ_s/dw (thesis eq. 4.4): statements for advance().
+  void sensitivity_update(CodeWriter& out) const {
+    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
+    const ModelFunctions& f = ctx_.fns;
+    for (int rr = 0; rr < nx; ++rr)
+      for (int w = 0; w < nw; ++w) {
+        if (!f.sens[rr][w] || !ctx_.fns.direction_used(w)) continue;
+        LinearCombination v(ctx_);
+        for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), element("mem->dk", w * nk + i * ny + rr));
+        out.line(element("mem->sens", rr * nw + w) + " += " + v.str() + ";");
+      }
+    if (ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate())
+      for (int c = 0; c < ctx_.nz(); ++c)
+        for (int w = 0; w < nw; ++w)
+          if (f.sens[nx + c][w] && ctx_.fns.direction_used(w))
+            out.line(element("mem->sens_z", c * nw + w) + " = " + element("mem->dk", w * nk + (s - 1) * ny + nx + c) + ";");
+  }
+
+  bool extrapolates() const { return ctx_.options.init == Init::Extrapolate && ctx_.stages() > 1; }
+
   void advance(CodeWriter& out) const {
-    const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), ny = ctx_.ny(), nz = ctx_.nz();
+    const int nx = ctx_.nx(), s = ctx_.stages(), ny = ctx_.ny(), nz = ctx_.nz();
     const std::string r = ctx_.pr.real();
-    const bool extrapolate = ctx_.options.init == Init::Extrapolate && s > 1;
-    std::string doc = "x_{n+1} = x_n + h sum_i b_i k_i (thesis eq. 2.15); ";
+    std::string doc = "x_{n+1} = x_n + h sum_i b_i k_i (thesis eq. 2.15)";
+    if (ctx_.sensitivities()) doc += " and dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw";
     if (nz > 0)
       doc += ctx_.tableau.stiffly_accurate()
-                 ? "z_{n+1} = Z_s (stiffly accurate, thesis eq. 4.4); "
-                 : "z_{n+1} predicted by the polynomial through (t_n, z_n), (t_n + c_i h, Z_i) at t_{n+1} (thesis "
-                   "eq. 4.10); ";
-    doc += extrapolate ? "next step's stages extrapolated from the collocation polynomial, K_i <- sum_j "
-                         "D_ij K_j (thesis eq. 2.50-2.51)."
-                       : "the next step starts from these stages (warm start, thesis 2.5.2).";
-    out.comment(doc);
+                 ? "; z_{n+1} = Z_s (stiffly accurate, thesis eq. 4.4)"
+                 : "; z_{n+1} predicted by the polynomial through (t_n, z_n), (t_n + c_i h, Z_i) at t_{n+1} (thesis "
+                   "eq. 4.10)";
+    out.comment(doc + ".");
     out.line("static int " + ctx_.name("advance") + "(" + ctx_.name("memory") + "* mem)");
     out.open("");
     out.line(r + "* const x = mem->x;");
-    out.line(r + "* const k = mem->k;");
-    if (extrapolate) {
-      out.line(r + " k_old[" + std::to_string(nk) + "];");
-      for (int i = 0; i < nk; ++i) out.line(element("k_old", i) + " = " + element("k", i) + ";");
-    }
+    out.line("const " + r + "* const k = mem->k;");
     emit_state_update(ctx_, "x", "k", out);
+    if (ctx_.sensitivities()) sensitivity_update(out);
     if (nz > 0) {
       const methods::Vector weights = methods::interpolation_weights(ctx_.tableau.c, 1);
       for (int c = 0; c < nz; ++c) {
@@ -376,16 +373,29 @@ class IrkEmitter {
         out.line(element("mem->z", c) + " = " + v.str() + ";");
       }
     }
-    if (extrapolate)
-      for (int i = 0; i < s; ++i)
-        for (int q = 0; q < ny; ++q) {
-          LinearCombination v(ctx_);
-          for (int j = 0; j < s; ++j) v.add(ctx_.tableau.extrapolation(i, j), element("k_old", j * ny + q));
-          out.line(element("k", i * ny + q) + " = " + v.str() + ";");
-        }
     emit_finite_check(ctx_, "x", nx, out);
     if (nz > 0 && ctx_.tableau.stiffly_accurate()) emit_finite_check(ctx_, "mem->z", nz, out);
     out.line("return " + ctx_.macro("STATUS_OK") + ";");
+    out.close();
+    out.line("");
+  }
+
+  void extrapolate_stages(CodeWriter& out) const {
+    const int s = ctx_.stages(), nk = ctx_.nk(), ny = ctx_.ny();
+    const std::string r = ctx_.pr.real();
+    out.comment("The next step's stages extrapolated from the collocation polynomial, K_i <- sum_j D_ij K_j "
+                "(thesis eq. 2.50-2.51).");
+    out.line("static void " + ctx_.name("extrapolate_stages") + "(" + ctx_.name("memory") + "* mem)");
+    out.open("");
+    out.line(r + "* const k = mem->k;");
+    out.line(r + " k_old[" + std::to_string(nk) + "];");
+    for (int i = 0; i < nk; ++i) out.line(element("k_old", i) + " = " + element("k", i) + ";");
+    for (int i = 0; i < s; ++i)
+      for (int q = 0; q < ny; ++q) {
+        LinearCombination v(ctx_);
+        for (int j = 0; j < s; ++j) v.add(ctx_.tableau.extrapolation(i, j), element("k_old", j * ny + q));
+        out.line(element("k", i * ny + q) + " = " + v.str() + ";");
+      }
     out.close();
     out.line("");
   }

@@ -15,6 +15,22 @@ bool ModelFunctions::reaches(int col, int w) const {
   return sens[static_cast<std::size_t>(col - nw())][static_cast<std::size_t>(w)];
 }
 
+bool ModelFunctions::direction_used(int w) const {
+  for (const Entry& e : jac)
+    if (reaches(e.col, w)) return true;
+  return false;
+}
+
+std::vector<NodeId> jacobian_columns(model::Model& m) {
+  std::vector<NodeId> vars;
+  for (int i = 0; i < m.nx(); ++i) vars.push_back(m.graph.input(InputKind::State, i));
+  for (int i = 0; i < m.nu(); ++i) vars.push_back(m.graph.input(InputKind::Control, i));
+  for (int i = 0; i < m.np(); ++i) vars.push_back(m.graph.input(InputKind::Parameter, i));
+  for (int i = 0; i < m.nx(); ++i) vars.push_back(m.graph.input(InputKind::StateDerivative, i));
+  for (int i = 0; i < m.nz(); ++i) vars.push_back(m.graph.input(InputKind::Algebraic, i));
+  return vars;
+}
+
 ModelFunctions analyse(model::Model& m) {
   ModelFunctions fns;
   fns.nx = m.nx();
@@ -29,13 +45,7 @@ ModelFunctions analyse(model::Model& m) {
     fns.explicit_row.push_back(eq.explicit_state >= 0);
     fns.equation.push_back(e);
   }
-  std::vector<NodeId> vars;
-  for (int i = 0; i < fns.nx; ++i) vars.push_back(m.graph.input(InputKind::State, i));
-  for (int i = 0; i < fns.nu; ++i) vars.push_back(m.graph.input(InputKind::Control, i));
-  for (int i = 0; i < fns.np; ++i) vars.push_back(m.graph.input(InputKind::Parameter, i));
-  for (int i = 0; i < fns.nx; ++i) vars.push_back(m.graph.input(InputKind::StateDerivative, i));
-  for (int i = 0; i < fns.nz; ++i) vars.push_back(m.graph.input(InputKind::Algebraic, i));
-  const auto jac = graph::jacobian(m.graph, fns.values, vars);
+  const auto jac = graph::jacobian(m.graph, fns.values, jacobian_columns(m));
   const int ny = fns.ny(), cols = fns.columns();
   fns.jac_index.assign(static_cast<std::size_t>(ny), std::vector<int>(static_cast<std::size_t>(cols), -1));
   for (int r = 0; r < ny; ++r) {
@@ -70,17 +80,12 @@ ModelFunctions analyse(model::Model& m) {
 
 namespace {
 
-struct Input {
-  InputKind kind;
-  const char* name;
-};
-
 // The inputs of the model functions, in argument order.
-std::vector<Input> inputs(const ModelFunctions& fns, bool algebraic_rows) {
+std::vector<FunctionInput> inputs(const ModelFunctions& fns, bool algebraic_rows) {
   if (fns.ode_form) return {{InputKind::Time, "t"}, {InputKind::State, "x"}, {InputKind::Control, "u"}, {InputKind::Parameter, "p"}};
-  std::vector<Input> in = {{InputKind::Time, "t"}};
+  std::vector<FunctionInput> in = {{InputKind::Time, "t"}};
   if (!algebraic_rows) in.push_back({InputKind::StateDerivative, "xdot"});
-  for (const Input& i : std::vector<Input>{{InputKind::State, "x"}, {InputKind::Algebraic, "z"},
+  for (const FunctionInput& i : std::vector<FunctionInput>{{InputKind::State, "x"}, {InputKind::Algebraic, "z"},
                                            {InputKind::Control, "u"}, {InputKind::Parameter, "p"}})
     in.push_back(i);
   return in;
@@ -99,15 +104,17 @@ std::string input_spelling(const graph::Node& n) {
   return "?";
 }
 
-std::string signature(const CPrinter& pr, const std::vector<Input>& in, const std::string& name,
+}  // namespace
+
+std::string function_signature(const CPrinter& pr, const std::vector<FunctionInput>& in, const std::string& name,
                       const std::string& outputs) {
   const std::string r = pr.real();
   std::string s = name + "(";
-  for (const Input& i : in) s += i.kind == InputKind::Time ? r + " t, " : "const " + r + "* " + i.name + ", ";
+  for (const FunctionInput& i : in) s += i.kind == InputKind::Time ? r + " t, " : "const " + r + "* " + i.name + ", ";
   return s + outputs + ")";
 }
 
-void function(const model::Model& m, const CPrinter& pr, const std::vector<Input>& in, const std::string& head,
+void emit_function(const model::Model& m, const CPrinter& pr, const std::vector<FunctionInput>& in, const std::string& head,
               const std::vector<Assignment>& outputs, CodeWriter& out) {
   const StraightLine body = lower(m.graph, outputs, input_spelling, pr);
   out.line(head);
@@ -115,12 +122,14 @@ void function(const model::Model& m, const CPrinter& pr, const std::vector<Input
   out.block(body.declarations.str());
   // One signature for all model functions; inputs a model does not read are
   // cast away to keep -Wunused-parameter quiet.
-  for (const Input& i : in)
+  for (const FunctionInput& i : in)
     if (!body.reads[static_cast<int>(i.kind)]) out.line(std::string("(void)") + i.name + ";");
   out.block(body.assignments.str());
   out.close();
   out.line("");
 }
+
+namespace {
 
 std::string row_list(const ModelFunctions& fns, int first, int last) {
   std::string s;
@@ -140,12 +149,12 @@ std::string entry_layout(const ModelFunctions& fns, int first_row, int slot_offs
 void emit_public_ode(const ModelFunctions& fns, bool jac_with_f, const CPrinter& pr, CodeWriter& out) {
   const std::string r = pr.real();
   const auto in = inputs(fns, false);
-  out.line("void " + signature(pr, in, pr.name("rhs"), r + "* f"));
+  out.line("void " + function_signature(pr, in, pr.name("rhs"), r + "* f"));
   out.open("");
   out.line(pr.name("ode") + "(t, x, u, p, f);");
   out.close();
   out.line("");
-  out.line("void " + signature(pr, in, pr.name("rhs_jacobian"), r + "* jac"));
+  out.line("void " + function_signature(pr, in, pr.name("rhs_jacobian"), r + "* jac"));
   out.open("");
   const int nw = fns.nw();
   if (fns.varying == 0) {
@@ -171,7 +180,7 @@ void emit_public_dae(const model::Model& m, const ModelFunctions& fns, const CPr
   const std::string r = pr.real();
   const auto in = inputs(fns, false);
   const int ny = fns.ny(), nv = 2 * fns.nx + fns.nz + fns.nu + fns.np;
-  out.line("void " + signature(pr, in, pr.name("residual"), r + "* res"));
+  out.line("void " + function_signature(pr, in, pr.name("residual"), r + "* res"));
   out.open("");
   out.line(r + " f[" + std::to_string(ny) + "];");
   out.line(pr.name("dae") + "(t, xdot, x, z, u, p, f);");
@@ -182,7 +191,7 @@ void emit_public_dae(const model::Model& m, const ModelFunctions& fns, const CPr
   }
   out.close();
   out.line("");
-  out.line("void " + signature(pr, in, pr.name("residual_jacobian"), r + "* jac"));
+  out.line("void " + function_signature(pr, in, pr.name("residual_jacobian"), r + "* jac"));
   out.open("");
   if (fns.varying == 0) {
     out.line("(void)t; (void)xdot; (void)x; (void)z; (void)u; (void)p;");
@@ -248,7 +257,7 @@ void emit_model_functions(const model::Model& m, const ModelFunctions& fns, bool
     out.comment(doc + (explicit_rows.empty() ? " (none)" : " (" + explicit_rows.substr(1) + ")") +
                 ", rhs - lhs of the equation otherwise.");
   }
-  function(m, pr, in, "static void " + signature(pr, in, values_function(fns, pr), r + "* f"), f, out);
+  emit_function(m, pr, in, "static void " + function_signature(pr, in, values_function(fns, pr), r + "* f"), f, out);
 
   if (!jac.empty()) {
     const std::string cols = fns.ode_form ? "(x, u, p)" : "(x, u, p, xdot, z)";
@@ -257,7 +266,7 @@ void emit_model_functions(const model::Model& m, const ModelFunctions& fns, bool
     std::vector<Assignment> both = jac;
     if (jac_with_f) both.insert(both.begin(), f.begin(), f.end());
     const std::string outs = jac_with_f ? r + "* f, " + r + "* jac" : r + "* jac";
-    function(m, pr, in, "static void " + signature(pr, in, jacobian_function(fns, pr), outs), both, out);
+    emit_function(m, pr, in, "static void " + function_signature(pr, in, jacobian_function(fns, pr), outs), both, out);
   }
 
   if (algebraic) {
@@ -269,11 +278,11 @@ void emit_model_functions(const model::Model& m, const ModelFunctions& fns, bool
       if (!e.constant && e.row >= fns.nx) g_jac.push_back({element("jac", e.slot - fns.algebraic_slots_begin), e.node});
     out.comment("The algebraic rows alone, g = rows " + std::to_string(fns.nx) + ".." + std::to_string(ny - 1) +
                 " of " + values_function(fns, pr) + ", for the end-point consistency (thesis eq. 4.3d).");
-    function(m, pr, alg_in, "static void " + signature(pr, alg_in, pr.name("alg"), r + "* g"), g, out);
+    emit_function(m, pr, alg_in, "static void " + function_signature(pr, alg_in, pr.name("alg"), r + "* g"), g, out);
     if (!g_jac.empty()) {
       out.comment("Their varying Jacobian entries, slot:(row,column) as in " + jacobian_function(fns, pr) + ":" +
                   entry_layout(fns, fns.nx, fns.algebraic_slots_begin) + ".");
-      function(m, pr, alg_in, "static void " + signature(pr, alg_in, pr.name("alg_jac"), r + "* jac"), g_jac, out);
+      emit_function(m, pr, alg_in, "static void " + function_signature(pr, alg_in, pr.name("alg_jac"), r + "* jac"), g_jac, out);
     }
   }
 
@@ -289,21 +298,21 @@ void declare_public_model_functions(const ModelFunctions& fns, const CPrinter& p
   const auto in = inputs(fns, false);
   if (fns.ode_form) {
     out.comment("Evaluates the model's right-hand side: f[i] = der(x_i) at (t, x, u, p).");
-    out.line("void " + signature(pr, in, pr.name("rhs"), r + "* f") + ";");
+    out.line("void " + function_signature(pr, in, pr.name("rhs"), r + "* f") + ";");
     out.line("");
     out.comment("Evaluates df/d(x, u, p) densely: jac[i*" + pr.macro("NW") +
                 " + j] = d f_i / d w_j, w = (x, u, p).");
-    out.line("void " + signature(pr, in, pr.name("rhs_jacobian"), r + "* jac") + ";");
+    out.line("void " + function_signature(pr, in, pr.name("rhs_jacobian"), r + "* jac") + ";");
     out.line("");
     return;
   }
   out.comment("Evaluates the residuals res[e] = lhs - rhs of the model's NX + NZ equations in file order "
               "(0 on a solution; der(x) is xdot).");
-  out.line("void " + signature(pr, in, pr.name("residual"), r + "* res") + ";");
+  out.line("void " + function_signature(pr, in, pr.name("residual"), r + "* res") + ";");
   out.line("");
   out.comment("Evaluates d res/d v densely, v = (xdot, x, z, u, p): jac[e*" + pr.macro("NV") +
               " + j] = d res_e / d v_j.");
-  out.line("void " + signature(pr, in, pr.name("residual_jacobian"), r + "* jac") + ";");
+  out.line("void " + function_signature(pr, in, pr.name("residual_jacobian"), r + "* jac") + ";");
   out.line("");
 }
 

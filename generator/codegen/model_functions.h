@@ -12,6 +12,7 @@
 
 #include "codegen/c_printer.h"
 #include "codegen/code_writer.h"
+#include "codegen/straight_line.h"
 #include "model/model.h"
 
 namespace irkgen::codegen {
@@ -66,9 +67,30 @@ struct ModelFunctions {
   Pattern sens;
   // Whether the value in a Jacobian column can depend on direction w.
   bool reaches(int col, int w) const;
+  // Whether some stage residual depends on direction w; dK/dw is computed
+  // (and may be read) only for these, and only where sens is set.
+  bool direction_used(int w) const;
 };
 
 ModelFunctions analyse(model::Model& m);
+
+// The Input nodes of the Jacobian columns (x, u, p, xdot, z), in order.
+std::vector<graph::NodeId> jacobian_columns(model::Model& m);
+
+// An argument of a generated function over the model's inputs.
+struct FunctionInput {
+  graph::InputKind kind;
+  const char* name;
+};
+
+// "NAME(real t, const real* x, ..., OUTPUTS)" for the inputs given.
+std::string function_signature(const CPrinter& printer, const std::vector<FunctionInput>& inputs,
+                               const std::string& name, const std::string& outputs);
+
+// A function whose first line is `head` and whose body is the straight-line
+// program for `outputs`; the inputs it does not read are cast to void.
+void emit_function(const model::Model& m, const CPrinter& printer, const std::vector<FunctionInput>& inputs,
+                   const std::string& head, const std::vector<Assignment>& outputs, CodeWriter& out);
 
 // The static helpers the integrators call, with the inputs of the model's
 // form ((t, x, u, p) or (t, xdot, x, z, u, p)):

@@ -1,6 +1,11 @@
 #include "codegen/options.h"
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
 
 namespace irkgen::codegen {
 
@@ -8,14 +13,81 @@ const char* to_string(Init init) { return init == Init::Extrapolate ? "extrapola
 const char* to_string(Sensitivities sens) { return sens == Sensitivities::IftR ? "ift-r" : "none"; }
 const char* to_string(Precision precision) { return precision == Precision::Double ? "double" : "single"; }
 
+namespace {
+
+std::string shortest(long double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.17Lg", v);
+  return text;
+}
+
+}  // namespace
+
+bool is_identifier(const std::string& s) {
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
+std::string OutputRequest::spec() const {
+  std::string s = group + ":";
+  if (count > 0) return s + std::to_string(count);
+  for (std::size_t i = 0; i < times.size(); ++i) s += (i ? "," : "") + shortest(times[i]);
+  return s;
+}
+
+OutputRequest parse_output_request(const std::string& text) {
+  const auto fail = [&](const std::string& why) -> void {
+    throw std::invalid_argument("--output '" + text + "': " + why +
+                                " (expected NAME:N for N equidistant points or NAME:t1,t2,... for given times)");
+  };
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) fail("no ':' after the group name");
+  OutputRequest r;
+  r.group = text.substr(0, colon);
+  if (!is_identifier(r.group)) fail("'" + r.group + "' is not a group name");
+  const std::string grid = text.substr(colon + 1);
+  if (grid.empty()) fail("no points after ':'");
+  if (grid.find_first_not_of("0123456789") == std::string::npos) {
+    errno = 0;
+    const unsigned long long n = std::strtoull(grid.c_str(), nullptr, 10);
+    if (n < 1 || n > kMaxOutputPoints || errno == ERANGE)
+      fail("the number of points must be between 1 and " + std::to_string(kMaxOutputPoints));
+    r.count = static_cast<int>(n);
+    return r;
+  }
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t end = std::min(grid.find(',', begin), grid.size());
+    const std::string item = grid.substr(begin, end - begin);
+    char* stop = nullptr;
+    errno = 0;
+    const long double t = std::strtold(item.c_str(), &stop);
+    if (item.empty() || *stop != '\0' || errno == ERANGE || !(t > 0) || t > 1e12L)
+      fail("'" + item + "' is not a positive time");
+    if (!r.times.empty() && !(t > r.times.back())) fail("the times must increase ('" + item + "' does not)");
+    if (r.times.size() >= kMaxOutputPoints) fail("more than " + std::to_string(kMaxOutputPoints) + " points");
+    r.times.push_back(t);
+    if (end == grid.size()) break;
+    begin = end + 1;
+  }
+  return r;
+}
+
 std::string Options::describe() const {
-  char horizon_text[64];
-  std::snprintf(horizon_text, sizeof horizon_text, "%.17Lg", horizon);
+  const std::string horizon_text = shortest(horizon);
   return "--method " + method + " --horizon " + horizon_text + " --steps " + std::to_string(steps) +
          " --newton " + std::to_string(newton) + " --newton-init " + std::to_string(newton_init) +
          " --alg-newton " + std::to_string(alg_newton) + " --alg-init " + std::to_string(alg_init) +
          " --init " + to_string(init) + " --sens " + to_string(sens) + " --precision " +
-         to_string(precision) + " --prefix " + prefix + (emit_driver ? " --emit-driver" : "");
+         to_string(precision) + " --prefix " + prefix + (emit_driver ? " --emit-driver" : "") + output_options();
+}
+
+std::string Options::output_options() const {
+  std::string s;
+  for (const OutputRequest& r : outputs) s += " --output " + r.spec();
+  return s;
 }
 
 }  // namespace irkgen::codegen

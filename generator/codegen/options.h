@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "codegen/c_printer.h"
 
@@ -9,6 +10,25 @@ namespace irkgen::codegen {
 
 enum class Init { Extrapolate, Warm };
 enum class Sensitivities { IftR, None };
+
+// --output NAME:N (N equidistant points t0 + j T/N, j = 1..N) or
+// --output NAME:t1,t2,... (increasing times after t0, in (0, T]).
+struct OutputRequest {
+  std::string group;
+  int count = 0;                   // equidistant grid, or 0
+  std::vector<long double> times;  // given times when count is 0
+  std::string spec() const;        // the argument as --output takes it
+};
+
+// Letters, digits and '_', not starting with a digit.
+bool is_identifier(const std::string& s);
+
+// Points of one group, at most: the tables and y arrays grow with them.
+constexpr unsigned long kMaxOutputPoints = 1000000;
+
+// Parses the argument of --output; throws std::invalid_argument with a
+// message naming the argument.
+OutputRequest parse_output_request(const std::string& text);
 
 struct Options {
   std::string method = "gl4";
@@ -23,9 +43,11 @@ struct Options {
   Precision precision = Precision::Double;
   std::string prefix;   // empty: the model name followed by '_'
   bool emit_driver = false;
+  std::vector<OutputRequest> outputs;  // continuous output groups, in command-line order
 
   // Every option as a command line, recorded in the generated header.
   std::string describe() const;
+  std::string output_options() const;  // the --output part of describe()
 };
 
 const char* to_string(Init init);

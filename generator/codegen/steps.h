@@ -22,7 +22,11 @@ struct StepCode {
   std::vector<MemoryMember> memory;  // arrays the step functions need in the memory struct
   CodeWriter functions;              // static helper functions
   CodeWriter before_loop;            // statements before the step loop
-  CodeWriter loop_body;              // statements in the loop (t is the step's start time)
+  // The loop body in three parts, t the step's start time; the continuous
+  // output of the step goes between them.
+  CodeWriter solve;    // the stages K (and dK/dw); x_n, z_n and their sensitivities unchanged
+  CodeWriter advance;  // x_{n+1}, z_{n+1} and their sensitivities
+  CodeWriter next;     // the next step's initial stages
 };
 
 // Explicit Runge-Kutta; sensitivities by the variational equations

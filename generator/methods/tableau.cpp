@@ -142,6 +142,16 @@ Vector interpolation_weights(const Vector& nodes, Real tau) {
   return w;
 }
 
+DenseOutputWeights dense_output_weights(const Vector& nodes, Real tau) {
+  const int s = static_cast<int>(nodes.size());
+  DenseOutputWeights w{Vector(s), Vector(s), interpolation_weights(nodes, tau)};
+  for (int m = 0; m < s; ++m) {
+    w.derivative(m) = lagrange(nodes, m, tau);
+    w.integral(m) = integrate_0_to(lagrange_coefficients(nodes, m), tau);
+  }
+  return w;
+}
+
 Vector gauss_legendre_nodes(int s) { return real_roots(shifted_legendre(s)); }
 
 Vector radau_iia_nodes(int s) {

@@ -58,4 +58,14 @@ Real lagrange(const Vector& nodes, int j, Real tau);
 // eq. 4.8 (nodes must be nonzero).
 Vector interpolation_weights(const Vector& nodes, Real tau);
 
+// The collocation polynomial of a step at t_n + tau h (thesis Alg. 5.1):
+// der(x) = sum_m derivative_m k_m (eq. 2.17), x = x_n + h sum_m integral_m
+// k_m (eq. 2.29), z = algebraic_0 z_n + sum_m algebraic_m Z_m (eq. 4.10).
+struct DenseOutputWeights {
+  Vector derivative;  // l_m(tau), m = 1..s
+  Vector integral;    // int_0^tau l_m
+  Vector algebraic;   // P_0(tau) .. P_s(tau) (eq. 4.8)
+};
+DenseOutputWeights dense_output_weights(const Vector& nodes, Real tau);
+
 }  // namespace irkgen::methods

@@ -78,7 +78,7 @@ class Checker {
   }
 
  private:
-  enum class Kind { State, Algebraic, Control, Parameter, Const, Let };
+  enum class Kind { State, Algebraic, Control, Parameter, Const, Let, Output };
   struct Binding {
     Kind kind;
     int index = 0;     // State/Control/Parameter
@@ -153,8 +153,7 @@ class Checker {
       case ast::Statement::Kind::Declaration: declaration(s.declaration); break;
       case ast::Statement::Kind::Definition: definition(s.definition); break;
       case ast::Statement::Kind::Equation: equation(s.equation); break;
-      case ast::Statement::Kind::Output:
-        fail(s.output.loc, "output groups are not supported yet (continuous output is a later feature)");
+      case ast::Statement::Kind::Output: output(s.output); break;
     }
   }
 
@@ -214,6 +213,21 @@ class Checker {
     model_.equations.push_back(e);
   }
 
+  // der() is allowed: outputs may read the state derivatives (thesis eq.
+  // 5.1), though they do not determine them.
+  void output(const ast::Output& o) {
+    OutputGroup group{o.name.text, o.loc, {}};
+    allow_der_ = true;
+    in_output_ = true;
+    for (const auto& v : o.values) group.values.push_back(build(*v));
+    allow_der_ = false;
+    in_output_ = false;
+    Binding b;
+    b.kind = Kind::Output;
+    declare(o.name, b);
+    model_.outputs.push_back(group);
+  }
+
   // The state index in der(NAME); reports every misuse of der().
   int der_state(const ast::Expr& call) {
     if (call.args.size() != 1)
@@ -227,13 +241,17 @@ class Checker {
       fail(arg.loc, "der() of the algebraic state '" + arg.name +
                         "': algebraic states have no derivative (declare it as a state if it needs one)");
     if (b.kind != Kind::State) fail(arg.loc, "der() of '" + arg.name + "', which is not a state");
-    in_der_.insert(b.index);
+    if (!in_output_) in_der_.insert(b.index);
     return b.index;
   }
 
   const Binding& lookup(const std::string& name, SourceLoc loc) {
     auto it = scope_.find(name);
-    if (it != scope_.end()) return it->second;
+    if (it != scope_.end()) {
+      if (it->second.kind == Kind::Output)
+        fail(loc, "'" + name + "' is an output group (declared at " + at(it->second.loc) + "), not a value");
+      return it->second;
+    }
     if (defining_ && defining_->text == name) fail(loc, "'" + name + "' is used in its own definition");
     auto later = later_.find(name);
     if (later != later_.end())
@@ -280,7 +298,7 @@ class Checker {
       const int state = der_state(e);
       if (!allow_der_)
         fail(e.loc, "der(" + model_.states[static_cast<std::size_t>(state)].name +
-                        ") may only appear in equations, not in let, const or output definitions");
+                        ") may only appear in equations and output groups, not in let or const definitions");
       return model_.graph.input(InputKind::StateDerivative, state);
     }
     const Function* f = find_function(e.name);
@@ -308,6 +326,7 @@ class Checker {
   std::set<int> in_der_;  // states whose der() some equation contains
   const ast::Name* defining_ = nullptr;
   bool allow_der_ = false;
+  bool in_output_ = false;
   bool model_name_seen_ = false;
 };
 
@@ -319,6 +338,12 @@ bool Model::is_ode() const {
   for (const Equation& e : equations)
     if (e.explicit_state < 0) return false;
   return algebraics.empty();
+}
+
+const OutputGroup* Model::output(const std::string& name) const {
+  for (const OutputGroup& g : outputs)
+    if (g.name == name) return &g;
+  return nullptr;
 }
 
 SourceLoc Model::first_implicit_loc() const {

@@ -27,6 +27,15 @@ struct Equation {
   graph::NodeId value = -1;
 };
 
+// An output group `output NAME = e1, e2, ...`: values over t, states,
+// der(states), algebraic states, controls and parameters (thesis eq. 5.2),
+// evaluated on a grid only when the generator is asked for it.
+struct OutputGroup {
+  std::string name;
+  SourceLoc loc;
+  std::vector<graph::NodeId> values;
+};
+
 struct Model {
   std::string name;
   std::string path;
@@ -40,6 +49,9 @@ struct Model {
   // der(x_q) for q < nx and z_{q-nx} otherwise, is determined by
   // equations[matching[q]]; differential equations take the der() unknowns.
   std::vector<int> matching;
+  std::vector<OutputGroup> outputs;  // in file order
+
+  const OutputGroup* output(const std::string& name) const;
 
   int nx() const { return static_cast<int>(states.size()); }
   int nz() const { return static_cast<int>(algebraics.size()); }

@@ -3,7 +3,8 @@
 #   contract.sh compile CC PRECISION   every model and method, C89 pedantic (or C++), -Werror
 #   contract.sh symbols                undefined symbols are the model's libm functions;
 #                                      every defined global symbol carries the prefix
-#   contract.sh structure              one loop statement (the step loop), no
+#   contract.sh structure              one loop statement (the step loop; one more per
+#                                      output group with points inside steps), no
 #                                      allocation headers, the math macros
 #   contract.sh determinism            byte-identical regeneration from another directory
 #   contract.sh cli                    exit codes and messages of the irkgen CLI
@@ -53,6 +54,15 @@ cmd_compile() {
           fail "$cc $precision $name $method --sens $sens does not compile cleanly"
       done
     done
+  done
+  # Continuous output: groups reading x, der(x), z and controls, inside steps and at their ends.
+  generate crane "$dir" crane_out_ --method gl4 --steps 3 --precision "$precision" --output load:7 \
+    --output rates:0.01,0.1
+  generate pendulum "$dir" pendulum_out_ --method radau5 --steps 3 --precision "$precision" --output forces:4 \
+    --output position:0.05
+  for name in crane_out pendulum_out; do
+    $cc $flags -O1 -c "$dir/${name}_integrator.c" -o "$dir/obj/$name.o" ||
+      fail "$cc $precision $name (continuous output) does not compile cleanly"
   done
   # The driver (hosted code: printf promotes floats, so no -Wdouble-promotion),
   # linked with every integrator above into one program: distinct prefixes coexist.
@@ -107,6 +117,10 @@ cmd_structure() {
       grep -E '= 1.0 / a\[' "$src" | grep -vq 'dinv' && fail "$method/$sens: unexpected division"
     done
   done
+  # Continuous output adds one loop over a step's points per group with points inside steps.
+  generate crane "$dir" "c_" --method gl4 --steps 3 --output load:7 --output rates:3
+  loops=$(grep -cE '\b(for|while|do)\b *[({]|\bgoto\b' "$dir/c_integrator.c" || true)
+  [[ $loops == 2 ]] || fail "continuous output: $loops loop statements, expected the step loop and one for load"
   # Single precision: f literals, float math, no double anywhere in the integrator.
   generate crane "$dir" "s_" --precision single --method gl4
   grep -qw double "$dir/s_integrator.c" "$dir/s_integrator.h" && fail "single precision mentions double"
@@ -123,11 +137,14 @@ cmd_structure() {
 cmd_determinism() {
   local a="$WORK/det-a" b="$WORK/det-b"
   rm -rf "$a" "$b"
+  local outputs
   for method in erk4 gl4 radau5; do
-    generate crane "$a" "crane_" --method "$method" --steps 3 --emit-driver
+    outputs=()
+    [[ $method != erk4 ]] && outputs=(--output load:7 --output rates:0.05,0.1)
+    generate crane "$a" "crane_" --method "$method" --steps 3 --emit-driver "${outputs[@]}"
     mkdir -p "$b"
     (cd "$b" && cp "$MODELS/crane.irk" ./crane.irk && "$IRKGEN" crane.irk -o . --prefix crane_ \
-      --method "$method" --steps 3 --emit-driver)
+      --method "$method" --steps 3 --emit-driver "${outputs[@]}")
     for f in crane_integrator.h crane_integrator.c crane_driver.c; do
       cmp -s "$a/$f" "$b/$f" || fail "$method: $f differs between runs"
     done
@@ -164,6 +181,18 @@ cmd_cli() {
   grep -q "pendulum.irk:10:11: error: the explicit method erk4 integrates explicit ODEs only" "$dir/err" ||
     fail "erk on a DAE message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --alg-init 0 2> "$dir/err"; [[ $? == 1 ]] || fail "--alg-init 0 exit code"
+  # --output: malformed arguments are usage errors (2), requests the model cannot serve errors (1).
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --output load:0.2,0.1 2> "$dir/err"; [[ $? == 2 ]] || fail "--output order"
+  grep -q "irkgen: error: --output 'load:0.2,0.1': the times must increase ('0.1' does not)" "$dir/err" ||
+    fail "--output order message: $(cat "$dir/err")"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --output load 2> "$dir/err"; [[ $? == 2 ]] || fail "--output without grid"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --output cable:4 2> "$dir/err"; [[ $? == 1 ]] || fail "--output unknown group"
+  grep -q "the model has no output group 'cable' (its groups: load, rates)" "$dir/err" ||
+    fail "--output unknown group message: $(cat "$dir/err")"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --output load:0.5 2> "$dir/err"; [[ $? == 1 ]] || fail "--output beyond T"
+  grep -q "is beyond the horizon" "$dir/err" || fail "--output beyond T message: $(cat "$dir/err")"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --method erk4 --output load:4 2> "$dir/err"; [[ $? == 1 ]] ||
+    fail "--output with erk4"
   set -e
   echo "ok: CLI exit codes and messages"
 }
@@ -196,6 +225,14 @@ cmd_driver() {
   [[ $(sed -n 3p <<< "$out" | awk '$1 == "dx" {print NF - 1}') == 42 ]] || fail "DAE dx line"
   [[ $(sed -n 4p <<< "$out" | awk '$1 == "z" {print NF - 1}') == 5 ]] || fail "DAE z line"
   [[ $(sed -n 5p <<< "$out" | awk '$1 == "dz" {print NF - 1}') == 35 ]] || fail "DAE dz line"
+  # Continuous output: 'y NAME' and 'dy NAME' per group after the rest.
+  generate crane "$dir" crane_out_ --emit-driver --steps 2 --output load:7 --output rates:0.01,0.1
+  gcc -std=c89 -O2 "$dir/crane_out_integrator.c" "$dir/crane_out_driver.c" -lm -o "$dir/out_driver"
+  out=$(echo "0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0.1 -0.2" | "$dir/out_driver")
+  [[ $(sed -n 4p <<< "$out" | awk '$1 == "y" && $2 == "load" {print NF - 2}') == 14 ]] || fail "y load line: $out"
+  [[ $(sed -n 5p <<< "$out" | awk '$1 == "dy" && $2 == "load" {print NF - 2}') == 140 ]] || fail "dy load line"
+  [[ $(sed -n 6p <<< "$out" | awk '$1 == "y" && $2 == "rates" {print NF - 2}') == 4 ]] || fail "y rates line"
+  [[ $(sed -n 7p <<< "$out" | awk '$1 == "dy" && $2 == "rates" {print NF - 2}') == 40 ]] || fail "dy rates line"
   echo "ok: driver output"
 }
 
