@@ -13,10 +13,30 @@ function(irkgen_test_integrator name)
   if(TARGET ${name})
     return()
   endif()
-  cmake_parse_arguments(T "" "MODEL;METHOD;STEPS;PRECISION" "" ${ARGN})
+  cmake_parse_arguments(T "" "MODEL;METHOD;STEPS;PRECISION" "OUTPUT" ${ARGN})
   irkgen_generate(${name} ${ARGN})
   set(PREFIX "${name}_")
   string(TOUPPER "${PREFIX}" MACRO)
+  # The catalog reaches one output group.
+  list(LENGTH T_OUTPUT groups)
+  if(groups GREATER 1)
+    message(FATAL_ERROR "irkgen_test_integrator(${name}): at most one OUTPUT group")
+  endif()
+  set(OUTPUT_GROUP "")
+  set(OUTPUT_POINTS 0)
+  set(OUTPUT_NY 0)
+  set(OUTPUT_ARGUMENTS "")
+  set(OUTPUT_FUNCTION "constexpr auto output = nullptr;")
+  foreach(spec ${T_OUTPUT})
+    string(REGEX REPLACE ":.*" "" group "${spec}")
+    set(OUTPUT_ARGUMENTS ", ry.data(), rdy.data()")
+    set(OUTPUT_GROUP ${group})
+    set(OUTPUT_POINTS ${MACRO}${group}_POINTS)
+    set(OUTPUT_NY ${MACRO}${group}_NY)
+    configure_file(${CMAKE_CURRENT_SOURCE_DIR}/support/output_function.cpp.in
+                   ${CMAKE_CURRENT_BINARY_DIR}/adapters/${name}_output.inc @ONLY)
+    set(OUTPUT_FUNCTION "#include \"${CMAKE_CURRENT_BINARY_DIR}/adapters/${name}_output.inc\"")
+  endforeach()
   set(NAME ${name})
   set(METHOD ${T_METHOD})
   set(STEPS ${T_STEPS})
@@ -138,6 +158,70 @@ irkgen_test_integrator(pendulum_gl4_n10_nosens MODEL ${IRKGEN_MODELS}/pendulum.i
                        SENS none)
 irkgen_test_integrator(no_consistent_z_gl2_n1 MODEL ${IRKGEN_TEST_MODELS}/no_consistent_z.irk METHOD gl2 STEPS 1)
 
+# Continuous output (thesis chapter 5). Local order: one step of h = 0.1,
+# 0.05, 0.025 from the exact initial value, points at h/3 and 2h/3 (no
+# method's node). Global order: N steps over T = 1 with 3N points, so two of
+# every three points lie inside a step (not at its midpoint, where Gauss
+# methods with an even number of stages superconverge). Newton iterated to
+# convergence.
+set(methods gl2 gl4 gl6 gl8 radau1 radau3 radau5)
+foreach(method ${methods})
+  foreach(h 0.1 0.05 0.025)
+    string(REPLACE "." "" tag "${h}")
+    irkgen_test_integrator(smooth_${method}_h${tag}_dense MODEL ${IRKGEN_TEST_MODELS}/smooth.irk METHOD ${method}
+                           STEPS 1 HORIZON ${h} NEWTON 8 NEWTON_INIT 4 OUTPUT solution:3)
+  endforeach()
+endforeach()
+foreach(spec gl2:16:32:64 gl4:4:8:16 gl6:2:4:8 gl8:2:4:8 radau1:40:80:160 radau3:8:16:32 radau5:3:6:12)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 method)
+  list(SUBLIST spec 1 -1 counts)
+  foreach(n ${counts})
+    math(EXPR points "3 * ${n}")
+    irkgen_test_integrator(smooth_${method}_n${n}_dense MODEL ${IRKGEN_TEST_MODELS}/smooth.irk METHOD ${method}
+                           STEPS ${n} HORIZON 1 NEWTON 8 NEWTON_INIT 4 OUTPUT solution:${points})
+  endforeach()
+endforeach()
+# Grid edge cases: one point; given times inside, at step boundaries and at
+# T; a group that is NaN.
+irkgen_test_integrator(smooth_gl4_n4_one_point MODEL ${IRKGEN_TEST_MODELS}/smooth.irk METHOD gl4 STEPS 4 HORIZON 1
+                       OUTPUT solution:1)
+irkgen_test_integrator(smooth_gl4_n4_times MODEL ${IRKGEN_TEST_MODELS}/smooth.irk METHOD gl4 STEPS 4 HORIZON 1
+                       OUTPUT solution:0.1,0.25,0.5,0.8,1)
+irkgen_test_integrator(smooth_gl4_n4_nan MODEL ${IRKGEN_TEST_MODELS}/smooth.irk METHOD gl4 STEPS 4 HORIZON 1
+                       OUTPUT bad:4)
+# 100-point grids against CVODES and IDAS: the crane over the thesis's 0.1 s
+# in 10 steps, the DAEs over 1 s in 20, Newton iterated to convergence. The
+# derivatives are checked on the smooth model in 40 steps (der(x) is one order
+# lower): the crane's der(omega) follows the 12.8 ms trolley transient, which
+# a degree-1 polynomial (gl4's der(x)) over 10 ms steps misses by 5%.
+irkgen_test_integrator(smooth_gl4_n40_rate100 MODEL ${IRKGEN_TEST_MODELS}/smooth.irk METHOD gl4 STEPS 40 HORIZON 1
+                       NEWTON 6 NEWTON_INIT 3 OUTPUT rate:100)
+foreach(spec crane:gl4:load:10:0.1 crane:radau5:load:10:0.1 pendulum:gl4:forces:20:1
+             pendulum:radau5:forces:20:1 pendulum:gl4:position:20:1 kite_dae:gl4:position:20:1)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 model)
+  list(GET spec 1 method)
+  list(GET spec 2 group)
+  list(GET spec 3 n)
+  list(GET spec 4 horizon)
+  irkgen_test_integrator(${model}_${method}_n${n}_${group}100 MODEL ${IRKGEN_MODELS}/${model}.irk METHOD ${method}
+                         STEPS ${n} HORIZON ${horizon} NEWTON 6 NEWTON_INIT 3 OUTPUT ${group}:100)
+endforeach()
+# Output sensitivities against central differences: more points than steps
+# (7 in 5) and fewer (3 in 5; 7 in the kite's 20), Newton iterated to convergence.
+foreach(spec crane:gl4:load:5:7 crane:radau5:rates:5:3 pendulum:gl4:forces:5:7 pendulum:radau5:forces:5:3
+             pendulum:gl6:position:5:7 kite_dae:gl4:position:20:7)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 model)
+  list(GET spec 1 method)
+  list(GET spec 2 group)
+  list(GET spec 3 n)
+  list(GET spec 4 points)
+  irkgen_test_integrator(${model}_${method}_n${n}_${group}${points}_newton6 MODEL ${IRKGEN_MODELS}/${model}.irk
+                         METHOD ${method} STEPS ${n} HORIZON 1 NEWTON 6 NEWTON_INIT 3 OUTPUT ${group}:${points})
+endforeach()
+
 # The catalog of everything generated above.
 get_property(catalog GLOBAL PROPERTY IRKGEN_CATALOG)
 set(catalog_text "")
@@ -164,11 +248,12 @@ irkgen_gtest(test_frontend unit/test_frontend.cpp unit/test_graph.cpp)
 target_link_libraries(test_frontend PRIVATE irkgen_core)
 target_compile_definitions(test_frontend PRIVATE IRKGEN_MODELS="${IRKGEN_MODELS}")
 
-irkgen_gtest(test_methods unit/test_tableau.cpp unit/test_lu_plan.cpp)
+irkgen_gtest(test_methods unit/test_tableau.cpp unit/test_lu_plan.cpp unit/test_output_grid.cpp)
 target_link_libraries(test_methods PRIVATE irkgen_core)
 
 irkgen_gtest(test_accuracy accuracy/test_orders.cpp accuracy/test_thesis_tables.cpp
-             accuracy/test_sensitivities.cpp accuracy/test_models.cpp accuracy/test_dae.cpp)
+             accuracy/test_sensitivities.cpp accuracy/test_models.cpp accuracy/test_dae.cpp
+             accuracy/test_continuous_output.cpp)
 target_link_libraries(test_accuracy PRIVATE irkgen_test_catalog)
 
 add_subdirectory(contract)

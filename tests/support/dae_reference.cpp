@@ -129,6 +129,12 @@ IdasSolver::~IdasSolver() { delete state_; }
 DaeReferenceResult IdasSolver::solve(double t0, double horizon, const std::vector<double>& x0,
                                      const std::vector<double>& z0, const std::vector<double>& u,
                                      const std::vector<double>& p) {
+  return solve_at(t0, {t0 + horizon}, x0, z0, u, p).front();
+}
+
+std::vector<DaeReferenceResult> IdasSolver::solve_at(double t0, const std::vector<double>& times,
+                                                     const std::vector<double>& x0, const std::vector<double>& z0,
+                                                     const std::vector<double>& u, const std::vector<double>& p) {
   State& s = *state_;
   const int nx = s.problem.nx, nz = s.problem.nz, nw = s.problem.nw();
   s.data.u = u.data();
@@ -161,25 +167,31 @@ DaeReferenceResult IdasSolver::solve(double t0, double horizon, const std::vecto
     if (s.options.sensitivities) check(IDASensReInit(s.mem, IDA_SIMULTANEOUS, s.yS, s.ypS), "IDASensReInit");
   }
   // Consistent z0 and xdot0 (and their sensitivities) for the given x0.
-  check(IDACalcIC(s.mem, IDA_YA_YDP_INIT, t0 + horizon), "IDACalcIC");
-  check(IDASetStopTime(s.mem, t0 + horizon), "IDASetStopTime");
-  realtype t = t0;
-  check(IDASolve(s.mem, t0 + horizon, &t, s.y, s.yp, IDA_NORMAL), "IDASolve");
-  DaeReferenceResult result;
-  const double* yv = N_VGetArrayPointer(s.y);
-  result.x.assign(yv, yv + nx);
-  result.z.assign(yv + nx, yv + nx + nz);
-  if (s.options.sensitivities) {
-    check(IDAGetSens(s.mem, &t, s.yS), "IDAGetSens");
-    result.dx.assign(static_cast<std::size_t>(nx * nw), 0.0);
-    result.dz.assign(static_cast<std::size_t>(nz * nw), 0.0);
-    for (int j = 0; j < nw; ++j) {
-      for (int i = 0; i < nx; ++i) result.dx[static_cast<std::size_t>(i * nw + j)] = NV_Ith_S(s.yS[j], i);
-      for (int i = 0; i < nz; ++i) result.dz[static_cast<std::size_t>(i * nw + j)] = NV_Ith_S(s.yS[j], nx + i);
+  check(IDACalcIC(s.mem, IDA_YA_YDP_INIT, times.back()), "IDACalcIC");
+  check(IDASetStopTime(s.mem, times.back()), "IDASetStopTime");
+  std::vector<DaeReferenceResult> results;
+  for (double tout : times) {
+    realtype t = t0;
+    check(IDASolve(s.mem, tout, &t, s.y, s.yp, IDA_NORMAL), "IDASolve");
+    DaeReferenceResult result;
+    const double* yv = N_VGetArrayPointer(s.y);
+    const double* ypv = N_VGetArrayPointer(s.yp);
+    result.x.assign(yv, yv + nx);
+    result.z.assign(yv + nx, yv + nx + nz);
+    result.xdot.assign(ypv, ypv + nx);
+    if (s.options.sensitivities) {
+      check(IDAGetSens(s.mem, &t, s.yS), "IDAGetSens");
+      result.dx.assign(static_cast<std::size_t>(nx * nw), 0.0);
+      result.dz.assign(static_cast<std::size_t>(nz * nw), 0.0);
+      for (int j = 0; j < nw; ++j) {
+        for (int i = 0; i < nx; ++i) result.dx[static_cast<std::size_t>(i * nw + j)] = NV_Ith_S(s.yS[j], i);
+        for (int i = 0; i < nz; ++i) result.dz[static_cast<std::size_t>(i * nw + j)] = NV_Ith_S(s.yS[j], nx + i);
+      }
     }
+    check(IDAGetNumSteps(s.mem, &result.steps), "IDAGetNumSteps");
+    results.push_back(result);
   }
-  check(IDAGetNumSteps(s.mem, &result.steps), "IDAGetNumSteps");
-  return result;
+  return results;
 }
 
 DaeReferenceResult idas_solve(const DaeProblem& problem, double t0, double horizon, const std::vector<double>& x0,

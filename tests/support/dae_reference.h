@@ -26,6 +26,7 @@ struct DaeProblem {
 
 struct DaeReferenceResult {
   std::vector<double> x, z;  // at t0 + horizon
+  std::vector<double> xdot;  // der(x) there
   std::vector<double> dx;    // row-major nx x nw, when sensitivities were asked for
   std::vector<double> dz;    // row-major nz x nw
   long steps = 0;
@@ -44,6 +45,11 @@ class IdasSolver {
   // Throws std::runtime_error when IDAS reports a failure.
   DaeReferenceResult solve(double t0, double horizon, const std::vector<double>& x0, const std::vector<double>& z0,
                            const std::vector<double>& u, const std::vector<double>& p);
+  // The solution at increasing times after t0 from one integration (IDAS
+  // interpolates between its steps, within the tolerances).
+  std::vector<DaeReferenceResult> solve_at(double t0, const std::vector<double>& times, const std::vector<double>& x0,
+                                           const std::vector<double>& z0, const std::vector<double>& u,
+                                           const std::vector<double>& p);
 
  private:
   struct State;

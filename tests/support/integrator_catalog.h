@@ -34,6 +34,16 @@ struct GeneratedIntegrator {
   void (*residual_jacobian)(double t, const double* xdot, const double* x, const double* z, const double* u,
                             const double* p, double* jac);
 
+  // The output group generated with --output ("" and 0 points if none):
+  // y[j*output_ny + i] and dy[(j*output_ny + i)*nw + w] as the header documents.
+  const char* output_group;
+  int output_points, output_ny;
+  int (*integrate_output)(double t0, const double* x0, const double* z0, const double* u, const double* p, double* x,
+                          double* dx, double* z, double* dz, double* y, double* dy);
+  // The group's values at given (t, xdot, x, z, u, p) (null without a group).
+  void (*output)(double t, const double* xdot, const double* x, const double* z, const double* u, const double* p,
+                 double* y);
+
   int nw() const { return nx + nu + np; }
   // The model as a problem for cvodes_solve (explicit ODEs) or idas_solve.
   OdeProblem problem() const;
