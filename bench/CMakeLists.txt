@@ -49,3 +49,49 @@ foreach(spec pendulum:gl2:20 pendulum:gl4:3 pendulum:gl6:2 pendulum:gl2:640 pend
 endforeach()
 add_executable(bench_dae bench_dae.cpp)
 target_link_libraries(bench_dae PRIVATE ${bench_dae_integrators} irkgen_reference)
+
+# Multi-rate measurements (thesis Table 6.9): the kite DAE's position at
+# 1 kHz over 1 s by continuous output. Per method and state accuracy, the
+# fewest steps (default iterations, IFT-R) whose max relative state error at T
+# reaches it, at most 1000 (radau1 reaches 1e-3 nowhere below, gl2 not 1e-6):
+# the bench prints the error it reaches. Per method 1000 steps without output
+# give the reference cost.
+set(output_rows radau1:1e-2:758 radau1:1e-3:1000
+                gl2:1e-2:19 gl2:1e-3:53 gl2:1e-4:165 gl2:1e-5:522 gl2:1e-6:1000
+                radau3:1e-2:10 radau3:1e-3:17 radau3:1e-4:32 radau3:1e-5:64 radau3:1e-6:135
+                gl4:1e-2:11 gl4:1e-3:17 gl4:1e-4:26 gl4:1e-5:42 gl4:1e-6:66
+                radau5:1e-2:7 radau5:1e-3:7 radau5:1e-4:11 radau5:1e-5:17 radau5:1e-6:26
+                gl6:1e-2:7 gl6:1e-3:8 gl6:1e-4:12 gl6:1e-5:18 gl6:1e-6:28)
+set(output_headers "")
+set(output_entries "")
+set(output_integrators "")
+foreach(row ${output_rows})
+  string(REPLACE ":" ";" row "${row}")
+  list(GET row 0 method)
+  list(GET row 1 accuracy)
+  list(GET row 2 n)
+  set(name bench_out_${method}_n${n})
+  string(TOUPPER "${name}_" macro)
+  if(NOT TARGET ${name})
+    irkgen_generate(${name} MODEL ${PROJECT_SOURCE_DIR}/models/kite_dae.irk METHOD ${method} STEPS ${n} HORIZON 1
+                    OUTPUT position:1000)
+    target_compile_options(${name} PRIVATE ${bench_cflags})
+    list(APPEND output_integrators ${name})
+    string(APPEND output_headers "#include \"${name}_integrator.h\"\n")
+  endif()
+  string(APPEND output_entries "IRKGEN_OUTPUT_ENTRY(${name}_, ${macro}, \"${method}\", ${n}, ${accuracy}),\n")
+endforeach()
+foreach(method radau1 gl2 radau3 gl4 radau5 gl6)
+  set(name bench_ref_${method}_n1000)
+  string(TOUPPER "${name}_" macro)
+  irkgen_generate(${name} MODEL ${PROJECT_SOURCE_DIR}/models/kite_dae.irk METHOD ${method} STEPS 1000 HORIZON 1)
+  target_compile_options(${name} PRIVATE ${bench_cflags})
+  list(APPEND output_integrators ${name})
+  string(APPEND output_headers "#include \"${name}_integrator.h\"\n")
+  string(APPEND output_entries "IRKGEN_REFERENCE_ENTRY(${name}_, ${macro}, \"${method}\", 1000),\n")
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/output_list/bench_output_headers.inc CONTENT "${output_headers}")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/output_list/bench_output_entries.inc CONTENT "${output_entries}")
+add_executable(bench_continuous_output bench_continuous_output.cpp)
+target_include_directories(bench_continuous_output PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/output_list)
+target_link_libraries(bench_continuous_output PRIVATE ${output_integrators} irkgen_reference)
