@@ -181,13 +181,7 @@ std::string weight(int index, const std::string& term) { return element("c", ind
 
 }  // namespace
 
-int ContinuousOutput::weight_width(const OutputGroupPlan& g) const {
-  return layout_of(reads_of(g, ctx_.fns), ctx_.stages()).width;
-}
-
 void ContinuousOutput::emit_header(CodeWriter& out) const {
-  const model::Model& m = ctx_.model;
-  const std::string file = m.path.substr(m.path.find_last_of("/\\") + 1);
   for (const OutputGroupPlan& g : plans_) {
     const std::string& n = g.group->name;
     std::string grid;
@@ -197,7 +191,7 @@ void ContinuousOutput::emit_header(CodeWriter& out) const {
     } else {
       grid = std::to_string(g.points.size()) + " points at t0 + " + g.request.spec().substr(n.size() + 1);
     }
-    out.comment("Output group '" + n + "' (" + file + ":" + std::to_string(g.group->loc.line) + ":" +
+    out.comment("Output group '" + n + "' (" + ctx_.model.file_name() + ":" + std::to_string(g.group->loc.line) + ":" +
                 std::to_string(g.group->loc.col) + "), --output " + g.request.spec() + ": " +
                 std::to_string(g.ny()) + " values at " + grid + ". y_" + n + "[j*" + ctx_.macro(n + "_NY") +
                 " + i] is value i (declaration order) at point j" +

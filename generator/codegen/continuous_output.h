@@ -76,7 +76,6 @@ class ContinuousOutput {
   void emit_tables(const OutputGroupPlan& g, CodeWriter& out) const;
   void emit_point_function(const OutputGroupPlan& g, bool end, CodeWriter& out) const;
   std::string point_call(const OutputGroupPlan& g, bool end) const;
-  int weight_width(const OutputGroupPlan& g) const;
 
   const EmitContext& ctx_;
   const std::vector<OutputGroupPlan>& plans_;

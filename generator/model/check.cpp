@@ -340,9 +340,9 @@ bool Model::is_ode() const {
   return algebraics.empty();
 }
 
-const OutputGroup* Model::output(const std::string& name) const {
+const OutputGroup* Model::output(const std::string& group) const {
   for (const OutputGroup& g : outputs)
-    if (g.name == name) return &g;
+    if (g.name == group) return &g;
   return nullptr;
 }
 

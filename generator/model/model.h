@@ -51,12 +51,15 @@ struct Model {
   std::vector<int> matching;
   std::vector<OutputGroup> outputs;  // in file order
 
-  const OutputGroup* output(const std::string& name) const;
+  const OutputGroup* output(const std::string& group) const;
 
   int nx() const { return static_cast<int>(states.size()); }
   int nz() const { return static_cast<int>(algebraics.size()); }
   int nu() const { return static_cast<int>(controls.size()); }
   int np() const { return static_cast<int>(parameters.size()); }
+  // The model file's name without its directory, for generated comments:
+  // the output must not depend on where the generator ran.
+  std::string file_name() const { return path.substr(path.find_last_of("/\\") + 1); }
   // An explicit ODE: no algebraic state and every equation der(x) = f.
   bool is_ode() const;
   // Where the model first needs an implicit method (an algebraic state or an
