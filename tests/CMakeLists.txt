@@ -257,4 +257,5 @@ irkgen_gtest(test_accuracy accuracy/test_orders.cpp accuracy/test_thesis_tables.
 target_link_libraries(test_accuracy PRIVATE irkgen_test_catalog)
 
 add_subdirectory(contract)
+add_subdirectory(fuzz)
 add_subdirectory(qemu)
