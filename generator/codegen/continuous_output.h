@@ -54,6 +54,7 @@ class ContinuousOutput {
  public:
   ContinuousOutput(const EmitContext& ctx, const std::vector<OutputGroupPlan>& plans) : ctx_(ctx), plans_(plans) {}
 
+  bool empty() const { return plans_.empty(); }
   // Sizes and layouts of each group, for the header.
   void emit_header(CodeWriter& out) const;
   // Prototypes of the public P_NAME_output functions.

@@ -66,8 +66,10 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
            to_string(ctx.options.sens) + " */");
   out.line("");
   outputs.emit_header(out);
-  out.comment("Status codes returned by " + ctx.name("integrate") + ". On any nonzero status the outputs "
-              "are left unchanged.");
+  out.comment("Status codes returned by " + ctx.name("integrate") + ". On any nonzero status the " +
+              (outputs.empty() ? std::string("outputs are left unchanged.")
+                               : std::string("end values are left unchanged; the output groups' arrays may hold the "
+                                             "points before the failure.")));
   out.line("#define " + ctx.macro("STATUS_OK") + " 0");
   out.line("#define " + ctx.macro("STATUS_SINGULAR") + " 1  /* a Newton matrix had a zero (or NaN) pivot column */");
   out.line("#define " + ctx.macro("STATUS_NONFINITE") + " 2  /* the state became infinite or NaN */");
