@@ -54,8 +54,9 @@ target_link_libraries(bench_dae PRIVATE ${bench_dae_integrators} irkgen_referenc
 # 1 kHz over 1 s by continuous output. Per method and state accuracy, the
 # fewest steps (default iterations, IFT-R) whose max relative state error at T
 # reaches it, at most 1000 (radau1 reaches 1e-3 nowhere below, gl2 not 1e-6):
-# the bench prints the error it reaches. Per method 1000 steps without output
-# give the reference cost.
+# the bench prints the error it reaches. Found by bench/find_step_counts.py
+# (--model models/kite_dae.irk ... -- --horizon 1). Per method 1000 steps
+# without output give the reference cost.
 set(output_rows radau1:1e-2:758 radau1:1e-3:1000
                 gl2:1e-2:19 gl2:1e-3:53 gl2:1e-4:165 gl2:1e-5:522 gl2:1e-6:1000
                 radau3:1e-2:10 radau3:1e-3:17 radau3:1e-4:32 radau3:1e-5:64 radau3:1e-6:135
