@@ -2,7 +2,7 @@
 # Installs the Debian packages irkgen's build and tests need, when run as root;
 # otherwise prints the exact apt-get line and fails. Sourced by main.sh and
 # test.sh, so both commands of the README do all the set-up.
-irkgen_packages="cmake ninja-build g++ gcc clang libclang-rt-14-dev perl python3 libeigen3-dev libsundials-dev libgtest-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm"
+irkgen_packages="cmake ninja-build g++ gcc clang libclang-rt-14-dev valgrind perl python3 libeigen3-dev libsundials-dev libgtest-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm"
 
 irkgen_install_deps() {
   local missing=()

@@ -9,6 +9,8 @@
 #   contract.sh determinism            byte-identical regeneration from another directory
 #   contract.sh cli                    exit codes and messages of the irkgen CLI
 #   contract.sh driver                 the --emit-driver output format and --bench
+#   contract.sh valgrind               memcheck-clean driver runs for every method (ODE,
+#                                      DAE, --sens none, continuous output)
 # Environment: IRKGEN (the generator), MODELS (the models/ folder), TEST_MODELS
 # (tests/models: edge cases), WORK (scratch).
 set -euo pipefail
@@ -234,6 +236,31 @@ cmd_driver() {
   [[ $(sed -n 6p <<< "$out" | awk '$1 == "y" && $2 == "rates" {print NF - 2}') == 4 ]] || fail "y rates line"
   [[ $(sed -n 7p <<< "$out" | awk '$1 == "dy" && $2 == "rates" {print NF - 2}') == 40 ]] || fail "dy rates line"
   echo "ok: driver output"
+}
+
+cmd_valgrind() {
+  local dir="$WORK/valgrind" method input
+  rm -rf "$dir"
+  mkdir -p "$dir"
+  local crane="0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0.1 -0.2"
+  local pendulum="0  1 -5 1 0.1 -0.5 0.1  -1.5 -0.3 -0.3 -3 19  0"
+  run_memcheck() {  # NAME INPUT: compile the driver in $dir/NAME and run it under memcheck
+    gcc -std=c89 -O1 -g "$dir/$1"/*.c -lm -o "$dir/$1/driver"
+    valgrind --quiet --error-exitcode=3 --leak-check=full --track-origins=yes "$dir/$1/driver" <<< "$2" \
+      > "$dir/$1/out" 2> "$dir/$1/valgrind" || fail "$1: memcheck: $(head -20 "$dir/$1/valgrind")"
+    grep -qx "status 0" "$dir/$1/out" || fail "$1: status $(head -1 "$dir/$1/out")"
+  }
+  for method in $METHODS; do
+    generate crane "$dir/crane_$method" crane_ --method "$method" --steps 3 --emit-driver
+    run_memcheck "crane_$method" "$crane"
+    [[ $method == erk* ]] && continue
+    generate pendulum "$dir/pendulum_$method" pendulum_ --method "$method" --steps 3 --horizon 0.3 --emit-driver \
+      --output forces:5
+    run_memcheck "pendulum_$method" "$pendulum"
+  done
+  generate crane "$dir/crane_nosens" crane_ --sens none --steps 3 --emit-driver --output load:7
+  run_memcheck crane_nosens "$crane"
+  echo "ok: memcheck clean for every method"
 }
 
 cmd=$1
