@@ -474,15 +474,20 @@ void ContinuousOutput::emit_declarations(CodeWriter& out) const {
   for (const OutputGroupPlan& g : plans_) out.line("long next_" + g.group->name + " = 0;  /* next point of " + g.group->name + " */");
 }
 
-std::string ContinuousOutput::point_call(const OutputGroupPlan& g, bool end) const {
+// The call of the group's point function for its next point, the status
+// check and the cursor's advance.
+void ContinuousOutput::emit_point_call(const OutputGroupPlan& g, bool end, CodeWriter& out) const {
   const std::string& n = g.group->name;
   const std::string next = "next_" + n;
-  return "status = " + ctx_.name(n + (end ? "_at_end" : "_inside")) + "(mem, " +
-         (end ? "t + " + ctx_.macro("STEP_SIZE") : "t") + ", u, p, " +
-         (end ? "" : ctx_.name(n + "_weights") + "[" + ctx_.name(n + "_point_row") + "[" + next + "]], ") + "y_" + n +
-         " + " + next + " * " + ctx_.macro(n + "_NY") +
-         (ctx_.sensitivities() ? ", dy_" + n + " + " + next + " * " + ctx_.macro(n + "_NY") + " * " + ctx_.macro("NW") : "") +
-         ");";
+  out.line("status = " + ctx_.name(n + (end ? "_at_end" : "_inside")) + "(mem, " +
+           (end ? "t + " + ctx_.macro("STEP_SIZE") : "t") + ", u, p, " +
+           (end ? "" : ctx_.name(n + "_weights") + "[" + ctx_.name(n + "_point_row") + "[" + next + "]], ") + "y_" +
+           n + " + " + next + " * " + ctx_.macro(n + "_NY") +
+           (ctx_.sensitivities() ? ", dy_" + n + " + " + next + " * " + ctx_.macro(n + "_NY") + " * " + ctx_.macro("NW")
+                                 : "") +
+           ");");
+  out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+  out.line("++" + next + ";");
 }
 
 void ContinuousOutput::emit_inside_step(CodeWriter& out) const {
@@ -495,9 +500,7 @@ void ContinuousOutput::emit_inside_step(CodeWriter& out) const {
     if (g.has_end) condition += " && " + ctx_.name(n + "_point_row") + "[" + next + "] < " + std::to_string(g.taus.size());
     out.comment("Points of '" + n + "' inside this step, from x_n, z_n and the stages.");
     out.open("while (" + condition + ")");
-    out.line(point_call(g, false));
-    out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
-    out.line("++" + next + ";");
+    emit_point_call(g, false, out);
     out.close();
   }
 }
@@ -510,9 +513,7 @@ void ContinuousOutput::emit_step_end(CodeWriter& out) const {
     out.comment("A point of '" + n + "' at this step's end.");
     out.open("if (" + next + " < " + ctx_.macro(n + "_POINTS") + " && (long)" + ctx_.name(n + "_point_step") + "[" + next +
              "] == step)");
-    out.line(point_call(g, true));
-    out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
-    out.line("++" + next + ";");
+    emit_point_call(g, true, out);
     out.close();
   }
 }

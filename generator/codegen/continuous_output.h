@@ -76,7 +76,7 @@ class ContinuousOutput {
   std::vector<FunctionInput> inputs() const;  // (t, xdot, x, [z,] u, p)
   void emit_tables(const OutputGroupPlan& g, CodeWriter& out) const;
   void emit_point_function(const OutputGroupPlan& g, bool end, CodeWriter& out) const;
-  std::string point_call(const OutputGroupPlan& g, bool end) const;
+  void emit_point_call(const OutputGroupPlan& g, bool end, CodeWriter& out) const;
 
   const EmitContext& ctx_;
   const std::vector<OutputGroupPlan>& plans_;
