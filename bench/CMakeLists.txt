@@ -96,3 +96,17 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/output_list/bench_output_entri
 add_executable(bench_continuous_output bench_continuous_output.cpp)
 target_include_directories(bench_continuous_output PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/output_list)
 target_link_libraries(bench_continuous_output PRIVATE ${output_integrators} irkgen_reference)
+
+# Code size and Cortex-M compile time against the unknowns per step
+# (docs/GENERATED_CODE.md, "Size limits").
+find_program(IRKGEN_ARM_GCC_PATH arm-none-eabi-gcc)
+find_program(IRKGEN_ARM_SIZE_PATH arm-none-eabi-size)
+if(IRKGEN_ARM_GCC_PATH AND IRKGEN_ARM_SIZE_PATH)
+  include(${PROJECT_SOURCE_DIR}/boards/mps2-an386/board.cmake)
+  string(REPLACE ";" " " arm_flags "${IRKGEN_BOARD_CPU_FLAGS}")
+  add_executable(bench_code_size bench_code_size.cpp)
+  target_link_libraries(bench_code_size PRIVATE irkgen_core)
+  target_include_directories(bench_code_size PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(bench_code_size PRIVATE IRKGEN_ARM_GCC="${IRKGEN_ARM_GCC_PATH}"
+                             IRKGEN_ARM_SIZE="${IRKGEN_ARM_SIZE_PATH}" IRKGEN_ARM_FLAGS="${arm_flags}")
+endif()

@@ -17,6 +17,7 @@ add_library(irkgen_core STATIC
   codegen/emit_context.cpp
   codegen/erk_step.cpp
   codegen/irk_step.cpp
+  codegen/size_estimate.cpp
   codegen/algebraic.cpp
   codegen/continuous_output.cpp
   codegen/driver.cpp

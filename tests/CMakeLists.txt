@@ -248,8 +248,12 @@ irkgen_gtest(test_frontend unit/test_frontend.cpp unit/test_graph.cpp)
 target_link_libraries(test_frontend PRIVATE irkgen_core)
 target_compile_definitions(test_frontend PRIVATE IRKGEN_MODELS="${IRKGEN_MODELS}")
 
-irkgen_gtest(test_methods unit/test_tableau.cpp unit/test_lu_plan.cpp unit/test_output_grid.cpp)
+irkgen_gtest(test_methods unit/test_tableau.cpp unit/test_lu_plan.cpp unit/test_output_grid.cpp
+             unit/test_size_limits.cpp)
 target_link_libraries(test_methods PRIVATE irkgen_core)
+target_include_directories(test_methods PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_methods PRIVATE IRKGEN_MODELS="${IRKGEN_MODELS}"
+                                               IRKGEN_TEST_MODELS="${IRKGEN_TEST_MODELS}")
 
 irkgen_gtest(test_accuracy accuracy/test_orders.cpp accuracy/test_thesis_tables.cpp
              accuracy/test_sensitivities.cpp accuracy/test_models.cpp accuracy/test_dae.cpp

@@ -37,6 +37,9 @@ const char* const kUsage =
     "  --output NAME:t1,t2,...   ... at increasing times t0 + t_j, 0 < t_j <= T (a single\n"
     "                    time needs a '.' or exponent: NAME:1 is one point); repeatable\n"
     "  --emit-driver     also write <prefix>driver.c, a command-line test driver\n"
+  "  --max-unknowns N  refuse methods with more than N stage unknowns per step, STAGES*(NX+NZ)\n"
+  "                    (default 60): the unrolled LU grows with their cube\n"
+  "  --max-code-kb N   refuse when the generated source is estimated above N KB (default 4096)\n"
     "  --help, --version\n";
 
 struct UsageError {
@@ -84,6 +87,8 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
     else if (a == "--newton") inv.options.newton = static_cast<int>(parse_integer(a, value()));
     else if (a == "--newton-init") inv.options.newton_init = static_cast<int>(parse_integer(a, value()));
     else if (a == "--alg-newton") inv.options.alg_newton = static_cast<int>(parse_integer(a, value()));
+    else if (a == "--max-unknowns") inv.options.max_unknowns = parse_integer(a, value());
+    else if (a == "--max-code-kb") inv.options.max_code_kb = parse_integer(a, value());
     else if (a == "--alg-init") inv.options.alg_init = static_cast<int>(parse_integer(a, value()));
     else if (a == "--init") {
       const std::string& v = value();

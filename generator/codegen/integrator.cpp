@@ -1,9 +1,11 @@
 #include "codegen/integrator.h"
 
+#include <memory>
 #include <stdexcept>
 
 #include "codegen/continuous_output.h"
 #include "codegen/driver.h"
+#include "codegen/size_estimate.h"
 #include "codegen/steps.h"
 #include "codegen/straight_line.h"
 
@@ -208,6 +210,8 @@ void validate(const Options& o, const methods::Tableau& t) {
     if (o.alg_newton < 0 || o.alg_newton > 100) throw std::invalid_argument("--alg-newton must be between 0 and 100");
     if (o.alg_init < 1 || o.alg_init > 100) throw std::invalid_argument("--alg-init must be between 1 and 100");
   }
+  if (o.max_unknowns < 1) throw std::invalid_argument("--max-unknowns must be positive");
+  if (o.max_code_kb < 1) throw std::invalid_argument("--max-code-kb must be positive");
 }
 
 }  // namespace
@@ -221,15 +225,21 @@ GeneratedIntegrator generate(model::Model& model, Options options) {
                             "the explicit method " + options.method +
                                 " integrates explicit ODEs only (der(x) = f, no algebraic states); this model "
                                 "needs an implicit method: gl2 gl4 gl6 gl8 radau1 radau3 radau5");
+  check_unknowns(model, tableau, options);
   const CPrinter printer(options.prefix, options.precision);
   const ModelFunctions fns = analyse(model);
   const std::vector<OutputGroupPlan> plans = plan_outputs(model, fns, options, !tableau.is_explicit());
   const EmitContext ctx{model, fns, tableau, options, printer, options.horizon / options.steps,
                         options.sens != Sensitivities::None && reads_algebraic(plans, fns)};
-  const StepCode step = tableau.is_explicit() ? emit_erk(ctx) : emit_irk(ctx);
+  std::unique_ptr<NewtonStructure> newton;
+  if (!tableau.is_explicit()) newton = std::make_unique<NewtonStructure>(analyse_newton(ctx));
+  const long estimated_bytes = estimate_source_bytes(ctx, newton.get(), plans);
+  check_code_size(estimated_bytes, options);
+  const StepCode step = newton ? emit_irk(ctx, *newton) : emit_erk(ctx);
   const ContinuousOutput outputs(ctx, plans);
 
   GeneratedIntegrator out;
+  out.estimated_bytes = estimated_bytes;
   out.header.name = options.prefix + "integrator.h";
   out.source.name = options.prefix + "integrator.c";
   std::string guard = printer.macro("INTEGRATOR_H");

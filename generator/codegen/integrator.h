@@ -17,13 +17,14 @@ struct GeneratedIntegrator {
   GeneratedFile header;
   GeneratedFile source;
   GeneratedFile driver;  // empty unless options.emit_driver
+  long estimated_bytes = 0;  // header and source, as estimated before emitting (codegen/size_estimate.h)
 };
 
 // The generator version recorded in every header.
 const char* generator_version();
 
 // Throws std::invalid_argument for options that do not fit the model or
-// method, with a message for the user.
+// method, or a model above the size limits, with a message for the user.
 GeneratedIntegrator generate(model::Model& model, Options options);
 
 }  // namespace irkgen::codegen

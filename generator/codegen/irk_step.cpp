@@ -12,7 +12,7 @@ namespace {
 
 class IrkEmitter {
  public:
-  explicit IrkEmitter(const EmitContext& ctx) : ctx_(ctx), newton_(analyse_newton(ctx)) {
+  IrkEmitter(const EmitContext& ctx, const NewtonStructure& newton) : ctx_(ctx), newton_(newton) {
     if (ctx.nz() > 0) algebraic_ = std::make_unique<AlgebraicSystem>(ctx);
   }
 
@@ -401,13 +401,13 @@ class IrkEmitter {
   }
 
   const EmitContext& ctx_;
-  NewtonStructure newton_;
+  const NewtonStructure& newton_;
   std::vector<std::size_t> factorization_;  // per block: its factorisation function
   std::unique_ptr<AlgebraicSystem> algebraic_;  // DAEs only
 };
 
 }  // namespace
 
-StepCode emit_irk(const EmitContext& ctx) { return IrkEmitter(ctx).run(); }
+StepCode emit_irk(const EmitContext& ctx, const NewtonStructure& newton) { return IrkEmitter(ctx, newton).run(); }
 
 }  // namespace irkgen::codegen

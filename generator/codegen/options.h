@@ -44,8 +44,11 @@ struct Options {
   std::string prefix;   // empty: the model name followed by '_'
   bool emit_driver = false;
   std::vector<OutputRequest> outputs;  // continuous output groups, in command-line order
+  long max_unknowns = 60;    // STAGES*(NX+NZ) above which generation refuses
+  long max_code_kb = 4096;   // estimated source size above which generation refuses
 
-  // Every option as a command line, recorded in the generated header.
+  // Every option that shapes the code, as a command line, recorded in the
+  // generated header (the size limits only decide whether it is generated).
   std::string describe() const;
   std::string output_options() const;  // the --output part of describe()
 };

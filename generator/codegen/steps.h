@@ -7,6 +7,7 @@
 
 #include "codegen/code_writer.h"
 #include "codegen/emit_context.h"
+#include "codegen/newton_blocks.h"
 
 namespace irkgen::codegen {
 
@@ -35,6 +36,6 @@ StepCode emit_erk(const EmitContext& ctx);
 
 // Collocation (Gauss-Legendre, Radau IIA) with fixed Newton iterations
 // (thesis Alg. 2.4) and IFT-R sensitivities (thesis 3.1.1).
-StepCode emit_irk(const EmitContext& ctx);
+StepCode emit_irk(const EmitContext& ctx, const NewtonStructure& newton);
 
 }  // namespace irkgen::codegen

@@ -183,6 +183,15 @@ cmd_cli() {
   grep -q "pendulum.irk:10:11: error: the explicit method erk4 integrates explicit ODEs only" "$dir/err" ||
     fail "erk on a DAE message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --alg-init 0 2> "$dir/err"; [[ $? == 1 ]] || fail "--alg-init 0 exit code"
+  # Size limits: a malformed limit is a usage error, a model above it an error naming the option.
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --max-unknowns many 2> "$dir/err"; [[ $? == 2 ]] || fail "--max-unknowns many"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --method gl8 --max-unknowns 20 2> "$dir/err"; [[ $? == 1 ]] ||
+    fail "--max-unknowns exit code"
+  grep -q "gl8 on this model has 4 stages x 8 states = 32 unknowns per step, above the limit of 20" "$dir/err" &&
+    grep -q -- "--max-unknowns 32$" "$dir/err" || fail "--max-unknowns message: $(cat "$dir/err")"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --max-code-kb 5 2> "$dir/err"; [[ $? == 1 ]] || fail "--max-code-kb exit code"
+  grep -q "the generated source would be about [0-9]* KB, above the limit of 5 KB" "$dir/err" ||
+    fail "--max-code-kb message: $(cat "$dir/err")"
   # --output: malformed arguments are usage errors (2), requests the model cannot serve errors (1).
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --output load:0.2,0.1 2> "$dir/err"; [[ $? == 2 ]] || fail "--output order"
   grep -q "irkgen: error: --output 'load:0.2,0.1': the times must increase ('0.1' does not)" "$dir/err" ||

@@ -15,9 +15,10 @@
 
 namespace {
 
-// Until the generator has its own size limit (issue 6: --max-unknowns), runs
-// stay small here: fully unrolled code grows with the cube of the unknowns.
-constexpr int kMaxUnknownsPerStage = 12;
+// The generator's own size limits, set low so that every run is quick; an
+// integrator more than twice the size limit means the estimate failed.
+constexpr long kMaxUnknowns = 24;
+constexpr long kMaxCodeKb = 512;
 
 irkgen::codegen::Options options_from(const std::uint8_t* b) {
   irkgen::codegen::Options o;
@@ -31,6 +32,8 @@ irkgen::codegen::Options options_from(const std::uint8_t* b) {
   o.emit_driver = (b[2] & 8) != 0;
   o.newton = 1 + b[3] % 3;
   o.newton_init = b[3] / 3 % 3;
+  o.max_unknowns = kMaxUnknowns;
+  o.max_code_kb = kMaxCodeKb;
   return o;
 }
 
@@ -44,7 +47,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data + 4), size - 4);
   try {
     irkgen::model::Model m = irkgen::model::check(irkgen::model::parse("fuzz.irk", text));
-    if (m.nx() + m.nz() > kMaxUnknownsPerStage) return 0;
     if (output && !m.outputs.empty()) {
       irkgen::codegen::OutputRequest r;
       r.group = m.outputs.front().name;
@@ -56,11 +58,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (a.header.text != b.header.text || a.source.text != b.source.text || a.driver.text != b.driver.text)
       std::abort();  // generation must be deterministic
     if (a.source.text.empty() || a.header.text.empty()) std::abort();
+    if (a.source.text.size() + a.header.text.size() > 2 * kMaxCodeKb * 1024) std::abort();  // the estimate was off
   } catch (const irkgen::model::ModelError& e) {
     const irkgen::model::SourceLoc loc = e.loc();
     if (loc.line < 1 || loc.col < 1 || e.formatted().rfind("fuzz.irk:", 0) != 0) std::abort();
   } catch (const std::invalid_argument&) {
-    // an option the model or method cannot serve, with its message
+    // an option the model or method cannot serve, or a size limit, with its message
   }
   return 0;
 }

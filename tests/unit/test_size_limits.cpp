@@ -1,0 +1,120 @@
+// Size limits (codegen/size_estimate.h): the estimate of the generated source
+// is within a factor of two of what is generated, and generation above
+// --max-unknowns or --max-code-kb refuses with the figure and the option
+// that raises the limit.
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "codegen/integrator.h"
+#include "model/model.h"
+#include "model/parser.h"
+#include "support/dense_model.h"
+
+namespace irkgen::codegen {
+namespace {
+
+std::string refusal(model::Model& m, const Options& o) {
+  try {
+    generate(m, o);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "generated";
+}
+
+struct Case {
+  std::string model;  // a file in models/ or tests/models, or "dense N"
+  std::string method;
+  Sensitivities sens;
+  std::string output;  // a --output argument, or empty
+};
+
+model::Model load(const std::string& name) {
+  if (name.rfind("dense ", 0) == 0) return model::check(model::parse("dense.irk", dense_model(std::stoi(name.substr(6)))));
+  const std::string dir = name.rfind("test:", 0) == 0 ? IRKGEN_TEST_MODELS : IRKGEN_MODELS;
+  return model::load(dir + "/" + (name.rfind("test:", 0) == 0 ? name.substr(5) : name) + ".irk");
+}
+
+TEST(SizeEstimate, WithinAFactorOfTwoOfTheGeneratedSource) {
+  std::vector<Case> cases;
+  for (const char* m : {"crane", "powerkite", "vanderpol", "pendulum", "kite_dae", "test:smooth", "test:mass_matrix",
+                        "test:fully_implicit", "dense 8"})
+    for (const char* method : {"erk4", "gl2", "gl4", "gl8", "radau5"})
+      for (Sensitivities sens : {Sensitivities::IftR, Sensitivities::None}) cases.push_back({m, method, sens, ""});
+  cases.push_back({"kite_dae", "gl4", Sensitivities::IftR, "position:1000"});
+  cases.push_back({"crane", "radau5", Sensitivities::IftR, "rates:0.01,0.05,0.1"});
+  cases.push_back({"dense 20", "gl4", Sensitivities::IftR, ""});
+  int checked = 0;
+  for (const Case& c : cases) {
+    model::Model m = load(c.model);
+    if (c.method == "erk4" && !m.is_ode()) continue;
+    Options o;
+    o.method = c.method;
+    o.sens = c.sens;
+    o.steps = 5;
+    if (!c.output.empty()) o.outputs.push_back(parse_output_request(c.output));
+    o.max_code_kb = 1L << 30;
+    const GeneratedIntegrator g = generate(m, o);
+    const long actual = static_cast<long>(g.header.text.size() + g.source.text.size());
+    EXPECT_LE(g.estimated_bytes, 2 * actual) << c.model << " " << c.method << " " << to_string(c.sens) << " " << c.output;
+    EXPECT_GE(2 * g.estimated_bytes, actual) << c.model << " " << c.method << " " << to_string(c.sens) << " " << c.output;
+    ++checked;
+  }
+  EXPECT_GT(checked, 80);
+}
+
+TEST(SizeLimits, TooManyUnknownsIsRefusedBeforeAnyAnalysis) {
+  // 4096 states (the front end's limit) with gl8: 16384 unknowns per step.
+  model::Model m = model::check(model::parse("big.irk", [] {
+    std::string text = "state";
+    for (int i = 0; i < 4096; ++i) text += " x" + std::to_string(i);
+    text += "\n";
+    for (int i = 0; i < 4096; ++i) text += "der(x" + std::to_string(i) + ") = -x" + std::to_string(i) + "\n";
+    return text;
+  }()));
+  Options o;
+  o.method = "gl8";
+  EXPECT_EQ(refusal(m, o),
+            "gl8 on this model has 4 stages x 4096 states = 16384 unknowns per step, above the limit of 60: fully "
+            "unrolled code grows with their cube. Use a method with fewer stages, or raise the limit with "
+            "--max-unknowns 16384");
+}
+
+TEST(SizeLimits, DefaultsAcceptEveryShippedModelWithEveryMethod) {
+  for (const char* name : {"crane", "powerkite", "vanderpol", "pendulum", "kite_dae"})
+    for (const char* method : {"gl2", "gl4", "gl6", "gl8", "radau1", "radau3", "radau5"}) {
+      model::Model m = load(name);
+      Options o;
+      o.method = method;
+      EXPECT_EQ(refusal(m, o), "generated") << name << " " << method;
+    }
+}
+
+TEST(SizeLimits, UnknownsAtTheLimitPassAndTheCodeSizeLimitDecides) {
+  model::Model m = load("dense 30");  // gl4: 60 unknowns, the default limit
+  Options o;
+  o.method = "gl4";
+  const std::string message = refusal(m, o);
+  EXPECT_NE(message.find("the generated source would be about "), std::string::npos) << message;
+  EXPECT_NE(message.find("KB, above the limit of 4096 KB"), std::string::npos) << message;
+  EXPECT_NE(message.find("raise the limit with --max-code-kb "), std::string::npos) << message;
+  o.method = "gl6";
+  EXPECT_NE(refusal(m, o).find("90 unknowns per step, above the limit of 60"), std::string::npos);
+  o.max_unknowns = 90;
+  EXPECT_NE(refusal(m, o).find("--max-code-kb"), std::string::npos);
+}
+
+TEST(SizeLimits, LimitsMustBePositive) {
+  model::Model m = load("vanderpol");
+  Options o;
+  o.max_unknowns = 0;
+  EXPECT_EQ(refusal(m, o), "--max-unknowns must be positive");
+  o.max_unknowns = 60;
+  o.max_code_kb = 0;
+  EXPECT_EQ(refusal(m, o), "--max-code-kb must be positive");
+}
+
+}  // namespace
+}  // namespace irkgen::codegen
