@@ -57,10 +57,17 @@ void emit_state_update(const EmitContext& ctx, const std::string& x, const std::
   }
 }
 
-void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out) {
+void emit_finite_check(const EmitContext& ctx, const std::vector<std::string>& values, const std::string& status,
+                       CodeWriter& out) {
   LinearCombination sum(ctx);
-  for (int i = 0; i < count; ++i) sum.add(ctx.lit(0) + " * " + array + "[" + std::to_string(i) + "]");
-  out.line("if (" + sum.str() + " != " + ctx.lit(0) + ") return " + ctx.macro("STATUS_NONFINITE") + ";");
+  for (const std::string& v : values) sum.add(ctx.lit(0) + " * " + v);
+  out.line("if (" + sum.str() + " != " + ctx.lit(0) + ") return " + ctx.macro(status) + ";");
+}
+
+void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out) {
+  std::vector<std::string> values;
+  for (int i = 0; i < count; ++i) values.push_back(element(array, i));
+  emit_finite_check(ctx, values, "STATUS_NONFINITE", out);
 }
 
 }  // namespace irkgen::codegen

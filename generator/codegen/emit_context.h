@@ -72,5 +72,8 @@ void emit_stage_state(const EmitContext& ctx, int stage, const std::string& x, c
 // A line returning STATUS_NONFINITE unless every array[i] is finite:
 // 0*v is NaN exactly when v is infinite or NaN, so the sum is 0 otherwise.
 void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out);
+// The same over C expressions, returning STATUS_<status>.
+void emit_finite_check(const EmitContext& ctx, const std::vector<std::string>& values, const std::string& status,
+                       CodeWriter& out);
 
 }  // namespace irkgen::codegen

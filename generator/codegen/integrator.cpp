@@ -75,6 +75,14 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
   out.line("#define " + ctx.macro("STATUS_OK") + " 0");
   out.line("#define " + ctx.macro("STATUS_SINGULAR") + " 1  /* a Newton matrix had a zero (or NaN) pivot column */");
   out.line("#define " + ctx.macro("STATUS_NONFINITE") + " 2  /* the state became infinite or NaN */");
+  std::vector<std::string> inputs = {"t0", "x0"};
+  if (ctx.nz() > 0) inputs.push_back("z0");
+  if (m.nu() > 0) inputs.push_back("u");
+  if (m.np() > 0) inputs.push_back("p");
+  std::string listed = inputs.front();
+  for (std::size_t i = 1; i < inputs.size(); ++i) listed += (i + 1 == inputs.size() ? " or " : ", ") + inputs[i];
+  out.line("#define " + ctx.macro("STATUS_BAD_INPUT") + " 4  /* " + listed +
+           " held an infinite or NaN value: nothing was computed */");
   if (ctx.nz() > 0) {
     out.line("#define " + ctx.macro("STATUS_INCONSISTENT") + " 3  /* z0 could not be made consistent: the last of " +
              std::to_string(ctx.options.alg_init) + " Newton corrections was above CONSISTENCY_TOL */");
@@ -143,6 +151,12 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
     for (const OutputGroupPlan& g : plans) unused += " (void)dy_" + g.group->name + ";";
     out.line(unused);
   }
+  std::vector<std::string> inputs = {"t0"};
+  for (int i = 0; i < nx; ++i) inputs.push_back(element("x0", i));
+  for (int i = 0; i < nz; ++i) inputs.push_back(element("z0", i));
+  for (int i = 0; i < ctx.model.nu(); ++i) inputs.push_back(element("u", i));
+  for (int i = 0; i < ctx.model.np(); ++i) inputs.push_back(element("p", i));
+  emit_finite_check(ctx, inputs, "STATUS_BAD_INPUT", out);
   for (int i = 0; i < nx; ++i) out.line(element("mem->x", i) + " = " + element("x0", i) + ";");
   for (int i = 0; i < nz; ++i) out.line(element("mem->z", i) + " = " + element("z0", i) + ";");
   if (ctx.sensitivities()) {

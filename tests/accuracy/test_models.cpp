@@ -52,14 +52,50 @@ TEST(NoSensitivities, SameStatesAsIftR) {
   EXPECT_LE(max_relative_error(none.x, iftr.x), 0.1 * discretisation);
 }
 
-TEST(Status, NonFiniteInputIsReported) {
-  const GeneratedIntegrator& g = integrator("crane_gl4_n4");
+constexpr int kStatusSingular = 1, kStatusNonfinite = 2, kStatusBadInput = 4;
+
+// Runs g on fresh outputs holding 7.0 and checks that a failure leaves them so.
+int run_expecting_unchanged_on_failure(const GeneratedIntegrator& g, double t0, const Scenario& s) {
+  std::vector<double> x(static_cast<std::size_t>(g.nx), 7.0), dx(static_cast<std::size_t>(g.nx * g.nw()), 7.0);
+  std::vector<double> z(static_cast<std::size_t>(g.nz + 1), 7.0), dz(static_cast<std::size_t>(g.nz * g.nw() + 1), 7.0);
+  const int status =
+      g.integrate_dae(t0, s.x0.data(), s.z0.data(), s.u.data(), s.p.data(), x.data(), dx.data(), z.data(), dz.data());
+  if (status != 0)
+    for (const std::vector<double>* out : {&x, &dx, &z, &dz})
+      for (double v : *out) EXPECT_EQ(v, 7.0) << g.name << ": outputs must be left unchanged on failure";
+  return status;
+}
+
+TEST(Status, NonFiniteInputIsReportedBeforeAnythingIsComputed) {
+  const GeneratedIntegrator& crane = integrator("crane_gl4_n4");
   Scenario s = scenario("crane");
   s.x0[2] = NAN;
-  std::vector<double> x(static_cast<std::size_t>(g.nx), 7.0), dx(static_cast<std::size_t>(g.nx * g.nw()), 7.0);
-  const int status = g.integrate(0.0, s.x0.data(), s.u.data(), s.p.data(), x.data(), dx.data());
-  EXPECT_NE(status, 0);
-  for (double v : x) EXPECT_EQ(v, 7.0) << "outputs must be left unchanged on failure";
+  EXPECT_EQ(run_expecting_unchanged_on_failure(crane, 0.0, s), kStatusBadInput);
+  s = scenario("crane");
+  s.u[1] = -INFINITY;
+  EXPECT_EQ(run_expecting_unchanged_on_failure(crane, 0.0, s), kStatusBadInput);
+  EXPECT_EQ(run_expecting_unchanged_on_failure(crane, NAN, scenario("crane")), kStatusBadInput);
+  s = scenario("pendulum");
+  s.z0[3] = NAN;  // only a guess, but a NaN guess is a broken caller
+  EXPECT_EQ(run_expecting_unchanged_on_failure(integrator("pendulum_gl4_n50"), 0.0, s), kStatusBadInput);
+  s = scenario("smooth");
+  s.p[0] = INFINITY;
+  EXPECT_EQ(run_expecting_unchanged_on_failure(integrator("smooth_radau5_n3"), 0.0, s), kStatusBadInput);
+}
+
+TEST(Status, HugeFiniteInputIsNotABadInputButFailsCleanly) {
+  Scenario s = scenario("crane");
+  s.x0[4] = 1e300;  // the cable's angular rate: its square overflows
+  const int status = run_expecting_unchanged_on_failure(integrator("crane_gl4_n4"), 0.0, s);
+  EXPECT_TRUE(status == kStatusNonfinite || status == kStatusSingular) << status;
+}
+
+TEST(Status, SingularAlgebraicJacobianIsReported) {
+  // 0 = w^2 + 1: dg/dw = 2w vanishes at the guess w = 0, so the first
+  // consistency iteration meets a zero pivot.
+  Scenario s = scenario("no_consistent_z");
+  s.z0[0] = 0.0;
+  EXPECT_EQ(run_expecting_unchanged_on_failure(integrator("no_consistent_z_gl2_n1"), 0.0, s), kStatusSingular);
 }
 
 TEST(Status, SingularNewtonMatrixIsReported) {

@@ -50,18 +50,70 @@ endforeach()
 # Per harness: the regression inputs (found by fuzzing, kept once fixed) and
 # the seeds run once each; then a bounded fuzzing run from them, its new
 # inputs kept in the build tree.
+# Model harnesses mutate with the model language's dictionary.
 function(irkgen_fuzz_tests name timeout max_len)
   set(harness ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${name})
   set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name})
   file(MAKE_DIRECTORY ${corpus})
+  set(dict "")
+  if(name MATCHES "^(frontend|generator)$")
+    set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/irk.dict)
+  endif()
   add_test(NAME fuzz.${name}.regressions COMMAND ${harness} -runs=0 ${ARGN})
   add_test(NAME fuzz.${name}
-           COMMAND ${harness} -max_total_time=60 -timeout=${timeout} -rss_limit_mb=2048 -max_len=${max_len}
-                   -dict=${CMAKE_CURRENT_SOURCE_DIR}/irk.dict -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ ${corpus}
-                   ${ARGN})
+           COMMAND ${harness} -max_total_time=60 -timeout=${timeout} -rss_limit_mb=2048 -max_len=${max_len} ${dict}
+                   -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ ${corpus} ${ARGN})
   set_tests_properties(fuzz.${name}.regressions fuzz.${name} PROPERTIES LABELS "fuzz;native" TIMEOUT 300)
 endfunction()
 
 irkgen_fuzz_tests(frontend 10 8192 ${CMAKE_CURRENT_SOURCE_DIR}/regressions/frontend ${PROJECT_SOURCE_DIR}/models
                   ${PROJECT_SOURCE_DIR}/tests/models)
 irkgen_fuzz_tests(generator 20 4096 ${CMAKE_CURRENT_SOURCE_DIR}/regressions/generator ${generator_seeds})
+
+# Generated-code harnesses: one integrator generated in double and single
+# precision, compiled with the sanitizers and fuzzed through
+# fuzz_integrator.cpp (inputs from the fuzz bytes; see its comment).
+#   irkgen_fuzz_integrator(<name> MODEL <model> <irkgen_generate options> [GROUP <group>])
+# The generated C compiles at -O0: the sanitizers instrument the same code,
+# and unrolled integrators compile five times faster than at -O1.
+set(integrator_flags -g -fsanitize=address,undefined -fno-sanitize-recover=all)
+function(irkgen_fuzz_integrator name)
+  cmake_parse_arguments(F "" "MODEL;GROUP" "" ${ARGN})
+  set(objects "")
+  set(defines "")
+  foreach(precision double single)
+    set(lib fuzz_${name}_${precision})
+    string(SUBSTRING ${precision} 0 1 p)
+    set(prefix ${name}_${p}_)
+    irkgen_generate(${lib} MODEL ${PROJECT_SOURCE_DIR}/models/${F_MODEL}.irk PREFIX ${prefix} PRECISION ${precision}
+                    ${F_UNPARSED_ARGUMENTS})
+    set_target_properties(${lib} PROPERTIES EXCLUDE_FROM_ALL ON)  # only its generated files are used
+    set(source ${CMAKE_CURRENT_BINARY_DIR}/${lib}/${prefix}integrator.c)
+    add_custom_command(OUTPUT ${lib}.o
+                       COMMAND ${IRKGEN_CLANG} -std=c89 -O0 ${integrator_flags} -fsanitize=fuzzer-no-link -c ${source}
+                               -o ${lib}.o
+                       DEPENDS ${source} COMMENT "clang -fsanitize=address,undefined ${prefix}integrator.c" VERBATIM)
+    list(APPEND objects ${CMAKE_CURRENT_BINARY_DIR}/${lib}.o)
+    string(TOUPPER ${precision} which)
+    string(TOUPPER ${prefix} macro)
+    list(APPEND defines -DIRKGEN_${which}=${prefix} -DIRKGEN_${which}_MACRO=${macro}
+                "-DIRKGEN_${which}_HEADER=\"${CMAKE_CURRENT_BINARY_DIR}/${lib}/${prefix}integrator.h\"")
+  endforeach()
+  if(F_GROUP)
+    list(APPEND defines -DIRKGEN_GROUP=${F_GROUP} -DIRKGEN_GROUP_MACRO=${F_GROUP}_)
+  endif()
+  add_custom_command(OUTPUT fuzz_${name}
+                     COMMAND ${IRKGEN_CLANGXX} -std=c++17 -O1 ${integrator_flags} -fsanitize=fuzzer ${defines}
+                             "-DIRKGEN_SCENARIO=\"${F_MODEL}\"" -I${PROJECT_SOURCE_DIR}/tests
+                             ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_integrator.cpp ${objects} -lm -o fuzz_${name}
+                     DEPENDS ${objects} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_integrator.cpp
+                             ${PROJECT_SOURCE_DIR}/tests/support/model_scenarios.h
+                     COMMENT "clang++ -fsanitize=fuzzer,address,undefined fuzz_${name}" VERBATIM)
+  add_custom_target(fuzz_${name}_harness ALL DEPENDS fuzz_${name})
+  irkgen_fuzz_tests(${name} 10 96 ${CMAKE_CURRENT_SOURCE_DIR}/regressions/integrator)
+endfunction()
+
+find_program(IRKGEN_CLANG NAMES clang-14 clang)
+irkgen_fuzz_integrator(crane_gl4 MODEL crane METHOD gl4 STEPS 4)
+irkgen_fuzz_integrator(crane_erk4 MODEL crane METHOD erk4 STEPS 5)
+irkgen_fuzz_integrator(pendulum_radau5 MODEL pendulum METHOD radau5 STEPS 4 HORIZON 1 OUTPUT forces:8 GROUP forces)
