@@ -148,6 +148,10 @@ foreach(spec pendulum:gl4:50:5 pendulum:gl6:10:5 pendulum:radau5:50:5 mass_matri
   endforeach()
 endforeach()
 irkgen_test_integrator(kite_dae_gl4_n100 MODEL ${IRKGEN_MODELS}/kite_dae.irk METHOD gl4 STEPS 100 HORIZON 1)
+# Steps too large for two Newton iterations: STATUS_NEWTON (test_models.cpp).
+irkgen_test_integrator(kite_dae_gl4_n2 MODEL ${IRKGEN_MODELS}/kite_dae.irk METHOD gl4 STEPS 2 HORIZON 1)
+irkgen_test_integrator(vanderpol_gl4_n50_h5 MODEL ${IRKGEN_MODELS}/vanderpol.irk METHOD gl4 STEPS 50 HORIZON 5)
+irkgen_test_integrator(vanderpol_gl4_n1000_h5 MODEL ${IRKGEN_MODELS}/vanderpol.irk METHOD gl4 STEPS 1000 HORIZON 5)
 irkgen_test_integrator(pendulum_gl4_n50 MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD gl4 STEPS 50 HORIZON 1)
 irkgen_test_integrator(pendulum_radau5_n10_newton8 MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD radau5 STEPS 10
                        HORIZON 1 NEWTON 8)

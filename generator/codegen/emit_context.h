@@ -30,6 +30,8 @@ struct EmitContext {
   int nk() const { return stages() * ny(); }
   int varying() const { return fns.varying; }  // computed df/dw entries per stage
   bool sensitivities() const { return options.sens != Sensitivities::None; }
+  // Implicit methods with two or more Newton iterations check them for divergence.
+  bool newton_check() const { return !tableau.is_explicit() && options.newton > 1; }
   std::string lit(long double v) const { return pr.literal(v); }
   std::string macro(const std::string& base) const { return pr.macro(base); }
   std::string name(const std::string& base) const { return pr.name(base); }

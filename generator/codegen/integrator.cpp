@@ -29,6 +29,11 @@ std::string integrate_signature(const EmitContext& ctx, const ContinuousOutput& 
          "* dx_end" + (dae ? ", " + r + "* z_end, " + r + "* dz_end" : "") + outputs.parameters() + ")";
 }
 
+// The tolerance of the convergence checks: sqrt(epsilon) of the real type.
+long double sqrt_epsilon(const EmitContext& ctx) {
+  return ctx.pr.precision() == Precision::Single ? 3.4526698300124390840e-4L : 1.4901161193847656250e-8L;
+}
+
 std::string member_type(const EmitContext& ctx, const MemoryMember& m) {
   return m.type == "real" ? ctx.pr.real() : m.type;
 }
@@ -83,6 +88,10 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
   for (std::size_t i = 1; i < inputs.size(); ++i) listed += (i + 1 == inputs.size() ? " or " : ", ") + inputs[i];
   out.line("#define " + ctx.macro("STATUS_BAD_INPUT") + " 4  /* " + listed +
            " held an infinite or NaN value: nothing was computed */");
+  if (ctx.newton_check())
+    out.line("#define " + ctx.macro("STATUS_NEWTON") +
+             " 5  /* a step's Newton iterations diverged: the last correction was not smaller than the one "
+             "before (use more --steps) */");
   if (ctx.nz() > 0) {
     out.line("#define " + ctx.macro("STATUS_INCONSISTENT") + " 3  /* z0 could not be made consistent: the last of " +
              std::to_string(ctx.options.alg_init) + " Newton corrections was above CONSISTENCY_TOL */");
@@ -90,7 +99,13 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
     out.comment("Consistency of z0: max_i |dz_i| / (1 + |z_i|) of the last Newton correction on g(t0, x0, z) = 0 "
                 "must not exceed this (the square root of the real type's epsilon).");
     out.line("#define " + ctx.macro("CONSISTENCY_TOL") + " " +
-             ctx.lit(ctx.pr.precision() == Precision::Single ? 3.4526698300124390840e-4L : 1.4901161193847656250e-8L));
+             ctx.lit(sqrt_epsilon(ctx)));
+  }
+  if (ctx.newton_check()) {
+    out.line("");
+    out.comment("Newton corrections whose squared size |delta|^2 / (1 + |K|^2) is below this (the real type's "
+                "epsilon) count as converged in the divergence check.");
+    out.line("#define " + ctx.macro("NEWTON_TOL") + " " + ctx.lit(sqrt_epsilon(ctx) * sqrt_epsilon(ctx)));
   }
   out.line("");
   out.line("typedef " + std::string(ctx.pr.c_type()) + " " + r + ";");
@@ -145,6 +160,7 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
   out.open("");
   out.line("int status;");
   out.line("int step;");
+  out.block(step.declarations.str());
   outputs.emit_declarations(out);
   if (!ctx.sensitivities()) {
     std::string unused = nz > 0 ? "(void)dx_end; (void)dz_end;" : "(void)dx_end;";

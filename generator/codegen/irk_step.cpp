@@ -26,6 +26,8 @@ class IrkEmitter {
                                             "der(x) for r < NX, z after"},
     };
     if (ctx_.nz() > 0) code.memory.push_back({"real", "z", ctx_.nz(), "algebraic state z_n"});
+    if (ctx_.newton_check())
+      code.declarations.line(ctx_.pr.real() + " newton_previous, newton_last;  /* the step's last two Newton corrections */");
     if (newton_.rows > 0) {
       code.memory.push_back({"real", "lu", newton_.lu_size,
                              "LU factors of the diagonal blocks of M = dF/dK, block-triangular over " +
@@ -75,7 +77,7 @@ class IrkEmitter {
       body.comment("Modified Newton (thesis Alg. 2.4): M at the initial guess of this step.");
       matrix_call(body, "t");
     }
-    for (int i = 0; i < ctx_.options.newton; ++i) body.line(ctx_.name("newton_iteration") + "(mem, t, u, p);");
+    newton_iterations(body);
     if (ctx_.sensitivities()) {
       body.comment(
           "IFT-R (thesis 3.1.1): M at the converged stages gives this step's sensitivities and serves the next "
@@ -109,6 +111,23 @@ class IrkEmitter {
           users += std::string(users.empty() ? "" : ", ") + "the block of " + block_name(ctx_.model, newton_.blocks[b]);
       emit_lu_factorize(newton_.blocks[firsts[f]].plan, ctx_.pr, factorize_name(f), users, out);
     }
+  }
+
+  // The step's Newton iterations and, with two or more, the divergence check:
+  // the last correction not smaller than the one before (and not negligible)
+  // means the iteration does not contract. Slow contraction is not flagged: a
+  // fixed number of iterations is the method (thesis Alg. 2.4), and its
+  // results are still usable.
+  void newton_iterations(CodeWriter& body) const {
+    const int n = ctx_.options.newton;
+    const std::string call = ctx_.name("newton_iteration") + "(mem, t, u, p);";
+    for (int i = 0; i < n; ++i)
+      body.line(i == n - 2 ? "newton_previous = " + call : i == n - 1 && n > 1 ? "newton_last = " + call : call);
+    if (!ctx_.newton_check()) return;
+    body.comment("Divergence check: the last correction is not smaller than the one before.");
+    body.open("if (newton_last > " + ctx_.macro("NEWTON_TOL") + " && newton_last >= newton_previous)");
+    body.line("return " + ctx_.macro("STATUS_NEWTON") + ";");
+    body.close();
   }
 
   std::string factorize_name(std::size_t f) const { return ctx_.name("lu_factorize_" + std::to_string(f)); }
@@ -238,18 +257,21 @@ class IrkEmitter {
 
   void newton_iteration(CodeWriter& out) const {
     const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), ny = ctx_.ny();
+    const bool checked = ctx_.newton_check();
     const std::string r = ctx_.pr.real();
-    out.comment(ctx_.fns.ode_form
-                    ? "One modified Newton iteration on F(K) = 0, F_i = k_i - f(t_n + c_i h, X_i) (thesis eq. 2.46 "
-                      "and Alg. 2.4), with the factors of M already in memory."
-                    : "One modified Newton iteration on F(K) = 0, rows F_i = (f(t_n + c_i h, k_i, X_i, Z_i), "
-                      "g(t_n + c_i h, X_i, Z_i)) (thesis eq. 4.3a-b and Alg. 2.4; explicit rows as k_i - f), with "
-                      "the factors of M already in memory.");
-    out.line("static void " + ctx_.name("newton_iteration") + params());
+    out.comment(std::string(ctx_.fns.ode_form
+                                ? "One modified Newton iteration on F(K) = 0, F_i = k_i - f(t_n + c_i h, X_i) (thesis "
+                                  "eq. 2.46 and Alg. 2.4), with the factors of M already in memory."
+                                : "One modified Newton iteration on F(K) = 0, rows F_i = (f(t_n + c_i h, k_i, X_i, Z_i), "
+                                  "g(t_n + c_i h, X_i, Z_i)) (thesis eq. 4.3a-b and Alg. 2.4; explicit rows as k_i - f), "
+                                  "with the factors of M already in memory.") +
+                (checked ? " Returns the correction's squared size q = |delta|^2 / (1 + |K|^2)." : ""));
+    out.line("static " + (checked ? r : std::string("void")) + " " + ctx_.name("newton_iteration") + params());
     out.open("");
     out.line(r + " X[" + std::to_string(nx) + "];");
     out.line(r + " f[" + std::to_string(ny) + "];");
     out.line(r + " delta[" + std::to_string(nk) + "];");
+    if (checked) out.line(r + " correction = " + ctx_.lit(0) + ", size = " + ctx_.lit(0) + ";");
     out.line(r + "* const k = mem->k;");
     for (int i = 0; i < s; ++i) {
       emit_stage_state(ctx_, i, "mem->x", "k", out);
@@ -260,7 +282,14 @@ class IrkEmitter {
                  element("f", q) + ";");
     }
     out.line(ctx_.name("newton_solve") + "(mem, delta);");
-    for (int i = 0; i < nk; ++i) out.line(element("k", i) + " -= " + element("delta", i) + ";");
+    // Sums of squares: two multiply-adds per unknown, no branch, no libm.
+    for (int i = 0; i < nk; ++i) {
+      out.line(element("k", i) + " -= " + element("delta", i) + ";");
+      if (!checked) continue;
+      out.line("correction += " + element("delta", i) + " * " + element("delta", i) + ";");
+      out.line("size += " + element("k", i) + " * " + element("k", i) + ";");
+    }
+    if (checked) out.line("return correction / (" + ctx_.lit(1) + " + size);");
     out.close();
     out.line("");
   }

@@ -153,10 +153,10 @@ TEST(DaeStatus, NonFiniteGuessIsReported) {
   const GeneratedIntegrator& g = integrator("pendulum_gl4_n10");
   Scenario s = scenario(g.model);
   s.z0[3] = std::nan("");
-  EXPECT_EQ(run(g, s, 0.0, true).status, 2) << "STATUS_NONFINITE";
+  EXPECT_EQ(run(g, s, 0.0, true).status, 4) << "STATUS_BAD_INPUT";
   s = scenario(g.model);
   s.x0[0] = INFINITY;
-  EXPECT_NE(run(g, s, 0.0, true).status, 0);
+  EXPECT_EQ(run(g, s, 0.0, true).status, 4) << "STATUS_BAD_INPUT";
 }
 
 TEST(DaeStatus, GuessFarFromConsistentStillConverges) {

@@ -52,7 +52,7 @@ TEST(NoSensitivities, SameStatesAsIftR) {
   EXPECT_LE(max_relative_error(none.x, iftr.x), 0.1 * discretisation);
 }
 
-constexpr int kStatusSingular = 1, kStatusNonfinite = 2, kStatusBadInput = 4;
+constexpr int kStatusSingular = 1, kStatusNonfinite = 2, kStatusBadInput = 4, kStatusNewton = 5;
 
 // Runs g on fresh outputs holding 7.0 and checks that a failure leaves them so.
 int run_expecting_unchanged_on_failure(const GeneratedIntegrator& g, double t0, const Scenario& s) {
@@ -85,9 +85,24 @@ TEST(Status, NonFiniteInputIsReportedBeforeAnythingIsComputed) {
 
 TEST(Status, HugeFiniteInputIsNotABadInputButFailsCleanly) {
   Scenario s = scenario("crane");
-  s.x0[4] = 1e300;  // the cable's angular rate: its square overflows
+  s.x0[3] = 1e300;  // the cable's speed and angular rate: their product in der(omega) overflows
+  s.x0[5] = 1e300;
   const int status = run_expecting_unchanged_on_failure(integrator("crane_gl4_n4"), 0.0, s);
-  EXPECT_TRUE(status == kStatusNonfinite || status == kStatusSingular) << status;
+  EXPECT_TRUE(status == kStatusNonfinite || status == kStatusSingular || status == kStatusNewton) << status;
+}
+
+TEST(Status, DivergingNewtonIterationsAreReported) {
+  // The stiff Van der Pol over 5 s in 50 gl4 steps, the kite DAE over 1 s in
+  // two: the matrix reused from the previous step (IFT-R) is too far from the
+  // new stages and the corrections grow. Unchecked, Van der Pol ends in a
+  // singular matrix a few steps later and the kite returns a tether-end
+  // velocity of 2955 m/s (-42.9 at small steps) with status 0. At 1000 and
+  // 100 steps the same check passes.
+  EXPECT_EQ(run_expecting_unchanged_on_failure(integrator("vanderpol_gl4_n50_h5"), 0.0, scenario("vanderpol")),
+            kStatusNewton);
+  EXPECT_EQ(run_expecting_unchanged_on_failure(integrator("kite_dae_gl4_n2"), 0.0, scenario("kite_dae")), kStatusNewton);
+  EXPECT_EQ(run_expecting_unchanged_on_failure(integrator("vanderpol_gl4_n1000_h5"), 0.0, scenario("vanderpol")), 0);
+  EXPECT_EQ(run_expecting_unchanged_on_failure(integrator("kite_dae_gl4_n100"), 0.0, scenario("kite_dae")), 0);
 }
 
 TEST(Status, SingularAlgebraicJacobianIsReported) {

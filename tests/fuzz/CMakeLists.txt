@@ -78,15 +78,18 @@ irkgen_fuzz_tests(generator 20 4096 ${CMAKE_CURRENT_SOURCE_DIR}/regressions/gene
 # and unrolled integrators compile five times faster than at -O1.
 set(integrator_flags -g -fsanitize=address,undefined -fno-sanitize-recover=all)
 function(irkgen_fuzz_integrator name)
-  cmake_parse_arguments(F "" "MODEL;GROUP" "" ${ARGN})
+  cmake_parse_arguments(F "" "MODEL;GROUP;METHOD" "" ${ARGN})
   set(objects "")
   set(defines "")
+  if(NOT F_METHOD MATCHES "^erk")
+    list(APPEND defines -DIRKGEN_NEWTON_CHECK)
+  endif()
   foreach(precision double single)
     set(lib fuzz_${name}_${precision})
     string(SUBSTRING ${precision} 0 1 p)
     set(prefix ${name}_${p}_)
     irkgen_generate(${lib} MODEL ${PROJECT_SOURCE_DIR}/models/${F_MODEL}.irk PREFIX ${prefix} PRECISION ${precision}
-                    ${F_UNPARSED_ARGUMENTS})
+                    METHOD ${F_METHOD} ${F_UNPARSED_ARGUMENTS})
     set_target_properties(${lib} PROPERTIES EXCLUDE_FROM_ALL ON)  # only its generated files are used
     set(source ${CMAKE_CURRENT_BINARY_DIR}/${lib}/${prefix}integrator.c)
     add_custom_command(OUTPUT ${lib}.o

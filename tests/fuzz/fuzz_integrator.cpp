@@ -15,7 +15,8 @@
 // IRKGEN_SINGLE (function prefixes), IRKGEN_DOUBLE_MACRO / IRKGEN_SINGLE_MACRO
 // (macro prefixes), their headers, IRKGEN_SCENARIO (the model's name in
 // tests/support/model_scenarios.h) and, for an output group, IRKGEN_GROUP
-// (its name) and IRKGEN_GROUP_MACRO (its part of the macro names, e.g. forces_).
+// (its name) and IRKGEN_GROUP_MACRO (its part of the macro names, e.g. forces_);
+// IRKGEN_NEWTON_CHECK when the integrator has STATUS_NEWTON (implicit methods).
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -131,6 +132,9 @@ bool known_status(int status) {
          status == DM(STATUS_BAD_INPUT)
 #if DM(NZ) > 0
          || status == DM(STATUS_INCONSISTENT)
+#endif
+#ifdef IRKGEN_NEWTON_CHECK
+         || status == DM(STATUS_NEWTON)
 #endif
       ;
 }
