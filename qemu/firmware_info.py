@@ -30,6 +30,13 @@ def header_macro(path, name):
     return int(re.search(r"#define {} (\d+)".format(name), open(path).read()).group(1))
 
 
+def stack_bound(header, macro_prefix):
+    """The documented bound on the worst-case stack of <prefix>integrate
+    (docs/TARGETS.md): 1 KiB + 48 * NK * sizeof(real) bytes."""
+    real = 4 if re.search(r"typedef float \w+_real;", open(header).read()) else 8
+    return 1024 + 48 * header_macro(header, macro_prefix + "NK") * real
+
+
 def integrator_sizes(cross_build, name):
     """text, data, bss of the generated integrator's object (flash and static RAM)."""
     lib = glob.glob(os.path.join(cross_build, "target", "lib{}.a".format(name)))[0]

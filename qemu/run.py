@@ -13,7 +13,9 @@ and, on request:
   --symbols-only   no allocator linked; no double-precision helper (__aeabi_d*)
                    in a single-precision firmware on a board without a
                    double-precision FPU (on the Cortex-M7, newlib's own sinf
-                   converts through double, in hardware there).
+                   converts through double, in hardware there); the
+                   worst-case stack of <prefix>integrate (call graph from
+                   -fcallgraph-info=su) within 1 KiB + 48 NK sizeof(real).
 """
 import argparse
 import fcntl
@@ -26,6 +28,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cycles  # noqa: E402
+import firmware_info  # noqa: E402
 
 TOLERANCE = 1.05
 
@@ -150,6 +153,13 @@ def check_symbols(args):
         if helpers:
             sys.exit("FAIL: double-precision helpers in a single-precision firmware: " + " ".join(helpers))
     print("ok: no allocator, no double helper in single precision ({} symbols)".format(len(syms)))
+    cross = os.path.dirname(os.path.dirname(os.path.abspath(args.elf)))
+    name = os.path.basename(args.elf)[:-len(".elf")]
+    stack, _ = firmware_info.worst_case_stack(cross, name, name + "_integrate")
+    bound = firmware_info.stack_bound(os.path.join(cross, "target", name, name + "_integrator.h"), name.upper() + "_")
+    if not 0 < stack <= bound:
+        sys.exit("FAIL: worst-case stack of {}_integrate is {} bytes, the documented bound {}".format(name, stack, bound))
+    print("ok: worst-case stack {} bytes <= bound {} (1 KiB + 48 NK sizeof(real))".format(stack, bound))
 
 
 def main():
