@@ -39,7 +39,7 @@ const char* const kUsage =
     "  --emit-driver     also write <prefix>driver.c, a command-line test driver\n"
   "  --max-unknowns N  refuse methods with more than N stage unknowns per step, STAGES*(NX+NZ)\n"
   "                    (default 60): the unrolled LU grows with their cube\n"
-  "  --max-code-kb N   refuse when the generated source is estimated above N KB (default 4096)\n"
+  "  --max-code-kb N   refuse when the generated source is estimated above N KB (default 2048)\n"
     "  --help, --version\n";
 
 struct UsageError {

@@ -45,7 +45,7 @@ struct Options {
   bool emit_driver = false;
   std::vector<OutputRequest> outputs;  // continuous output groups, in command-line order
   long max_unknowns = 60;    // STAGES*(NX+NZ) above which generation refuses
-  long max_code_kb = 4096;   // estimated source size above which generation refuses
+  long max_code_kb = 2048;   // estimated source size above which generation refuses
 
   // Every option that shapes the code, as a command line, recorded in the
   // generated header (the size limits only decide whether it is generated).

@@ -151,6 +151,15 @@ cmd_determinism() {
       cmp -s "$a/$f" "$b/$f" || fail "$method: $f differs between runs"
     done
   done
+  # Another machine: an empty environment with another locale, time zone and
+  # umask, the model reached through a relative path with '..' in it.
+  generate pendulum "$a" "pendulum_" --method gl4 --precision single --output forces:5
+  rm -rf "$b" && mkdir -p "$b/sub" && cp "$MODELS/pendulum.irk" "$b/pendulum.irk"
+  (cd "$b/sub" && umask 077 && env -i LC_ALL=de_DE.UTF-8 LANG=de_DE.UTF-8 TZ=Asia/Tokyo "$IRKGEN" ../pendulum.irk -o . \
+    --prefix pendulum_ --method gl4 --precision single --output forces:5)
+  for f in pendulum_integrator.h pendulum_integrator.c; do
+    cmp -s "$a/$f" "$b/sub/$f" || fail "pendulum: $f differs in another environment"
+  done
   grep -q "irkgen 0.1.0" "$a/crane_integrator.h" || fail "header does not record the version"
   tr -s '\n ' '  ' < "$a/crane_integrator.h" |
     grep -q -- "from crane.irk; do not edit. Options: --method radau5 --horizon 0.1 --steps 3 --newton 2" ||

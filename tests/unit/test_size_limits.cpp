@@ -98,7 +98,7 @@ TEST(SizeLimits, UnknownsAtTheLimitPassAndTheCodeSizeLimitDecides) {
   o.method = "gl4";
   const std::string message = refusal(m, o);
   EXPECT_NE(message.find("the generated source would be about "), std::string::npos) << message;
-  EXPECT_NE(message.find("KB, above the limit of 4096 KB"), std::string::npos) << message;
+  EXPECT_NE(message.find("KB, above the limit of 2048 KB"), std::string::npos) << message;
   EXPECT_NE(message.find("raise the limit with --max-code-kb "), std::string::npos) << message;
   o.method = "gl6";
   EXPECT_NE(refusal(m, o).find("90 unknowns per step, above the limit of 60"), std::string::npos);
