@@ -1,6 +1,7 @@
 #include "codegen/integrator.h"
 
 #include <memory>
+#include <utility>
 #include <stdexcept>
 
 #include "codegen/continuous_output.h"
@@ -27,6 +28,16 @@ std::string integrate_signature(const EmitContext& ctx, const ContinuousOutput& 
   return "int " + ctx.name("integrate") + "(" + ctx.name("memory") + "* mem, " + r + " t0, const " + r + "* x0, " +
          (dae ? "const " + r + "* z0, " : "") + "const " + r + "* u, const " + r + "* p, " + r + "* x_end, " + r +
          "* dx_end" + (dae ? ", " + r + "* z_end, " + r + "* dz_end" : "") + outputs.parameters() + ")";
+}
+
+// The input arrays checked for finiteness, besides t0, before anything is
+// computed: x0, and z0, u, p where the model has them, with their sizes.
+std::vector<std::pair<std::string, int>> checked_inputs(const EmitContext& ctx) {
+  std::vector<std::pair<std::string, int>> inputs = {{"x0", ctx.nx()}};
+  if (ctx.nz() > 0) inputs.push_back({"z0", ctx.nz()});
+  if (ctx.model.nu() > 0) inputs.push_back({"u", ctx.model.nu()});
+  if (ctx.model.np() > 0) inputs.push_back({"p", ctx.model.np()});
+  return inputs;
 }
 
 // The tolerance of the convergence checks: sqrt(epsilon) of the real type.
@@ -80,12 +91,12 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
   out.line("#define " + ctx.macro("STATUS_OK") + " 0");
   out.line("#define " + ctx.macro("STATUS_SINGULAR") + " 1  /* a Newton matrix had a zero (or NaN) pivot column */");
   out.line("#define " + ctx.macro("STATUS_NONFINITE") + " 2  /* the state became infinite or NaN */");
-  std::vector<std::string> inputs = {"t0", "x0"};
-  if (ctx.nz() > 0) inputs.push_back("z0");
-  if (m.nu() > 0) inputs.push_back("u");
-  if (m.np() > 0) inputs.push_back("p");
-  std::string listed = inputs.front();
-  for (std::size_t i = 1; i < inputs.size(); ++i) listed += (i + 1 == inputs.size() ? " or " : ", ") + inputs[i];
+  if (ctx.nz() > 0)
+    out.line("#define " + ctx.macro("STATUS_INCONSISTENT") + " 3  /* z0 could not be made consistent: the last of " +
+             std::to_string(ctx.options.alg_init) + " Newton corrections was above CONSISTENCY_TOL */");
+  const auto inputs = checked_inputs(ctx);
+  std::string listed = "t0";
+  for (std::size_t i = 0; i < inputs.size(); ++i) listed += (i + 1 == inputs.size() ? " or " : ", ") + inputs[i].first;
   out.line("#define " + ctx.macro("STATUS_BAD_INPUT") + " 4  /* " + listed +
            " held an infinite or NaN value: nothing was computed */");
   if (ctx.newton_check())
@@ -93,8 +104,6 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
              " 5  /* a step's Newton iterations diverged: the last correction was not smaller than the one "
              "before (use more --steps) */");
   if (ctx.nz() > 0) {
-    out.line("#define " + ctx.macro("STATUS_INCONSISTENT") + " 3  /* z0 could not be made consistent: the last of " +
-             std::to_string(ctx.options.alg_init) + " Newton corrections was above CONSISTENCY_TOL */");
     out.line("");
     out.comment("Consistency of z0: max_i |dz_i| / (1 + |z_i|) of the last Newton correction on g(t0, x0, z) = 0 "
                 "must not exceed this (the square root of the real type's epsilon).");
@@ -168,10 +177,9 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
     out.line(unused);
   }
   std::vector<std::string> inputs = {"t0"};
-  for (int i = 0; i < nx; ++i) inputs.push_back(element("x0", i));
-  for (int i = 0; i < nz; ++i) inputs.push_back(element("z0", i));
-  for (int i = 0; i < ctx.model.nu(); ++i) inputs.push_back(element("u", i));
-  for (int i = 0; i < ctx.model.np(); ++i) inputs.push_back(element("p", i));
+  for (const auto& [name, size] : checked_inputs(ctx))
+    for (int i = 0; i < size; ++i) inputs.push_back(element(name, i));
+  out.comment("Nothing is computed from an infinite or NaN input.");
   emit_finite_check(ctx, inputs, "STATUS_BAD_INPUT", out);
   for (int i = 0; i < nx; ++i) out.line(element("mem->x", i) + " = " + element("x0", i) + ";");
   for (int i = 0; i < nz; ++i) out.line(element("mem->z", i) + " = " + element("z0", i) + ";");

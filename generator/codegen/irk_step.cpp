@@ -69,7 +69,9 @@ class IrkEmitter {
                               (q < ctx_.nx() ? ctx_.lit(0) : element("mem->z", q - ctx_.nx())) + ";");
     for (int i = 0; i < std::max(ctx_.options.newton_init, 1); ++i) {
       matrix_call(code.before_loop, "t0");
-      if (i < ctx_.options.newton_init) code.before_loop.line(ctx_.name("newton_iteration") + "(mem, t0, u, p);");
+      if (i < ctx_.options.newton_init)
+        code.before_loop.line(std::string(ctx_.newton_check() ? "(void)" : "") + ctx_.name("newton_iteration") +
+                              "(mem, t0, u, p);");
     }
 
     CodeWriter& body = code.solve;
@@ -120,10 +122,12 @@ class IrkEmitter {
   // results are still usable.
   void newton_iterations(CodeWriter& body) const {
     const int n = ctx_.options.newton;
+    const bool checked = ctx_.newton_check();
     const std::string call = ctx_.name("newton_iteration") + "(mem, t, u, p);";
     for (int i = 0; i < n; ++i)
-      body.line(i == n - 2 ? "newton_previous = " + call : i == n - 1 && n > 1 ? "newton_last = " + call : call);
-    if (!ctx_.newton_check()) return;
+      body.line(!checked ? call : i == n - 2 ? "newton_previous = " + call : i == n - 1 ? "newton_last = " + call
+                                                                                   : "(void)" + call);
+    if (!checked) return;
     body.comment("Divergence check: the last correction is not smaller than the one before.");
     body.open("if (newton_last > " + ctx_.macro("NEWTON_TOL") + " && newton_last >= newton_previous)");
     body.line("return " + ctx_.macro("STATUS_NEWTON") + ";");

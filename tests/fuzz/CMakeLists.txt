@@ -50,25 +50,29 @@ endforeach()
 # Per harness: the regression inputs (found by fuzzing, kept once fixed) and
 # the seeds run once each; then a bounded fuzzing run from them, its new
 # inputs kept in the build tree.
-# Model harnesses mutate with the model language's dictionary.
-function(irkgen_fuzz_tests name timeout max_len)
+#   irkgen_fuzz_tests(<name> TIMEOUT <s> MAX_LEN <bytes> [DICT <file>] CORPUS <dir>...)
+function(irkgen_fuzz_tests name)
+  cmake_parse_arguments(T "" "TIMEOUT;MAX_LEN;DICT" "CORPUS" ${ARGN})
   set(harness ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${name})
   set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name})
   file(MAKE_DIRECTORY ${corpus})
   set(dict "")
-  if(name MATCHES "^(frontend|generator)$")
-    set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/irk.dict)
+  if(T_DICT)
+    set(dict -dict=${T_DICT})
   endif()
-  add_test(NAME fuzz.${name}.regressions COMMAND ${harness} -runs=0 ${ARGN})
+  add_test(NAME fuzz.${name}.regressions COMMAND ${harness} -runs=0 ${T_CORPUS})
   add_test(NAME fuzz.${name}
-           COMMAND ${harness} -max_total_time=60 -timeout=${timeout} -rss_limit_mb=2048 -max_len=${max_len} ${dict}
-                   -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ ${corpus} ${ARGN})
+           COMMAND ${harness} -max_total_time=60 -timeout=${T_TIMEOUT} -rss_limit_mb=2048 -max_len=${T_MAX_LEN} ${dict}
+                   -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ ${corpus} ${T_CORPUS})
   set_tests_properties(fuzz.${name}.regressions fuzz.${name} PROPERTIES LABELS "fuzz;native" TIMEOUT 300)
 endfunction()
 
-irkgen_fuzz_tests(frontend 10 8192 ${CMAKE_CURRENT_SOURCE_DIR}/regressions/frontend ${PROJECT_SOURCE_DIR}/models
+# The model harnesses mutate with the model language's dictionary.
+irkgen_fuzz_tests(frontend TIMEOUT 10 MAX_LEN 8192 DICT ${CMAKE_CURRENT_SOURCE_DIR}/irk.dict
+                  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/frontend ${PROJECT_SOURCE_DIR}/models
                   ${PROJECT_SOURCE_DIR}/tests/models)
-irkgen_fuzz_tests(generator 20 4096 ${CMAKE_CURRENT_SOURCE_DIR}/regressions/generator ${generator_seeds})
+irkgen_fuzz_tests(generator TIMEOUT 20 MAX_LEN 4096 DICT ${CMAKE_CURRENT_SOURCE_DIR}/irk.dict
+                  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/generator ${generator_seeds})
 
 # Generated-code harnesses: one integrator generated in double and single
 # precision, compiled with the sanitizers and fuzzed through
@@ -113,7 +117,7 @@ function(irkgen_fuzz_integrator name)
                              ${PROJECT_SOURCE_DIR}/tests/support/model_scenarios.h
                      COMMENT "clang++ -fsanitize=fuzzer,address,undefined fuzz_${name}" VERBATIM)
   add_custom_target(fuzz_${name}_harness ALL DEPENDS fuzz_${name})
-  irkgen_fuzz_tests(${name} 10 96 ${CMAKE_CURRENT_SOURCE_DIR}/regressions/integrator)
+  irkgen_fuzz_tests(${name} TIMEOUT 10 MAX_LEN 96 CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/integrator)
 endfunction()
 
 find_program(IRKGEN_CLANG NAMES clang-14 clang)
