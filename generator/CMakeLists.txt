@@ -19,6 +19,7 @@ add_library(irkgen_core STATIC
   codegen/irk_step.cpp
   codegen/size_estimate.cpp
   codegen/algebraic.cpp
+  codegen/constant_check.cpp
   codegen/continuous_output.cpp
   codegen/driver.cpp
   codegen/integrator.cpp

@@ -253,7 +253,7 @@ target_link_libraries(test_frontend PRIVATE irkgen_core)
 target_compile_definitions(test_frontend PRIVATE IRKGEN_MODELS="${IRKGEN_MODELS}")
 
 irkgen_gtest(test_methods unit/test_tableau.cpp unit/test_lu_plan.cpp unit/test_output_grid.cpp
-             unit/test_size_limits.cpp)
+             unit/test_size_limits.cpp unit/test_constant_check.cpp)
 target_link_libraries(test_methods PRIVATE irkgen_core)
 target_include_directories(test_methods PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_methods PRIVATE IRKGEN_MODELS="${IRKGEN_MODELS}"

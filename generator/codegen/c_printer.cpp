@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <stdexcept>
 
 namespace irkgen::codegen {
 
@@ -15,6 +16,11 @@ CPrinter::CPrinter(std::string prefix, Precision precision)
 std::string CPrinter::literal(long double value) const {
   char buf[64];
   const bool single = precision_ == Precision::Single;
+  // check_constants() refuses models that would get here; a constant folded
+  // later (in the LU of a constant matrix) must not print as nan or inff.
+  if (single ? !std::isfinite(static_cast<float>(value)) : !std::isfinite(static_cast<double>(value)))
+    throw std::domain_error("a constant of the generated code is not finite as a " + std::string(c_type()) +
+                            "; scale the model or generate it in double precision");
   if (single)
     std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(value)));
   else

@@ -4,6 +4,7 @@
 #include <utility>
 #include <stdexcept>
 
+#include "codegen/constant_check.h"
 #include "codegen/continuous_output.h"
 #include "codegen/driver.h"
 #include "codegen/size_estimate.h"
@@ -267,6 +268,7 @@ GeneratedIntegrator generate(model::Model& model, Options options) {
   const CPrinter printer(options.prefix, options.precision);
   const ModelFunctions fns = analyse(model);
   const std::vector<OutputGroupPlan> plans = plan_outputs(model, fns, options, !tableau.is_explicit());
+  check_constants(model, fns, plans, options.precision);
   const EmitContext ctx{model, fns, tableau, options, printer, options.horizon / options.steps,
                         options.sens != Sensitivities::None && reads_algebraic(plans, fns)};
   std::unique_ptr<NewtonStructure> newton;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -35,15 +36,17 @@ std::size_t Graph::KeyHash::operator()(const Node& n) const {
   auto mix = [&h](std::size_t v) { h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2); };
   mix(std::hash<NodeId>()(n.a));
   mix(std::hash<NodeId>()(n.b));
-  mix(std::hash<long double>()(n.value));
+  mix(std::isnan(n.value) ? 0 : std::hash<long double>()(n.value));
   mix(std::hash<int>()(static_cast<int>(n.input_kind) * 1000003 + n.input_index));
   return h;
 }
 
 bool Graph::KeyEqual::operator()(const Node& x, const Node& y) const {
-  // Constants compare by bit pattern semantics of ==, except that -0 and +0
-  // are kept apart (they print differently) and NaN never reaches here folded.
-  return x.op == y.op && x.a == y.a && x.b == y.b && x.value == y.value &&
+  // Constants compare by ==, except that -0 and +0 are kept apart (they
+  // print differently) and every NaN is one node, so that folding to NaN
+  // (refused before printing) still builds the same graph on every run.
+  const bool same_value = x.value == y.value || (std::isnan(x.value) && std::isnan(y.value));
+  return x.op == y.op && x.a == y.a && x.b == y.b && same_value &&
          std::signbit(x.value) == std::signbit(y.value) && x.input_kind == y.input_kind &&
          x.input_index == y.input_index;
 }
@@ -61,6 +64,7 @@ NodeId Graph::constant(long double value) {
   Node n;
   n.op = Op::Const;
   n.value = value == 0 ? 0.0L : value;  // one zero: -0 and +0 act alike in sums
+  if (std::isnan(value)) n.value = std::numeric_limits<long double>::quiet_NaN();  // one NaN
   return intern(n);
 }
 

@@ -188,6 +188,11 @@ cmd_cli() {
   printf 'state x\nconst k = 20\nder(x) = k*x\n' > "$dir/singular.irk"
   "$IRKGEN" "$dir/singular.irk" -o "$dir" --method gl2 2> "$dir/err"; [[ $? == 1 ]] || fail "singular block exit code"
   grep -q "block of {x} is singular at this step size" "$dir/err" || fail "singular block message: $(cat "$dir/err")"
+  # A derivative that folds to NaN (d/dx 0^x = 0^x log 0) is refused at its equation, not printed as `nan`.
+  printf 'state x\nder(x) = 0^x\n' > "$dir/nan.irk"
+  "$IRKGEN" "$dir/nan.irk" -o "$dir" 2> "$dir/err"; [[ $? == 1 ]] || fail "NaN derivative exit code"
+  grep -q "nan.irk:2:1: error: the derivative of this expression with respect to x contains the non-finite constant nan" \
+    "$dir/err" || fail "NaN derivative message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --method erk4 2> "$dir/err"; [[ $? == 1 ]] || fail "erk on a DAE exit code"
   grep -q "pendulum.irk:10:11: error: the explicit method erk4 integrates explicit ODEs only" "$dir/err" ||
     fail "erk on a DAE message: $(cat "$dir/err")"
