@@ -8,7 +8,7 @@
 # executable, with DRIVER). Regenerates when the model, the options or the
 # generator change.
 function(irkgen_generate name)
-  cmake_parse_arguments(G "DRIVER" "MODEL;METHOD;STEPS;HORIZON;PRECISION;PREFIX;SENS;NEWTON;NEWTON_INIT;ALG_NEWTON;ALG_INIT;INIT"
+  cmake_parse_arguments(G "DRIVER" "MODEL;METHOD;STEPS;HORIZON;PRECISION;PREFIX;SENS;LINEAR_SOLVER;NEWTON;NEWTON_INIT;ALG_NEWTON;ALG_INIT;INIT"
                         "OUTPUT" ${ARGN})
   if(NOT G_MODEL)
     message(FATAL_ERROR "irkgen_generate(${name}): MODEL is required")
@@ -19,7 +19,7 @@ function(irkgen_generate name)
   get_filename_component(model "${G_MODEL}" ABSOLUTE)
   set(out "${CMAKE_CURRENT_BINARY_DIR}/${name}")
   set(args "${model}" -o "${out}" --prefix "${G_PREFIX}")
-  foreach(opt METHOD STEPS HORIZON PRECISION SENS NEWTON NEWTON_INIT ALG_NEWTON ALG_INIT INIT)
+  foreach(opt METHOD STEPS HORIZON PRECISION SENS LINEAR_SOLVER NEWTON NEWTON_INIT ALG_NEWTON ALG_INIT INIT)
     if(DEFINED G_${opt})
       string(TOLOWER "${opt}" flag)
       string(REPLACE "_" "-" flag "${flag}")

@@ -12,6 +12,7 @@ add_library(irkgen_core STATIC
   codegen/straight_line.cpp
   codegen/model_functions.cpp
   codegen/lu.cpp
+  codegen/qr.cpp
   codegen/newton_blocks.cpp
   codegen/options.cpp
   codegen/emit_context.cpp

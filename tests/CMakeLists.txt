@@ -104,6 +104,26 @@ foreach(spec crane:erk4:5:0.1 crane:gl4:5:0.1 crane:radau5:5:0.1 vanderpol:radau
 endforeach()
 irkgen_test_integrator(smooth_gl6_n6_warm_newton6 MODEL ${IRKGEN_TEST_MODELS}/smooth.irk METHOD gl6 STEPS 6
                        HORIZON 1 INIT warm NEWTON 6)
+# The other sensitivity schemes (thesis chapter 3) on an ODE and a DAE, with
+# the configurations above; and IFT and IND-AD with the default iterations,
+# where IND-AD has not converged to IFT yet.
+foreach(scheme ift ind-ad fd)
+  string(REPLACE "-" "_" suffix ${scheme})
+  irkgen_test_integrator(crane_gl4_n5_newton6_${suffix} MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 5
+                         HORIZON 0.1 NEWTON 6 SENS ${scheme})
+  irkgen_test_integrator(pendulum_radau5_n5_newton6_${suffix} MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD radau5
+                         STEPS 5 HORIZON 1 NEWTON 6 NEWTON_INIT 3 SENS ${scheme})
+endforeach()
+# Householder QR (--linear-solver qr) next to the LU integrators above.
+irkgen_test_integrator(crane_gl4_n5_newton6_qr MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 5 HORIZON 0.1
+                       NEWTON 6 LINEAR_SOLVER qr)
+irkgen_test_integrator(pendulum_radau5_n5_newton6_qr MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD radau5 STEPS 5
+                       HORIZON 1 NEWTON 6 NEWTON_INIT 3 LINEAR_SOLVER qr)
+foreach(scheme ift ind-ad)
+  string(REPLACE "-" "_" suffix ${scheme})
+  irkgen_test_integrator(crane_gl4_n5_${suffix} MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 5 HORIZON 0.1
+                         SENS ${scheme})
+endforeach()
 # Against CVODES forward sensitivities, with the default Newton iterations.
 irkgen_test_integrator(crane_gl4_n100 MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 100)
 # Single precision and --sens none next to the same double integrator.
@@ -112,6 +132,9 @@ irkgen_test_integrator(crane_gl4_n4_nosens MODEL ${IRKGEN_MODELS}/crane.irk METH
 irkgen_test_integrator(crane_gl4_n4 MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4)
 irkgen_test_integrator(crane_erk4_n5 MODEL ${IRKGEN_MODELS}/crane.irk METHOD erk4 STEPS 5)
 irkgen_test_integrator(linear_gl2_n1 MODEL ${IRKGEN_TEST_MODELS}/linear.irk METHOD gl2 STEPS 1)
+irkgen_test_integrator(coupled_linear_gl2_n1 MODEL ${IRKGEN_TEST_MODELS}/coupled_linear.irk METHOD gl2 STEPS 1)
+irkgen_test_integrator(coupled_linear_gl2_n1_qr MODEL ${IRKGEN_TEST_MODELS}/coupled_linear.irk METHOD gl2 STEPS 1
+                       LINEAR_SOLVER qr)
 foreach(n 2 4 8)
   irkgen_test_integrator(powerkite_gl4_n${n} MODEL ${IRKGEN_MODELS}/powerkite.irk METHOD gl4 STEPS ${n} HORIZON 1)
 endforeach()
@@ -261,7 +284,7 @@ target_compile_definitions(test_methods PRIVATE IRKGEN_MODELS="${IRKGEN_MODELS}"
 
 irkgen_gtest(test_accuracy accuracy/test_orders.cpp accuracy/test_thesis_tables.cpp
              accuracy/test_sensitivities.cpp accuracy/test_models.cpp accuracy/test_dae.cpp
-             accuracy/test_continuous_output.cpp)
+             accuracy/test_continuous_output.cpp accuracy/test_linear_solvers.cpp)
 target_link_libraries(test_accuracy PRIVATE irkgen_test_catalog)
 
 add_subdirectory(contract)

@@ -1,4 +1,5 @@
 // irkgen: generates C89 integrator code from a .irk model.
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
@@ -29,7 +30,10 @@ const char* const kUsage =
     "                    Radau IIA takes z_n+1 = Z_s instead)\n"
     "  --alg-init L      DAEs: Newton iterations making z0 consistent before the first step (default 5)\n"
     "  --init extrapolate|warm   initial guess of a step's stages (default extrapolate)\n"
-    "  --sens ift-r|none          sensitivities d x(T) / d (x0, u, p) (default ift-r)\n"
+    "  --sens SCHEME              sensitivities d x(T) / d (x0, u, p) of implicit methods: ift-r (IFT\n"
+    "                             reusing the Newton matrix, default), ift, ind-ad, fd, or none\n"
+    "  --linear-solver lu|qr      factorisation of the Newton matrix: LU with partial pivoting\n"
+    "                             (default) or Householder QR\n"
     "  --precision double|single  real type of the generated code (default double)\n"
     "  --prefix NAME     prefix of every file and symbol (default: model name + '_')\n"
     "  --output NAME:N   evaluate the model's output group NAME at N equidistant points\n"
@@ -37,6 +41,8 @@ const char* const kUsage =
     "  --output NAME:t1,t2,...   ... at increasing times t0 + t_j, 0 < t_j <= T (a single\n"
     "                    time needs a '.' or exponent: NAME:1 is one point); repeatable\n"
     "  --emit-driver     also write <prefix>driver.c, a command-line test driver\n"
+    "  --profile         call <prefix>profile_enter/leave(phase), which the caller defines, around\n"
+    "                    every LU factorisation, linear solve and Jacobian evaluation\n"
   "  --max-unknowns N  refuse methods with more than N stage unknowns per step, STAGES*(NX+NZ)\n"
   "                    (default 60): the unrolled LU grows with their cube\n"
   "  --max-code-kb N   refuse when the generated source is estimated above N KB (default 2048)\n"
@@ -97,9 +103,15 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
       else throw UsageError{"--init expects extrapolate or warm, got '" + v + "'"};
     } else if (a == "--sens") {
       const std::string& v = value();
-      if (v == "ift-r") inv.options.sens = irkgen::codegen::Sensitivities::IftR;
-      else if (v == "none") inv.options.sens = irkgen::codegen::Sensitivities::None;
-      else throw UsageError{"--sens expects ift-r or none, got '" + v + "'"};
+      const auto& names = irkgen::codegen::sensitivity_names();
+      const auto it = std::find_if(names.begin(), names.end(), [&v](const char* n) { return v == n; });
+      if (it == names.end()) throw UsageError{"--sens expects ift-r, ift, ind-ad, fd or none, got '" + v + "'"};
+      inv.options.sens = static_cast<irkgen::codegen::Sensitivities>(it - names.begin());
+    } else if (a == "--linear-solver") {
+      const std::string& v = value();
+      if (v == "lu") inv.options.linear_solver = irkgen::codegen::LinearSolver::Lu;
+      else if (v == "qr") inv.options.linear_solver = irkgen::codegen::LinearSolver::Qr;
+      else throw UsageError{"--linear-solver expects lu or qr, got '" + v + "'"};
     } else if (a == "--precision") {
       const std::string& v = value();
       if (v == "double") inv.options.precision = irkgen::codegen::Precision::Double;
@@ -116,6 +128,7 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
         throw UsageError{e.what()};
       }
     } else if (a == "--emit-driver") inv.options.emit_driver = true;
+    else if (a == "--profile") inv.options.profile = true;
     else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option '" + a + "' (see --help)"};
     else if (inv.model.empty()) inv.model = a;
     else throw UsageError{"more than one model file given ('" + inv.model + "', '" + a + "')"};

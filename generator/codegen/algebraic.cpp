@@ -58,7 +58,8 @@ void AlgebraicSystem::emit_matrix(CodeWriter& out) const {
            "* u, const " + r + "* p)");
   out.open("");
   out.line(r + "* const jac = mem->alg_jac;");
-  out.line(ctx_.name("alg_jac") + "(t, mem->x, mem->z, u, p, jac);");
+  if (!constant_ && ctx_.options.profile) out.line("int status;");
+  profiled(ctx_, Phase::Jacobian, out, [&] { out.line(ctx_.name("alg_jac") + "(t, mem->x, mem->z, u, p, jac);"); });
   if (!constant_) {
     for (int q = 0; q < nz; ++q)
       for (int c = 0; c < nz; ++c)
@@ -68,7 +69,13 @@ void AlgebraicSystem::emit_matrix(CodeWriter& out) const {
           out.line(element("mem->alg_lu", q * nz + c) + " = " + v.str() + ";");
         }
     for (int q = 0; q < nz; ++q) out.line(element("mem->alg_perm", q) + " = " + std::to_string(q) + ";");
-    out.line("return " + ctx_.name("alg_lu_factorize") + "(mem->alg_lu, mem->alg_perm, mem->alg_dinv);");
+    const std::string factorize = ctx_.name("alg_lu_factorize") + "(mem->alg_lu, mem->alg_perm, mem->alg_dinv)";
+    if (!ctx_.options.profile) {
+      out.line("return " + factorize + ";");
+    } else {
+      profiled(ctx_, Phase::Factorization, out, [&] { out.line("status = " + factorize + ";"); });
+      out.line("return status;");
+    }
   } else {
     out.line("return " + ctx_.macro("STATUS_OK") + ";");
   }
@@ -79,7 +86,8 @@ void AlgebraicSystem::emit_matrix(CodeWriter& out) const {
 void AlgebraicSystem::emit_solve(CodeWriter& out) const {
   const std::string r = ctx_.pr.real();
   if (constant_) {
-    emit_lu_solve(constant_factors(constant_lu_, labels_, ctx_.pr), labels_, ctx_.pr, out);
+    profiled(ctx_, Phase::Solve, out,
+             [&] { emit_lu_solve(constant_factors(constant_lu_, labels_, ctx_.pr), labels_, ctx_.pr, out); });
     return;
   }
   bool off_diagonal = false;
@@ -89,7 +97,7 @@ void AlgebraicSystem::emit_solve(CodeWriter& out) const {
   if (off_diagonal) out.line("const " + r + "* const lu = mem->alg_lu;");
   out.line("const int* const perm = mem->alg_perm;");
   out.line("const " + r + "* const dinv = mem->alg_dinv;");
-  emit_lu_solve(runtime_factors(plan_, 0, 0), labels_, ctx_.pr, out);
+  profiled(ctx_, Phase::Solve, out, [&] { emit_lu_solve(runtime_factors(plan_, 0, 0), labels_, ctx_.pr, out); });
   out.close();
 }
 

@@ -47,6 +47,52 @@ std::string emit_driver(const EmitContext& ctx, const std::vector<OutputGroupPla
   out.line("return (double)ts.tv_sec * 1e6 + (double)ts.tv_nsec * 1e-3;");
   out.close();
   out.line("");
+  if (ctx.options.profile) {
+    out.comment("--profile: the time inside each phase and the number of phases, accumulated by the hooks the "
+                "integrator calls.");
+    out.line("static double phase_us[" + M("PHASES") + "], phase_start;");
+    out.line("static long phase_count[" + M("PHASES") + "];");
+    out.line("void " + ctx.name("profile_enter") + "(int phase) { (void)phase; phase_start = now_us(); }");
+    out.open("void " + ctx.name("profile_leave") + "(int phase)");
+    out.line("phase_us[phase] += now_us() - phase_start;");
+    out.line("++phase_count[phase];");
+    out.close();
+    out.line("");
+    out.comment("Prints microseconds per call of each phase and of the rest, given the mean total of `calls` "
+                "calls whose phases the hooks accumulated. The hooks' own cost is taken out, measured with empty "
+                "enter/leave pairs (the least disturbed of 5 rounds): one clock read inside each phase, the whole "
+                "pair from the total.");
+    out.line("static void print_profile(double total_us, long calls)");
+    out.open("");
+    out.line("static const char* const names[" + M("PHASES") + "] = {\"lu\", \"solve\", \"jacobian\"};");
+    out.line("double measured[" + M("PHASES") + "], start, elapsed, pair = 1e300, inside = 1e300, rest = total_us;");
+    out.line("long count[" + M("PHASES") + "], i;");
+    out.line("int k, round;");
+    out.open("for (k = 0; k < " + M("PHASES") + "; ++k)");
+    out.line("measured[k] = phase_us[k];");
+    out.line("count[k] = phase_count[k];");
+    out.close();
+    out.open("for (round = 0; round < 5; ++round)");
+    out.line("phase_us[0] = 0;");
+    out.line("start = now_us();");
+    out.open("for (i = 0; i < 100000; ++i)");
+    out.line(ctx.name("profile_enter") + "(0);");
+    out.line(ctx.name("profile_leave") + "(0);");
+    out.close();
+    out.line("elapsed = (now_us() - start) / 100000.0;");
+    out.line("if (elapsed < pair) pair = elapsed;");
+    out.line("if (phase_us[0] / 100000.0 < inside) inside = phase_us[0] / 100000.0;");
+    out.close();
+    out.open("for (k = 0; k < " + M("PHASES") + "; ++k)");
+    out.line("const double us = (measured[k] - (double)count[k] * inside) / (double)calls;");
+    out.line("printf(\"profile_%s_us_per_call %.6g\\n\", names[k], us);");
+    out.line("rest -= us + (double)count[k] / (double)calls * pair;");
+    out.close();
+    out.line("printf(\"profile_rest_us_per_call %.6g\\n\", rest);");
+    out.line("printf(\"profile_hook_pair_us %.6g\\n\", pair);");
+    out.close();
+    out.line("");
+  }
   out.line("static int compare(const void* a, const void* b)");
   out.open("");
   out.line("const double x = *(const double*)a, y = *(const double*)b;");
@@ -64,16 +110,26 @@ std::string emit_driver(const EmitContext& ctx, const std::vector<OutputGroupPla
   out.line("static int bench(" + r + " t0, long calls)");
   out.open("");
   out.line("double batch_us[BATCHES];");
+  if (ctx.options.profile) out.line("double mean_us;");
   out.line("long per_batch = calls / BATCHES > 0 ? calls / BATCHES : 1;");
   out.line("long i;");
   out.line("int b;");
   out.line("int status = 0;");
   out.line("for (i = 0; i < per_batch; ++i) status |= " + call + ";");
+  if (ctx.options.profile) {
+    out.line("for (b = 0; b < " + M("PHASES") + "; ++b) phase_us[b] = 0;");
+    out.line("for (b = 0; b < " + M("PHASES") + "; ++b) phase_count[b] = 0;");
+  }
   out.open("for (b = 0; b < BATCHES; ++b)");
   out.line("double start = now_us();");
   out.line("for (i = 0; i < per_batch; ++i) status |= " + call + ";");
   out.line("batch_us[b] = (now_us() - start) / (double)per_batch;");
   out.close();
+  if (ctx.options.profile) {
+    out.line("mean_us = 0;");
+    out.line("for (b = 0; b < BATCHES; ++b) mean_us += batch_us[b] / BATCHES;");
+    out.line("print_profile(mean_us, per_batch * BATCHES);");
+  }
   out.line("qsort(batch_us, BATCHES, sizeof batch_us[0], compare);");
   out.line("printf(\"status %d\\n\", status);");
   out.line("printf(\"us_per_call %.6g\\n\", batch_us[BATCHES / 2]);");

@@ -22,7 +22,7 @@ LinearCombination& LinearCombination::add_jacobian(long double coefficient, int 
     if (factor.empty()) return add_constant(coefficient * e->value);
     return add(coefficient * e->value, factor);
   }
-  const std::string ref = "jac[" + std::to_string(offset + e->slot) + "]";
+  const std::string ref = jac_ + "[" + std::to_string(offset + e->slot) + "]";
   return add(coefficient, factor.empty() ? ref : ref + " * " + factor);
 }
 
@@ -30,6 +30,15 @@ std::string LinearCombination::str() const {
   if (constant_ == 0) return text_.empty() ? ctx_.lit(0) : text_;
   if (text_.empty()) return ctx_.lit(constant_);
   return text_ + (constant_ < 0 ? " - " + ctx_.lit(-constant_) : " + " + ctx_.lit(constant_));
+}
+
+const char* phase_macro(Phase phase) {
+  switch (phase) {
+    case Phase::Factorization: return "PHASE_LU";
+    case Phase::Solve: return "PHASE_SOLVE";
+    case Phase::Jacobian: return "PHASE_JACOBIAN";
+  }
+  return "";
 }
 
 std::string stage_time(const EmitContext& ctx, int stage) {

@@ -2,7 +2,10 @@
 // structure, the method, the options and the printer.
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <string>
+#include <utility>
 
 #include "codegen/c_printer.h"
 #include "codegen/model_functions.h"
@@ -32,16 +35,40 @@ struct EmitContext {
   bool sensitivities() const { return options.sens != Sensitivities::None; }
   // Implicit methods with two or more Newton iterations check them for divergence.
   bool newton_check() const { return !tableau.is_explicit() && options.newton > 1; }
+  // The real type's machine epsilon, and its square root: the tolerance of
+  // the convergence checks and the finite-difference perturbation.
+  long double epsilon() const {
+    return pr.precision() == Precision::Single ? std::numeric_limits<float>::epsilon()
+                                               : std::numeric_limits<double>::epsilon();
+  }
+  long double sqrt_epsilon() const { return std::sqrt(epsilon()); }
+  long double fd_perturbation() const { return std::ldexp(1.0L, static_cast<int>(std::lround(std::log2(sqrt_epsilon())))); }
   std::string lit(long double v) const { return pr.literal(v); }
   std::string macro(const std::string& base) const { return pr.macro(base); }
   std::string name(const std::string& base) const { return pr.name(base); }
 };
 
+// The phases a --profile build reports (thesis Table 6.2); everything else
+// is "the rest", the call's total minus these.
+enum class Phase { Factorization, Solve, Jacobian };
+constexpr int kPhases = 3;
+const char* phase_macro(Phase phase);  // "PHASE_LU", "PHASE_SOLVE", "PHASE_JACOBIAN"
+
+// With --profile, P_profile_enter(phase) and P_profile_leave(phase) lines
+// around what `emit` writes to out; without, just what it writes.
+template <class Emit>
+void profiled(const EmitContext& ctx, Phase phase, CodeWriter& out, Emit&& emit) {
+  if (ctx.options.profile) out.line(ctx.name("profile_enter") + "(" + ctx.macro(phase_macro(phase)) + ");");
+  emit();
+  if (ctx.options.profile) out.line(ctx.name("profile_leave") + "(" + ctx.macro(phase_macro(phase)) + ");");
+}
+
 // A linear combination "c1*v1 + c2*v2 + ... + c0" of C terms with constant
 // coefficients; zero coefficients are dropped, unit ones printed bare.
 class LinearCombination {
  public:
-  explicit LinearCombination(const EmitContext& ctx) : ctx_(ctx) {}
+  // Computed Jacobian entries are read from the array named `jac`.
+  explicit LinearCombination(const EmitContext& ctx, std::string jac = "jac") : ctx_(ctx), jac_(std::move(jac)) {}
   LinearCombination& add(const std::string& term) { return add(1, term); }
   LinearCombination& add(long double coefficient, const std::string& term);
   LinearCombination& add_constant(long double value) {
@@ -49,13 +76,14 @@ class LinearCombination {
     return *this;
   }
   // += coefficient * (df_row/dw_col) [* factor], where the entry's computed
-  // value is at jac[offset + slot]; constant entries are folded in.
+  // value is at <jac>[offset + slot]; constant entries are folded in.
   LinearCombination& add_jacobian(long double coefficient, int offset, int row, int col,
                                   const std::string& factor = "");
   std::string str() const;  // "0" when empty
 
  private:
   const EmitContext& ctx_;
+  std::string jac_;
   std::string text_;
   long double constant_ = 0;
 };

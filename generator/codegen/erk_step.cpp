@@ -42,7 +42,8 @@ StepCode emit_erk(const EmitContext& ctx) {
     emit_stage_state(ctx, i, "x", "k", out);
     const std::string k_i = "k + " + std::to_string(i * nx);
     if (computed_jac)
-      out.line(ctx.name("ode_jac") + "(" + stage_time(ctx, i) + ", X, u, p, " + k_i + ", jac);");
+      profiled(ctx, Phase::Jacobian, out,
+               [&] { out.line(ctx.name("ode_jac") + "(" + stage_time(ctx, i) + ", X, u, p, " + k_i + ", jac);"); });
     else
       out.line(ctx.name("ode") + "(" + stage_time(ctx, i) + ", X, u, p, " + k_i + ");");
     if (!sens) continue;

@@ -41,11 +41,6 @@ std::vector<std::pair<std::string, int>> checked_inputs(const EmitContext& ctx) 
   return inputs;
 }
 
-// The tolerance of the convergence checks: sqrt(epsilon) of the real type.
-long double sqrt_epsilon(const EmitContext& ctx) {
-  return ctx.pr.precision() == Precision::Single ? 3.4526698300124390840e-4L : 1.4901161193847656250e-8L;
-}
-
 std::string member_type(const EmitContext& ctx, const MemoryMember& m) {
   return m.type == "real" ? ctx.pr.real() : m.type;
 }
@@ -84,6 +79,19 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
   out.line("#define " + ctx.macro("SENSITIVITIES") + " " + (ctx.sensitivities() ? "1" : "0") + "  /* --sens " +
            to_string(ctx.options.sens) + " */");
   out.line("");
+  if (ctx.options.profile) {
+    out.comment("Profiling build (--profile): " + ctx.name("integrate") + " calls " + ctx.name("profile_enter") +
+                "(phase) and " + ctx.name("profile_leave") +
+                "(phase) around every LU factorisation, linear solve and Jacobian evaluation. Define both (e.g. "
+                "accumulating a cycle counter per phase); the rest of a call is its total minus the phases. Phases "
+                "do not nest.");
+    for (Phase phase : {Phase::Factorization, Phase::Solve, Phase::Jacobian})
+      out.line("#define " + ctx.macro(phase_macro(phase)) + " " + std::to_string(static_cast<int>(phase)));
+    out.line("#define " + ctx.macro("PHASES") + " " + std::to_string(kPhases));
+    out.line("void " + ctx.name("profile_enter") + "(int phase);");
+    out.line("void " + ctx.name("profile_leave") + "(int phase);");
+    out.line("");
+  }
   outputs.emit_header(out);
   out.comment("Status codes returned by " + ctx.name("integrate") + ". On any nonzero status the " +
               (outputs.empty() ? std::string("outputs are left unchanged.")
@@ -109,13 +117,19 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
     out.comment("Consistency of z0: max_i |dz_i| / (1 + |z_i|) of the last Newton correction on g(t0, x0, z) = 0 "
                 "must not exceed this (the square root of the real type's epsilon).");
     out.line("#define " + ctx.macro("CONSISTENCY_TOL") + " " +
-             ctx.lit(sqrt_epsilon(ctx)));
+             ctx.lit(ctx.sqrt_epsilon()));
   }
   if (ctx.newton_check()) {
     out.line("");
     out.comment("Newton corrections whose squared size |delta|^2 / (1 + |K|^2) is below this (the real type's "
                 "epsilon) count as converged in the divergence check.");
-    out.line("#define " + ctx.macro("NEWTON_TOL") + " " + ctx.lit(sqrt_epsilon(ctx) * sqrt_epsilon(ctx)));
+    out.line("#define " + ctx.macro("NEWTON_TOL") + " " + ctx.lit(ctx.epsilon()));
+  }
+  if (ctx.options.sens == Sensitivities::Fd) {
+    out.line("");
+    out.comment("Perturbation of the finite-difference sensitivities (--sens fd, thesis eq. 3.8): the power of two "
+                "nearest the square root of the real type's epsilon, so that dividing by it is exact.");
+    out.line("#define " + ctx.macro("FD_EPS") + " " + ctx.lit(ctx.fd_perturbation()));
   }
   out.line("");
   out.line("typedef " + std::string(ctx.pr.c_type()) + " " + r + ";");
@@ -224,7 +238,8 @@ void emit_source(const EmitContext& ctx, const StepCode& step, const ContinuousO
     roots.insert(roots.end(), g.group->values.begin(), g.group->values.end());
     for (const auto& e : g.jac) roots.push_back(e.node);
   }
-  const std::vector<graph::Op> ops = ops_used(m.graph, roots);
+  std::vector<graph::Op> ops = ops_used(m.graph, roots);
+  ops.insert(ops.end(), step.math.begin(), step.math.end());
   bool libm = false;
   for (graph::Op op : ops) libm = libm || CPrinter::needs_libm(op);
   if (libm) out.line("#include <math.h>");
@@ -249,6 +264,10 @@ void validate(const Options& o, const methods::Tableau& t) {
     if (o.alg_newton < 0 || o.alg_newton > 100) throw std::invalid_argument("--alg-newton must be between 0 and 100");
     if (o.alg_init < 1 || o.alg_init > 100) throw std::invalid_argument("--alg-init must be between 1 and 100");
   }
+  if (t.is_explicit() && o.sens != Sensitivities::IftR && o.sens != Sensitivities::None)
+    throw std::invalid_argument(std::string("--sens ") + to_string(o.sens) + " chooses how an implicit method " +
+                                "differentiates its Newton iterations; the explicit method " + o.method +
+                                " differentiates its stages exactly: use the default (ift-r) or none");
   if (o.max_unknowns < 1) throw std::invalid_argument("--max-unknowns must be positive");
   if (o.max_code_kb < 1) throw std::invalid_argument("--max-code-kb must be positive");
 }

@@ -79,7 +79,11 @@ NewtonStructure analyse_newton(const EmitContext& ctx) {
         throw std::invalid_argument("the Newton matrix block of " + block_name(ctx.model, b) +
                                     " is singular at this step size; change --steps or --horizon");
     } else if (!b.identity) {
-      b.plan = plan_lu(p);
+      b.householder = ctx.options.linear_solver == LinearSolver::Qr;
+      if (b.householder)
+        b.qr = plan_qr(p);
+      else
+        b.plan = plan_lu(p);
       b.lu_offset = ns.lu_size;
       b.row_offset = ns.rows;
       ns.lu_size += m * m;

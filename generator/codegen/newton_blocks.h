@@ -18,6 +18,7 @@
 
 #include "codegen/emit_context.h"
 #include "codegen/lu.h"
+#include "codegen/qr.h"
 
 namespace irkgen::codegen {
 
@@ -27,11 +28,16 @@ struct NewtonBlock {
   bool identity = false;      // diagonal block is I: nothing to factorise
   bool constant = false;      // entries known at generation time: factorised there
   ConstantLu constant_lu;     // constant blocks
-  LuPlan plan;                // run-time blocks
+  bool householder = false;   // run-time blocks: factorised by QR, else by LU
+  LuPlan plan;                // run-time LU blocks
+  QrPlan qr;                  // run-time QR blocks
   int lu_offset = 0;          // run-time blocks: into the lu array (m*m entries)
   int row_offset = 0;         // run-time blocks: into lu_perm and lu_dinv (m entries)
 
   bool runtime() const { return !identity && !constant; }
+  int size() const { return householder ? qr.m : plan.m; }
+  // Where the run-time factorisation reads and writes: M is stored there.
+  const Pattern& fill() const { return householder ? qr.fill : plan.fill; }
 };
 
 struct NewtonStructure {

@@ -10,7 +10,12 @@
 namespace irkgen::codegen {
 
 const char* to_string(Init init) { return init == Init::Extrapolate ? "extrapolate" : "warm"; }
-const char* to_string(Sensitivities sens) { return sens == Sensitivities::IftR ? "ift-r" : "none"; }
+const std::vector<const char*>& sensitivity_names() {
+  static const std::vector<const char*> names{"ift-r", "ift", "ind-ad", "fd", "none"};
+  return names;
+}
+const char* to_string(Sensitivities sens) { return sensitivity_names()[static_cast<std::size_t>(sens)]; }
+const char* to_string(LinearSolver solver) { return solver == LinearSolver::Lu ? "lu" : "qr"; }
 const char* to_string(Precision precision) { return precision == Precision::Double ? "double" : "single"; }
 
 namespace {
@@ -80,8 +85,9 @@ std::string Options::describe() const {
   return "--method " + method + " --horizon " + horizon_text + " --steps " + std::to_string(steps) +
          " --newton " + std::to_string(newton) + " --newton-init " + std::to_string(newton_init) +
          " --alg-newton " + std::to_string(alg_newton) + " --alg-init " + std::to_string(alg_init) +
-         " --init " + to_string(init) + " --sens " + to_string(sens) + " --precision " +
-         to_string(precision) + " --prefix " + prefix + (emit_driver ? " --emit-driver" : "") + output_options();
+         " --init " + to_string(init) + " --sens " + to_string(sens) + " --linear-solver " + to_string(linear_solver) + " --precision " +
+         to_string(precision) + " --prefix " + prefix + (emit_driver ? " --emit-driver" : "") + (profile ? " --profile" : "") +
+         output_options();
 }
 
 std::string Options::output_options() const {

@@ -9,7 +9,17 @@
 namespace irkgen::codegen {
 
 enum class Init { Extrapolate, Warm };
-enum class Sensitivities { IftR, None };
+// How the Newton matrix is factorised: LU with partial pivoting (thesis Alg.
+// 2.2) or Householder QR (thesis 2.4.2, C.2).
+enum class LinearSolver { Lu, Qr };
+// Forward sensitivities of the collocation stages (thesis chapter 3): IFT with
+// reuse of the factorised Jacobian (3.1.1), IFT with a second factorisation
+// per step (3.1), IND by AD (3.2.2, eq. 3.12) and IND by finite differences
+// (3.2.1), or none.
+enum class Sensitivities { IftR, Ift, IndAd, Fd, None };
+
+// Every value of Sensitivities as --sens spells it, in the enum's order.
+const std::vector<const char*>& sensitivity_names();
 
 // --output NAME:N (N equidistant points t0 + j T/N, j = 1..N) or
 // --output NAME:t1,t2,... (increasing times after t0, in (0, T]).
@@ -40,9 +50,11 @@ struct Options {
   int alg_init = 5;     // DAEs: Newton iterations making z0 consistent before the first step
   Init init = Init::Extrapolate;
   Sensitivities sens = Sensitivities::IftR;
+  LinearSolver linear_solver = LinearSolver::Lu;
   Precision precision = Precision::Double;
   std::string prefix;   // empty: the model name followed by '_'
   bool emit_driver = false;
+  bool profile = false;  // calls P_profile_enter/leave around factorisations, solves and Jacobians
   std::vector<OutputRequest> outputs;  // continuous output groups, in command-line order
   long max_unknowns = 60;    // STAGES*(NX+NZ) above which generation refuses
   long max_code_kb = 2048;   // estimated source size above which generation refuses
@@ -55,6 +67,7 @@ struct Options {
 
 const char* to_string(Init init);
 const char* to_string(Sensitivities sens);
+const char* to_string(LinearSolver solver);
 const char* to_string(Precision precision);
 
 }  // namespace irkgen::codegen

@@ -43,16 +43,19 @@ long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool j
 // Factorisation lines of one LU plan: the multiply-adds and, per column, a
 // comparison per candidate pivot row and, with more than one candidate, the
 // row exchange.
-long factorization_bytes(const LuPlan& plan) {
+// A QR plan's are its multiply-adds and, per column, the reflector's set-up.
+long factorization_bytes(const NewtonBlock& block) {
+  if (block.householder) return block.qr.flops * kBytesPerFlop + block.qr.m * kBytesPerExchange;
+  const LuPlan& plan = block.plan;
   long pivoting = 0;
   for (const std::vector<int>& rows : plan.candidates)
     pivoting += static_cast<long>(rows.size()) * kBytesPerComparison + (rows.size() > 1 ? plan.m * kBytesPerExchange : 0);
   return plan.flops * kBytesPerFlop + pivoting;
 }
 
-long filled(const LuPlan& plan) {
+long filled(const Pattern& fill) {
   long n = 0;
-  for (const auto& row : plan.fill)
+  for (const auto& row : fill)
     for (bool b : row) n += b;
   return n;
 }
@@ -98,8 +101,8 @@ long estimate_source_bytes(const EmitContext& ctx, const NewtonStructure* newton
       const NewtonBlock& block = newton->blocks[b];
       for (int q : block.members) block_of[static_cast<std::size_t>(q)] = static_cast<int>(b);
       if (!block.runtime()) continue;
-      const long fill = filled(block.plan);
-      bytes += fill * s * kBytesPerTerm + factorization_bytes(block.plan);  // assembly and factorisation
+      const long fill = filled(block.fill());
+      bytes += fill * s * kBytesPerTerm + factorization_bytes(block);  // assembly and factorisation
       solve_terms += fill;
     }
     // The couplings to blocks solved before: through x every stage reaches
@@ -111,10 +114,23 @@ long estimate_source_bytes(const EmitContext& ctx, const NewtonStructure* newton
       if (block_of[static_cast<std::size_t>(unknown)] != block_of[static_cast<std::size_t>(e.row)])
         solve_terms += through_x ? s * s : s;
     }
-    const long solves = 1 + (ctx.sensitivities() ? nw : 0);
+    // FD's perturbed iterations call the nominal solve; the other schemes
+    // solve once per direction (IND-AD once per iteration, in a function).
+    const long solves = 1 + (ctx.sensitivities() && ctx.options.sens != Sensitivities::Fd ? nw : 0);
     bytes += solves * solve_terms * kBytesPerTerm;
   }
-  if (ctx.sensitivities()) bytes += nw * s * (state_entries + ctx.ny()) * kBytesPerTerm;
+  const long nk = ctx.nk();
+  switch (ctx.options.sens) {
+    case Sensitivities::IftR:
+    case Sensitivities::Ift: bytes += nw * s * (state_entries + ctx.ny()) * kBytesPerTerm; break;
+    case Sensitivities::IndAd:  // the residual with dX_i and dF/dK dK, the update, the extrapolation of dK
+      bytes += nw * (s * (state_entries + ctx.ny()) + s * nx * (s + 1) + 2 * nk + s * nk) * kBytesPerTerm;
+      break;
+    case Sensitivities::Fd:  // the perturbed start, the difference quotients, the extrapolation of dK
+      bytes += nw * (nx + 3 * nk + s * nk) * kBytesPerTerm;
+      break;
+    case Sensitivities::None: break;
+  }
   for (const OutputGroupPlan& g : plans)
     bytes += static_cast<long>(g.points.size()) * kBytesPerTableEntry +
              static_cast<long>(g.taus.size()) * (s + 2) * kBytesPerTerm +

@@ -29,6 +29,7 @@ struct StepCode {
   CodeWriter solve;    // the stages K (and dK/dw); x_n, z_n and their sensitivities unchanged
   CodeWriter advance;  // x_{n+1}, z_{n+1} and their sensitivities
   CodeWriter next;     // the next step's initial stages
+  std::vector<graph::Op> math;  // math functions the step's own code calls (QR's sqrt)
 };
 
 // Explicit Runge-Kutta; sensitivities by the variational equations

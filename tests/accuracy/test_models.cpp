@@ -129,6 +129,17 @@ TEST(Status, SingularNewtonMatrixIsReported) {
   EXPECT_EQ(dx[0], 7.0);
 }
 
+TEST(Status, SingularCoupledBlockIsReportedByLuAndQr) {
+  // x and y form one 2x2 block: LU searches a pivot among both rows, QR
+  // reflects both; at k = 20, c = 0 the block I - h/2 J is zero.
+  for (const char* name : {"coupled_linear_gl2_n1", "coupled_linear_gl2_n1_qr"}) {
+    Scenario s = scenario("coupled_linear");
+    EXPECT_EQ(run_expecting_unchanged_on_failure(integrator(name), 0.0, s), 0) << name;
+    s.p = {20.0, 0.0};
+    EXPECT_EQ(run_expecting_unchanged_on_failure(integrator(name), 0.0, s), kStatusSingular) << name;
+  }
+}
+
 TEST(Status, ZeroCableLengthGivesNonFiniteStatus) {
   // 1/xL with xL = 0: the model itself divides by zero; the integrator must
   // report it rather than return infinities.

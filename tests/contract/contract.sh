@@ -46,9 +46,14 @@ cmd_compile() {
     for method in $METHODS; do
       # Explicit methods refuse DAEs (cmd_cli checks the message).
       [[ $method == erk* && $name =~ ^(pendulum|kite_dae|mass_matrix|fully_implicit)$ ]] && continue
-      for sens in ift-r none; do
-        # --sens none for the small edge-case models only: the shipped ones take long enough.
+      for sens in ift-r ift ind-ad fd none; do
+        # --sens none for the small edge-case models only: the shipped ones take long enough. The other
+        # implicit schemes there too, and on the crane and the pendulum with gl4.
         [[ $sens == none && $model != "$TEST_MODELS"/* ]] && continue
+        if [[ $sens =~ ^(ift|ind-ad|fd)$ ]]; then
+          [[ $method == erk* ]] && continue
+          [[ $model != "$TEST_MODELS"/* && ! ($method == gl4 && $name =~ ^(crane|pendulum)$) ]] && continue
+        fi
         generate "$model" "$dir" "${name}_${method}_${sens//-/}_" --method "$method" --steps 3 \
           --precision "$precision" --sens "$sens" --emit-driver
         # -O1 so that the flow-based warnings run, without the full -O2 compile time.
@@ -65,6 +70,13 @@ cmd_compile() {
   for name in crane_out pendulum_out; do
     $cc $flags -O1 -c "$dir/${name}_integrator.c" -o "$dir/obj/$name.o" ||
       fail "$cc $precision $name (continuous output) does not compile cleanly"
+  done
+  # Profiling builds (--profile) declare the hooks they call; they link only with hooks, so not into "all".
+  generate crane "$dir" crane_prof_ --method gl4 --steps 3 --precision "$precision" --profile
+  generate pendulum "$dir" pendulum_prof_ --method radau5 --steps 3 --precision "$precision" --sens fd --profile
+  for name in crane_prof pendulum_prof; do
+    $cc $flags -O1 -c "$dir/${name}_integrator.c" -o "$dir/$name.o" ||
+      fail "$cc $precision $name (--profile) does not compile cleanly"
   done
   # The driver (hosted code: printf promotes floats, so no -Wdouble-promotion),
   # linked with every integrator above into one program: distinct prefixes coexist.
@@ -258,6 +270,17 @@ cmd_driver() {
   [[ $(sed -n 5p <<< "$out" | awk '$1 == "dy" && $2 == "load" {print NF - 2}') == 140 ]] || fail "dy load line"
   [[ $(sed -n 6p <<< "$out" | awk '$1 == "y" && $2 == "rates" {print NF - 2}') == 4 ]] || fail "y rates line"
   [[ $(sed -n 7p <<< "$out" | awk '$1 == "dy" && $2 == "rates" {print NF - 2}') == 40 ]] || fail "dy rates line"
+  # A profiling build (--profile): the same results, and the phases of a call with --bench.
+  local plain
+  plain=$(echo "0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0.1 -0.2" | "$dir/driver")
+  generate crane "$dir" crane_prof_ --emit-driver --steps 2 --profile
+  gcc -std=c89 -O2 "$dir/crane_prof_integrator.c" "$dir/crane_prof_driver.c" -lm -o "$dir/prof_driver"
+  out=$(echo "0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0.1 -0.2" | "$dir/prof_driver")
+  [[ $out == "$plain" ]] || fail "--profile changes the results: $out"
+  out=$(echo "0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0 0" | "$dir/prof_driver" --bench 200)
+  for phase in lu solve jacobian rest; do
+    grep -qE "^profile_${phase}_us_per_call [0-9.e+-]+$" <<< "$out" || fail "profile output: $out"
+  done
   echo "ok: driver output"
 }
 

@@ -1,6 +1,6 @@
 // libFuzzer harness of the whole generator: the first bytes choose the
-// options (method, steps, sensitivities, precision, initialisation, Newton
-// iterations, driver, continuous output), the rest is the model text. Every
+// options (method, steps, linear solver, profiling, sensitivities, precision,
+// initialisation, Newton iterations, driver, continuous output), the rest is the model text. Every
 // input either generates an integrator, the same text twice, or is rejected
 // with a ModelError inside the file or an option error (std::invalid_argument).
 #include <cstdint>
@@ -26,7 +26,10 @@ irkgen::codegen::Options options_from(const std::uint8_t* b) {
   o.method = methods[b[0] % methods.size()];
   o.steps = 1 + b[1] % 3;
   o.horizon = (b[1] & 0x80) ? 1.0L : 0.1L;
-  o.sens = (b[2] & 1) ? irkgen::codegen::Sensitivities::None : irkgen::codegen::Sensitivities::IftR;
+  o.linear_solver = (b[1] & 0x40) ? irkgen::codegen::LinearSolver::Qr : irkgen::codegen::LinearSolver::Lu;
+  o.profile = (b[1] & 0x20) != 0;
+  // Bit 0 turns sensitivities off, bits 5-6 choose among ift-r, ift, ind-ad and fd.
+  o.sens = (b[2] & 1) ? irkgen::codegen::Sensitivities::None : static_cast<irkgen::codegen::Sensitivities>((b[2] >> 5) & 3);
   o.precision = (b[2] & 2) ? irkgen::codegen::Precision::Single : irkgen::codegen::Precision::Double;
   o.init = (b[2] & 4) ? irkgen::codegen::Init::Warm : irkgen::codegen::Init::Extrapolate;
   o.emit_driver = (b[2] & 8) != 0;

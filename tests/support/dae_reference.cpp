@@ -157,14 +157,17 @@ std::vector<DaeReferenceResult> IdasSolver::solve_at(double t0, const std::vecto
     check(IDASetMaxNumSteps(s.mem, s.options.max_steps), "IDASetMaxNumSteps");
     check(IDASetId(s.mem, s.id), "IDASetId");
     if (s.options.sensitivities) {
-      check(IDASensInit(s.mem, nw, IDA_SIMULTANEOUS, sensitivity_residual, s.yS, s.ypS), "IDASensInit");
+      check(IDASensInit(s.mem, nw, s.options.staggered ? IDA_STAGGERED : IDA_SIMULTANEOUS, sensitivity_residual, s.yS,
+                        s.ypS),
+            "IDASensInit");
       check(IDASensEEtolerances(s.mem), "IDASensEEtolerances");
       check(IDASetSensErrCon(s.mem, s.options.sensitivity_error_control ? SUNTRUE : SUNFALSE), "IDASetSensErrCon");
     }
     s.initialised = true;
   } else {
     check(IDAReInit(s.mem, t0, s.y, s.yp), "IDAReInit");
-    if (s.options.sensitivities) check(IDASensReInit(s.mem, IDA_SIMULTANEOUS, s.yS, s.ypS), "IDASensReInit");
+    if (s.options.sensitivities)
+      check(IDASensReInit(s.mem, s.options.staggered ? IDA_STAGGERED : IDA_SIMULTANEOUS, s.yS, s.ypS), "IDASensReInit");
   }
   // Consistent z0 and xdot0 (and their sensitivities) for the given x0.
   check(IDACalcIC(s.mem, IDA_YA_YDP_INIT, times.back()), "IDACalcIC");

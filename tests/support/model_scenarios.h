@@ -19,6 +19,7 @@ inline Scenario scenario(const std::string& model) {
   if (model == "vanderpol") return {{2.0, 0.0}, {}, {}};
   if (model == "smooth") return {{0.8, -0.3, 0.1}, {0.5}, {2.0}};
   if (model == "linear") return {{1.0}, {}, {-3.0}};
+  if (model == "coupled_linear") return {{1.0, 0.5}, {}, {-3.0, 0.5}};
   if (model == "powerkite")
     return {{1.8261491104133108e+03, -6.1793768093777084e-04, 1.2482299672679698e+00, 1.8798977497982448e+00,
              -1.4310790791611280e-02, -3.2443876182601417e-02, 0.0, -1.1192641909248593e-02, 1.4999999999999980e+00,

@@ -117,14 +117,16 @@ ReferenceResult CvodesSolver::solve(double t0, double horizon, const std::vector
     check(CVodeSetJacFn(s.mem, jacobian), "CVodeSetJacFn");
     check(CVodeSetMaxNumSteps(s.mem, s.options.max_steps), "CVodeSetMaxNumSteps");
     if (s.options.sensitivities) {
-      check(CVodeSensInit(s.mem, nw, CV_SIMULTANEOUS, sensitivity_rhs, s.yS), "CVodeSensInit");
+      check(CVodeSensInit(s.mem, nw, s.options.staggered ? CV_STAGGERED : CV_SIMULTANEOUS, sensitivity_rhs, s.yS),
+            "CVodeSensInit");
       check(CVodeSensEEtolerances(s.mem), "CVodeSensEEtolerances");
       check(CVodeSetSensErrCon(s.mem, s.options.sensitivity_error_control ? SUNTRUE : SUNFALSE), "CVodeSetSensErrCon");
     }
     s.initialised = true;
   } else {
     check(CVodeReInit(s.mem, t0, s.y), "CVodeReInit");
-    if (s.options.sensitivities) check(CVodeSensReInit(s.mem, CV_SIMULTANEOUS, s.yS), "CVodeSensReInit");
+    if (s.options.sensitivities)
+      check(CVodeSensReInit(s.mem, s.options.staggered ? CV_STAGGERED : CV_SIMULTANEOUS, s.yS), "CVodeSensReInit");
   }
   check(CVodeSetStopTime(s.mem, t0 + horizon), "CVodeSetStopTime");
   realtype t = t0;

@@ -22,6 +22,7 @@ struct ReferenceOptions {
   double atol = 1e-12;
   bool sensitivities = true;
   bool sensitivity_error_control = true;  // include dx in the local error test
+  bool staggered = false;                 // staggered corrector for the sensitivities, else simultaneous
   long max_steps = 1000000;
 };
 

@@ -29,6 +29,7 @@ struct Case {
   std::string method;
   Sensitivities sens;
   std::string output;  // a --output argument, or empty
+  LinearSolver solver = LinearSolver::Lu;
 };
 
 model::Model load(const std::string& name) {
@@ -46,6 +47,14 @@ TEST(SizeEstimate, WithinAFactorOfTwoOfTheGeneratedSource) {
   cases.push_back({"kite_dae", "gl4", Sensitivities::IftR, "position:1000"});
   cases.push_back({"crane", "radau5", Sensitivities::IftR, "rates:0.01,0.05,0.1"});
   cases.push_back({"dense 20", "gl4", Sensitivities::IftR, ""});
+  cases.push_back({"crane", "gl4", Sensitivities::IftR, "", LinearSolver::Qr});
+  cases.push_back({"kite_dae", "radau5", Sensitivities::IftR, "", LinearSolver::Qr});
+  cases.push_back({"dense 20", "gl4", Sensitivities::IftR, "", LinearSolver::Qr});
+  for (Sensitivities sens : {Sensitivities::Ift, Sensitivities::IndAd, Sensitivities::Fd}) {
+    cases.push_back({"crane", "gl4", sens, ""});
+    cases.push_back({"pendulum", "radau5", sens, "forces:4"});
+    cases.push_back({"dense 20", "gl4", sens, ""});
+  }
   int checked = 0;
   for (const Case& c : cases) {
     model::Model m = load(c.model);
@@ -53,6 +62,7 @@ TEST(SizeEstimate, WithinAFactorOfTwoOfTheGeneratedSource) {
     Options o;
     o.method = c.method;
     o.sens = c.sens;
+    o.linear_solver = c.solver;
     o.steps = 5;
     if (!c.output.empty()) o.outputs.push_back(parse_output_request(c.output));
     o.max_code_kb = 1L << 30;
