@@ -32,6 +32,23 @@ foreach(model crane vanderpol)
   target_link_libraries(reference_${model} PRIVATE reference_model_${model} irkgen_reference)
 endforeach()
 
+# The SUNDIALS side of the benchmark report (bench/report.py), one program per
+# model: CVODES for the ODEs, IDAS for the DAEs, over the thesis's horizons.
+foreach(spec vanderpol:0.1:0 crane:0.1:0 powerkite:0.1:0 pendulum:1:1 kite_dae:1:1)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 model)
+  list(GET spec 1 horizon)
+  list(GET spec 2 dae)
+  irkgen_generate(sweep_model_${model} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.irk PREFIX sweep_${model}_
+                  HORIZON ${horizon} SENS none)
+  target_compile_options(sweep_model_${model} PRIVATE ${bench_cflags})
+  add_executable(sundials_sweep_${model} sundials_sweep.cpp)
+  string(TOUPPER "sweep_${model}_" macro)
+  target_compile_definitions(sundials_sweep_${model} PRIVATE SWEEP_PREFIX=sweep_${model}_ SWEEP_MACRO=${macro}
+                                                          SWEEP_HEADER="sweep_${model}_integrator.h" SWEEP_DAE=${dae})
+  target_link_libraries(sundials_sweep_${model} PRIVATE sweep_model_${model} irkgen_reference)
+endforeach()
+
 # DAEs (thesis Tables 6.6-6.7 at 1e-3 and 1e-6): pendulum and kite DAE with
 # gl2/gl4/gl6 at the step counts that reach each accuracy with the default
 # iterations (found by bench_dae's own error column against IDAS).

@@ -13,12 +13,15 @@ namespace irkgen_bench {
 struct SweepPoint {
   double tolerance = 0, error = 0, us = 0;
   long steps = 0;
+  bool staggered = false;  // the faster corrector: staggered, else simultaneous
 };
 
 // Loosest rtol = atol = 10^(-k/4) whose state error against ref reaches the
 // accuracy, sensitivities without error control (the accuracy is defined on
-// the states). make_solve(options) returns a callable that solves once with
-// a solver set up for those options and returns a result with .x and .steps.
+// the states), timed with the simultaneous and the staggered sensitivity
+// corrector: the faster counts. make_solve(options) returns a callable that
+// solves once with a solver set up for those options and returns a result
+// with .x and .steps.
 template <class MakeSolve>
 SweepPoint loosest_tolerance(double accuracy, const std::vector<double>& ref, MakeSolve make_solve) {
   for (int k = 4; k <= 52; ++k) {
@@ -34,6 +37,16 @@ SweepPoint loosest_tolerance(double accuracy, const std::vector<double>& ref, Ma
     p.error = error;
     p.steps = r.steps;
     p.us = median_us([&] { solve(); }, 7, 50000);
+    o.staggered = true;
+    auto staggered = make_solve(o);
+    const auto rs = staggered();
+    const double us = median_us([&] { staggered(); }, 7, 50000);
+    if (us < p.us && irkgen_test::max_relative_error(rs.x, ref) <= accuracy) {
+      p.us = us;
+      p.steps = rs.steps;
+      p.error = irkgen_test::max_relative_error(rs.x, ref);
+      p.staggered = true;
+    }
     return p;
   }
   return {};
