@@ -4,7 +4,7 @@ docs/BENCHMARKS.md, with the figures behind it as CSV in docs/benchmarks/ and th
 work-precision diagrams as SVG there.
 
 Every irkgen configuration is generated with --emit-driver, compiled with the host C
-compiler (-O2) and timed by its driver's --bench mode (median of 15 batches); --profile
+compiler (-O2) and timed by its driver's --bench mode (median of 15 batches, fastest of 3 runs); --profile
 builds give the composition per phase. The SUNDIALS side is bench/sundials_sweep.cpp,
 built per model by CMake (CVODES or IDAS on the same model code). Error measures as in
 the thesis: the maximum relative error over the states at T (states whose reference is
@@ -120,9 +120,18 @@ class Build:
             return None
         return {k: [float(x) for x in v[k]] for k in ("x", "dx", "z", "dz") if k in v}
 
-    def timing(self, calls=2000):
-        v = self.run("--bench", str(calls))
-        return {k: float(x[0]) for k, x in v.items() if k != "status" and len(x) == 1}
+    def timing(self):
+        """The driver's --bench figures with batches of about 20 ms, from the fastest of three runs (the
+        machine's noise only ever adds time); measured once per build."""
+        if self.dir not in self.report.timings:
+            probe = float(self.run("--bench", "150")["us_per_call"][0])
+            calls = min(2000000, max(150, int(15 * 20000 / max(probe, 1e-3))))
+            runs = []
+            for _ in range(3):
+                v = self.run("--bench", str(calls))
+                runs.append({k: float(x[0]) for k, x in v.items() if k != "status" and len(x) == 1})
+            self.report.timings[self.dir] = min(runs, key=lambda t: t["us_per_call"])
+        return self.report.timings[self.dir]
 
 
 class Report:
@@ -136,6 +145,7 @@ class Report:
         os.makedirs(self.work, exist_ok=True)
         os.makedirs(self.data, exist_ok=True)
         self.references = {}
+        self.timings = {}  # per build directory
         self.md = []
 
     # --- helpers -------------------------------------------------------
@@ -156,7 +166,8 @@ class Report:
                 self.references[model] = [float(v) for v in parts[1:]]
             elif parts[0] == "row":
                 rows.append({"accuracy": float(parts[1]), "tolerance": float(parts[2]), "steps": int(parts[3]),
-                             "error": float(parts[4]), "us": float(parts[5]), "corrector": parts[6]})
+                             "error": float(parts[4]), "us": float(parts[5]), "corrector": parts[6],
+                             "fresh_us": float(parts[7])})
         return rows
 
     def reference(self, model):
@@ -393,7 +404,10 @@ class Report:
                   "solver, the solver set up once and reinitialised per solve, the loosest rtol = atol = "
                   "10^(-k/4) that reaches the accuracy, sensitivities without error control (the accuracy is "
                   "defined on the states), and the faster of the simultaneous and the staggered corrector. "
-                  "Speed-up: SUNDIALS's time over the fastest irkgen integrator's, next to the thesis's.")
+                  "Speed-up: SUNDIALS's time over the fastest irkgen integrator's, next to the thesis's. The last "
+                  "column times SUNDIALS once more with a solver created, set up and freed in every solve, which "
+                  "is not how a real-time user runs it; it is there because it shows where most of the gap to the "
+                  "thesis's speed-ups comes from (see the discussion at the end).")
         verdicts = []
         for model in ("vanderpol", "crane", "powerkite", "pendulum", "kite_dae"):
             rows = self.sweep(model, ACCURACIES)
@@ -417,17 +431,21 @@ class Report:
                         cells.append("-")
                 speedup = s["us"] / best
                 verdicts.append((model, a, speedup, THESIS_SPEEDUP[model][i]))
-                csv_rows.append([a, "sundials", s["steps"], "%.4g" % s["us"], s["tolerance"], s["corrector"]])
+                csv_rows.append([a, "sundials", s["steps"], "%.4g" % s["us"], s["tolerance"], s["corrector"],
+                                 "%.4g" % s["fresh_us"]])
                 table.append(["%.0e" % a] + cells + ["%d / %.1f (%.0e, %s)" % (s["steps"], s["us"], s["tolerance"],
                                                                               s["corrector"]),
-                                                     "%.0f" % speedup, "%d" % THESIS_SPEEDUP[model][i]])
+                                                     "**%.0f**" % speedup, "%d" % THESIS_SPEEDUP[model][i],
+                                                     "%.0f / %.0f" % (s["fresh_us"], s["fresh_us"] / best)])
             self.write_csv("table_%s_sundials.csv" % THESIS_TABLE[model].replace(".", "_"),
-                           ["accuracy", "method", "steps", "us_per_call", "tolerance", "corrector"], csv_rows)
+                           ["accuracy", "method", "steps", "us_per_call", "tolerance", "corrector", "fresh_us"],
+                           csv_rows)
             solver = "IDAS" if model in DAES else "CVODES"
             self.md.append("### %s over %g s (thesis Table %s)" % (model, HORIZON[model], THESIS_TABLE[model]))
             self.md.append("")
             self.table(["accuracy"] + ["%s steps / us" % m for m in methods] +
-                       ["%s steps / us (tolerance, corrector)" % solver, "speed-up", "thesis"], table)
+                       ["%s steps / us (tolerance, corrector)" % solver, "speed-up", "thesis",
+                        "%s set up per call: us / speed-up" % solver], table)
         below = [v for v in verdicts if v[2] <= v[3]]
         self.text("The bar (a speed-up above the thesis's at every row) is cleared at %d of %d rows." %
                   (len(verdicts) - len(below), len(verdicts)) +

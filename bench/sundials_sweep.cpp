@@ -5,8 +5,10 @@
 // solve there. The model functions are irkgen's own public ones, so both
 // sides integrate the same code.
 //   sundials_sweep_<model> ACCURACY... < "t0 x0 [z0] u p"
-// prints "reference x..." (then "z..." for DAEs) and per accuracy
-// "row ACCURACY TOLERANCE STEPS ERROR US simultaneous|staggered".
+// prints "reference x..." and per accuracy
+// "row ACCURACY TOLERANCE STEPS ERROR US simultaneous|staggered FRESH_US":
+// US with the solver set up once and reinitialised per solve, FRESH_US with
+// a solver created, set up and freed in every solve.
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -65,6 +67,9 @@ int main(int argc, char** argv) {
     auto solver = std::make_shared<irkgen_test::IdasSolver>(problem, o);
     return [solver, &x0, &z0, &u, &p, t0] { return solver->solve(t0, M(HORIZON), x0, z0, u, p); };
   };
+  auto fresh_solve = [&](const irkgen_test::ReferenceOptions& o) {
+    return irkgen_test::idas_solve(problem, t0, M(HORIZON), x0, z0, u, p, o);
+  };
 #else
   irkgen_test::OdeProblem problem;
   problem.nx = M(NX);
@@ -78,12 +83,20 @@ int main(int argc, char** argv) {
     auto solver = std::make_shared<irkgen_test::CvodesSolver>(problem, o);
     return [solver, &x0, &u, &p, t0] { return solver->solve(t0, M(HORIZON), x0, u, p); };
   };
+  auto fresh_solve = [&](const irkgen_test::ReferenceOptions& o) {
+    return irkgen_test::cvodes_solve(problem, t0, M(HORIZON), x0, u, p, o);
+  };
 #endif
   for (int i = 1; i < argc; ++i) {
     const double accuracy = std::atof(argv[i]);
     const irkgen_bench::SweepPoint s = irkgen_bench::loosest_tolerance(accuracy, ref.x, make_solve);
-    std::printf("row %g %.3g %ld %.3e %.6g %s\n", accuracy, s.tolerance, s.steps, s.error, s.us,
-                s.staggered ? "staggered" : "simultaneous");
+    irkgen_test::ReferenceOptions o;
+    o.rtol = o.atol = s.tolerance;
+    o.sensitivity_error_control = false;
+    o.staggered = s.staggered;
+    const double fresh_us = irkgen_bench::best_of_three_us([&] { fresh_solve(o); });
+    std::printf("row %g %.3g %ld %.3e %.6g %s %.6g\n", accuracy, s.tolerance, s.steps, s.error, s.us,
+                s.staggered ? "staggered" : "simultaneous", fresh_us);
     std::fflush(stdout);
   }
   return 0;

@@ -16,6 +16,14 @@ struct SweepPoint {
   bool staggered = false;  // the faster corrector: staggered, else simultaneous
 };
 
+// The fastest of three median_us measurements: the machine's noise only adds.
+template <class F>
+double best_of_three_us(F&& f) {
+  double best = median_us(f, 7, 50000);
+  for (int i = 0; i < 2; ++i) best = std::fmin(best, median_us(f, 7, 50000));
+  return best;
+}
+
 // Loosest rtol = atol = 10^(-k/4) whose state error against ref reaches the
 // accuracy, sensitivities without error control (the accuracy is defined on
 // the states), timed with the simultaneous and the staggered sensitivity
@@ -36,11 +44,11 @@ SweepPoint loosest_tolerance(double accuracy, const std::vector<double>& ref, Ma
     p.tolerance = o.rtol;
     p.error = error;
     p.steps = r.steps;
-    p.us = median_us([&] { solve(); }, 7, 50000);
+    p.us = best_of_three_us([&] { solve(); });
     o.staggered = true;
     auto staggered = make_solve(o);
     const auto rs = staggered();
-    const double us = median_us([&] { staggered(); }, 7, 50000);
+    const double us = best_of_three_us([&] { staggered(); });
     if (us < p.us && irkgen_test::max_relative_error(rs.x, ref) <= accuracy) {
       p.us = us;
       p.steps = rs.steps;
