@@ -42,6 +42,10 @@ THESIS_SPEEDUP = {
     "pendulum": [609, 232, 236, 122, 62, 48],
     "kite_dae": [444, 231, 110, 77, 47, 27],
 }
+# Thesis Tables 6.3-6.7: SUNDIALS's steps and time at 1e-1, and the 4th-order Gauss method's time per step (us).
+THESIS_SUNDIALS_AT_1E1 = {"vanderpol": (17, 614), "crane": (11, 3928), "powerkite": (15, 8215), "pendulum": (14, 7308),
+                          "kite_dae": (47, 34616)}
+THESIS_GL4_PER_STEP = {"vanderpol": 0.39, "crane": 9.0, "powerkite": 38.0, "pendulum": 17.0, "kite_dae": 179.0}
 THESIS_TABLE = {"vanderpol": "6.3", "crane": "6.4", "powerkite": "6.5", "pendulum": "6.6", "kite_dae": "6.7"}
 # Thesis Table 6.1 (us per step on the crane) and Table 6.2 (gl4: % LU, solves, Jacobian, rest).
 THESIS_PER_STEP = {"fd": [4.8, 15.7, 38.0], "ind-ad": [4.8, 23.3, 61.8], "ift": [3.0, 12.7, 33.8],
@@ -192,6 +196,12 @@ class Report:
             series.append((label, points))
         return series, rows
 
+    def figure(self, model, variants, steps, name, title, header):
+        """One work-precision diagram over step counts: CSV docs/benchmarks/NAME.csv and NAME.svg."""
+        series, rows = self.sweep_steps(model, variants, steps)
+        self.write_csv(name + ".csv", header + ["steps", "us_per_call", "state_error"], rows)
+        self.plot(name + ".svg", title, "time per call [us]", "max relative state error", series)
+
     def state_error(self, build):
         r = build.result()
         return float("inf") if r is None else max_relative_error(r["x"], self.reference(build.model))
@@ -291,15 +301,17 @@ class Report:
         steps = [1, 2, 4, 8, 16, 32, 64]
         variants = [("%s, %d Newton" % (m, newton), ["--method", m, "--newton", str(newton)], [m, newton])
                     for m in ("gl2", "gl4", "gl6") for newton in (1, 2, 3)]
-        series, csv_rows = self.sweep_steps("crane", variants + [("erk4", ["--method", "erk4"], ["erk4", 0])], steps)
-        self.write_csv("figure_6_4_crane.csv", ["method", "newton", "steps", "us_per_call", "state_error"], csv_rows)
+        variants.append(("erk4", ["--method", "erk4"], ["erk4", 0]))
         self.md.append("## Work-precision diagrams (thesis Figures 6.4 and 6.5)")
         self.md.append("")
-        self.text("Crane over 0.1 s with %s steps: time per call (with IFT-R sensitivities) against the maximum "
-                  "relative state error, per order and number of Newton iterations, erk4 as reference." %
-                  ", ".join(map(str, steps)))
-        self.plot("figure_6_4_crane.svg", "Crane: order x Newton iterations (cf. thesis Fig. 6.4)",
-                  "time per call [us]", "max relative state error", series)
+        self.text("Over 0.1 s with %s steps: time per call (with IFT-R sensitivities) against the maximum relative "
+                  "state error, per order and number of Newton iterations, erk4 as reference: the crane (Fig. "
+                  "6.4), Van der Pol and the kite ODE (Appendix D.1, D.2)." % ", ".join(map(str, steps)))
+        for model, figure, label in (("crane", "figure_6_4_crane", "thesis Fig. 6.4"),
+                                     ("vanderpol", "figure_d_1_vanderpol", "thesis Fig. D.1"),
+                                     ("powerkite", "figure_d_2_kite", "thesis Fig. D.2")):
+            self.figure(model, variants, steps, figure, "%s: order x Newton iterations (cf. %s)" % (model, label),
+                        ["method", "newton"])
 
         # Figure 6.5: the kite ODE, the schemes' states and sensitivities, sensitivities against IFT.
         kite_steps = [2, 4, 8, 16, 32]
@@ -340,36 +352,35 @@ class Report:
         self.md.append("")
         variants = [("%s, %d extra" % (m, extra), ["--method", m, "--newton-init", str(extra)], [m, extra])
                     for m in ("gl2", "gl4") for extra in (0, 1, 2)]
-        series, csv_rows = self.sweep_steps("crane", variants, steps)
-        self.write_csv("figure_6_6_newton_init.csv", ["method", "newton_init", "steps", "us_per_call", "state_error"],
-                       csv_rows)
         self.text("Crane, IFT-R, two Newton iterations per step and 0, 1 or 2 extra ones in a call's first step "
                   "(`--newton-init`); the error is the state error at T (the thesis averages over the interval).")
-        self.plot("figure_6_6_newton_init.svg", "Crane: extra first-step iterations (cf. Fig. 6.6)",
-                  "time per call [us]", "max relative state error", series)
+        self.figure("crane", variants, steps, "figure_6_6_newton_init",
+                    "Crane: extra first-step iterations (cf. Fig. 6.6)", ["method", "newton_init"])
         variants = [("%s, %d Newton" % (init, newton), ["--method", "gl4", "--init", init, "--newton", str(newton)],
                      [init, newton]) for init in ("warm", "extrapolate") for newton in (1, 2)]
-        series, csv_rows = self.sweep_steps("crane", variants, steps)
-        self.write_csv("figure_6_7_init.csv", ["init", "newton", "steps", "us_per_call", "state_error"], csv_rows)
-        self.text("Crane, gl4 IFT-R: the next step's stages from the previous ones (warm start) or extrapolated "
-                  "from the collocation polynomial, with 1 and 2 Newton iterations.")
-        self.plot("figure_6_7_init.svg", "Crane gl4: warm start vs extrapolation (cf. Fig. 6.7)",
-                  "time per call [us]", "max relative state error", series)
+        self.text("gl4 IFT-R: the next step's stages from the previous ones (warm start) or extrapolated from the "
+                  "collocation polynomial, with 1 and 2 Newton iterations: the crane (Fig. 6.7), Van der Pol and "
+                  "the kite ODE (Appendix D.5, D.6).")
+        for model, figure, label in (("crane", "figure_6_7_init", "thesis Fig. 6.7"),
+                                     ("vanderpol", "figure_d_5_vanderpol_init", "thesis Fig. D.5"),
+                                     ("powerkite", "figure_d_6_kite_init", "thesis Fig. D.6")):
+            self.figure(model, variants, steps, figure, "%s gl4: warm start vs extrapolation (cf. %s)" % (model, label),
+                        ["init", "newton"])
 
     def dae(self):
         """Figure 6.8: algebraic Newton iterations."""
         steps = [2, 4, 8, 16, 32]
         variants = [("gl4, %d algebraic iterations" % alg, ["--method", "gl4", "--alg-newton", str(alg)], ["gl4", alg])
                     for alg in (0, 1, 2, 3)]
-        series, csv_rows = self.sweep_steps("pendulum", variants, steps)
-        self.write_csv("figure_6_8_alg_newton.csv", ["method", "alg_newton", "steps", "us_per_call", "state_error"],
-                       csv_rows)
         self.md.append("## Algebraic Newton iterations (thesis Figure 6.8)")
         self.md.append("")
-        self.text("Pendulum over 1 s, gl4 IFT-R, 0 to 3 Newton iterations per step on g(t_n+1, x_n+1, z) = 0 "
-                  "(`--alg-newton`); the error is over the differential states at T.")
-        self.plot("figure_6_8_alg_newton.svg", "Pendulum: algebraic iterations (cf. Fig. 6.8)", "time per call [us]",
-                  "max relative state error", series)
+        self.text("Over 1 s, gl4 IFT-R, 0 to 3 Newton iterations per step on g(t_n+1, x_n+1, z) = 0 "
+                  "(`--alg-newton`); the error is over the differential states at T: the pendulum (Fig. 6.8) and "
+                  "the kite DAE (Appendix D.7).")
+        for model, figure, label in (("pendulum", "figure_6_8_alg_newton", "thesis Fig. 6.8"),
+                                     ("kite_dae", "figure_d_7_kite_dae_alg_newton", "thesis Fig. D.7")):
+            self.figure(model, variants, steps, figure, "%s: algebraic iterations (cf. %s)" % (model, label),
+                        ["method", "alg_newton"])
 
     def fewest_steps(self, model, method, accuracy, cache):
         """The fewest steps (at most 2000) whose state error reaches the accuracy: doubling, then bisection."""
@@ -408,7 +419,7 @@ class Report:
                   "column times SUNDIALS once more with a solver created, set up and freed in every solve, which "
                   "is not how a real-time user runs it; it is there because it shows where most of the gap to the "
                   "thesis's speed-ups comes from (see the discussion at the end).")
-        verdicts = []
+        verdicts, per_step = [], []
         for model in ("vanderpol", "crane", "powerkite", "pendulum", "kite_dae"):
             rows = self.sweep(model, ACCURACIES)
             methods = ["gl2", "gl4", "gl6", "radau5"] if model in DAES else ["erk4", "gl2", "gl4", "gl6", "radau5"]
@@ -441,11 +452,25 @@ class Report:
                            ["accuracy", "method", "steps", "us_per_call", "tolerance", "corrector", "fresh_us"],
                            csv_rows)
             solver = "IDAS" if model in DAES else "CVODES"
+            thesis_steps, thesis_us = THESIS_SUNDIALS_AT_1E1[model]
+            gl4 = [(times[("gl4", a)] / found[("gl4", a)]) for a in ACCURACIES[2:3] if ("gl4", a) in times]
+            per_step.append([model, solver, "%.1f" % (rows[0]["us"] / rows[0]["steps"]), "%.0f" % (thesis_us / thesis_steps),
+                             "%.0f" % (thesis_us / thesis_steps / (rows[0]["us"] / rows[0]["steps"])),
+                             "%.0f %%" % (100 * (rows[0]["fresh_us"] / rows[0]["us"] - 1)),
+                             "%.2f" % gl4[0] if gl4 else "-", "%.2f" % THESIS_GL4_PER_STEP[model],
+                             "%.0f" % (THESIS_GL4_PER_STEP[model] / gl4[0]) if gl4 else "-"])
             self.md.append("### %s over %g s (thesis Table %s)" % (model, HORIZON[model], THESIS_TABLE[model]))
             self.md.append("")
             self.table(["accuracy"] + ["%s steps / us" % m for m in methods] +
                        ["%s steps / us (tolerance, corrector)" % solver, "speed-up", "thesis",
                         "%s set up per call: us / speed-up" % solver], table)
+        self.md.append("### Per step, against the thesis")
+        self.md.append("")
+        self.text("Where the speed-ups differ from the thesis's: SUNDIALS's time per step at 1e-1 (set up once; and "
+                  "how much a solver set up per call adds), and gl4's time per step at 1e-3, each next to the "
+                  "thesis's figure and the factor by which it is faster here.")
+        self.table(["model", "solver", "us/step", "thesis", "faster by", "set-up per call adds", "gl4 us/step",
+                    "thesis", "faster by"], per_step)
         below = [v for v in verdicts if v[2] <= v[3]]
         self.text("The bar (a speed-up above the thesis's at every row) is cleared at %d of %d rows." %
                   (len(verdicts) - len(below), len(verdicts)) +
