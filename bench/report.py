@@ -219,6 +219,10 @@ class Report:
             self.md.append("| " + " | ".join(str(c) for c in r) + " |")
         self.md.append("")
 
+    def heading(self, title, level=2):
+        self.md.append("#" * level + " " + title)
+        self.md.append("")
+
     def text(self, *paragraphs):
         for p in paragraphs:
             self.md.append(p)
@@ -252,8 +256,7 @@ class Report:
         per_step = {k: b.timing()["us_per_step"] for k, b in builds.items()}
         self.write_csv("table_6_1_schemes.csv", ["method", "scheme", "us_per_step"],
                        [[m, s, "%.4g" % per_step[(m, s)]] for m in methods for s in SCHEMES])
-        self.md.append("## Sensitivity schemes: time per step (thesis Table 6.1)")
-        self.md.append("")
+        self.heading("Sensitivity schemes: time per step (thesis Table 6.1)")
         self.text("The crane over 0.1 s in 10 steps, two Newton iterations per step, sensitivities "
                   "dx(T)/d(x0, u) by each scheme (`--sens`): microseconds per step, irkgen here and the "
                   "thesis's Table 6.1 in brackets.")
@@ -286,8 +289,7 @@ class Report:
             csv_rows.append([s] + ["%.2f" % v for v in share] + ["%.4g" % total])
         self.write_csv("table_6_2_composition.csv", ["scheme", "lu_pct", "solve_pct", "jacobian_pct", "rest_pct",
                                                      "us_per_step"], csv_rows)
-        self.md.append("## Composition of a step per phase (thesis Table 6.2)")
-        self.md.append("")
+        self.heading("Composition of a step per phase (thesis Table 6.2)")
         self.text("gl4 on the crane, 10 steps. A `--profile` build calls hooks around every LU factorisation, "
                   "linear solve and Jacobian evaluation; its driver accumulates the time inside each phase with "
                   "`clock_gettime` and takes the hooks' own cost out (measured on empty enter/leave pairs). The "
@@ -302,8 +304,7 @@ class Report:
         variants = [("%s, %d Newton" % (m, newton), ["--method", m, "--newton", str(newton)], [m, newton])
                     for m in ("gl2", "gl4", "gl6") for newton in (1, 2, 3)]
         variants.append(("erk4", ["--method", "erk4"], ["erk4", 0]))
-        self.md.append("## Work-precision diagrams (thesis Figures 6.4 and 6.5)")
-        self.md.append("")
+        self.heading("Work-precision diagrams (thesis Figures 6.4 and 6.5)")
         self.text("Over 0.1 s with %s steps: time per call (with IFT-R sensitivities) against the maximum relative "
                   "state error, per order and number of Newton iterations, erk4 as reference: the crane (Fig. "
                   "6.4), Van der Pol and the kite ODE (Appendix D.1, D.2)." % ", ".join(map(str, steps)))
@@ -348,8 +349,7 @@ class Report:
     def init(self):
         """Figures 6.6 and 6.7: extra first-step iterations, warm start vs extrapolation."""
         steps = [2, 4, 8, 16, 32, 64]
-        self.md.append("## Initialisation (thesis Figures 6.6 and 6.7)")
-        self.md.append("")
+        self.heading("Initialisation (thesis Figures 6.6 and 6.7)")
         variants = [("%s, %d extra" % (m, extra), ["--method", m, "--newton-init", str(extra)], [m, extra])
                     for m in ("gl2", "gl4") for extra in (0, 1, 2)]
         self.text("Crane, IFT-R, two Newton iterations per step and 0, 1 or 2 extra ones in a call's first step "
@@ -372,8 +372,7 @@ class Report:
         steps = [2, 4, 8, 16, 32]
         variants = [("gl4, %d algebraic iterations" % alg, ["--method", "gl4", "--alg-newton", str(alg)], ["gl4", alg])
                     for alg in (0, 1, 2, 3)]
-        self.md.append("## Algebraic Newton iterations (thesis Figure 6.8)")
-        self.md.append("")
+        self.heading("Algebraic Newton iterations (thesis Figure 6.8)")
         self.text("Over 1 s, gl4 IFT-R, 0 to 3 Newton iterations per step on g(t_n+1, x_n+1, z) = 0 "
                   "(`--alg-newton`); the error is over the differential states at T: the pendulum (Fig. 6.8) and "
                   "the kite DAE (Appendix D.7).")
@@ -405,8 +404,7 @@ class Report:
 
     def sundials(self):
         """Tables 6.3-6.7: steps and time against CVODES / IDAS with the speed-up."""
-        self.md.append("## Against SUNDIALS (thesis Tables 6.3-6.7)")
-        self.md.append("")
+        self.heading("Against SUNDIALS (thesis Tables 6.3-6.7)")
         self.text("Per accuracy, the fewest steps of each method whose maximum relative state error at T "
                   "reaches it (found on -O0 builds, then timed at -O2), with IFT-R sensitivities of the states "
                   "(and z) by (x0, u, p) and the default iterations; and CVODES (ODEs) or IDAS (DAEs) with "
@@ -459,13 +457,11 @@ class Report:
                              "%.0f %%" % (100 * (rows[0]["fresh_us"] / rows[0]["us"] - 1)),
                              "%.2f" % gl4[0] if gl4 else "-", "%.2f" % THESIS_GL4_PER_STEP[model],
                              "%.0f" % (THESIS_GL4_PER_STEP[model] / gl4[0]) if gl4 else "-"])
-            self.md.append("### %s over %g s (thesis Table %s)" % (model, HORIZON[model], THESIS_TABLE[model]))
-            self.md.append("")
+            self.heading("%s over %g s (thesis Table %s)" % (model, HORIZON[model], THESIS_TABLE[model]), level=3)
             self.table(["accuracy"] + ["%s steps / us" % m for m in methods] +
                        ["%s steps / us (tolerance, corrector)" % solver, "speed-up", "thesis",
                         "%s set up per call: us / speed-up" % solver], table)
-        self.md.append("### Per step, against the thesis")
-        self.md.append("")
+        self.heading("Per step, against the thesis", level=3)
         self.text("Where the speed-ups differ from the thesis's: SUNDIALS's time per step at 1e-1 (set up once; and "
                   "how much a solver set up per call adds), and gl4's time per step at 1e-3, each next to the "
                   "thesis's figure and the factor by which it is faster here.")
@@ -484,8 +480,7 @@ class Report:
         out = subprocess.run([exe], capture_output=True, text=True, check=True).stdout
         with open(os.path.join(self.data, "table_6_9_continuous_output.txt"), "w") as f:
             f.write(out)
-        self.md.append("## Continuous output at 1 kHz (thesis Table 6.9)")
-        self.md.append("")
+        self.heading("Continuous output at 1 kHz (thesis Table 6.9)")
         self.text("`build/bench/bench_continuous_output` (kite DAE over 1 s, the position at 1000 points with its "
                   "sensitivities; step counts in bench/CMakeLists.txt), verbatim:")
         self.md.append("```")
@@ -509,8 +504,7 @@ class Report:
             csv_rows.append([model, method, n, "%.4g" % tl, "%.4g" % tq, "%.3e" % diff])
         self.write_csv("qr_vs_lu.csv", ["model", "method", "steps", "lu_us_per_step", "qr_us_per_step",
                                         "state_difference"], csv_rows)
-        self.md.append("## Householder QR against pivoted LU")
-        self.md.append("")
+        self.heading("Householder QR against pivoted LU")
         self.text("`--linear-solver qr` factorises the run-time blocks of the Newton matrix by Householder "
                   "reflections (thesis 2.4.2 and C.2) instead of LU with partial pivoting; both are unrolled over "
                   "the block's structure. Microseconds per step with IFT-R sensitivities, and the largest "
