@@ -105,7 +105,7 @@ void AlgebraicSystem::emit_newton(CodeWriter& out) const {
   const int nz = ctx_.nz();
   const std::string r = ctx_.pr.real();
   out.comment("One Newton iteration on 0 = g(t, x, z) for z with the factors of N in memory; returns the "
-              "correction's size max |dz_i| / (1 + |z_i|) (NaN if it is not finite).");
+              "correction's size max |dz_i| / (1 + |z_i|).");
   out.line("static " + r + " " + ctx_.name("alg_newton") + "(" + ctx_.name("memory") + "* mem, " + r + " t, const " +
            r + "* u, const " + r + "* p)");
   out.open("");
@@ -177,7 +177,7 @@ void AlgebraicSystem::emit_functions(CodeWriter& out) const {
   out.line("correction = " + ctx_.name("alg_newton") + "(mem, t, u, p);");
   out.close();
   out.line("mem->alg_correction[0] = correction;");
-  out.line("if (correction != correction) return " + ctx_.macro("STATUS_NONFINITE") + ";");
+  emit_finite_check(ctx_, "mem->z", ctx_.nz(), out);
   out.line("return correction <= " + ctx_.macro("CONSISTENCY_TOL") + " ? " + ctx_.macro("STATUS_OK") + " : " +
            ctx_.macro("STATUS_INCONSISTENT") + ";");
   out.close();

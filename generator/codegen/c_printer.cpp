@@ -92,4 +92,38 @@ std::string CPrinter::math_preamble(const std::vector<graph::Op>& ops) const {
   return out;
 }
 
+std::string CPrinter::nonfinite_function() const {
+  const bool single = precision_ == Precision::Single;
+  const std::string r = real();
+  // IEEE 754: the sign and the high exponent bits fill the most significant
+  // byte; the next one holds the rest of the exponent (1 bit of binary32, 4 of
+  // binary64) above the mantissa.
+  const std::string next_mask = single ? "0x80" : "0xF0";
+  return "/* 1 when v is infinite or NaN (IEEE 754: every exponent bit set), read from its bytes: under\n"
+         "   -ffinite-math-only, -ffast-math or -Ofast compilers fold tests such as v != v or 0*v != 0 to\n"
+         "   false, but not the bytes of a volatile copy. The byte order comes from 1, whose first byte\n"
+         "   is 0x3F only on a big-endian target (compilers fold that test). */\n"
+         "static int " + name("nonfinite") + "(" + r + " v)\n"
+         "{\n"
+         "    static const " + r + " one = " + literal(1) + ";\n"
+         "    volatile " + r + " copy = v;\n"
+         "    const volatile unsigned char* bytes = (const volatile unsigned char*)&copy;\n"
+         "    const int big_endian = *(const unsigned char*)&one == 0x3F;\n"
+         "    const unsigned char high = bytes[big_endian ? 0 : (int)sizeof(" + r + ") - 1];\n"
+         "    const unsigned char next = bytes[big_endian ? 1 : (int)sizeof(" + r + ") - 2];\n"
+         "    return (high & 0x7F) == 0x7F && (next & " + next_mask + ") == " + next_mask + ";\n"
+         "}\n";
+}
+
+std::string CPrinter::nonfinite_condition(const std::vector<std::string>& values) const {
+  const std::string test = name("nonfinite");
+  if (values.size() == 1) return test + "(" + values[0] + ")";
+  std::string sum, each;
+  for (const std::string& v : values) {
+    sum += (sum.empty() ? "" : " + ") + v;
+    each += (each.empty() ? "" : " || ") + test + "(" + v + ")";
+  }
+  return test + "(" + sum + ") && (" + each + ")";
+}
+
 }  // namespace irkgen::codegen

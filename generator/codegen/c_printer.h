@@ -41,6 +41,16 @@ class CPrinter {
   // that newlib and glibc hide under -std=c89, for the ops given.
   std::string math_preamble(const std::vector<graph::Op>& ops) const;
 
+  // The definition of the static function P_nonfinite(v): 1 when v is
+  // infinite or NaN, read from its bytes so that flags assuming finite
+  // values (-ffinite-math-only, -ffast-math, -Ofast) cannot fold it away.
+  std::string nonfinite_function() const;
+  // A C condition true exactly when one of the values is infinite or NaN:
+  // one test of their sum (non-finite if any value is, in any order of
+  // summation) and, only when that fires, one per value, since a sum of
+  // huge finite values may overflow.
+  std::string nonfinite_condition(const std::vector<std::string>& values) const;
+
  private:
   std::string prefix_;
   std::string macro_prefix_;

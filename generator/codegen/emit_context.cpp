@@ -68,9 +68,7 @@ void emit_state_update(const EmitContext& ctx, const std::string& x, const std::
 
 void emit_finite_check(const EmitContext& ctx, const std::vector<std::string>& values, const std::string& status,
                        CodeWriter& out) {
-  LinearCombination sum(ctx);
-  for (const std::string& v : values) sum.add(ctx.lit(0) + " * " + v);
-  out.line("if (" + sum.str() + " != " + ctx.lit(0) + ") return " + ctx.macro(status) + ";");
+  out.line("if (" + ctx.pr.nonfinite_condition(values) + ") return " + ctx.macro(status) + ";");
 }
 
 void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out) {

@@ -99,8 +99,8 @@ std::string stage_time(const EmitContext& ctx, int stage);
 void emit_stage_state(const EmitContext& ctx, int stage, const std::string& x, const std::string& k,
                       CodeWriter& out);
 
-// A line returning STATUS_NONFINITE unless every array[i] is finite:
-// 0*v is NaN exactly when v is infinite or NaN, so the sum is 0 otherwise.
+// A line returning STATUS_NONFINITE unless every array[i] is finite
+// (CPrinter::nonfinite_condition: safe under fast-math flags).
 void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out);
 // The same over C expressions, returning STATUS_<status>.
 void emit_finite_check(const EmitContext& ctx, const std::vector<std::string>& values, const std::string& status,

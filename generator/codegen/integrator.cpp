@@ -98,7 +98,7 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
                                : std::string("end values are left unchanged; the output groups' arrays may hold the "
                                              "points before the failure.")));
   out.line("#define " + ctx.macro("STATUS_OK") + " 0");
-  out.line("#define " + ctx.macro("STATUS_SINGULAR") + " 1  /* a Newton matrix had a zero (or NaN) pivot column */");
+  out.line("#define " + ctx.macro("STATUS_SINGULAR") + " 1  /* a Newton matrix had a zero pivot column, or a pivot that is NaN or whose reciprocal overflows */");
   out.line("#define " + ctx.macro("STATUS_NONFINITE") + " 2  /* the state became infinite or NaN */");
   if (ctx.nz() > 0)
     out.line("#define " + ctx.macro("STATUS_INCONSISTENT") + " 3  /* z0 could not be made consistent: the last of " +
@@ -110,8 +110,8 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
            " held an infinite or NaN value: nothing was computed */");
   if (ctx.newton_check())
     out.line("#define " + ctx.macro("STATUS_NEWTON") +
-             " 5  /* a step's Newton iterations diverged: the last correction was not smaller than the one "
-             "before (use more --steps) */");
+             " 5  /* a step's Newton iterations diverged: the last correction was not finite, or not smaller than "
+             "the one before (use more --steps) */");
   if (ctx.nz() > 0) {
     out.line("");
     out.comment("Consistency of z0: max_i |dz_i| / (1 + |z_i|) of the last Newton correction on g(t0, x0, z) = 0 "
@@ -246,6 +246,8 @@ void emit_source(const EmitContext& ctx, const StepCode& step, const ContinuousO
   out.line("");
   out.block(ctx.pr.math_preamble(ops));
   out.line("#define " + ctx.macro("PIVOT_ABS") + "(v) ((v) < 0 ? -(v) : (v))");
+  out.line("");
+  out.block(ctx.pr.nonfinite_function());
   out.line("");
   emit_model_functions(m, ctx.fns, ctx.tableau.is_explicit() && ctx.sensitivities(),
                        ctx.nz() > 0 && !ctx.tableau.is_explicit(), ctx.pr, out);

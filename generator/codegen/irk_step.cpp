@@ -187,8 +187,9 @@ class IrkEmitter {
       body.line(!checked ? call : i == n - 2 ? "newton_previous = " + call : i == n - 1 ? "newton_last = " + call
                                                                                    : "(void)" + call);
     if (!checked) return;
-    body.comment("Divergence check: the last correction is not smaller than the one before.");
-    body.open("if (newton_last > " + ctx_.macro("NEWTON_TOL") + " && newton_last >= newton_previous)");
+    body.comment("Divergence check: the last correction is not finite, or not smaller than the one before.");
+    body.open("if (" + ctx_.pr.nonfinite_condition({"newton_last"}) + " || (newton_last > " +
+              ctx_.macro("NEWTON_TOL") + " && newton_last >= newton_previous))");
     body.line("return " + ctx_.macro("STATUS_NEWTON") + ";");
     body.close();
   }

@@ -86,6 +86,7 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
         if (plan.fill[k][j]) body.line(at(plan, i, j) + " -= l * " + at(plan, k, j) + ";");
     }
   }
+  emit_reciprocal_check(pr, m, body);
   body.line("return " + pr.macro("STATUS_OK") + ";");
 
   out.comment("LU factorisation with partial pivoting (thesis Alg. 2.2) of " + used_by + ", " + std::to_string(m) +
@@ -103,6 +104,13 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
   out.block(body.str());
   out.close();
   out.line("");
+}
+
+void emit_reciprocal_check(const CPrinter& pr, int m, CodeWriter& out) {
+  std::vector<std::string> reciprocals;
+  for (int k = 0; k < m; ++k) reciprocals.push_back("dinv[" + std::to_string(k) + "]");
+  out.comment("a NaN pivot, or one whose reciprocal overflows");
+  out.line("if (" + pr.nonfinite_condition(reciprocals) + ") return " + pr.macro("STATUS_SINGULAR") + ";");
 }
 
 LuFactors runtime_factors(const LuPlan& plan, int lu_offset, int row_offset) {

@@ -35,12 +35,19 @@ LuPlan plan_lu(const Pattern& matrix);
 // overwritten by L (unit, below the diagonal) and U; perm holds a label per
 // row (set by the caller, e.g. the row's position in the right-hand side) and
 // is permuted with the rows; dinv[i] = 1/U(i,i). Returns
-// <PREFIX>STATUS_SINGULAR without dividing when a pivot column is all zero
-// (or NaN). `used_by` names the matrices it serves, for the comment.
+// <PREFIX>STATUS_SINGULAR without dividing when a pivot column is all zero,
+// and after the elimination when a reciprocal is not finite (a NaN pivot,
+// or one so small that 1/U(i,i) overflows). `used_by` names the matrices it
+// serves, for the comment.
 void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string& name,
                        const std::string& used_by, CodeWriter& out);
 
 bool same_structure(const LuPlan& a, const LuPlan& b);
+
+// The line that ends a factorisation with STATUS_SINGULAR when one of
+// dinv[0..m-1] is infinite or NaN. The zero tests before each division stay
+// exact under -ffast-math, NaN tests do not: this one reads the bits.
+void emit_reciprocal_check(const CPrinter& pr, int m, CodeWriter& out);
 
 // Where a solve finds its factors: in memory (factorised at run time) or as
 // constants (factorised at generation time).

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "codegen/lu.h"
 #include "graph/graph.h"
 
 namespace irkgen::codegen {
@@ -83,6 +84,7 @@ void emit_qr_factorize(const QrPlan& plan, const CPrinter& pr, const std::string
       for (int i : below) body.line(at(m, i, j) + " -= s * " + at(m, i, k) + ";");
     }
   }
+  emit_reciprocal_check(pr, m, body);
   body.line("return " + pr.macro("STATUS_OK") + ";");
 
   out.comment("Householder QR (thesis 2.4.2, C.2) of " + used_by + ", " + std::to_string(m) + "x" +
