@@ -49,3 +49,32 @@ foreach(fw ${IRKGEN_FIRMWARE})
                      COMMAND arm-none-eabi-size ${fw}.elf $<TARGET_FILE:${fw}> > ${fw}.size
                      VERBATIM)
 endforeach()
+
+# The status matrix (tests/contract/flag_matrix.py): target/status_matrix.c
+# and its integrators, in the board's FPU precision, once per flag set of
+# tests/contract/status_matrix.cmake: status_<tag>.elf.
+if(IRKGEN_STATUS_MATRIX)
+  include(${PROJECT_SOURCE_DIR}/tests/contract/status_matrix.cmake)
+  irkgen_status_precision(${IRKGEN_BOARD_FPU} precision)
+  irkgen_status_sources(${precision} status status_sources)
+  set(status_dirs "")
+  foreach(source ${status_sources})
+    get_filename_component(dir ${source} DIRECTORY)
+    list(APPEND status_dirs ${dir})
+  endforeach()
+  foreach(spec ${IRKGEN_FLAG_SETS})
+    string(REPLACE "|" ";" parts "${spec}")
+    list(GET parts 0 tag)
+    list(GET parts 1 flags)
+    string(REPLACE "," ";" flags "${flags}")
+    add_executable(status_${tag}.elf status_matrix.c ${status_sources})
+    target_compile_options(status_${tag}.elf PRIVATE ${IRKGEN_BOARD_CPU_FLAGS} ${flags} -std=c89)
+    if(precision STREQUAL "single")
+      target_compile_definitions(status_${tag}.elf PRIVATE STATUS_MATRIX_SINGLE)
+    endif()
+    target_include_directories(status_${tag}.elf PRIVATE ${status_dirs})
+    target_link_libraries(status_${tag}.elf PRIVATE irkgen_target m c gcc)
+    target_link_options(status_${tag}.elf PRIVATE ${IRKGEN_BOARD_CPU_FLAGS} -T ${IRKGEN_BOARD_LINKER_SCRIPT}
+                        -L ${PROJECT_SOURCE_DIR}/boards --specs=nosys.specs)
+  endforeach()
+endif()

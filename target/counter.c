@@ -1,5 +1,6 @@
 #include "counter.h"
 
+#ifndef IRKGEN_HOSTED /* natively (semihost.h) only the markers exist */
 #define REG(addr) (*(volatile unsigned long*)(addr))
 #define SYST_CSR REG(0xE000E010UL)
 #define SYST_RVR REG(0xE000E014UL)
@@ -46,6 +47,8 @@ int counter_is_cycles(void)
 {
     return use_dwt;
 }
+
+#endif
 
 /* Kept out of line and distinct so the plugin can watch their addresses. */
 __attribute__((noinline)) void irkgen_marker_begin(void)

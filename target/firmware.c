@@ -32,18 +32,10 @@ static TEST_REAL max_relative_difference(const TEST_REAL* a, const TEST_REAL* b,
     return worst;
 }
 
-/* Writes the bits of each value as 32-bit words (two per double, low word
-   first: the target is little-endian), exactly and without printf. */
+/* The bits of each value, exactly and without printf. */
 static void write_reals(const char* label, const TEST_REAL* v, int n)
 {
-    static unsigned long words[2 * TEST_NX * TEST_NW + 2];
-    const unsigned char* bytes = (const unsigned char*)v;
-    int w, b, count = n * (int)(sizeof(TEST_REAL) / 4);
-    for (w = 0; w < count; ++w) {
-        words[w] = 0;
-        for (b = 3; b >= 0; --b) words[w] = (words[w] << 8) | bytes[4 * w + b];
-    }
-    semihost_write_hex32(label, words, count);
+    semihost_write_words(label, v, n * (int)sizeof(TEST_REAL));
 }
 
 int main(void)

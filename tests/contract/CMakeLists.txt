@@ -22,3 +22,27 @@ find_program(IRKGEN_VALGRIND valgrind)
 if(IRKGEN_VALGRIND)
   irkgen_contract_test(valgrind valgrind)
 endif()
+
+# The status matrix (flag_matrix.py): target/status_matrix.c and its
+# integrators built with each flag set of status_matrix.cmake by gcc and
+# clang, in both precisions; statuses and results against the -O2 build.
+# The Cortex-M builds of the same matrix are tests/qemu's.
+include(status_matrix.cmake)
+find_package(Python3 COMPONENTS Interpreter)
+foreach(precision double single)
+  irkgen_status_sources(${precision} ${precision} status_sources_${precision})
+endforeach()
+add_custom_target(status_matrix_sources ALL DEPENDS ${status_sources_double} ${status_sources_single})
+foreach(cc gcc clang)
+  if(cc STREQUAL "clang" AND NOT IRKGEN_CLANG)
+    continue()
+  endif()
+  foreach(precision double single)
+    add_test(NAME contract.flags.${cc}.${precision}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/flag_matrix.py native --cc ${cc}
+                     --precision ${precision} --target ${PROJECT_SOURCE_DIR}/target
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/work/flags --sources ${status_sources_${precision}}
+                     ${IRKGEN_FLAG_SET_ARGS})
+    set_tests_properties(contract.flags.${cc}.${precision} PROPERTIES LABELS "native;contract" TIMEOUT 600)
+  endforeach()
+endforeach()

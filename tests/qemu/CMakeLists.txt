@@ -12,6 +12,9 @@ endif()
 include(ExternalProject)
 
 set(IRKGEN_BOARDS mps2-an386 mps2-an500 mps2-an385 netduinoplus2)
+# The status matrix under every flag set (tests/contract/flag_matrix.py) on
+# the Cortex-M4F (single precision) and the Cortex-M7 (double).
+set(IRKGEN_STATUS_BOARDS mps2-an386 mps2-an500)
 # name | model | options | inputs t0 x0 u p
 set(crane_inputs 0 0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3 0.1 -0.2)
 set(vanderpol_inputs 0 2 0)
@@ -80,12 +83,17 @@ set(runner ${PROJECT_SOURCE_DIR}/qemu/run.py)
 set(baseline ${CMAKE_CURRENT_SOURCE_DIR}/baseline.txt)
 foreach(board ${IRKGEN_BOARDS})
   set(dir ${CMAKE_CURRENT_BINARY_DIR}/${board})
+  set(status_matrix OFF)
+  if(board IN_LIST IRKGEN_STATUS_BOARDS)
+    set(status_matrix ON)
+  endif()
   ExternalProject_Add(firmware_${board}
     SOURCE_DIR ${PROJECT_SOURCE_DIR}
     BINARY_DIR ${dir}
     CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/toolchains/arm-none-eabi.cmake
                -DCMAKE_BUILD_TYPE=Release -DIRKGEN_BOARD=${board}
                -DIRKGEN_EXECUTABLE=$<TARGET_FILE:irkgen> -DIRKGEN_FIRMWARE_LIST=${list_file}
+               -DIRKGEN_STATUS_MATRIX=${status_matrix}
     BUILD_ALWAYS ON
     INSTALL_COMMAND ""
     DEPENDS irkgen firmware_vectors)
@@ -109,8 +117,16 @@ foreach(board ${IRKGEN_BOARDS})
     set_tests_properties(qemu.${board}.${name} qemu.${board}.${name}.deterministic qemu.${board}.${name}.symbols
                          PROPERTIES LABELS qemu TIMEOUT 120)
   endforeach()
+  if(status_matrix)
+    include(${PROJECT_SOURCE_DIR}/tests/contract/status_matrix.cmake)
+    irkgen_status_precision(${IRKGEN_BOARD_FPU} precision)
+    add_test(NAME qemu.${board}.status_matrix
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/contract/flag_matrix.py qemu
+                     --precision ${precision} --machine ${IRKGEN_BOARD_QEMU_MACHINE}
+                     --plugin $<TARGET_FILE:insn_count> --elf-dir ${dir}/target ${IRKGEN_FLAG_SET_ARGS})
+    set_tests_properties(qemu.${board}.status_matrix PROPERTIES LABELS qemu TIMEOUT 300)
+  endif()
 endforeach()
-
 
 # The out-of-tree example against the installed package (cmake --install).
 add_test(NAME qemu.netduinoplus2.example
