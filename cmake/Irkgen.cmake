@@ -1,7 +1,8 @@
 # irkgen_generate(<name> MODEL <file.irk> [METHOD m] [STEPS n] [HORIZON T]
 #                 [PRECISION double|single] [PREFIX p] [SENS ift-r|none]
 #                 [NEWTON L] [NEWTON_INIT L0] [ALG_NEWTON L] [ALG_INIT L0]
-#                 [INIT extrapolate|warm] [OUTPUT NAME:GRID ...] [DRIVER])
+#                 [INIT extrapolate|warm] [OUTPUT NAME:GRID ...] [CONST NAME=VALUE ...]
+#                 [DRIVER])
 #
 # Runs the generator at build time into ${CMAKE_CURRENT_BINARY_DIR}/<name>/ and
 # creates a static library <name> with the integrator (plus <name>_driver, an
@@ -9,7 +10,7 @@
 # generator change.
 function(irkgen_generate name)
   cmake_parse_arguments(G "DRIVER" "MODEL;METHOD;STEPS;HORIZON;PRECISION;PREFIX;SENS;LINEAR_SOLVER;NEWTON;NEWTON_INIT;ALG_NEWTON;ALG_INIT;INIT"
-                        "OUTPUT" ${ARGN})
+                        "OUTPUT;CONST" ${ARGN})
   if(NOT G_MODEL)
     message(FATAL_ERROR "irkgen_generate(${name}): MODEL is required")
   endif()
@@ -28,6 +29,9 @@ function(irkgen_generate name)
   endforeach()
   foreach(spec ${G_OUTPUT})
     list(APPEND args --output "${spec}")
+  endforeach()
+  foreach(spec ${G_CONST})
+    list(APPEND args --const "${spec}")
   endforeach()
   set(outputs "${out}/${G_PREFIX}integrator.h" "${out}/${G_PREFIX}integrator.c")
   if(G_DRIVER)

@@ -139,6 +139,11 @@ foreach(n 2 4 8)
   irkgen_test_integrator(powerkite_gl4_n${n} MODEL ${IRKGEN_MODELS}/powerkite.irk METHOD gl4 STEPS ${n} HORIZON 1)
 endforeach()
 
+# The chain of masses from models/chain.irk (arrays and loops) and written
+# out as scalars: bit-identical results; against CVODES with N = 4 and 5.
+irkgen_test_integrator(chain_gl4_n4 MODEL ${IRKGEN_MODELS}/chain.irk METHOD gl4 STEPS 4)
+irkgen_test_integrator(chain4_scalar_gl4_n4 MODEL ${IRKGEN_TEST_MODELS}/chain4_scalar.irk METHOD gl4 STEPS 4)
+
 # DAEs (thesis chapter 4). Orders on the pendulum, Newton iterated to
 # convergence, at step counts in each method's asymptotic range.
 foreach(spec gl2:8:16:32 gl4:2:4:8 gl6:2:4:8 gl8:2:4:8 radau1:16:32:64 radau3:4:8:16 radau5:2:4:8)

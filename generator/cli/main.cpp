@@ -2,8 +2,10 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,8 @@ const char* const kUsage =
     "                    t0 + j*T/N, j = 1..N, from the collocation polynomial (thesis ch. 5)\n"
     "  --output NAME:t1,t2,...   ... at increasing times t0 + t_j, 0 < t_j <= T (a single\n"
     "                    time needs a '.' or exponent: NAME:1 is one point); repeatable\n"
+    "  --const NAME=V    the model's top-level const NAME is V instead (e.g. --const N=5 for\n"
+    "                    array sizes); repeatable\n"
     "  --emit-driver     also write <prefix>driver.c, a command-line test driver\n"
     "  --profile         call <prefix>profile_enter/leave(phase), which the caller defines, around\n"
     "                    every LU factorisation, linear solve and Jacobian evaluation\n"
@@ -127,6 +131,14 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
       } catch (const std::invalid_argument& e) {
         throw UsageError{e.what()};
       }
+    } else if (a == "--const") {
+      const std::string& v = value();
+      const auto equals = v.find('=');
+      const std::string name = v.substr(0, equals);
+      if (equals == std::string::npos || !irkgen::codegen::is_identifier(name))
+        throw UsageError{"--const expects NAME=VALUE, got '" + v + "'"};
+      if (inv.options.consts.count(name)) throw UsageError{"--const " + name + " is given twice"};
+      inv.options.consts[name] = parse_real("--const " + name, v.substr(equals + 1));
     } else if (a == "--emit-driver") inv.options.emit_driver = true;
     else if (a == "--profile") inv.options.profile = true;
     else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option '" + a + "' (see --help)"};
@@ -138,8 +150,24 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
   return inv;
 }
 
+// The output directory, created with its parents when it does not exist.
+bool make_directory(const std::string& dir) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) std::cerr << "irkgen: error: cannot create the output directory " << dir << ": " << error.message() << "\n";
+  return !error;
+}
+
+// Writes a generated file unless it already holds exactly this text: an
+// unchanged file keeps its time stamp, so builds (ninja's restat, make) do not
+// recompile what a regeneration left as it was.
 bool write_file(const std::string& dir, const irkgen::codegen::GeneratedFile& f) {
   const std::string path = dir + "/" + f.name;
+  {
+    std::ifstream old(path, std::ios::binary);
+    std::ostringstream text;
+    if (old && (text << old.rdbuf()) && text.str() == f.text) return true;
+  }
   std::ofstream out(path, std::ios::binary);
   out << f.text;
   out.close();
@@ -148,6 +176,15 @@ bool write_file(const std::string& dir, const irkgen::codegen::GeneratedFile& f)
     return false;
   }
   return true;
+}
+
+// The model with the --const values; a --const the model does not have is a usage error.
+irkgen::model::Model load_model(const Invocation& inv) {
+  try {
+    return irkgen::model::load(inv.model, inv.options.consts);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError{e.what()};
+  }
 }
 
 }  // namespace
@@ -166,9 +203,9 @@ int main(int argc, char** argv) {
   }
   try {
     const Invocation inv = parse_arguments(args);
-    irkgen::model::Model model = irkgen::model::load(inv.model);
+    irkgen::model::Model model = load_model(inv);
     const irkgen::codegen::GeneratedIntegrator gen = irkgen::codegen::generate(model, inv.options);
-    bool ok = write_file(inv.outdir, gen.header) && write_file(inv.outdir, gen.source);
+    bool ok = make_directory(inv.outdir) && write_file(inv.outdir, gen.header) && write_file(inv.outdir, gen.source);
     if (ok && !gen.driver.name.empty()) ok = write_file(inv.outdir, gen.driver);
     return ok ? 0 : 1;
   } catch (const UsageError& e) {

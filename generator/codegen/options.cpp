@@ -93,6 +93,7 @@ std::string Options::describe() const {
 std::string Options::output_options() const {
   std::string s;
   for (const OutputRequest& r : outputs) s += " --output " + r.spec();
+  for (const auto& [name, value] : consts) s += " --const " + name + "=" + shortest(value);
   return s;
 }
 

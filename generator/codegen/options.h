@@ -1,6 +1,7 @@
 // What the user asked the generator for (the CLI options).
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,7 @@ struct Options {
   bool emit_driver = false;
   bool profile = false;  // calls P_profile_enter/leave around factorisations, solves and Jacobians
   std::vector<OutputRequest> outputs;  // continuous output groups, in command-line order
+  std::map<std::string, long double> consts;  // --const NAME=VALUE: the model's consts replaced
   long max_unknowns = 60;    // STAGES*(NX+NZ) above which generation refuses
   long max_code_kb = 2048;   // estimated source size above which generation refuses
 

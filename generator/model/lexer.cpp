@@ -18,7 +18,12 @@ const char* describe(Tok kind) {
     case Tok::Caret: return "'^'";
     case Tok::LParen: return "'('";
     case Tok::RParen: return "')'";
+    case Tok::LBracket: return "'['";
+    case Tok::RBracket: return "']'";
+    case Tok::LBrace: return "'{'";
+    case Tok::RBrace: return "'}'";
     case Tok::Comma: return "','";
+    case Tok::Colon: return "':'";
     case Tok::Equals: return "'='";
     case Tok::Newline: return "end of line";
     case Tok::End: return "end of file";
@@ -129,7 +134,12 @@ class Lexer {
       case '^': kind = Tok::Caret; break;
       case '(': kind = Tok::LParen; break;
       case ')': kind = Tok::RParen; break;
+      case '[': kind = Tok::LBracket; break;
+      case ']': kind = Tok::RBracket; break;
+      case '{': kind = Tok::LBrace; break;
+      case '}': kind = Tok::RBrace; break;
       case ',': kind = Tok::Comma; break;
+      case ':': kind = Tok::Colon; break;
       case '=': kind = Tok::Equals; break;
       default: {
         const unsigned char u = static_cast<unsigned char>(c);

@@ -8,8 +8,8 @@
 
 namespace irkgen::model {
 
-enum class Tok { Ident, Number, Plus, Minus, Star, Slash, Caret, LParen, RParen, Comma, Equals,
-                 Newline, End };
+enum class Tok { Ident, Number, Plus, Minus, Star, Slash, Caret, LParen, RParen, LBracket, RBracket,
+                 LBrace, RBrace, Comma, Colon, Equals, Newline, End };
 
 struct Token {
   Tok kind = Tok::End;

@@ -1,6 +1,7 @@
 // The checked model: declared symbols and the equations as graph nodes.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -67,11 +68,15 @@ struct Model {
   SourceLoc first_implicit_loc() const;
 };
 
-// Resolves names, checks the rules of the language and builds the graph.
-// Throws ModelError at the first problem.
-Model check(const ast::File& file);
+// Values that replace top-level consts (`--const N=5`), by name.
+using ConstOverrides = std::map<std::string, long double>;
+
+// Resolves names, checks the rules of the language, unrolls loops and
+// builds the graph. Throws ModelError at the first problem, and
+// std::invalid_argument for an override that names no top-level const.
+Model check(const ast::File& file, const ConstOverrides& overrides = {});
 
 // Reads, parses and checks a model file. Throws ModelError (also for a file
 // that cannot be read, at 1:1).
-Model load(const std::string& path);
+Model load(const std::string& path, const ConstOverrides& overrides = {});
 }  // namespace irkgen::model

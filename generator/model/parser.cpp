@@ -22,14 +22,7 @@ class Parser {
   ast::File run() {
     ast::File file;
     file.path = path_;
-    while (peek().kind != Tok::End) {
-      if (peek().kind == Tok::Newline) {
-        next();
-        continue;
-      }
-      file.statements.push_back(statement());
-      expect_line_end();
-    }
+    file.statements = statements(nullptr);
     return file;
   }
 
@@ -68,11 +61,68 @@ class Parser {
     return ast::Name{t.text, t.loc};
   }
 
+  static bool is_word(const Token& t, const char* word) { return t.kind == Tok::Ident && t.text == word; }
+
+  // Statements up to the end of the file, or with `loop` up to its `end`.
+  std::vector<ast::Statement> statements(const Token* loop) {
+    std::vector<ast::Statement> out;
+    while (true) {
+      if (peek().kind == Tok::Newline) {
+        next();
+        continue;
+      }
+      if (peek().kind == Tok::End) {
+        if (loop) fail(*loop, "this 'for' has no 'end'");
+        return out;
+      }
+      if (is_word(peek(), "end")) {
+        if (!loop) fail(peek(), "'end' without a 'for'");
+        next();
+        expect_line_end();
+        return out;
+      }
+      out.push_back(statement());
+      expect_line_end();
+    }
+  }
+
+  // NAME in first:last
+  ast::Iterator iterator() {
+    ast::Iterator it;
+    it.var = name("a loop variable");
+    if (!is_word(peek(), "in")) fail(peek(), "expected 'in' after the loop variable, found " + found(peek()));
+    next();
+    it.first = expression();
+    expect(Tok::Colon, "':' in the range first:last");
+    it.last = expression();
+    return it;
+  }
+
+  // [e1, e2, ...] after a name, or nothing.
+  std::vector<ast::ExprPtr> subscripts() {
+    std::vector<ast::ExprPtr> out;
+    if (!accept(Tok::LBracket)) return out;
+    out.push_back(expression());
+    while (accept(Tok::Comma)) out.push_back(expression());
+    expect(Tok::RBracket, "']' to close the subscripts");
+    return out;
+  }
+
   ast::Statement statement() {
     ast::Statement s;
     const Token& head = peek();
     if (head.kind == Tok::Ident) {
       const std::string& w = head.text;
+      if (w == "for") {
+        DepthGuard guard(*this, head);
+        const Token& keyword = next();
+        s.kind = ast::Statement::Kind::Loop;
+        s.loop.loc = keyword.loc;
+        s.loop.range = iterator();
+        expect_line_end();
+        s.loop.body = statements(&keyword);
+        return s;
+      }
       if (w == "model") {
         next();
         s.kind = ast::Statement::Kind::ModelName;
@@ -87,10 +137,10 @@ class Parser {
                              : w == "algebraic" ? ast::DeclKind::Algebraic
                              : w == "control"   ? ast::DeclKind::Control
                                                 : ast::DeclKind::Parameter;
-        s.declaration.names.push_back(name(("a name after '" + w + "'").c_str()));
+        s.declaration.names.push_back(declared(("a name after '" + w + "'").c_str()));
         while (peek().kind != Tok::Newline && peek().kind != Tok::End) {
           accept(Tok::Comma);
-          s.declaration.names.push_back(name("a name"));
+          s.declaration.names.push_back(declared("a name"));
         }
         return s;
       }
@@ -100,6 +150,7 @@ class Parser {
         s.definition.is_const = w == "const";
         s.definition.loc = head.loc;
         s.definition.name = name(("a name after '" + w + "'").c_str());
+        if (!s.definition.is_const) s.definition.subscripts = subscripts();
         expect(Tok::Equals, "'='");
         s.definition.value = expression();
         return s;
@@ -110,8 +161,8 @@ class Parser {
         s.output.loc = head.loc;
         s.output.name = name("an output group name after 'output'");
         expect(Tok::Equals, "'='");
-        s.output.values.push_back(expression());
-        while (accept(Tok::Comma)) s.output.values.push_back(expression());
+        s.output.values.push_back(output_value());
+        while (accept(Tok::Comma)) s.output.values.push_back(output_value());
         return s;
       }
     }
@@ -121,6 +172,33 @@ class Parser {
     expect(Tok::Equals, "'=' in an equation");
     s.equation.rhs = expression();
     return s;
+  }
+
+  ast::Declared declared(const char* what) {
+    ast::Declared d;
+    d.name = name(what);
+    d.dims = subscripts();
+    return d;
+  }
+
+  // expr, or {term for i in a:b, j in c:d}
+  ast::ExprPtr output_value() {
+    if (peek().kind != Tok::LBrace) return expression();
+    DepthGuard guard(*this, peek());
+    const Token& brace = next();
+    auto e = make(ast::Expr::Kind::Comprehension, brace.loc);
+    e->args.push_back(expression());
+    if (!is_word(peek(), "for")) fail(peek(), "expected 'for' in {value for i in first:last}, found " + found(peek()));
+    next();
+    e->iterators.push_back(iterator());
+    while (accept(Tok::Comma)) e->iterators.push_back(iterator());
+    expect(Tok::RBrace, "'}'");
+    set_height(*e);
+    return e;
+  }
+
+  static void set_height(ast::Expr& e) {
+    for (const auto& arg : e.args) e.height = std::max(e.height, 1 + arg->height);
   }
 
   ast::ExprPtr make(ast::Expr::Kind kind, SourceLoc loc) {
@@ -196,6 +274,14 @@ class Parser {
     }
     if (t.kind == Tok::Ident) {
       next();
+      if (peek().kind == Tok::LBracket) {
+        DepthGuard guard(*this, t);
+        auto e = make(ast::Expr::Kind::Index, t.loc);
+        e->name = t.text;
+        e->args = subscripts();
+        set_height(*e);
+        return e;
+      }
       if (peek().kind != Tok::LParen) {
         auto e = make(ast::Expr::Kind::Name, t.loc);
         e->name = t.text;
@@ -207,10 +293,15 @@ class Parser {
       e->name = t.text;
       if (peek().kind != Tok::RParen) {
         e->args.push_back(expression());
+        if (t.text == "sum" && is_word(peek(), "for")) {  // sum(term for i in a:b)
+          next();
+          e->kind = ast::Expr::Kind::Reduction;
+          e->iterators.push_back(iterator());
+        }
         while (accept(Tok::Comma)) e->args.push_back(expression());
       }
       expect(Tok::RParen, "')' to close the argument list");
-      for (const auto& arg : e->args) e->height = std::max(e->height, 1 + arg->height);
+      set_height(*e);
       return e;
     }
     if (t.kind == Tok::LParen) {

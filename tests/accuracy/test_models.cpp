@@ -52,6 +52,27 @@ TEST(NoSensitivities, SameStatesAsIftR) {
   EXPECT_LE(max_relative_error(none.x, iftr.x), 0.1 * discretisation);
 }
 
+TEST(Chain, ArrayModelGivesTheScalarModelsResultsBitForBit) {
+  // models/chain.irk (arrays, loops, sum) for N = 4 and tests/models/chain4_scalar.irk,
+  // the same statements written out in the order the loops unroll.
+  const RunResult array = run(integrator("chain_gl4_n4"));
+  const RunResult scalar = run(integrator("chain4_scalar_gl4_n4"));
+  ASSERT_EQ(array.status, 0);
+  ASSERT_EQ(array.x.size(), 15u);
+  EXPECT_EQ(array.x, scalar.x);
+  EXPECT_EQ(array.dx, scalar.dx);
+}
+
+TEST(Chain, AgreesWithCvodes) {
+  // gl4 at h = 0.025 against CVODES at tight tolerances: the error is the
+  // method's (order 4), far above the reference's.
+  const GeneratedIntegrator& g = integrator("chain_gl4_n4");
+  const ReferenceResult ref = reference(g);
+  const RunResult r = run(g);
+  EXPECT_LT(max_relative_error(r.x, ref.x), 1e-5);
+  EXPECT_NE(r.x, scenario("chain").x0);  // the chain moved
+}
+
 constexpr int kStatusSingular = 1, kStatusNonfinite = 2, kStatusBadInput = 4, kStatusNewton = 5;
 
 // Runs g on fresh outputs holding 7.0 and checks that a failure leaves them so.

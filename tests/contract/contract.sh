@@ -195,7 +195,18 @@ cmd_cli() {
   printf 'state x\nder(x) = y\n' > "$dir/bad.irk"
   "$IRKGEN" "$dir/bad.irk" -o "$dir" 2> "$dir/err"; [[ $? == 1 ]] || fail "bad model exit code"
   grep -qx "$dir/bad.irk:2:10: error: unknown name 'y'" "$dir/err" || fail "bad model message: $(cat "$dir/err")"
-  "$IRKGEN" "$MODELS/crane.irk" -o "$dir/missing/dir" 2> "$dir/err"; [[ $? == 1 ]] || fail "unwritable output"
+  # -o creates the directory and its parents; a path through a file cannot be created.
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir/new/nested" 2> "$dir/err"; [[ $? == 0 ]] || fail "-o new dir: $(cat "$dir/err")"
+  [[ -s $dir/new/nested/crane_integrator.c ]] || fail "-o did not create the directory"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir/bad.irk/sub" 2> "$dir/err"; [[ $? == 1 ]] || fail "uncreatable output"
+  grep -q "cannot create the output directory $dir/bad.irk/sub" "$dir/err" || fail "uncreatable output message: $(cat "$dir/err")"
+  # --const: arrays sized from the command line, recorded in the header; a const the model lacks is a usage error.
+  "$IRKGEN" "$MODELS/chain.irk" -o "$dir" --const N=5 || fail "--const N=5"
+  grep -q "#define CHAIN_NX 21 " "$dir/chain_integrator.h" || fail "--const N=5 does not give 21 states"
+  tr -s '\n ' '  ' < "$dir/chain_integrator.h" | grep -q -- "--const N=5" || fail "header does not record --const"
+  "$IRKGEN" "$MODELS/chain.irk" -o "$dir" --const M=5 2> "$dir/err"; [[ $? == 2 ]] || fail "--const M exit code"
+  grep -q "the model has no top-level const 'M'" "$dir/err" || fail "--const M message: $(cat "$dir/err")"
+  "$IRKGEN" "$MODELS/chain.irk" -o "$dir" --const N 2> "$dir/err"; [[ $? == 2 ]] || fail "--const without ="
   # A constant Newton block (factorised at generation time) that is singular: 1 - h/2*20 = 0.
   printf 'state x\nconst k = 20\nder(x) = k*x\n' > "$dir/singular.irk"
   "$IRKGEN" "$dir/singular.irk" -o "$dir" --method gl2 2> "$dir/err"; [[ $? == 1 ]] || fail "singular block exit code"

@@ -119,6 +119,47 @@ const Malformed kMalformed[] = {
      }() + "\n",
      1, 23473, "too many symbols"},  // at the 4097th name, x4096
     {"name too long", "state " + std::string(64, 'a') + "\n", 1, 7, "name longer than 63 characters"},
+    // Arrays and loops.
+    {"size not constant", "state x\nstate y[x]\nder(x) = 1\n", 2, 9, "the size of 'y' must be a constant integer"},
+    {"size not an integer", "state x[2.5]\n", 1, 9, "the size of 'x' must be an integer, not 2.5"},
+    {"size zero", "const N = 1\nstate x[N-1]\n", 2, 9, "the size of 'x' must be at least 1, not 0"},
+    {"subscript out of range", "state x[3]\nfor i in 1:3\nder(x[i]) = x[i+1]\nend\n", 3, 15,
+     "subscript 4 is out of range 1..3 (dimension 1 of 'x')"},
+    {"subscript zero", "state x[3]\nder(x[0]) = 1\n", 2, 7, "subscript 0 is out of range 1..3"},
+    {"subscript of a state", "state x[2] y\nder(y) = x[y]\nder(x[1]) = 1\nder(x[2]) = 1\n", 2, 12,
+     "a subscript of 'x' must be a constant integer expression"},
+    {"wrong subscript count", "state x[2, 2]\nder(x[1]) = 1\n", 2, 5, "'x' has 2 dimensions [2, 2], given 1 subscript"},
+    {"array without subscripts", "state x[2]\nder(x[1]) = x\n", 2, 13, "'x' is an array of shape [2]: give its subscripts, as in x[1]"},
+    {"subscripts on a scalar", "state x\nder(x) = x[1]\n", 2, 10, "'x' is not an array and takes no subscripts"},
+    {"equation missing for an element", "state x[2]\nder(x[1]) = 1\n", 1, 7, "no equation determines der(x[2])"},
+    {"loop variable shadows", "const i = 2\nstate x[2]\nfor i in 1:2\nder(x[i]) = 1\nend\n", 3, 5,
+     "the loop variable 'i' shadows the name declared at 1:7"},
+    {"nested loop variable shadows", "state x[2]\nfor i in 1:2\nfor i in 1:2\nend\nder(x[i]) = 1\nend\n", 3, 5,
+     "the loop variable 'i' shadows"},
+    {"reserved loop variable", "state x\nfor t in 1:2\nend\nder(x) = 1\n", 2, 5, "'t' is a reserved word"},
+    {"range not constant", "state x\nfor i in 1:x\nend\nder(x) = 1\n", 2, 12, "the last value of a range must be a constant"},
+    {"range without colon", "state x\nfor i in 1 2\nend\n", 2, 12, "expected ':' in the range first:last"},
+    {"for without in", "state x\nfor i 1:2\nend\n", 2, 7, "expected 'in' after the loop variable"},
+    {"for without end", "state x\nfor i in 1:2\nder(x) = 1\n", 2, 1, "this 'for' has no 'end'"},
+    {"end without for", "state x\nder(x) = 1\nend\n", 3, 1, "'end' without a 'for'"},
+    {"declaration in a loop", "for i in 1:2\nstate x\nend\n", 2, 1, "declarations cannot be inside a 'for'"},
+    {"output in a loop", "state x\nder(x) = 1\nfor i in 1:2\noutput y = x\nend\n", 4, 1,
+     "output groups (use {value for i in first:last} in the group) cannot be inside a 'for'"},
+    {"loop-local let used after the loop", "state x\nfor i in 1:2\nlet a = i\nend\nder(x) = a\n", 5, 10,
+     "'a' is used before its declaration at 3:5"},
+    {"equation repeated by a loop", "state x\nfor i in 1:2\nder(x) = i\nend\n", 3, 1, "der(x) is already determined"},
+    {"let element twice", "state x\nlet a[1] = 1\nlet a[1] = 2\nder(x) = a[1]\n", 3, 5, "a[1] is already defined"},
+    {"let element not defined", "state x\nlet a[1] = 1\nder(x) = a[2]\n", 3, 10, "a[2] is not defined (yet)"},
+    {"let element rank", "state x\nlet a[1] = 1\nlet a[1, 2] = 2\nder(x) = 1\n", 3, 5, "'a' has 1 subscript"},
+    {"sum without range", "state x\nder(x) = sum(x)\n", 2, 10, "sum() takes a term and a range"},
+    {"sum with two terms", "state x\nder(x) = sum(x for i in 1:2, x)\n", 2, 10, "sum() takes one term"},
+    {"comprehension outside an output", "state x\nder(x) = 1\nlet a = {x for i in 1:2}\n", 3, 9,
+     "expected an expression, found '{'"},
+    {"comprehension without for", "state x\nder(x) = 1\noutput y = {x}\n", 3, 14, "expected 'for' in {value for"},
+    {"unclosed subscripts", "state x[2\n", 1, 10, "expected ']' to close the subscripts"},
+    {"unroll limit", "state x\nlet a = sum(x for i in 1:1000000)\nder(x) = a\n", 2, 19, "unroll to more than 200000"},
+    {"nested unroll limit", "state x\nfor i in 1:1000\nfor j in 1:1000\nend\nend\nder(x) = 1\n", 3, 5,
+     "unroll to more than 200000"},
 };
 
 class MalformedModel : public ::testing::TestWithParam<Malformed> {};
@@ -171,6 +212,58 @@ TEST(Frontend, PrecedenceOfPowerAndUnaryMinus) {
   const auto m = irkgen::model::check(irkgen::model::parse("m.irk", "state x\nconst c = -2^3^2\nder(x) = c\n"));
   ASSERT_TRUE(m.graph.is_constant(m.equations[0].value));
   EXPECT_EQ(m.graph.node(m.equations[0].value).value, -512);
+}
+
+irkgen::model::Model checked(const std::string& text, const irkgen::model::ConstOverrides& overrides = {}) {
+  return irkgen::model::check(irkgen::model::parse("m.irk", text), overrides);
+}
+
+TEST(Arrays, DeclarationsAreRowMajorAndLoopsUnroll) {
+  const auto m = checked("const N = 3\nstate p[2, N]\ncontrol u[2]\nfor i in 1:2\nfor j in 1:N\n"
+                         "der(p[i, j]) = u[i]*j\nend\nend\n");
+  ASSERT_EQ(m.nx(), 6);
+  const char* names[] = {"p[1,1]", "p[1,2]", "p[1,3]", "p[2,1]", "p[2,2]", "p[2,3]"};
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(m.states[static_cast<std::size_t>(i)].name, names[i]);
+  EXPECT_EQ(m.controls[1].name, "u[2]");
+  ASSERT_EQ(m.equations.size(), 6u);
+  EXPECT_EQ(m.equations[4].explicit_state, 4);  // p[2,2], the fifth equation
+}
+
+TEST(Arrays, SumAddsInOrderLikeTheWrittenSum) {
+  const auto a = checked("state x[3]\nlet s = sum(x[i]^2 for i in 1:3)\nfor i in 1:3\nder(x[i]) = s\nend\n");
+  const auto b = checked("state x[3]\nlet s = x[1]^2 + x[2]^2 + x[3]^2\nfor i in 1:3\nder(x[i]) = s\nend\n");
+  EXPECT_EQ(a.graph.size(), b.graph.size());
+  EXPECT_EQ(a.equations[0].value, b.equations[0].value);
+  const auto empty = checked("state x\nder(x) = sum(x for i in 1:0)\n");
+  ASSERT_TRUE(empty.graph.is_constant(empty.equations[0].value));
+  EXPECT_EQ(empty.graph.node(empty.equations[0].value).value, 0);
+}
+
+TEST(Arrays, OutputGroupsTakeArraysAndComprehensions) {
+  auto m = checked("state x[2, 2]\nfor i in 1:2\nfor j in 1:2\nder(x[i, j]) = 1\nend\nend\n"
+                         "output all = x, {x[j, i] for i in 1:2, j in 1:2}\n");
+  ASSERT_EQ(m.outputs[0].values.size(), 8u);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(m.outputs[0].values[static_cast<std::size_t>(k)], m.graph.input(irkgen::graph::InputKind::State, k));
+  // the comprehension's first iterator is the outer one: x[1,1], x[2,1], x[1,2], x[2,2]
+  const int transposed[] = {0, 2, 1, 3};
+  for (int k = 0; k < 4; ++k)
+    EXPECT_EQ(m.outputs[0].values[static_cast<std::size_t>(4 + k)],
+              m.graph.input(irkgen::graph::InputKind::State, transposed[k]));
+}
+
+TEST(Arrays, ConstOverridesReplaceSizes) {
+  const std::string text = "const N = 2\nstate x[N]\nfor i in 1:N\nder(x[i]) = -x[i]\nend\n";
+  EXPECT_EQ(checked(text).nx(), 2);
+  EXPECT_EQ(checked(text, {{"N", 5}}).nx(), 5);
+  EXPECT_THROW(checked(text, {{"M", 5}}), std::invalid_argument);
+}
+
+TEST(Arrays, ChainHasSixNMinusNineStates) {
+  for (int n : {3, 4, 5, 6, 7}) {
+    const auto m = irkgen::model::load(std::string(IRKGEN_MODELS) + "/chain.irk", {{"N", n}});
+    EXPECT_EQ(m.nx(), 6 * n - 9) << "N = " << n;
+    EXPECT_EQ(m.nu(), 3);
+  }
 }
 
 TEST(Frontend, DefaultModelNameIsTheFileStem) {
