@@ -18,6 +18,8 @@ add_library(irkgen_core STATIC
   codegen/emit_context.cpp
   codegen/erk_step.cpp
   codegen/irk_step.cpp
+  codegen/irk_sensitivities.cpp
+  codegen/newton_system.cpp
   codegen/size_estimate.cpp
   codegen/algebraic.cpp
   codegen/constant_check.cpp

@@ -1,0 +1,255 @@
+// The sensitivity schemes of the collocation step (irk_sensitivities.h).
+#include "codegen/irk_sensitivities.h"
+
+namespace irkgen::codegen {
+
+void SensitivitySchemes::emit_functions(CodeWriter& out) const {
+  switch (ctx_.options.sens) {
+    case Sensitivities::IftR:
+    case Sensitivities::Ift: sensitivities(out); break;
+    case Sensitivities::IndAd:
+      stage_jacobians(out);
+      sensitivity_iteration(out);
+      break;
+    case Sensitivities::Fd:
+      if (any_direction()) system_.perturbed_iteration(out);
+      finite_differences(out);
+      break;
+    case Sensitivities::None: break;
+  }
+}
+
+void SensitivitySchemes::stage_jacobians(CodeWriter& out) const {
+  if (ctx_.varying() == 0) return;
+  const std::string r = ctx_.pr.real();
+  out.comment("The Jacobian at the converged stages for the IND-AD iterations (thesis eq. 3.12), into jac_sens: "
+              "M keeps the entries it was factorised with.");
+  out.line("static void " + ctx_.name("stage_jacobians") + system_.params());
+  out.open("");
+  out.line(r + " X[" + std::to_string(ctx_.nx()) + "];");
+  out.line(r + "* const jac_sens = mem->jac_sens;");
+  system_.stage_jacobian_calls("jac_sens", out);
+  out.close();
+  out.line("");
+}
+
+void SensitivitySchemes::sensitivities(CodeWriter& out) const {
+  const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
+  const ModelFunctions& f = ctx_.fns;
+  const std::string r = ctx_.pr.real();
+  if (!open_sensitivity_function("IFT sensitivities of the stages (thesis eq. 3.7, 4.17): solve M dK/dw = "
+                                 "-dF/dx_n dx_n/dw - dF/d(u, p); advance() takes them to the step's end.",
+                                 "sensitivities", "(" + ctx_.name("memory") + "* mem)", out))
+    return;
+  out.line("const " + r + "* const sens = mem->sens;");
+  out.line(r + "* const dk = mem->dk;");
+  // The right-hand sides read the varying entries of dF/d(x, u, p), the
+  // solves' couplings maybe those of dF/d(xdot, z) too.
+  bool reads_jac = false;
+  for (const ModelFunctions::Entry& e : f.jac) reads_jac = reads_jac || (!e.constant && e.col < nw);
+  CodeWriter solves;
+  for (int w = 0; w < nw; ++w) {
+    if (!ctx_.fns.direction_used(w)) continue;
+    const std::vector<bool> active = reached(w);
+    CodeWriter solve;
+    NewtonSystem::SolveUses uses = system_.emit_solve(active, solve);
+    reads_jac = reads_jac || uses.jac;
+    uses.jac = false;  // declared for the whole function
+    solves.open("");
+    solves.comment("direction w = " + std::to_string(w));
+    solves.line(r + "* const b = dk + " + std::to_string(w * nk) + ";");
+    system_.declare_factors(uses, solves);
+    profiled(ctx_, Phase::Solve, solves, [&] { solves.block(solve.str()); });
+    solves.close();
+  }
+  if (reads_jac) out.line("const " + r + "* const jac = mem->jac;");
+  for (int w = 0; w < nw; ++w) {
+    if (!ctx_.fns.direction_used(w)) continue;
+    for (int i = 0; i < s; ++i)
+      for (int q = 0; q < ny; ++q) {
+        if (!f.sens[q][w]) continue;  // structurally zero, and never read
+        LinearCombination v(ctx_);
+        for (int c = 0; c < nx; ++c)
+          if (f.sens[c][w]) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, c, element("sens", c * nw + w));
+        if (w >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, w);
+        out.line(element("dk", w * nk + i * ny + q) + " = " + v.str() + ";");
+      }
+  }
+  // One solve per direction, specialised to the unknowns that direction reaches.
+  out.block(solves.str());
+  out.close();
+  out.line("");
+}
+
+bool SensitivitySchemes::any_direction() const {
+  for (int w = 0; w < ctx_.nw(); ++w)
+    if (ctx_.fns.direction_used(w)) return true;
+  return false;
+}
+
+// Opens `static void P_<name><params>` under `doc`. When no direction
+// reaches the stages it has nothing to do: its body is closed at once and
+// the result is false.
+bool SensitivitySchemes::open_sensitivity_function(const std::string& doc, const std::string& name, const std::string& params,
+                               CodeWriter& out) const {
+  out.comment(doc);
+  out.line("static void " + ctx_.name(name) + params);
+  out.open("");
+  if (any_direction()) return true;
+  if (params != "(" + ctx_.name("memory") + "* mem)") out.line("(void)t; (void)u; (void)p;");
+  out.line("(void)mem;  /* the model depends on no state, control or parameter: dx/dw stays [I 0 0] */");
+  out.close();
+  out.line("");
+  return false;
+}
+
+// Per used direction w, the stage unknowns it can reach.
+std::vector<bool> SensitivitySchemes::reached(int w) const {
+  std::vector<bool> active(static_cast<std::size_t>(ctx_.ny()));
+  for (int q = 0; q < ctx_.ny(); ++q) active[static_cast<std::size_t>(q)] = ctx_.fns.sens[q][w];
+  return active;
+}
+
+// One IND-AD iteration over every direction (thesis eq. 3.12):
+// dK/dw <- dK/dw - M^-1 (dF/dw + dF/dK dK/dw), with dF at the converged
+// stages (jac_sens) and M the Newton matrix. For stage i and row q,
+// dF_iq = [explicit] dk_iq + sign_q (df_q/dx dX_i + df_q/dw + df_q/dxdot
+// dk_i + df_q/dz dZ_i), where dX_i = dx_n/dw + h sum_j a_ij dk_j.
+void SensitivitySchemes::sensitivity_iteration(CodeWriter& out) const {
+  const int nx = ctx_.nx(), nz = ctx_.nz(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
+  const ModelFunctions& f = ctx_.fns;
+  const std::string r = ctx_.pr.real();
+  if (!open_sensitivity_function("One IND-AD iteration (thesis eq. 3.12): dK/dw <- dK/dw - M^-1 (dF/dx_n "
+                                 "dx_n/dw + dF/d(u, p) + dF/dK dK/dw), dF at the converged stages, M that of the "
+                                 "Newton iterations.",
+                                 "sensitivity_iteration", "(" + ctx_.name("memory") + "* mem)", out))
+    return;
+  CodeWriter directions;
+  bool reads_sens = false, reads_jac = false;
+  for (int w = 0; w < nw; ++w) {
+    if (!f.direction_used(w)) continue;
+    const std::vector<bool> active = reached(w);
+    auto dk = [&](int i, int c) { return element("dk", w * nk + i * ny + c); };
+    CodeWriter residual;
+    for (int i = 0; i < s; ++i) {
+      for (int c = 0; c < nx; ++c) {
+        if (!f.sens[c][w]) continue;
+        LinearCombination dx(ctx_);
+        dx.add(element("sens", c * nw + w));
+        for (int j = 0; j < s; ++j) dx.add(ctx_.h * ctx_.tableau.a(i, j), dk(j, c));
+        residual.line(element("dX", c) + " = " + dx.str() + ";");
+        reads_sens = true;
+      }
+      for (int q = 0; q < ny; ++q) {
+        if (!active[static_cast<std::size_t>(q)]) continue;
+        LinearCombination v(ctx_, "jac_sens");
+        if (f.explicit_row[static_cast<std::size_t>(q)]) v.add(dk(i, q));
+        const int offset = i * ctx_.varying();
+        for (int c = 0; c < nx; ++c) {
+          if (!f.sens[c][w]) continue;
+          v.add_jacobian(f.sign(q), offset, q, c, element("dX", c));
+          v.add_jacobian(f.sign(q), offset, q, f.xdot_column(c), dk(i, c));
+        }
+        if (w >= nx) v.add_jacobian(f.sign(q), offset, q, w);
+        for (int c = 0; c < nz; ++c)
+          if (f.sens[nx + c][w]) v.add_jacobian(f.sign(q), offset, q, f.z_column(c), dk(i, nx + c));
+        residual.line(element("b", i * ny + q) + " = " + v.str() + ";");
+      }
+    }
+    reads_jac = reads_jac || residual.str().find("jac_sens[") != std::string::npos;
+    CodeWriter solve;
+    const NewtonSystem::SolveUses uses = system_.emit_solve(active, solve);
+    directions.open("");
+    directions.comment("direction w = " + std::to_string(w));
+    system_.declare_factors(uses, directions);
+    directions.block(residual.str());
+    profiled(ctx_, Phase::Solve, directions, [&] { directions.block(solve.str()); });
+    for (int i = 0; i < s; ++i)
+      for (int q = 0; q < ny; ++q)
+        if (active[static_cast<std::size_t>(q)]) directions.line(dk(i, q) + " -= " + element("b", i * ny + q) + ";");
+    directions.close();
+  }
+  if (reads_sens) out.line("const " + r + "* const sens = mem->sens;");
+  if (reads_jac) out.line("const " + r + "* const jac_sens = mem->jac_sens;");
+  out.line(r + "* const dk = mem->dk;");
+  if (reads_sens) out.line(r + " dX[" + std::to_string(nx) + "];");
+  out.line(r + " b[" + std::to_string(nk) + "];");
+  out.block(directions.str());
+  out.close();
+  out.line("");
+}
+
+// IND by finite differences (thesis 3.2.1, eq. 3.8): per direction w the
+// step's Newton iterations run again from K_0 + EPS dK/dw on x_n + EPS
+// dx_n/dw (and u_w or p_w + EPS) with the nominal M, and dK/dw is the
+// difference quotient of the converged stages.
+void SensitivitySchemes::finite_differences(CodeWriter& out) const {
+  const int nx = ctx_.nx(), nu = ctx_.fns.nu, nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
+  const ModelFunctions& f = ctx_.fns;
+  const std::string r = ctx_.pr.real(), eps = ctx_.macro("FD_EPS");
+  if (!open_sensitivity_function("IND by finite differences (thesis 3.2.1, eq. 3.8): per direction w, this "
+                                 "step's " + std::to_string(ctx_.options.newton) +
+                                     " Newton iterations from K_0 + FD_EPS dK/dw on x_n + FD_EPS dx_n/dw (or u, p "
+                                     "+ FD_EPS e_w) with the nominal M; dK/dw = (K_w - K) / FD_EPS.",
+                                 "finite_differences", system_.params(), out))
+    return;
+  bool perturbs_u = false, perturbs_p = false;
+  for (int w = nx; w < nw; ++w)
+    if (f.direction_used(w)) (w < nx + nu ? perturbs_u : perturbs_p) = true;
+  out.line("const " + r + "* const x = mem->x;");
+  out.line("const " + r + "* const k = mem->k;");
+  out.line("const " + r + "* const k_guess = mem->k_guess;");
+  out.line("const " + r + "* const sens = mem->sens;");
+  out.line(r + "* const dk = mem->dk;");
+  out.line(r + " xw[" + std::to_string(nx) + "];");
+  out.line(r + " kw[" + std::to_string(nk) + "];");
+  if (perturbs_u) out.line(r + " uw[" + std::to_string(nu) + "];");
+  if (perturbs_p) out.line(r + " pw[" + std::to_string(f.np) + "];");
+  for (int w = 0; w < nw; ++w) {
+    if (!f.direction_used(w)) continue;
+    const std::vector<bool> active = reached(w);
+    out.comment("direction w = " + std::to_string(w));
+    for (int c = 0; c < nx; ++c)
+      out.line(element("xw", c) + " = " + element("x", c) +
+               (f.sens[c][w] ? " + " + eps + " * " + element("sens", c * nw + w) : "") + ";");
+    const bool in_u = w >= nx && w < nx + nu, in_p = w >= nx + nu;
+    for (int j = 0; in_u && j < nu; ++j)
+      out.line(element("uw", j) + " = " + element("u", j) + (j == w - nx ? " + " + eps : "") + ";");
+    for (int j = 0; in_p && j < f.np; ++j)
+      out.line(element("pw", j) + " = " + element("p", j) + (j == w - nx - nu ? " + " + eps : "") + ";");
+    for (int i = 0; i < nk; ++i)
+      out.line(element("kw", i) + " = " + element("k_guess", i) +
+               (active[static_cast<std::size_t>(i % ny)] ? " + " + eps + " * " + element("dk", w * nk + i) : "") +
+               ";");
+    for (int l = 0; l < ctx_.options.newton; ++l)
+      out.line(ctx_.name("perturbed_iteration") + "(mem, xw, kw, t, " + (in_u ? "uw" : "u") + ", " +
+               (in_p ? "pw" : "p") + ");");
+    for (int i = 0; i < nk; ++i)
+      if (active[static_cast<std::size_t>(i % ny)])
+        out.line(element("dk", w * nk + i) + " = (" + element("kw", i) + " - " + element("k", i) + ") / " + eps +
+                 ";");
+  }
+  out.close();
+  out.line("");
+}
+
+// dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw and, for Radau IIA DAEs,
+// dz_{n+1}/dw = dZ_s/dw (thesis eq. 4.4): statements for advance().
+void SensitivitySchemes::update(CodeWriter& out) const {
+  const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
+  const ModelFunctions& f = ctx_.fns;
+  for (int rr = 0; rr < nx; ++rr)
+    for (int w = 0; w < nw; ++w) {
+      if (!f.sens[rr][w] || !ctx_.fns.direction_used(w)) continue;
+      LinearCombination v(ctx_);
+      for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), element("mem->dk", w * nk + i * ny + rr));
+      out.line(element("mem->sens", rr * nw + w) + " += " + v.str() + ";");
+    }
+  if (ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate())
+    for (int c = 0; c < ctx_.nz(); ++c)
+      for (int w = 0; w < nw; ++w)
+        if (f.sens[nx + c][w] && ctx_.fns.direction_used(w))
+          out.line(element("mem->sens_z", c * nw + w) + " = " + element("mem->dk", w * nk + (s - 1) * ny + nx + c) + ";");
+}
+
+}  // namespace irkgen::codegen

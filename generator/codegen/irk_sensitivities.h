@@ -1,0 +1,41 @@
+// The sensitivity schemes of thesis chapter 3 for the collocation step, all
+// filling dK/dw (mem->dk) for advance() and the continuous output: IFT-R
+// (3.1.1) and IFT (3.1, eq. 3.7) by one solve per direction with M at the
+// converged stages, IND-AD (3.2.2, eq. 3.12) by iterations with the Newton
+// iterations' M, and IND by finite differences (3.2.1, eq. 3.8).
+#pragma once
+
+#include <vector>
+
+#include "codegen/code_writer.h"
+#include "codegen/emit_context.h"
+#include "codegen/newton_system.h"
+
+namespace irkgen::codegen {
+
+class SensitivitySchemes {
+ public:
+  SensitivitySchemes(const EmitContext& ctx, const NewtonSystem& system) : ctx_(ctx), system_(system) {}
+
+  // The static functions of the scheme --sens chose: P_sensitivities (IFT,
+  // IFT-R), P_stage_jacobians and P_sensitivity_iteration (IND-AD),
+  // P_perturbed_iteration and P_finite_differences (FD).
+  void emit_functions(CodeWriter& out) const;
+  // Statements of advance(): dx_{n+1}/dw and, for Radau IIA DAEs, dz_{n+1}/dw.
+  void update(CodeWriter& out) const;
+
+ private:
+  void sensitivities(CodeWriter& out) const;
+  void stage_jacobians(CodeWriter& out) const;
+  void sensitivity_iteration(CodeWriter& out) const;
+  void finite_differences(CodeWriter& out) const;
+  bool any_direction() const;
+  bool open_sensitivity_function(const std::string& doc, const std::string& name, const std::string& params,
+                                 CodeWriter& out) const;
+  std::vector<bool> reached(int w) const;
+
+  const EmitContext& ctx_;
+  const NewtonSystem& system_;
+};
+
+}  // namespace irkgen::codegen

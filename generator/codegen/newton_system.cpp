@@ -1,0 +1,234 @@
+// The Newton system of the collocation step (newton_system.h).
+#include "codegen/newton_system.h"
+
+#include <algorithm>
+
+namespace irkgen::codegen {
+
+bool NewtonSystem::qr() const { return ctx_.options.linear_solver == LinearSolver::Qr; }
+
+void NewtonSystem::emit_functions(CodeWriter& out) {
+  emit_factorizations(out);
+  newton_matrix(out);
+  newton_solve(out);
+  newton_iteration(out);
+}
+
+// One factorisation function per distinct block structure.
+void NewtonSystem::emit_factorizations(CodeWriter& out) {
+  std::vector<std::size_t> firsts;  // first block of each distinct structure
+  factorization_.assign(newton_.blocks.size(), 0);
+  for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
+    if (!newton_.blocks[b].runtime()) continue;
+    std::size_t f = 0;
+    const NewtonBlock& block = newton_.blocks[b];
+    auto same = [&](const NewtonBlock& other) {
+      return qr() ? same_structure(other.qr, block.qr) : same_structure(other.plan, block.plan);
+    };
+    while (f < firsts.size() && !same(newton_.blocks[firsts[f]])) ++f;
+    if (f == firsts.size()) firsts.push_back(b);
+    factorization_[b] = f;
+  }
+  for (std::size_t f = 0; f < firsts.size(); ++f) {
+    std::string users;
+    for (std::size_t b = 0; b < newton_.blocks.size(); ++b)
+      if (newton_.blocks[b].runtime() && factorization_[b] == f)
+        users += std::string(users.empty() ? "" : ", ") + "the block of " + block_name(ctx_.model, newton_.blocks[b]);
+    const NewtonBlock& block = newton_.blocks[firsts[f]];
+    if (qr())
+      emit_qr_factorize(block.qr, ctx_.pr, factorize_name(f), users, out);
+    else
+      emit_lu_factorize(block.plan, ctx_.pr, factorize_name(f), users, out);
+  }
+}
+
+std::string NewtonSystem::factorize_name(std::size_t f) const {
+  return ctx_.name((qr() ? "qr_factorize_" : "lu_factorize_") + std::to_string(f));
+}
+
+void NewtonSystem::matrix_call(CodeWriter& out, const std::string& t) const {
+  out.line("status = " + ctx_.name("newton_matrix") + "(mem, " + t + ", u, p);");
+  out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+}
+
+std::string NewtonSystem::params() const {
+  const std::string r = ctx_.pr.real();
+  return "(" + ctx_.name("memory") + "* mem, " + r + " t, const " + r + "* u, const " + r + "* p)";
+}
+
+void NewtonSystem::stage_jacobian_calls(const std::string& jac, CodeWriter& out) const {
+  for (int i = 0; i < ctx_.stages(); ++i) {
+    emit_stage_state(ctx_, i, "mem->x", "mem->k", out);
+    profiled(ctx_, Phase::Jacobian, out, [&] {
+      out.line(jacobian_function(ctx_.fns, ctx_.pr) + "(" + stage_arguments(i, "mem->k") + ", " + jac + " + " +
+               std::to_string(i * ctx_.varying()) + ");");
+    });
+  }
+}
+
+void NewtonSystem::newton_matrix(CodeWriter& out) const {
+  const std::string r = ctx_.pr.real();
+  out.comment(std::string("Evaluates the Jacobian at the stages X_i = x_n + h sum_j a_ij k_j, assembles the "
+                          "diagonal blocks of ") +
+              (ctx_.fns.ode_form ? "M = I - h A (x) df/dx (thesis eq. 2.48)" : "M = dF/dK (thesis eq. 4.5)") +
+              " and factorises them.");
+  out.line("static int " + ctx_.name("newton_matrix") + params());
+  out.open("");
+  out.line(r + " X[" + std::to_string(ctx_.nx()) + "];");
+  if (newton_.rows > 0) out.line(r + "* const lu = mem->lu;");
+  if (ctx_.varying() > 0) out.line(r + "* const jac = mem->jac;");
+  if (newton_.rows > 0) out.line("int status;");
+  if (ctx_.varying() > 0) stage_jacobian_calls("jac", out);
+  if (ctx_.varying() == 0) out.line("(void)X; (void)t; (void)u; (void)p;");
+  if (ctx_.varying() == 0 && newton_.rows == 0) out.line("(void)mem;  /* M is constant: factorised at generation time */");
+  for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
+    const NewtonBlock& block = newton_.blocks[b];
+    if (!block.runtime()) continue;
+    const int m = block.size();
+    for (int row = 0; row < m; ++row)
+      for (int col = 0; col < m; ++col)
+        if (block.fill()[row][col])
+          out.line(element("lu", block.lu_offset + row * m + col) + " = " + newton_entry(ctx_, block, row, col) + ";");
+    for (int i = 0; i < m && !qr(); ++i)
+      out.line(element("mem->lu_perm", block.row_offset + i) + " = " + std::to_string(block.unknowns[i]) + ";");
+    const std::string perm = qr() ? "" : ", mem->lu_perm + " + std::to_string(block.row_offset);
+    profiled(ctx_, Phase::Factorization, out, [&] {
+      out.line("status = " + factorize_name(factorization_[b]) + "(lu + " + std::to_string(block.lu_offset) +
+               perm + ", mem->lu_dinv + " + std::to_string(block.row_offset) + ");");
+    });
+    out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+  }
+  out.line("return " + ctx_.macro("STATUS_OK") + ";");
+  out.close();
+  out.line("");
+}
+
+NewtonSystem::SolveUses NewtonSystem::emit_solve(const std::vector<bool>& active, CodeWriter& out) const {
+  const int s = ctx_.stages(), ny = ctx_.ny();
+  SolveUses uses;
+  for (const NewtonBlock& block : newton_.blocks) {
+    if (!active[static_cast<std::size_t>(block.members.front())]) continue;
+    for (int i = 0; i < s; ++i)
+      for (int row : block.members) {
+        LinearCombination v(ctx_);
+        bool coupled = false;
+        for (int j = 0; j < s; ++j)
+          for (int c = 0; c < ny; ++c) {
+            if (!active[static_cast<std::size_t>(c)] ||
+                std::find(block.members.begin(), block.members.end(), c) != block.members.end())
+              continue;
+            newton_terms(ctx_, i, j, row, c, [&](long double coefficient, const ModelFunctions::Entry* e) {
+              coupled = true;
+              uses.jac = uses.jac || !e->constant;
+              v.add_jacobian(-coefficient, i * ctx_.varying(), e->row, e->col, element("b", j * ny + c));
+            });
+          }
+        if (coupled) out.line(element("b", i * ny + row) + " += " + v.str() + ";");
+      }
+    if (block.constant) emit_lu_solve(constant_factors(block.constant_lu, block.unknowns, ctx_.pr), block.unknowns, ctx_.pr, out);
+    if (block.runtime()) {
+      uses.factors = true;
+      if (qr())
+        emit_qr_solve(block.qr, block.lu_offset, block.row_offset, block.unknowns, ctx_.pr, out);
+      else
+        emit_lu_solve(runtime_factors(block.plan, block.lu_offset, block.row_offset), block.unknowns, ctx_.pr, out);
+    }
+  }
+  return uses;
+}
+
+void NewtonSystem::declare_factors(const SolveUses& uses, CodeWriter& out) const {
+  const std::string r = ctx_.pr.real();
+  if (uses.factors) {
+    out.line("const " + r + "* const lu = mem->lu;");
+    if (!qr()) out.line("const int* const perm = mem->lu_perm;");
+    out.line("const " + r + "* const dinv = mem->lu_dinv;");
+  }
+  if (uses.jac) out.line("const " + r + "* const jac = mem->jac;");
+}
+
+void NewtonSystem::newton_solve(CodeWriter& out) const {
+  const std::string r = ctx_.pr.real();
+  CodeWriter body;
+  const SolveUses uses = emit_solve(std::vector<bool>(static_cast<std::size_t>(ctx_.ny()), true), body);
+  out.comment("Solves M y = b in place (thesis Alg. 2.5) by block forward substitution over the components " +
+              newton_.describe(ctx_.model) + ".");
+  out.line("static void " + ctx_.name("newton_solve") + "(const " + ctx_.name("memory") + "* mem, " + r + "* b)");
+  out.open("");
+  declare_factors(uses, out);
+  if (!uses.factors && !uses.jac) out.line("(void)mem;");
+  if (body.str().empty()) out.line("(void)b;  /* M is the identity */");
+  if (!body.str().empty()) profiled(ctx_, Phase::Solve, out, [&] { out.block(body.str()); });
+  out.close();
+  out.line("");
+}
+
+std::string NewtonSystem::stage_arguments(int i, const std::string& k) const {
+  const int ny = ctx_.ny();
+  return model_arguments(ctx_.fns, stage_time(ctx_, i), k + " + " + std::to_string(i * ny), "X",
+                         k + " + " + std::to_string(i * ny + ctx_.nx()));
+}
+
+void NewtonSystem::newton_iteration(CodeWriter& out) const {
+  const bool checked = ctx_.newton_check();
+  const std::string r = ctx_.pr.real();
+  newton_iteration(std::string(ctx_.fns.ode_form
+                              ? "One modified Newton iteration on F(K) = 0, F_i = k_i - f(t_n + c_i h, X_i) (thesis "
+                                "eq. 2.46 and Alg. 2.4), with the factors of M already in memory."
+                              : "One modified Newton iteration on F(K) = 0, rows F_i = (f(t_n + c_i h, k_i, X_i, Z_i), "
+                                "g(t_n + c_i h, X_i, Z_i)) (thesis eq. 4.3a-b and Alg. 2.4; explicit rows as k_i - f), "
+                                "with the factors of M already in memory.") +
+                  (checked ? " Returns the correction's squared size q = |delta|^2 / (1 + |K|^2)." : ""),
+              "static " + (checked ? r : std::string("void")) + " " + ctx_.name("newton_iteration") + params(),
+              true, checked, out);
+}
+
+// The same iteration from x and K given as arguments, with the factors of
+// the nominal M: the perturbed trajectories of --sens fd (thesis 3.2.1).
+void NewtonSystem::perturbed_iteration(CodeWriter& out) const {
+  const std::string r = ctx_.pr.real();
+  newton_iteration("One modified Newton iteration on F(K) = 0 as " + ctx_.name("newton_iteration") +
+                       ", for a perturbed x_n, K, u, p, with the factors of the nominal M (thesis 3.2.1).",
+                   "static void " + ctx_.name("perturbed_iteration") + "(const " + ctx_.name("memory") +
+                       "* mem, const " + r + "* x, " + r + "* k, " + r + " t, const " + r + "* u, const " + r +
+                       "* p)",
+                   false, false, out);
+}
+
+// A Newton iteration function whose first line is `head`: on mem->x and
+// mem->k when `nominal`, else on the arguments x and k; returning the
+// correction's size when `checked`.
+void NewtonSystem::newton_iteration(const std::string& doc, const std::string& head, bool nominal, bool checked,
+                      CodeWriter& out) const {
+  const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), ny = ctx_.ny();
+  const std::string r = ctx_.pr.real(), x = nominal ? "mem->x" : "x";
+  out.comment(doc);
+  out.line(head);
+  out.open("");
+  out.line(r + " X[" + std::to_string(nx) + "];");
+  out.line(r + " f[" + std::to_string(ny) + "];");
+  out.line(r + " delta[" + std::to_string(nk) + "];");
+  if (checked) out.line(r + " correction = " + ctx_.lit(0) + ", size = " + ctx_.lit(0) + ";");
+  if (nominal) out.line(r + "* const k = mem->k;");
+  for (int i = 0; i < s; ++i) {
+    emit_stage_state(ctx_, i, x, "k", out);
+    out.line(values_function(ctx_.fns, ctx_.pr) + "(" + stage_arguments(i, "k") + ", f);");
+    for (int q = 0; q < ny; ++q)
+      out.line(element("delta", i * ny + q) + " = " +
+               (ctx_.fns.explicit_row[static_cast<std::size_t>(q)] ? element("k", i * ny + q) + " - " : "") +
+               element("f", q) + ";");
+  }
+  out.line(ctx_.name("newton_solve") + "(mem, delta);");
+  // Sums of squares: two multiply-adds per unknown, no branch, no libm.
+  for (int i = 0; i < nk; ++i) {
+    out.line(element("k", i) + " -= " + element("delta", i) + ";");
+    if (!checked) continue;
+    out.line("correction += " + element("delta", i) + " * " + element("delta", i) + ";");
+    out.line("size += " + element("k", i) + " * " + element("k", i) + ";");
+  }
+  if (checked) out.line("return correction / (" + ctx_.lit(1) + " + size);");
+  out.close();
+  out.line("");
+}
+
+}  // namespace irkgen::codegen

@@ -1,0 +1,63 @@
+// The Newton system of the collocation step, F(K) = 0 with M = dF/dK (thesis
+// eq. 2.46-2.48, 4.5): the factorisations of M's run-time blocks, its
+// evaluation, the block solve (Alg. 2.5) and the modified Newton iterations
+// (Alg. 2.4), as static functions of the generated source. The step emitter
+// (irk_step.cpp) and the sensitivity schemes (irk_sensitivities.cpp) call them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "codegen/code_writer.h"
+#include "codegen/emit_context.h"
+#include "codegen/newton_blocks.h"
+
+namespace irkgen::codegen {
+
+class NewtonSystem {
+ public:
+  NewtonSystem(const EmitContext& ctx, const NewtonStructure& newton) : ctx_(ctx), newton_(newton) {}
+
+  // P_lu_factorize_<n> (or qr) per distinct block structure, P_newton_matrix,
+  // P_newton_solve and P_newton_iteration.
+  void emit_functions(CodeWriter& out);
+  // P_perturbed_iteration: the iteration on a given x_n and K (--sens fd).
+  void perturbed_iteration(CodeWriter& out) const;
+
+  // "status = P_newton_matrix(mem, t, u, p);" and its status check.
+  void matrix_call(CodeWriter& out, const std::string& t) const;
+  // The parameter list "(P_memory* mem, real t, const real* u, const real* p)".
+  std::string params() const;
+  // The model function's arguments at stage i of the unknowns in array k.
+  std::string stage_arguments(int i, const std::string& k) const;
+  // The varying Jacobian entries at every stage X_i of mem->k, into `jac`.
+  void stage_jacobian_calls(const std::string& jac, CodeWriter& out) const;
+
+  // M y = b in place, block by block in dependency order: each block first
+  // takes the couplings to the blocks already solved (M_BC = -h A (x) J_BC),
+  // then solves with its own factors. Only the states marked active can be
+  // nonzero in b (and so in y); the others are skipped.
+  struct SolveUses {
+    bool jac = false;      // reads the jac array
+    bool factors = false;  // reads lu, perm and dinv
+  };
+  SolveUses emit_solve(const std::vector<bool>& active, CodeWriter& out) const;
+  // Pointers to what emit_solve's code reads, declared at the start of a block.
+  void declare_factors(const SolveUses& uses, CodeWriter& out) const;
+
+ private:
+  bool qr() const;
+  std::string factorize_name(std::size_t f) const;
+  void emit_factorizations(CodeWriter& out);
+  void newton_matrix(CodeWriter& out) const;
+  void newton_solve(CodeWriter& out) const;
+  void newton_iteration(CodeWriter& out) const;
+  void newton_iteration(const std::string& doc, const std::string& head, bool nominal, bool checked,
+                        CodeWriter& out) const;
+
+  const EmitContext& ctx_;
+  const NewtonStructure& newton_;
+  std::vector<std::size_t> factorization_;  // per block: its factorisation function
+};
+
+}  // namespace irkgen::codegen
