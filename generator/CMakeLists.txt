@@ -9,6 +9,7 @@ add_library(irkgen_core STATIC
   methods/tableau.cpp
   codegen/c_printer.cpp
   codegen/code_writer.cpp
+  codegen/function_split.cpp
   codegen/straight_line.cpp
   codegen/model_functions.cpp
   codegen/lu.cpp

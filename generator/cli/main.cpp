@@ -50,6 +50,8 @@ const char* const kUsage =
   "  --max-unknowns N  refuse methods with more than N stage unknowns per step, STAGES*(NX+NZ)\n"
   "                    (default 60): the unrolled LU grows with their cube\n"
   "  --max-code-kb N   refuse when the generated source is estimated above N KB (default 2048)\n"
+  "  --max-function-lines N  split unrolled functions longer than N lines into parts (default\n"
+  "                    600): compilers are superlinear in a function's size\n"
     "  --help, --version\n";
 
 struct UsageError {
@@ -99,6 +101,11 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
     else if (a == "--alg-newton") inv.options.alg_newton = static_cast<int>(parse_integer(a, value()));
     else if (a == "--max-unknowns") inv.options.max_unknowns = parse_integer(a, value());
     else if (a == "--max-code-kb") inv.options.max_code_kb = parse_integer(a, value());
+    else if (a == "--max-function-lines") {
+      const long lines = parse_integer(a, value());
+      if (lines < 20 || lines > 10000000) throw UsageError{"--max-function-lines must be between 20 and 10000000"};
+      inv.options.max_function_lines = static_cast<int>(lines);
+    }
     else if (a == "--alg-init") inv.options.alg_init = static_cast<int>(parse_integer(a, value()));
     else if (a == "--init") {
       const std::string& v = value();

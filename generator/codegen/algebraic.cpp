@@ -159,7 +159,8 @@ void AlgebraicSystem::emit_sensitivities(CodeWriter& out) const {
 }
 
 void AlgebraicSystem::emit_functions(CodeWriter& out) const {
-  if (!constant_) emit_lu_factorize(plan_, ctx_.pr, ctx_.name("alg_lu_factorize"), "N = dg/dz", out);
+  if (!constant_) emit_lu_factorize(plan_, ctx_.pr, ctx_.name("alg_lu_factorize"), "N = dg/dz",
+                                    ctx_.options.max_function_lines, out);
   emit_matrix(out);
   emit_newton(out);
   const std::string r = ctx_.pr.real();

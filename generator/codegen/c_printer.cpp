@@ -115,15 +115,38 @@ std::string CPrinter::nonfinite_function() const {
          "}\n";
 }
 
+namespace {
+
+// items joined by separator, a line break and four spaces of indentation
+// whenever a line would pass 100 columns (compilers stop tracking columns on
+// very long lines).
+std::string wrapped(const std::vector<std::string>& items, const std::string& separator, std::size_t column) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) {
+      if (column + separator.size() + items[i].size() > 100) {
+        out += separator.substr(0, separator.size() - 1) + "\n    ";
+        column = 4;
+      } else {
+        out += separator;
+        column += separator.size();
+      }
+    }
+    out += items[i];
+    column += items[i].size();
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string CPrinter::nonfinite_condition(const std::vector<std::string>& values) const {
   const std::string test = name("nonfinite");
   if (values.size() == 1) return test + "(" + values[0] + ")";
-  std::string sum, each;
-  for (const std::string& v : values) {
-    sum += (sum.empty() ? "" : " + ") + v;
-    each += (each.empty() ? "" : " || ") + test + "(" + v + ")";
-  }
-  return test + "(" + sum + ") && (" + each + ")";
+  std::vector<std::string> each;
+  for (const std::string& v : values) each.push_back(test + "(" + v + ")");
+  // "if (" and the test's name come first on the line
+  return test + "(" + wrapped(values, " + ", test.size() + 5) + ") &&\n    (" + wrapped(each, " || ", 5) + ")";
 }
 
 }  // namespace irkgen::codegen

@@ -45,7 +45,8 @@ class CPrinter {
   // infinite or NaN, read from its bytes so that flags assuming finite
   // values (-ffinite-math-only, -ffast-math, -Ofast) cannot fold it away.
   std::string nonfinite_function() const;
-  // A C condition true exactly when one of the values is infinite or NaN:
+  // A C condition true exactly when one of the values is infinite or NaN
+  // (over several lines, continuation lines indented by four spaces):
   // one test of their sum (non-finite if any value is, in any order of
   // summation) and, only when that fires, one per value, since a sum of
   // huge finite values may overflow.

@@ -68,7 +68,7 @@ void emit_state_update(const EmitContext& ctx, const std::string& x, const std::
 
 void emit_finite_check(const EmitContext& ctx, const std::vector<std::string>& values, const std::string& status,
                        CodeWriter& out) {
-  out.line("if (" + ctx.pr.nonfinite_condition(values) + ") return " + ctx.macro(status) + ";");
+  out.block("if (" + ctx.pr.nonfinite_condition(values) + ") return " + ctx.macro(status) + ";");
 }
 
 void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out) {

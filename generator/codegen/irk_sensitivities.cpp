@@ -1,6 +1,8 @@
 // The sensitivity schemes of the collocation step (irk_sensitivities.h).
 #include "codegen/irk_sensitivities.h"
 
+#include "codegen/function_split.h"
+
 namespace irkgen::codegen {
 
 void SensitivitySchemes::emit_functions(CodeWriter& out) const {
@@ -37,34 +39,19 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
   const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
   const ModelFunctions& f = ctx_.fns;
   const std::string r = ctx_.pr.real();
-  if (!open_sensitivity_function("IFT sensitivities of the stages (thesis eq. 3.7, 4.17): solve M dK/dw = "
-                                 "-dF/dx_n dx_n/dw - dF/d(u, p); advance() takes them to the step's end.",
-                                 "sensitivities", "(" + ctx_.name("memory") + "* mem)", out))
+  const std::string doc = "IFT sensitivities of the stages (thesis eq. 3.7, 4.17): solve M dK/dw = -dF/dx_n dx_n/dw - "
+                          "dF/d(u, p); advance() takes them to the step's end.";
+  const std::string params = "(" + ctx_.name("memory") + "* mem)";
+  if (!any_direction()) {
+    open_sensitivity_function(doc, "sensitivities", params, out);
     return;
-  out.line("const " + r + "* const sens = mem->sens;");
-  out.line(r + "* const dk = mem->dk;");
-  // The right-hand sides read the varying entries of dF/d(x, u, p), the
-  // solves' couplings maybe those of dF/d(xdot, z) too.
-  bool reads_jac = false;
-  for (const ModelFunctions::Entry& e : f.jac) reads_jac = reads_jac || (!e.constant && e.col < nw);
-  CodeWriter solves;
-  for (int w = 0; w < nw; ++w) {
-    if (!ctx_.fns.direction_used(w)) continue;
-    const std::vector<bool> active = reached(w);
-    CodeWriter solve;
-    NewtonSystem::SolveUses uses = system_.emit_solve(active, solve);
-    reads_jac = reads_jac || uses.jac;
-    uses.jac = false;  // declared for the whole function
-    solves.open("");
-    solves.comment("direction w = " + std::to_string(w));
-    solves.line(r + "* const b = dk + " + std::to_string(w * nk) + ";");
-    system_.declare_factors(uses, solves);
-    profiled(ctx_, Phase::Solve, solves, [&] { solves.block(solve.str()); });
-    solves.close();
   }
-  if (reads_jac) out.line("const " + r + "* const jac = mem->jac;");
+  // Per used direction: its right-hand side and its solve, specialised to the
+  // unknowns the direction reaches.
+  std::vector<std::string> rhs, solves, both;
   for (int w = 0; w < nw; ++w) {
     if (!ctx_.fns.direction_used(w)) continue;
+    CodeWriter right;
     for (int i = 0; i < s; ++i)
       for (int q = 0; q < ny; ++q) {
         if (!f.sens[q][w]) continue;  // structurally zero, and never read
@@ -72,11 +59,53 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
         for (int c = 0; c < nx; ++c)
           if (f.sens[c][w]) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, c, element("sens", c * nw + w));
         if (w >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, w);
-        out.line(element("dk", w * nk + i * ny + q) + " = " + v.str() + ";");
+        right.line(element("dk", w * nk + i * ny + q) + " = " + v.str() + ";");
       }
+    CodeWriter solve, block;
+    NewtonSystem::SolveUses uses = system_.emit_solve(std::vector<bool>(reached(w)), solve);
+    uses.jac = false;  // declared for the whole function
+    block.open("");
+    block.comment("direction w = " + std::to_string(w));
+    block.line(r + "* const b = dk + " + std::to_string(w * nk) + ";");
+    system_.declare_factors(uses, block);
+    profiled(ctx_, Phase::Solve, block, [&] { block.block(solve.str()); });
+    block.close();
+    rhs.push_back(right.str());
+    solves.push_back(block.str());
+    both.push_back(right.str() + block.str());
   }
-  // One solve per direction, specialised to the unknowns that direction reaches.
-  out.block(solves.str());
+  // The right-hand sides of directions [first, last), then their solves.
+  auto directions = [&](std::size_t first, std::size_t last) {
+    std::string right, solved;
+    for (std::size_t d = first; d < last; ++d) {
+      right += rhs[d];
+      solved += solves[d];
+    }
+    if ((right + solved).find("sens[") != std::string::npos) out.line("const " + r + "* const sens = mem->sens;");
+    out.line(r + "* const dk = mem->dk;");
+    if ((right + solved).find("jac[") != std::string::npos) out.line("const " + r + "* const jac = mem->jac;");
+    out.block(right);
+    out.block(solved);
+  };
+  const auto runs = split_runs(both, ctx_.options.max_function_lines);
+  if (runs.size() == 1) {
+    open_sensitivity_function(doc, "sensitivities", params, out);
+    directions(0, both.size());
+  } else {
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      out.comment("Part " + std::to_string(j + 1) + " of " + ctx_.name("sensitivities") + ": " +
+                  std::to_string(runs[j].second - runs[j].first) + " directions (split for the compilers: one "
+                  "function of " + std::to_string(ctx_.options.max_function_lines) + " lines at most).");
+      out.line("static void " + ctx_.name("sensitivities_part" + std::to_string(j + 1)) + params);
+      out.open("");
+      directions(runs[j].first, runs[j].second);
+      out.close();
+      out.line("");
+    }
+    open_sensitivity_function(doc + " In " + std::to_string(runs.size()) + " parts.", "sensitivities", params, out);
+    for (std::size_t j = 0; j < runs.size(); ++j)
+      out.line(ctx_.name("sensitivities_part" + std::to_string(j + 1)) + "(mem);");
+  }
   out.close();
   out.line("");
 }

@@ -1,8 +1,11 @@
 #include "codegen/lu.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
+
+#include "codegen/function_split.h"
 
 namespace irkgen::codegen {
 
@@ -40,20 +43,22 @@ std::string at(const LuPlan& plan, int i, int j) { return "a[" + std::to_string(
 bool same_structure(const LuPlan& a, const LuPlan& b) { return a.fill == b.fill && a.candidates == b.candidates; }
 
 void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string& name,
-                       const std::string& used_by, CodeWriter& out) {
+                       const std::string& used_by, int max_lines, CodeWriter& out) {
   const int m = plan.m;
   const std::string r = pr.real();
   const std::string abs = pr.macro("PIVOT_ABS");
-  bool searches = false, eliminates = false;
-  CodeWriter body;
+  // One chunk of code per column, and the scratch variables it needs.
+  std::vector<std::string> columns;
+  std::vector<bool> searches(static_cast<std::size_t>(m)), eliminates(static_cast<std::size_t>(m));
   for (int k = 0; k < m; ++k) {
+    CodeWriter body;
     const std::vector<int>& cand = plan.candidates[k];
     const std::string kk = at(plan, k, k);
     body.comment("column " + std::to_string(k) + (cand.size() > 1 ? ": pivot among rows" : ": pivot row"));
     if (cand.size() == 1 && cand[0] == k) {
       body.line("if (!(" + abs + "(" + kk + ") > 0)) return " + pr.macro("STATUS_SINGULAR") + ";");
     } else {
-      searches = true;
+      searches[k] = true;
       body.line("p = " + std::to_string(cand[0]) + ";");
       body.line("pivot_abs = " + abs + "(" + at(plan, cand[0], k) + ");");
       for (std::size_t c = 1; c < cand.size(); ++c) {
@@ -78,30 +83,60 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
     body.line("dinv[" + std::to_string(k) + "] = " + pr.literal(1) + " / " + kk + ";");
     for (int i : cand) {  // after the exchange, every candidate row but k may be nonzero in column k
       if (i == k) continue;
-      eliminates = true;
+      eliminates[k] = true;
       const std::string ik = at(plan, i, k);
       body.line("l = " + ik + " * dinv[" + std::to_string(k) + "];");
       body.line(ik + " = l;");
       for (int j = k + 1; j < m; ++j)
         if (plan.fill[k][j]) body.line(at(plan, i, j) + " -= l * " + at(plan, k, j) + ";");
     }
+    columns.push_back(body.str());
   }
-  emit_reciprocal_check(pr, m, body);
-  body.line("return " + pr.macro("STATUS_OK") + ";");
-
-  out.comment("LU factorisation with partial pivoting (thesis Alg. 2.2) of " + used_by + ", " + std::to_string(m) +
-              "x" + std::to_string(m) + ", unrolled over its structural pattern: " + std::to_string(plan.flops) +
-              " multiply-add" + (plan.flops == 1 ? "" : "s") + ".");
-  out.line("static int " + name + "(" + r + "* a, int* perm, " + r + "* dinv)");
-  out.open("");
-  if (searches) {
-    out.line(r + " pivot_abs, tmp;");
-    out.line(r + "* row;");
-    out.line("int p, itmp;");
+  const std::string signature = "(" + r + "* a, int* perm, " + r + "* dinv)";
+  // static int fn(a, perm, dinv) { scratch; columns [first, last) ...: the caller closes it.
+  auto open_columns = [&](const std::string& fn, std::size_t first, std::size_t last) {
+    const bool search = std::find(searches.begin() + first, searches.begin() + last, true) != searches.begin() + last;
+    const bool eliminate =
+        std::find(eliminates.begin() + first, eliminates.begin() + last, true) != eliminates.begin() + last;
+    out.line("static int " + fn + signature);
+    out.open("");
+    if (search) {
+      out.line(r + " pivot_abs, tmp;");
+      out.line(r + "* row;");
+      out.line("int p, itmp;");
+    }
+    if (eliminate) out.line(r + " l;");
+    if (!search) out.line("(void)perm;  /* no row exchange is possible in this structure */");
+    for (std::size_t c = first; c < last; ++c) out.block(columns[c]);
+  };
+  const std::string doc = "LU factorisation with partial pivoting (thesis Alg. 2.2) of " + used_by + ", " +
+                          std::to_string(m) + "x" + std::to_string(m) + ", unrolled over its structural pattern: " +
+                          std::to_string(plan.flops) + " multiply-add" + (plan.flops == 1 ? "" : "s") + ".";
+  const auto runs = split_runs(columns, max_lines);
+  if (runs.size() == 1) {
+    out.comment(doc);
+    open_columns(name, 0, columns.size());
+  } else {
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      out.comment("Columns " + std::to_string(runs[j].first) + ".." + std::to_string(runs[j].second - 1) + " of " +
+                  name + " (split for the compilers: one function of " + std::to_string(max_lines) +
+                  " lines at most).");
+      open_columns(name + "_part" + std::to_string(j + 1), runs[j].first, runs[j].second);
+      out.line("return " + pr.macro("STATUS_OK") + ";");
+      out.close();
+      out.line("");
+    }
+    out.comment(doc + " In " + std::to_string(runs.size()) + " parts.");
+    out.line("static int " + name + signature);
+    out.open("");
+    out.line("int status;");
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      out.line("status = " + name + "_part" + std::to_string(j + 1) + "(a, perm, dinv);");
+      out.line("if (status != " + pr.macro("STATUS_OK") + ") return status;");
+    }
   }
-  if (eliminates) out.line(r + " l;");
-  if (!searches) out.line("(void)perm;  /* no row exchange is possible in this structure */");
-  out.block(body.str());
+  emit_reciprocal_check(pr, m, out);
+  out.line("return " + pr.macro("STATUS_OK") + ";");
   out.close();
   out.line("");
 }
@@ -110,7 +145,7 @@ void emit_reciprocal_check(const CPrinter& pr, int m, CodeWriter& out) {
   std::vector<std::string> reciprocals;
   for (int k = 0; k < m; ++k) reciprocals.push_back("dinv[" + std::to_string(k) + "]");
   out.comment("a NaN pivot, or one whose reciprocal overflows");
-  out.line("if (" + pr.nonfinite_condition(reciprocals) + ") return " + pr.macro("STATUS_SINGULAR") + ";");
+  out.block("if (" + pr.nonfinite_condition(reciprocals) + ") return " + pr.macro("STATUS_SINGULAR") + ";");
 }
 
 LuFactors runtime_factors(const LuPlan& plan, int lu_offset, int row_offset) {

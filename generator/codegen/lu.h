@@ -39,8 +39,10 @@ LuPlan plan_lu(const Pattern& matrix);
 // and after the elimination when a reciprocal is not finite (a NaN pivot,
 // or one so small that 1/U(i,i) overflows). `used_by` names the matrices it
 // serves, for the comment.
+// Longer than max_lines, it is split into NAME_part<j> functions of columns
+// (codegen/function_split.h), which NAME calls in turn.
 void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string& name,
-                       const std::string& used_by, CodeWriter& out);
+                       const std::string& used_by, int max_lines, CodeWriter& out);
 
 bool same_structure(const LuPlan& a, const LuPlan& b);
 

@@ -38,7 +38,7 @@ void NewtonSystem::emit_factorizations(CodeWriter& out) {
     if (qr())
       emit_qr_factorize(block.qr, ctx_.pr, factorize_name(f), users, out);
     else
-      emit_lu_factorize(block.plan, ctx_.pr, factorize_name(f), users, out);
+      emit_lu_factorize(block.plan, ctx_.pr, factorize_name(f), users, ctx_.options.max_function_lines, out);
   }
 }
 

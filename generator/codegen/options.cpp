@@ -87,6 +87,9 @@ std::string Options::describe() const {
          " --alg-newton " + std::to_string(alg_newton) + " --alg-init " + std::to_string(alg_init) +
          " --init " + to_string(init) + " --sens " + to_string(sens) + " --linear-solver " + to_string(linear_solver) + " --precision " +
          to_string(precision) + " --prefix " + prefix + (emit_driver ? " --emit-driver" : "") + (profile ? " --profile" : "") +
+         (max_function_lines != Options().max_function_lines
+              ? " --max-function-lines " + std::to_string(max_function_lines)
+              : std::string()) +
          output_options();
 }
 

@@ -60,6 +60,9 @@ struct Options {
   std::map<std::string, long double> consts;  // --const NAME=VALUE: the model's consts replaced
   long max_unknowns = 60;    // STAGES*(NX+NZ) above which generation refuses
   long max_code_kb = 2048;   // estimated source size above which generation refuses
+  // Longest unrolled function (lines) before it is split (codegen/function_split.h);
+  // the default is the knee measured in docs/ROBUSTNESS.md.
+  int max_function_lines = 600;
 
   // Every option that shapes the code, as a command line, recorded in the
   // generated header (the size limits only decide whether it is generated).

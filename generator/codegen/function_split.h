@@ -1,0 +1,23 @@
+// Unrolled code split into static functions of bounded size. Compilers'
+// optimisation passes are superlinear in the size of a basic block (gcc's
+// combiner and scheduler on a 6,000-line factorisation), so a long
+// straight-line sequence compiles in linear time only as a chain of bounded
+// functions: each takes its data through pointers (the memory struct, the
+// matrix being factorised), so nothing but control passes between them.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace irkgen::codegen {
+
+int line_count(const std::string& text);
+
+// Consecutive runs [first, last) of chunks whose lines add up to at most
+// max_lines each (a larger chunk makes a run of its own); one run when all
+// fit. The bound is --max-function-lines (Options::max_function_lines).
+std::vector<std::pair<std::size_t, std::size_t>> split_runs(const std::vector<std::string>& chunks, int max_lines);
+
+}  // namespace irkgen::codegen
