@@ -15,6 +15,12 @@ function(irkgen_test_integrator name)
   endif()
   cmake_parse_arguments(T "" "MODEL;METHOD;STEPS;PRECISION" "OUTPUT" ${ARGN})
   irkgen_generate(${name} ${ARGN})
+  # -O1: the numbers do not depend on the optimisation level (the status
+  # matrix compares -O2 with -O3 and -Os bit for bit; x86-64 has no fused
+  # multiply-add without -mfma), and -O3 compiles the large integrators
+  # several times slower. -O2 code is tested by the status matrix, QEMU and
+  # the benchmarks.
+  target_compile_options(${name} PRIVATE -O1)
   set(PREFIX "${name}_")
   string(TOUPPER "${PREFIX}" MACRO)
   # The catalog reaches one output group.
@@ -140,9 +146,14 @@ foreach(n 2 4 8)
 endforeach()
 
 # The chain of masses from models/chain.irk (arrays and loops) and written
-# out as scalars: bit-identical results; against CVODES with N = 4 and 5.
+# out as scalars: bit-identical results; the order against CVODES, Newton
+# iterated to convergence.
 irkgen_test_integrator(chain_gl4_n4 MODEL ${IRKGEN_MODELS}/chain.irk METHOD gl4 STEPS 4)
 irkgen_test_integrator(chain4_scalar_gl4_n4 MODEL ${IRKGEN_TEST_MODELS}/chain4_scalar.irk METHOD gl4 STEPS 4)
+foreach(n 4 8 16)
+  irkgen_test_integrator(chain_gl4_n${n}_newton6 MODEL ${IRKGEN_MODELS}/chain.irk METHOD gl4 STEPS ${n} NEWTON 6
+                         NEWTON_INIT 3)
+endforeach()
 
 # DAEs (thesis chapter 4). Orders on the pendulum, Newton iterated to
 # convergence, at step counts in each method's asymptotic range.

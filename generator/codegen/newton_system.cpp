@@ -2,6 +2,9 @@
 #include "codegen/newton_system.h"
 
 #include <algorithm>
+#include <numeric>
+
+#include "codegen/function_split.h"
 
 namespace irkgen::codegen {
 
@@ -68,6 +71,44 @@ void NewtonSystem::stage_jacobian_calls(const std::string& jac, CodeWriter& out)
 
 void NewtonSystem::newton_matrix(CodeWriter& out) const {
   const std::string r = ctx_.pr.real();
+  // The assembly of each run-time block, one chunk per row; a long one goes
+  // to part functions, emitted first.
+  std::vector<std::vector<std::string>> assembly(newton_.blocks.size());
+  int parts = 0;
+  for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
+    const NewtonBlock& block = newton_.blocks[b];
+    if (!block.runtime()) continue;
+    const int m = block.size();
+    std::vector<std::string> rows;
+    for (int row = 0; row < m; ++row) {
+      CodeWriter lines;
+      for (int col = 0; col < m; ++col)
+        if (block.fill()[row][col])
+          lines.line(element("lu", block.lu_offset + row * m + col) + " = " + newton_entry(ctx_, block, row, col) + ";");
+      rows.push_back(lines.str());
+    }
+    const auto runs = split_runs(rows, ctx_.options.max_function_lines);
+    if (runs.size() == 1) {
+      assembly[b] = {std::accumulate(rows.begin(), rows.end(), std::string())};
+      continue;
+    }
+    for (const auto& [first, last] : runs) {
+      const std::string text = std::accumulate(rows.begin() + first, rows.begin() + last, std::string());
+      const std::string part = ctx_.name("newton_matrix_part" + std::to_string(++parts));
+      out.comment("Rows " + std::to_string(first) + ".." + std::to_string(last - 1) + " of the block of " +
+                  block_name(ctx_.model, block) + " for " + ctx_.name("newton_matrix") +
+                  " (split for the compilers: one function of " + std::to_string(ctx_.options.max_function_lines) +
+                  " lines at most).");
+      out.line("static void " + part + "(" + ctx_.name("memory") + "* mem)");
+      out.open("");
+      out.line(r + "* const lu = mem->lu;");
+      if (text.find("jac[") != std::string::npos) out.line("const " + r + "* const jac = mem->jac;");
+      out.block(text);
+      out.close();
+      out.line("");
+      assembly[b].push_back(part + "(mem);\n");
+    }
+  }
   out.comment(std::string("Evaluates the Jacobian at the stages X_i = x_n + h sum_j a_ij k_j, assembles the "
                           "diagonal blocks of ") +
               (ctx_.fns.ode_form ? "M = I - h A (x) df/dx (thesis eq. 2.48)" : "M = dF/dK (thesis eq. 4.5)") +
@@ -85,10 +126,7 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
     const NewtonBlock& block = newton_.blocks[b];
     if (!block.runtime()) continue;
     const int m = block.size();
-    for (int row = 0; row < m; ++row)
-      for (int col = 0; col < m; ++col)
-        if (block.fill()[row][col])
-          out.line(element("lu", block.lu_offset + row * m + col) + " = " + newton_entry(ctx_, block, row, col) + ";");
+    for (const std::string& text : assembly[b]) out.block(text);
     for (int i = 0; i < m && !qr(); ++i)
       out.line(element("mem->lu_perm", block.row_offset + i) + " = " + std::to_string(block.unknowns[i]) + ";");
     const std::string perm = qr() ? "" : ", mem->lu_perm + " + std::to_string(block.row_offset);

@@ -63,14 +63,21 @@ TEST(Chain, ArrayModelGivesTheScalarModelsResultsBitForBit) {
   EXPECT_EQ(array.dx, scalar.dx);
 }
 
-TEST(Chain, AgreesWithCvodes) {
-  // gl4 at h = 0.025 against CVODES at tight tolerances: the error is the
-  // method's (order 4), far above the reference's.
-  const GeneratedIntegrator& g = integrator("chain_gl4_n4");
-  const ReferenceResult ref = reference(g);
-  const RunResult r = run(g);
-  EXPECT_LT(max_relative_error(r.x, ref.x), 1e-5);
-  EXPECT_NE(r.x, scenario("chain").x0);  // the chain moved
+TEST(Chain, ConvergesToCvodesAtFourthOrder) {
+  // Errors relative to the largest state (the lateral coordinates start at
+  // 0): halving h gains about 2^4, and 16 steps over 0.1 s reach 1e-7.
+  const ReferenceResult ref = reference(integrator("chain_gl4_n4_newton6"));
+  double scale = 0;
+  for (double v : ref.x) scale = std::fmax(scale, std::fabs(v));
+  double previous = 0, error = 0;
+  for (int n : {4, 8, 16}) {
+    const RunResult r = run(integrator("chain_gl4_n" + std::to_string(n) + "_newton6"));
+    error = 0;
+    for (std::size_t i = 0; i < r.x.size(); ++i) error = std::fmax(error, std::fabs(r.x[i] - ref.x[i]) / scale);
+    if (n > 4) EXPECT_GT(previous / error, 8.0) << "halving h gains less than 2^3 at n = " << n;
+    previous = error;
+  }
+  EXPECT_LT(error, 1e-7);
 }
 
 constexpr int kStatusSingular = 1, kStatusNonfinite = 2, kStatusBadInput = 4, kStatusNewton = 5;

@@ -7,15 +7,19 @@ function(irkgen_contract_test name)
   set_tests_properties(contract.${name} PROPERTIES ENVIRONMENT "${contract_env}" LABELS "native;contract" TIMEOUT 600)
 endfunction()
 
+# The compile matrix: gcc at -O1 in double precision, for the warnings that
+# need its optimiser, linking every integrator into one program; the rest
+# -fsyntax-only (clang's diagnostics and g++'s C++ checks need no optimiser).
 find_program(IRKGEN_CLANG clang)
+irkgen_contract_test(compile.gcc.double compile gcc double)
+irkgen_contract_test(compile.gcc.single compile gcc single syntax)
 foreach(precision double single)
-  irkgen_contract_test(compile.gcc.${precision} compile gcc ${precision})
-  irkgen_contract_test(compile.g++.${precision} compile g++ ${precision})
+  irkgen_contract_test(compile.g++.${precision} compile g++ ${precision} syntax)
   if(IRKGEN_CLANG)
-    irkgen_contract_test(compile.clang.${precision} compile clang ${precision})
+    irkgen_contract_test(compile.clang.${precision} compile clang ${precision} syntax)
   endif()
 endforeach()
-foreach(check symbols structure determinism cli driver)
+foreach(check symbols structure determinism cli driver split)
   irkgen_contract_test(${check} ${check})
 endforeach()
 find_program(IRKGEN_VALGRIND valgrind)

@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # The generated-code contract, checked on real compiler output:
-#   contract.sh compile CC PRECISION   every model and method, C89 pedantic (or C++), -Werror
+#   contract.sh compile CC PRECISION [syntax]
+#                                      every model and method, C89 pedantic (or C++), -Werror:
+#                                      at -O1, so that gcc's flow-based warnings run, and linked
+#                                      into one program; with `syntax`, -fsyntax-only (the
+#                                      diagnostics that need no optimiser: all of clang's)
 #   contract.sh symbols                undefined symbols are the model's libm functions;
 #                                      every defined global symbol carries the prefix
 #   contract.sh structure              one loop statement (the step loop; one more per
@@ -9,6 +13,8 @@
 #   contract.sh determinism            byte-identical regeneration from another directory
 #   contract.sh cli                    exit codes and messages of the irkgen CLI
 #   contract.sh driver                 the --emit-driver output format and --bench
+#   contract.sh split                  functions split by --max-function-lines give the
+#                                      unsplit code's results bit for bit, none is longer
 #   contract.sh valgrind               memcheck-clean driver runs for every method (ODE,
 #                                      DAE, --sens none, continuous output)
 # Environment: IRKGEN (the generator), MODELS (the models/ folder), TEST_MODELS
@@ -35,8 +41,13 @@ generate() {  # generate MODEL OUTDIR PREFIX [options...]; MODEL is a name in mo
 }
 
 cmd_compile() {
-  local cc=$1 precision=$2 flags=$STRICT_C
+  local cc=$1 precision=$2 level=${3:-}
+  local flags=$STRICT_C
   [[ $cc == g++ || $cc == clang++ ]] && flags=$STRICT_CXX
+  # -O1 so that the flow-based warnings run, without the full -O2 compile time; -fsyntax-only
+  # where only the front end's diagnostics are wanted.
+  local optimise=-O1
+  [[ $level == syntax ]] && optimise=-fsyntax-only
   local dir="$WORK/compile-$cc-$precision" model name method sens
   rm -rf "$dir"
   mkdir -p "$dir/obj"
@@ -56,8 +67,7 @@ cmd_compile() {
         fi
         generate "$model" "$dir" "${name}_${method}_${sens//-/}_" --method "$method" --steps 3 \
           --precision "$precision" --sens "$sens" --emit-driver
-        # -O1 so that the flow-based warnings run, without the full -O2 compile time.
-        $cc $flags -O1 -c "$dir/${name}_${method}_${sens//-/}_integrator.c" -o "$dir/obj/$name-$method-$sens.o" ||
+        $cc $flags $optimise -c "$dir/${name}_${method}_${sens//-/}_integrator.c" -o "$dir/obj/$name-$method-$sens.o" ||
           fail "$cc $precision $name $method --sens $sens does not compile cleanly"
       done
     done
@@ -68,23 +78,23 @@ cmd_compile() {
   generate pendulum "$dir" pendulum_out_ --method radau5 --steps 3 --precision "$precision" --output forces:4 \
     --output position:0.05
   for name in crane_out pendulum_out; do
-    $cc $flags -O1 -c "$dir/${name}_integrator.c" -o "$dir/obj/$name.o" ||
+    $cc $flags $optimise -c "$dir/${name}_integrator.c" -o "$dir/obj/$name.o" ||
       fail "$cc $precision $name (continuous output) does not compile cleanly"
   done
   # Profiling builds (--profile) declare the hooks they call; they link only with hooks, so not into "all".
   generate crane "$dir" crane_prof_ --method gl4 --steps 3 --precision "$precision" --profile
   generate pendulum "$dir" pendulum_prof_ --method radau5 --steps 3 --precision "$precision" --sens fd --profile
   for name in crane_prof pendulum_prof; do
-    $cc $flags -O1 -c "$dir/${name}_integrator.c" -o "$dir/$name.o" ||
+    $cc $flags $optimise -c "$dir/${name}_integrator.c" -o "$dir/$name.o" ||
       fail "$cc $precision $name (--profile) does not compile cleanly"
   done
   # The driver (hosted code: printf promotes floats, so no -Wdouble-promotion),
   # linked with every integrator above into one program: distinct prefixes coexist.
-  $cc ${flags/-Wdouble-promotion/} -O1 -c "$dir/crane_gl4_iftr_driver.c" -o "$dir/driver.o" || fail "$cc driver"
-  if [[ $cc != g++ && $cc != clang++ ]]; then
+  $cc ${flags/-Wdouble-promotion/} $optimise -c "$dir/crane_gl4_iftr_driver.c" -o "$dir/driver.o" || fail "$cc driver"
+  if [[ $cc != g++ && $cc != clang++ && $level != syntax ]]; then
     $cc "$dir/driver.o" "$dir"/obj/*.o -lm -o "$dir/all" || fail "integrators do not link into one program"
   fi
-  echo "ok: $cc $precision, 10 models (4 DAEs) x $(echo $METHODS | wc -w) methods"
+  echo "ok: $cc $precision ${optimise}, 10 models (4 DAEs) x $(echo $METHODS | wc -w) methods"
 }
 
 cmd_symbols() {
@@ -293,6 +303,30 @@ cmd_driver() {
     grep -qE "^profile_${phase}_us_per_call [0-9.e+-]+$" <<< "$out" || fail "profile output: $out"
   done
   echo "ok: driver output"
+}
+
+cmd_split() {
+  local dir="$WORK/split" bound
+  rm -rf "$dir"
+  local chain="0  0.333333333333333 0.666666666666667 0 0 0 0  0 0 0 0 0 0  1 0 0  0.1 -0.1 0.2"
+  local pendulum="0  1 -5 1 0.1 -0.5 0.1  -1.5 -0.3 -0.3 -3 19  0"
+  for spec in "chain:gl4:$chain" "chain:radau5:$chain" "pendulum:gl4:$pendulum"; do
+    IFS=: read -r model method input <<< "$spec"
+    for bound in 10000000 600 200; do
+      generate "$model" "$dir/$bound" s_ --method "$method" --steps 3 --max-function-lines "$bound" --emit-driver
+      gcc -std=c89 -O1 "$dir/$bound"/*.c -lm -o "$dir/$bound/driver"
+      "$dir/$bound/driver" <<< "$input" > "$dir/$bound.out"
+      grep -qx "status 0" "$dir/$bound.out" || fail "$model $method --max-function-lines $bound: $(head -1 "$dir/$bound.out")"
+      cmp -s "$dir/$bound.out" "$dir/10000000.out" || fail "$model $method: results differ at --max-function-lines $bound"
+    done
+    grep -q "_part2(" "$dir/200/s_integrator.c" || fail "$model $method: nothing was split at 200 lines"
+    # Functions (a '{' at column 0 to its '}') stay near the bound: only one column or one direction is indivisible.
+    local longest
+    longest=$(awk '/^\{/ { start = NR } /^\}/ && start { if (NR - start > m) m = NR - start; start = 0 } END { print m }' \
+      "$dir/600/s_integrator.c")
+    [[ $longest -le 1200 ]] || fail "$model $method: a function of $longest lines at --max-function-lines 600"
+  done
+  echo "ok: split functions give bit-identical results"
 }
 
 cmd_valgrind() {
