@@ -47,18 +47,25 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
   const int m = plan.m;
   const std::string r = pr.real();
   const std::string abs = pr.macro("PIVOT_ABS");
-  // One chunk of code per column, and the scratch variables it needs.
-  std::vector<std::string> columns;
-  std::vector<bool> searches(static_cast<std::size_t>(m)), eliminates(static_cast<std::size_t>(m));
+  // Chunks of code, each self-contained, and the scratch variables each
+  // needs: per column the pivot choice and exchange, then each row's
+  // elimination (the chunks a long factorisation is split between).
+  std::vector<std::string> chunks;
+  std::vector<bool> searches, eliminates;
+  auto add_chunk = [&](const CodeWriter& code, bool search, bool eliminate) {
+    chunks.push_back(code.str());
+    searches.push_back(search);
+    eliminates.push_back(eliminate);
+  };
   for (int k = 0; k < m; ++k) {
     CodeWriter body;
     const std::vector<int>& cand = plan.candidates[k];
     const std::string kk = at(plan, k, k);
+    const bool search = !(cand.size() == 1 && cand[0] == k);
     body.comment("column " + std::to_string(k) + (cand.size() > 1 ? ": pivot among rows" : ": pivot row"));
-    if (cand.size() == 1 && cand[0] == k) {
+    if (!search) {
       body.line("if (!(" + abs + "(" + kk + ") > 0)) return " + pr.macro("STATUS_SINGULAR") + ";");
     } else {
-      searches[k] = true;
       body.line("p = " + std::to_string(cand[0]) + ";");
       body.line("pivot_abs = " + abs + "(" + at(plan, cand[0], k) + ");");
       for (std::size_t c = 1; c < cand.size(); ++c) {
@@ -81,20 +88,21 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
       body.close();
     }
     body.line("dinv[" + std::to_string(k) + "] = " + pr.literal(1) + " / " + kk + ";");
+    add_chunk(body, search, false);
     for (int i : cand) {  // after the exchange, every candidate row but k may be nonzero in column k
       if (i == k) continue;
-      eliminates[k] = true;
+      CodeWriter elimination;
       const std::string ik = at(plan, i, k);
-      body.line("l = " + ik + " * dinv[" + std::to_string(k) + "];");
-      body.line(ik + " = l;");
+      elimination.line("l = " + ik + " * dinv[" + std::to_string(k) + "];");
+      elimination.line(ik + " = l;");
       for (int j = k + 1; j < m; ++j)
-        if (plan.fill[k][j]) body.line(at(plan, i, j) + " -= l * " + at(plan, k, j) + ";");
+        if (plan.fill[k][j]) elimination.line(at(plan, i, j) + " -= l * " + at(plan, k, j) + ";");
+      add_chunk(elimination, false, true);
     }
-    columns.push_back(body.str());
   }
   const std::string signature = "(" + r + "* a, int* perm, " + r + "* dinv)";
-  // static int fn(a, perm, dinv) { scratch; columns [first, last) ...: the caller closes it.
-  auto open_columns = [&](const std::string& fn, std::size_t first, std::size_t last) {
+  // static int fn(a, perm, dinv) { scratch; chunks [first, last) ...: the caller closes it.
+  auto open_chunks = [&](const std::string& fn, std::size_t first, std::size_t last) {
     const bool search = std::find(searches.begin() + first, searches.begin() + last, true) != searches.begin() + last;
     const bool eliminate =
         std::find(eliminates.begin() + first, eliminates.begin() + last, true) != eliminates.begin() + last;
@@ -107,21 +115,20 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
     }
     if (eliminate) out.line(r + " l;");
     if (!search) out.line("(void)perm;  /* no row exchange is possible in this structure */");
-    for (std::size_t c = first; c < last; ++c) out.block(columns[c]);
+    for (std::size_t c = first; c < last; ++c) out.block(chunks[c]);
   };
   const std::string doc = "LU factorisation with partial pivoting (thesis Alg. 2.2) of " + used_by + ", " +
                           std::to_string(m) + "x" + std::to_string(m) + ", unrolled over its structural pattern: " +
                           std::to_string(plan.flops) + " multiply-add" + (plan.flops == 1 ? "" : "s") + ".";
-  const auto runs = split_runs(columns, max_lines);
+  const auto runs = split_runs(chunks, max_lines);
   if (runs.size() == 1) {
     out.comment(doc);
-    open_columns(name, 0, columns.size());
+    open_chunks(name, 0, chunks.size());
   } else {
     for (std::size_t j = 0; j < runs.size(); ++j) {
-      out.comment("Columns " + std::to_string(runs[j].first) + ".." + std::to_string(runs[j].second - 1) + " of " +
-                  name + " (split for the compilers: one function of " + std::to_string(max_lines) +
-                  " lines at most).");
-      open_columns(name + "_part" + std::to_string(j + 1), runs[j].first, runs[j].second);
+      out.comment("Part " + std::to_string(j + 1) + " of " + name + ", in order of its columns (split for the "
+                  "compilers: one function of " + std::to_string(max_lines) + " lines at most).");
+      open_chunks(name + "_part" + std::to_string(j + 1), runs[j].first, runs[j].second);
       out.line("return " + pr.macro("STATUS_OK") + ";");
       out.close();
       out.line("");
