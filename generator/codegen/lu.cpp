@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <utility>
 
@@ -48,12 +49,13 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
   const std::string r = pr.real();
   const std::string abs = pr.macro("PIVOT_ABS");
   // Chunks of code, each self-contained, and the scratch variables each
-  // needs: per column the pivot choice and exchange, then each row's
-  // elimination (the chunks a long factorisation is split between).
+  // needs, between which a long factorisation is split: a column, or when a
+  // column alone is longer than max_lines its pivot choice and exchange and
+  // then each row's elimination (fewer parts cost fewer calls).
   std::vector<std::string> chunks;
   std::vector<bool> searches, eliminates;
-  auto add_chunk = [&](const CodeWriter& code, bool search, bool eliminate) {
-    chunks.push_back(code.str());
+  auto add_chunk = [&](const std::string& code, bool search, bool eliminate) {
+    chunks.push_back(code);
     searches.push_back(search);
     eliminates.push_back(eliminate);
   };
@@ -88,7 +90,7 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
       body.close();
     }
     body.line("dinv[" + std::to_string(k) + "] = " + pr.literal(1) + " / " + kk + ";");
-    add_chunk(body, search, false);
+    std::vector<std::string> rows;
     for (int i : cand) {  // after the exchange, every candidate row but k may be nonzero in column k
       if (i == k) continue;
       CodeWriter elimination;
@@ -97,8 +99,15 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
       elimination.line(ik + " = l;");
       for (int j = k + 1; j < m; ++j)
         if (plan.fill[k][j]) elimination.line(at(plan, i, j) + " -= l * " + at(plan, k, j) + ";");
-      add_chunk(elimination, false, true);
+      rows.push_back(elimination.str());
     }
+    const std::string column = std::accumulate(rows.begin(), rows.end(), body.str());
+    if (line_count(column) <= max_lines) {
+      add_chunk(column, search, !rows.empty());
+      continue;
+    }
+    add_chunk(body.str(), search, false);
+    for (const std::string& row : rows) add_chunk(row, false, true);
   }
   const std::string signature = "(" + r + "* a, int* perm, " + r + "* dinv)";
   // static int fn(a, perm, dinv) { scratch; chunks [first, last) ...: the caller closes it.
