@@ -6,6 +6,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "codegen/code_writer.h"
+
 namespace irkgen::codegen {
 
 CPrinter::CPrinter(std::string prefix, Precision precision)
@@ -99,34 +101,37 @@ std::string CPrinter::nonfinite_function() const {
   // byte; the next one holds the rest of the exponent (1 bit of binary32, 4 of
   // binary64) above the mantissa.
   const std::string next_mask = single ? "0x80" : "0xF0";
-  return "/* 1 when v is infinite or NaN (IEEE 754: every exponent bit set), read from its bytes: under\n"
-         "   -ffinite-math-only, -ffast-math or -Ofast compilers fold tests such as v != v or 0*v != 0 to\n"
-         "   false, but not the bytes of a volatile copy. The byte order comes from 1, whose first byte\n"
-         "   is 0x3F only on a big-endian target (compilers fold that test). */\n"
-         "static int " + name("nonfinite") + "(" + r + " v)\n"
-         "{\n"
-         "    static const " + r + " one = " + literal(1) + ";\n"
-         "    volatile " + r + " copy = v;\n"
-         "    const volatile unsigned char* bytes = (const volatile unsigned char*)&copy;\n"
-         "    const int big_endian = *(const unsigned char*)&one == 0x3F;\n"
-         "    const unsigned char high = bytes[big_endian ? 0 : (int)sizeof(" + r + ") - 1];\n"
-         "    const unsigned char next = bytes[big_endian ? 1 : (int)sizeof(" + r + ") - 2];\n"
-         "    return (high & 0x7F) == 0x7F && (next & " + next_mask + ") == " + next_mask + ";\n"
-         "}\n";
+  CodeWriter out;
+  out.comment("1 when v is infinite or NaN (IEEE 754: every exponent bit set), read from its bytes: under "
+              "-ffinite-math-only, -ffast-math or -Ofast compilers fold tests such as v != v or 0*v != 0 to false, "
+              "but not the bytes of a volatile copy. The byte order comes from 1, whose first byte is 0x3F only on "
+              "a big-endian target (compilers fold that test).");
+  out.line("static int " + name("nonfinite") + "(" + r + " v)");
+  out.open("");
+  out.line("static const " + r + " one = " + literal(1) + ";");
+  out.line("volatile " + r + " copy = v;");
+  out.line("const volatile unsigned char* bytes = (const volatile unsigned char*)&copy;");
+  out.line("const int big_endian = *(const unsigned char*)&one == 0x3F;");
+  out.line("const unsigned char high = bytes[big_endian ? 0 : (int)sizeof(" + r + ") - 1];");
+  out.line("const unsigned char next = bytes[big_endian ? 1 : (int)sizeof(" + r + ") - 2];");
+  out.line("return (high & 0x7F) == 0x7F && (next & " + next_mask + ") == " + next_mask + ";");
+  out.close();
+  return out.str();
 }
 
 namespace {
 
-// items joined by separator, a line break and four spaces of indentation
-// whenever a line would pass 100 columns (compilers stop tracking columns on
-// very long lines).
-std::string wrapped(const std::vector<std::string>& items, const std::string& separator, std::size_t column) {
+// items joined by separator, with a line break and `indent` spaces whenever
+// a line would pass 100 columns (compilers stop tracking columns on very
+// long lines); the first line starts at `column`.
+std::string wrapped(const std::vector<std::string>& items, const std::string& separator, std::size_t column,
+                    std::size_t indent) {
   std::string out;
   for (std::size_t i = 0; i < items.size(); ++i) {
     if (i > 0) {
       if (column + separator.size() + items[i].size() > 100) {
-        out += separator.substr(0, separator.size() - 1) + "\n    ";
-        column = 4;
+        out += separator.substr(0, separator.size() - 1) + "\n" + std::string(indent, ' ');
+        column = indent;
       } else {
         out += separator;
         column += separator.size();
@@ -145,8 +150,10 @@ std::string CPrinter::nonfinite_condition(const std::vector<std::string>& values
   if (values.size() == 1) return test + "(" + values[0] + ")";
   std::vector<std::string> each;
   for (const std::string& v : values) each.push_back(test + "(" + v + ")");
-  // "if (" and the test's name come first on the line
-  return test + "(" + wrapped(values, " + ", test.size() + 5) + ") &&\n    (" + wrapped(each, " || ", 5) + ")";
+  // "if (" and the test's name come first on the line; the tests of the
+  // values line up inside their parenthesis
+  return test + "(" + wrapped(values, " + ", test.size() + 5, 4) + ") &&\n    (" + wrapped(each, " || ", 5, 5) +
+         ")";
 }
 
 }  // namespace irkgen::codegen

@@ -15,9 +15,17 @@ namespace irkgen::codegen {
 
 int line_count(const std::string& text);
 
-// Consecutive runs [first, last) of chunks whose lines add up to at most
-// max_lines each (a larger chunk makes a run of its own); one run when all
-// fit. The bound is --max-function-lines (Options::max_function_lines).
+// Consecutive runs [first, last) of chunks, given their line counts, whose
+// lines add up to at most max_lines each (a larger chunk makes a run of its
+// own); one run when all fit. The bound is --max-function-lines
+// (Options::max_function_lines).
+std::vector<std::pair<std::size_t, std::size_t>> split_runs(const std::vector<int>& chunk_lines, int max_lines);
+// The same over the chunks' texts.
 std::vector<std::pair<std::size_t, std::size_t>> split_runs(const std::vector<std::string>& chunks, int max_lines);
+
+// "fn_part<j+1>": the name of part j of function fn.
+std::string part_name(const std::string& function, std::size_t j);
+// Why a function is in parts, for its comment.
+std::string split_note(int max_lines);
 
 }  // namespace irkgen::codegen

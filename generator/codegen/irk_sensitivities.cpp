@@ -48,7 +48,8 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
   }
   // Per used direction: its right-hand side and its solve, specialised to the
   // unknowns the direction reaches.
-  std::vector<std::string> rhs, solves, both;
+  std::vector<std::string> rhs, solves;
+  std::vector<int> lines;  // per direction
   for (int w = 0; w < nw; ++w) {
     if (!ctx_.fns.direction_used(w)) continue;
     CodeWriter right;
@@ -62,7 +63,7 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
         right.line(element("dk", w * nk + i * ny + q) + " = " + v.str() + ";");
       }
     CodeWriter solve, block;
-    NewtonSystem::SolveUses uses = system_.emit_solve(std::vector<bool>(reached(w)), solve);
+    NewtonSystem::SolveUses uses = system_.emit_solve(reached(w), solve);
     uses.jac = false;  // declared for the whole function
     block.open("");
     block.comment("direction w = " + std::to_string(w));
@@ -72,7 +73,7 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     block.close();
     rhs.push_back(right.str());
     solves.push_back(block.str());
-    both.push_back(right.str() + block.str());
+    lines.push_back(line_count(rhs.back()) + line_count(solves.back()));
   }
   // The right-hand sides of directions [first, last), then their solves.
   auto directions = [&](std::size_t first, std::size_t last) {
@@ -87,16 +88,16 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     out.block(right);
     out.block(solved);
   };
-  const auto runs = split_runs(both, ctx_.options.max_function_lines);
+  const auto runs = split_runs(lines, ctx_.options.max_function_lines);
   if (runs.size() == 1) {
     open_sensitivity_function(doc, "sensitivities", params, out);
-    directions(0, both.size());
+    directions(0, rhs.size());
   } else {
     for (std::size_t j = 0; j < runs.size(); ++j) {
       out.comment("Part " + std::to_string(j + 1) + " of " + ctx_.name("sensitivities") + ": " +
-                  std::to_string(runs[j].second - runs[j].first) + " directions (split for the compilers: one "
-                  "function of " + std::to_string(ctx_.options.max_function_lines) + " lines at most).");
-      out.line("static void " + ctx_.name("sensitivities_part" + std::to_string(j + 1)) + params);
+                  std::to_string(runs[j].second - runs[j].first) + " directions (" +
+                  split_note(ctx_.options.max_function_lines) + ").");
+      out.line("static void " + part_name(ctx_.name("sensitivities"), j) + params);
       out.open("");
       directions(runs[j].first, runs[j].second);
       out.close();
@@ -104,7 +105,7 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     }
     open_sensitivity_function(doc + " In " + std::to_string(runs.size()) + " parts.", "sensitivities", params, out);
     for (std::size_t j = 0; j < runs.size(); ++j)
-      out.line(ctx_.name("sensitivities_part" + std::to_string(j + 1)) + "(mem);");
+      out.line(part_name(ctx_.name("sensitivities"), j) + "(mem);");
   }
   out.close();
   out.line("");

@@ -135,9 +135,9 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
     open_chunks(name, 0, chunks.size());
   } else {
     for (std::size_t j = 0; j < runs.size(); ++j) {
-      out.comment("Part " + std::to_string(j + 1) + " of " + name + ", in order of its columns (split for the "
-                  "compilers: one function of " + std::to_string(max_lines) + " lines at most).");
-      open_chunks(name + "_part" + std::to_string(j + 1), runs[j].first, runs[j].second);
+      out.comment("Part " + std::to_string(j + 1) + " of " + name + ", in order of its columns (" +
+                  split_note(max_lines) + ").");
+      open_chunks(part_name(name, j), runs[j].first, runs[j].second);
       out.line("return " + pr.macro("STATUS_OK") + ";");
       out.close();
       out.line("");
@@ -147,7 +147,7 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
     out.open("");
     out.line("int status;");
     for (std::size_t j = 0; j < runs.size(); ++j) {
-      out.line("status = " + name + "_part" + std::to_string(j + 1) + "(a, perm, dinv);");
+      out.line("status = " + part_name(name, j) + "(a, perm, dinv);");
       out.line("if (status != " + pr.macro("STATUS_OK") + ") return status;");
     }
   }

@@ -74,7 +74,7 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
   // The assembly of each run-time block, one chunk per row; a long one goes
   // to part functions, emitted first.
   std::vector<std::vector<std::string>> assembly(newton_.blocks.size());
-  int parts = 0;
+  std::size_t parts = 0;
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
     const NewtonBlock& block = newton_.blocks[b];
     if (!block.runtime()) continue;
@@ -94,11 +94,10 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
     }
     for (const auto& [first, last] : runs) {
       const std::string text = std::accumulate(rows.begin() + first, rows.begin() + last, std::string());
-      const std::string part = ctx_.name("newton_matrix_part" + std::to_string(++parts));
+      const std::string part = part_name(ctx_.name("newton_matrix"), parts++);
       out.comment("Rows " + std::to_string(first) + ".." + std::to_string(last - 1) + " of the block of " +
-                  block_name(ctx_.model, block) + " for " + ctx_.name("newton_matrix") +
-                  " (split for the compilers: one function of " + std::to_string(ctx_.options.max_function_lines) +
-                  " lines at most).");
+                  block_name(ctx_.model, block) + " for " + ctx_.name("newton_matrix") + " (" +
+                  split_note(ctx_.options.max_function_lines) + ").");
       out.line("static void " + part + "(" + ctx_.name("memory") + "* mem)");
       out.open("");
       out.line(r + "* const lu = mem->lu;");
