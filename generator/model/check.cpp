@@ -317,26 +317,33 @@ class Checker {
     declare(d.name, b);
   }
 
+  // The values of a let array element's subscripts, checked against the
+  // array's number of subscripts (set by its first definition).
+  std::vector<long> let_subscripts(const Binding& array, const std::string& name,
+                                   const std::vector<ast::ExprPtr>& subscripts, SourceLoc loc) {
+    std::vector<long> values;
+    for (const auto& e : subscripts) values.push_back(constant_integer(*e, "a subscript of '" + name + "'"));
+    if (values.size() != array.rank)
+      fail(loc, "'" + name + "' has " + std::to_string(array.rank) + " subscript" + (array.rank == 1 ? "" : "s") +
+                    " (first defined at " + at(array.loc) + "), given " + std::to_string(values.size()));
+    return values;
+  }
+
   // let NAME[i, ...] = value: one element of a let array.
   void let_element(const ast::Definition& d) {
-    std::vector<long> subscript;
-    for (const auto& e : d.subscripts) subscript.push_back(constant_integer(*e, "a subscript of '" + d.name.text + "'"));
     auto it = scope_.find(d.name.text);
     if (it == scope_.end()) {
       Binding array;
       array.kind = Kind::Let;
       array.let_array = true;
-      array.rank = subscript.size();
+      array.rank = d.subscripts.size();
       declare(d.name, array);
       it = scope_.find(d.name.text);
     } else if (!it->second.let_array) {
       fail(d.name.loc, "duplicate name '" + d.name.text + "' (first declared at " + at(it->second.loc) + ")");
     }
     Binding& array = it->second;
-    if (subscript.size() != array.rank)
-      fail(d.name.loc, "'" + d.name.text + "' has " + std::to_string(array.rank) + " subscript" +
-                           (array.rank == 1 ? "" : "s") + " (first defined at " + at(array.loc) + "), given " +
-                           std::to_string(subscript.size()));
+    const std::vector<long> subscript = let_subscripts(array, d.name.text, d.subscripts, d.name.loc);
     if (array.defined.count(subscript))
       fail(d.name.loc, element_name(d.name.text, subscript) + " is already defined");
     defining_ = &d.name;
@@ -518,11 +525,7 @@ class Checker {
   NodeId element(const ast::Expr& e) {
     const Binding& b = lookup(e.name, e.loc);
     if (!b.let_array) return b.elements[static_cast<std::size_t>(element_offset(b, e))];
-    std::vector<long> subscript;
-    for (const auto& s : e.args) subscript.push_back(constant_integer(*s, "a subscript of '" + e.name + "'"));
-    if (subscript.size() != b.rank)
-      fail(e.loc, "'" + e.name + "' has " + std::to_string(b.rank) + " subscript" + (b.rank == 1 ? "" : "s") +
-                      ", given " + std::to_string(subscript.size()));
+    const std::vector<long> subscript = let_subscripts(b, e.name, e.args, e.loc);
     auto it = b.defined.find(subscript);
     if (it == b.defined.end())
       fail(e.loc, element_name(e.name, subscript) + " is not defined (yet): a let element must be defined before it is used");
