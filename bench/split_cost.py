@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""Run-time cost of --max-function-lines on the Cortex-M4F: one integrator
+(the 4-mass chain, gl4, 4 steps, single precision by default) generated
+unsplit and at each bound, cross-compiled at -O2 with a firmware that calls
+it once between the instruction-count markers, and run under QEMU
+(mps2-an386) with the project's plugin. Prints the instructions per call,
+their ratio to the unsplit code, and whether the results are the same bits.
+
+  python3 bench/split_cost.py --build build [--lines 600,300] [--model models/chain.irk]
+
+Needs the native build's insn_count plugin (built with the QEMU tests).
+"""
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "qemu"))
+import run as qemu_run  # noqa: E402
+
+CPU = ["-mcpu=cortex-m4", "-mthumb", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard"]
+# The chain's rest position for N = 4 (tests/support/model_scenarios.h); u moves the end.
+MAIN = """#include "counter.h"
+#include "semihost.h"
+#include "m_integrator.h"
+static m_memory mem;
+static m_real x[M_NX], dx[M_NX * M_NW];
+static const m_real x0[M_NX] = {0.3333333f, 0.6666667f, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0};
+static const m_real u[M_NU] = {0.1f, -0.1f, 0.2f};
+int main(void)
+{
+    int status;
+    irkgen_marker_begin();
+    irkgen_marker_end();
+    irkgen_marker_begin();
+    status = m_integrate(&mem, 0, x0, u, 0, x, dx);
+    irkgen_marker_end();
+    semihost_write_count("status", (unsigned long)status);
+    semihost_write_words("x", x, (int)sizeof x);
+    semihost_write_words("dx", dx, (int)sizeof dx);
+    return status;
+}
+"""
+
+
+def firmware(irkgen, model, bound, work):
+    out = os.path.join(work, "b{}".format(bound))
+    subprocess.run([irkgen, model, "-o", out, "--prefix", "m_", "--method", "gl4", "--steps", "4", "--precision",
+                    "single", "--max-function-lines", str(bound)], check=True)
+    main = os.path.join(out, "main.c")
+    with open(main, "w") as f:
+        f.write(MAIN)
+    target = os.path.join(ROOT, "target")
+    elf = out + ".elf"
+    subprocess.run(["arm-none-eabi-gcc"] + CPU + ["-O2", "-std=c89", "-ffunction-sections", "-fdata-sections",
+                    "-I" + target, "-I" + out, main, os.path.join(out, "m_integrator.c")] +
+                   [os.path.join(target, f) for f in ("startup.c", "semihost.c", "counter.c")] +
+                   ["-T", os.path.join(ROOT, "boards", "mps2.ld"), "-L", os.path.join(ROOT, "boards"),
+                    "--specs=nosys.specs", "-nostartfiles", "-Wl,--gc-sections", "-lm", "-o", elf], check=True)
+    return elf
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--build", required=True)
+    p.add_argument("--model", default=os.path.join(ROOT, "models", "chain.irk"))
+    p.add_argument("--lines", default="600,300")
+    args = p.parse_args()
+    irkgen = os.path.join(args.build, "generator", "irkgen")
+    plugin = os.path.join(args.build, "tests", "qemu", "insn_count.so")
+    bounds = [10000000] + [int(v) for v in args.lines.split(",")]
+    print("{} gl4, 4 steps, single, Cortex-M4F (QEMU mps2-an386): instructions per call".format(
+        os.path.basename(args.model)))
+    print("{:>10} {:>14} {:>10} {:>14}".format("lines", "instructions", "vs whole", "results"))
+    with tempfile.TemporaryDirectory() as work:
+        reference = None
+        for bound in bounds:
+            elf = firmware(irkgen, args.model, bound, work)
+            ns = argparse.Namespace(machine="mps2-an386", plugin=plugin, elf=elf, timeout=120)
+            output, instructions, _ = qemu_run.measure(ns)
+            results = [l for l in output.splitlines() if l.split()[:1] in (["x"], ["dx"])]
+            if reference is None:
+                reference = (instructions, results)
+            print("{:>10} {:>14} {:>10.3f} {:>14}".format(
+                "whole" if bound == bounds[0] else bound, instructions, instructions / reference[0],
+                "same bits" if results == reference[1] else "DIFFER"), flush=True)
+
+
+if __name__ == "__main__":
+    main()
