@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     getrusage(RUSAGE_CHILDREN, &children);  // the largest child so far: the compiler of this row or a bigger one
     const int unknowns = model.nx() * irkgen::methods::make_tableau(method).stages();
     std::printf("%8d %10.2f %12zu %12ld %10.1f %12ld %12ld %12s\n", unknowns, generation,
-                (g.header.text.size() + g.source.text.size()) / 1024, g.estimated_bytes / 1024, cc,
+                (g.header.text.size() + g.source.text.size()) / 1024, g.budget.code.source_bytes / 1024, cc,
                 children.ru_maxrss / 1024, text_bytes(object) / 1024, status == 0 ? "compiled" : "FAILED");
     std::fflush(stdout);
   }

@@ -22,6 +22,7 @@ add_library(irkgen_core STATIC
   codegen/irk_sensitivities.cpp
   codegen/newton_system.cpp
   codegen/size_estimate.cpp
+  codegen/budget.cpp
   codegen/algebraic.cpp
   codegen/constant_check.cpp
   codegen/continuous_output.cpp

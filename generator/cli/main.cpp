@@ -19,8 +19,11 @@ using irkgen::codegen::Options;
 
 const char* const kUsage =
     "usage: irkgen MODEL.irk -o OUTDIR [options]\n"
+    "       irkgen MODEL.irk --report [options]\n"
     "\n"
-    "Generates OUTDIR/<prefix>integrator.h and .c: a fixed-step integrator in C89.\n"
+    "Generates OUTDIR/<prefix>integrator.h and .c: a fixed-step integrator in C89. With --report,\n"
+    "prints its estimated budgets instead (source, flash per Cortex-M core and precision, RAM,\n"
+    "stack, floating-point operations per call) and writes nothing.\n"
     "\n"
     "options:\n"
     "  --method M        erk1 erk2 erk3 erk4 | gl2 gl4 gl6 gl8 | radau1 radau3 radau5 (default gl4)\n"
@@ -47,11 +50,14 @@ const char* const kUsage =
     "  --emit-driver     also write <prefix>driver.c, a command-line test driver\n"
     "  --profile         call <prefix>profile_enter/leave(phase), which the caller defines, around\n"
     "                    every LU factorisation, linear solve and Jacobian evaluation\n"
-  "  --max-unknowns N  refuse methods with more than N stage unknowns per step, STAGES*(NX+NZ)\n"
-  "                    (default 60): the unrolled LU grows with their cube\n"
-  "  --max-code-kb N   refuse when the generated source is estimated above N KB (default 2048)\n"
-  "  --max-function-lines N  split unrolled functions longer than N lines into parts (default\n"
-  "                    600): compilers are superlinear in a function's size\n"
+    "  --report          print the estimated budgets of the integrator these options generate;\n"
+    "                    write nothing\n"
+    "  --max-unknowns N  refuse methods with more than N stage unknowns per step, STAGES*(NX+NZ)\n"
+    "                    (default 60): the unrolled LU grows with their cube\n"
+    "  --max-code-kb N   refuse when the generated source is estimated above N KB (default 2048),\n"
+    "                    naming the cheapest change that fits\n"
+    "  --max-function-lines N  split unrolled functions longer than N lines into parts (default\n"
+    "                    600): compilers are superlinear in a function's size\n"
     "  --help, --version\n";
 
 struct UsageError {
@@ -77,6 +83,7 @@ long double parse_real(const std::string& flag, const std::string& text) {
 struct Invocation {
   std::string model;
   std::string outdir;
+  bool report = false;
   Options options;
 };
 
@@ -148,12 +155,14 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
       inv.options.consts[name] = parse_real("--const " + name, v.substr(equals + 1));
     } else if (a == "--emit-driver") inv.options.emit_driver = true;
     else if (a == "--profile") inv.options.profile = true;
+    else if (a == "--report") inv.report = true;
     else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option '" + a + "' (see --help)"};
     else if (inv.model.empty()) inv.model = a;
     else throw UsageError{"more than one model file given ('" + inv.model + "', '" + a + "')"};
   }
   if (inv.model.empty()) throw UsageError{"no model file given"};
-  if (inv.outdir.empty()) throw UsageError{"no output directory given (-o OUTDIR)"};
+  if (inv.outdir.empty() && !inv.report) throw UsageError{"no output directory given (-o OUTDIR, or --report)"};
+  if (!inv.outdir.empty() && inv.report) throw UsageError{"--report writes nothing: drop -o " + inv.outdir};
   return inv;
 }
 
@@ -194,6 +203,16 @@ irkgen::model::Model load_model(const Invocation& inv) {
   }
 }
 
+// "crane.irk, gl4, 4 steps over 0.1, --sens ift-r, 8 states": what a report is about.
+std::string describe(const irkgen::model::Model& model, const Options& o) {
+  std::ostringstream text;
+  text << model.path << ": " << o.method << ", " << o.steps << (o.steps == 1 ? " step" : " steps") << " over "
+       << static_cast<double>(o.horizon) << ", --sens " << irkgen::codegen::to_string(o.sens) << ", " << model.nx()
+       << " states";
+  if (model.nz() > 0) text << ", " << model.nz() << " algebraic";
+  return text.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -211,6 +230,11 @@ int main(int argc, char** argv) {
   try {
     const Invocation inv = parse_arguments(args);
     irkgen::model::Model model = load_model(inv);
+    if (inv.report) {
+      std::cout << irkgen::codegen::format_report(irkgen::codegen::estimate(model, inv.options),
+                                                  describe(model, inv.options), inv.options);
+      return 0;
+    }
     const irkgen::codegen::GeneratedIntegrator gen = irkgen::codegen::generate(model, inv.options);
     bool ok = make_directory(inv.outdir) && write_file(inv.outdir, gen.header) && write_file(inv.outdir, gen.source);
     if (ok && !gen.driver.name.empty()) ok = write_file(inv.outdir, gen.driver);

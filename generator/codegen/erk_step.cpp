@@ -5,20 +5,26 @@
 
 namespace irkgen::codegen {
 
+std::vector<MemoryMember> erk_memory(const EmitContext& ctx) {
+  const int nx = ctx.nx(), nw = ctx.nw();
+  std::vector<MemoryMember> memory = {
+      {"real", "x", nx, "state x_n at the start of the current step"},
+      {"real", "k", ctx.nk(), "stage derivatives k_i = f(t_n + c_i h, X_i): k[i*NX + r]"},
+  };
+  if (ctx.sensitivities()) {
+    memory.push_back({"real", "sens", nx * nw, "dx_n/dw, row-major: sens[r*NW + w]"});
+    if (!ctx.fns.jac.empty()) memory.push_back({"real", "dk", ctx.nk() * nw, "dk_i/dw, row-major: dk[(i*NX + r)*NW + w]"});
+  }
+  return memory;
+}
+
 StepCode emit_erk(const EmitContext& ctx) {
   const int nx = ctx.nx(), s = ctx.stages(), nw = ctx.nw();
   const bool sens = ctx.sensitivities() && !ctx.fns.jac.empty();
   const bool computed_jac = sens && ctx.varying() > 0;
   const std::string r = ctx.pr.real();
   StepCode code;
-  code.memory = {
-      {"real", "x", nx, "state x_n at the start of the current step"},
-      {"real", "k", ctx.nk(), "stage derivatives k_i = f(t_n + c_i h, X_i): k[i*NX + r]"},
-  };
-  if (ctx.sensitivities()) {
-    code.memory.push_back({"real", "sens", nx * nw, "dx_n/dw, row-major: sens[r*NW + w]"});
-    if (sens) code.memory.push_back({"real", "dk", ctx.nk() * nw, "dk_i/dw, row-major: dk[(i*NX + r)*NW + w]"});
-  }
+  code.memory = erk_memory(ctx);
 
   CodeWriter& out = code.functions;
   out.comment(std::string("One explicit Runge-Kutta step (thesis eq. 2.4)") +

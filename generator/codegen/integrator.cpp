@@ -1,9 +1,11 @@
 #include "codegen/integrator.h"
 
+#include <algorithm>
 #include <memory>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 
+#include "codegen/algebraic.h"
 #include "codegen/constant_check.h"
 #include "codegen/continuous_output.h"
 #include "codegen/driver.h"
@@ -276,41 +278,147 @@ void validate(const Options& o, const methods::Tableau& t) {
 
 }  // namespace
 
+namespace {
+
+// The analysis generate() and estimate() share: options checked against the
+// method and the model, derivatives, output plans and the Newton structure.
+class Analysis {
+ public:
+  Analysis(model::Model& model, const Options& options)
+      : options_(with_prefix(model, options)),
+        tableau_(checked_tableau(model, options_)),
+        printer_(options_.prefix, options_.precision),
+        fns_(analyse(model)),
+        plans_(plan_outputs(model, fns_, options_, !tableau_.is_explicit())),
+        ctx_{model, fns_, tableau_, options_, printer_, options_.horizon / options_.steps,
+             options_.sens != Sensitivities::None && reads_algebraic(plans_, fns_)} {
+    check_constants(model, fns_, plans_, options_.precision);
+    if (!tableau_.is_explicit()) newton_ = std::make_unique<NewtonStructure>(analyse_newton(ctx_));
+  }
+
+  const EmitContext& ctx() const { return ctx_; }
+  const NewtonStructure* newton() const { return newton_.get(); }
+  const std::vector<OutputGroupPlan>& plans() const { return plans_; }
+
+  Budget budget() const {
+    Budget b;
+    b.code = estimate_code(ctx_, newton(), plans_);
+    if (newton_) {
+      std::unique_ptr<AlgebraicSystem> algebraic;
+      if (ctx_.nz() > 0) algebraic = std::make_unique<AlgebraicSystem>(ctx_);
+      b.memory = irk_memory(ctx_, *newton_, algebraic.get());
+    } else {
+      b.memory = erk_memory(ctx_);
+    }
+    b.nk = ctx_.nk();
+    return b;
+  }
+
+ private:
+  static Options with_prefix(const model::Model& model, Options options) {
+    if (options.prefix.empty()) options.prefix = model.name + "_";
+    return options;
+  }
+  static methods::Tableau checked_tableau(const model::Model& model, const Options& options) {
+    methods::Tableau tableau = methods::make_tableau(options.method);
+    validate(options, tableau);
+    if (tableau.is_explicit() && !model.is_ode())
+      throw model::ModelError(model.path, model.first_implicit_loc(),
+                              "the explicit method " + options.method +
+                                  " integrates explicit ODEs only (der(x) = f, no algebraic states); this model "
+                                  "needs an implicit method: gl2 gl4 gl6 gl8 radau1 radau3 radau5");
+    check_unknowns(model, tableau, options);
+    return tableau;
+  }
+
+  const Options options_;
+  const methods::Tableau tableau_;
+  const CPrinter printer_;
+  const ModelFunctions fns_;
+  const std::vector<OutputGroupPlan> plans_;
+  const EmitContext ctx_;
+  std::unique_ptr<NewtonStructure> newton_;
+};
+
+long kilobytes(long bytes) { return (bytes + 1023) / 1024; }
+
+// The methods of `method`'s family with fewer stages, most stages first:
+// gl6 -> gl4, gl2.
+std::vector<std::string> fewer_stages(const std::string& method) {
+  const std::size_t digits = method.find_first_of("0123456789");
+  const std::string family = method.substr(0, digits);
+  const int stages = methods::make_tableau(method).stages();
+  std::vector<std::pair<int, std::string>> smaller;
+  for (const std::string& name : methods::method_names())
+    if (name.substr(0, name.find_first_of("0123456789")) == family) {
+      const int s = methods::make_tableau(name).stages();
+      if (s < stages) smaller.push_back({-s, name});
+    }
+  std::sort(smaller.begin(), smaller.end());
+  std::vector<std::string> names;
+  for (const auto& [s, name] : smaller) names.push_back(name);
+  return names;
+}
+
+// Above --max-code-kb: refuses, naming the smallest change that fits, in this
+// order of cost to the user: fewer stages of the same family (the first one
+// that fits), the sensitivities dropped, or both.
+void refuse_above_limit(model::Model& model, const Options& options, long bytes) {
+  std::string fits;
+  auto try_fit = [&](Options alternative, const std::string& flags) {
+    if (!fits.empty()) return;
+    alternative.max_code_kb = 1L << 40;
+    const long kb = kilobytes(Analysis(model, alternative).budget().code.source_bytes);
+    if (kb <= options.max_code_kb) fits = flags + " (about " + std::to_string(kb) + " KB)";
+  };
+  for (const bool drop_sensitivities : {false, true}) {
+    Options o = options;
+    if (drop_sensitivities) {
+      if (o.sens == Sensitivities::None) break;
+      o.sens = Sensitivities::None;
+      try_fit(o, "--sens none");
+    }
+    for (const std::string& method : fewer_stages(options.method)) {
+      o.method = method;
+      try_fit(o, "--method " + method + (drop_sensitivities ? " --sens none" : ""));
+    }
+  }
+  const long kb = kilobytes(bytes);
+  throw std::invalid_argument(
+      "the generated source would be about " + std::to_string(kb) + " KB, above the limit of " +
+      std::to_string(options.max_code_kb) + " KB: " +
+      (fits.empty() ? "neither fewer stages nor --sens none fits it" : "the cheapest way to fit is " + fits) +
+      "; or raise the limit with --max-code-kb " + std::to_string(kb) +
+      " (single precision shrinks flash and RAM, not the source: irkgen --report shows both)");
+}
+
+}  // namespace
+
+Budget estimate(model::Model& model, const Options& options) { return Analysis(model, options).budget(); }
+
 GeneratedIntegrator generate(model::Model& model, Options options) {
-  if (options.prefix.empty()) options.prefix = model.name + "_";
-  const methods::Tableau tableau = methods::make_tableau(options.method);
-  validate(options, tableau);
-  if (tableau.is_explicit() && !model.is_ode())
-    throw model::ModelError(model.path, model.first_implicit_loc(),
-                            "the explicit method " + options.method +
-                                " integrates explicit ODEs only (der(x) = f, no algebraic states); this model "
-                                "needs an implicit method: gl2 gl4 gl6 gl8 radau1 radau3 radau5");
-  check_unknowns(model, tableau, options);
-  const CPrinter printer(options.prefix, options.precision);
-  const ModelFunctions fns = analyse(model);
-  const std::vector<OutputGroupPlan> plans = plan_outputs(model, fns, options, !tableau.is_explicit());
-  check_constants(model, fns, plans, options.precision);
-  const EmitContext ctx{model, fns, tableau, options, printer, options.horizon / options.steps,
-                        options.sens != Sensitivities::None && reads_algebraic(plans, fns)};
-  std::unique_ptr<NewtonStructure> newton;
-  if (!tableau.is_explicit()) newton = std::make_unique<NewtonStructure>(analyse_newton(ctx));
-  const long estimated_bytes = estimate_source_bytes(ctx, newton.get(), plans);
-  check_code_size(estimated_bytes, options);
-  const StepCode step = newton ? emit_irk(ctx, *newton) : emit_erk(ctx);
+  const Analysis analysis(model, options);
+  const EmitContext& ctx = analysis.ctx();
+  const Options& o = ctx.options;
+  const std::vector<OutputGroupPlan>& plans = analysis.plans();
+  const Budget budget = analysis.budget();
+  if (kilobytes(budget.code.source_bytes) > o.max_code_kb) refuse_above_limit(model, o, budget.code.source_bytes);
+  const StepCode step = analysis.newton() ? emit_irk(ctx, *analysis.newton()) : emit_erk(ctx);
   const ContinuousOutput outputs(ctx, plans);
+  const CPrinter& printer = ctx.pr;
 
   GeneratedIntegrator out;
-  out.estimated_bytes = estimated_bytes;
-  out.header.name = options.prefix + "integrator.h";
-  out.source.name = options.prefix + "integrator.c";
+  out.budget = budget;
+  out.header.name = o.prefix + "integrator.h";
+  out.source.name = o.prefix + "integrator.c";
   std::string guard = printer.macro("INTEGRATOR_H");
   CodeWriter header, source;
   emit_header(ctx, step, outputs, guard, header);
   emit_source(ctx, step, outputs, plans, out.header.name, source);
   out.header.text = header.str();
   out.source.text = source.str();
-  if (options.emit_driver) {
-    out.driver.name = options.prefix + "driver.c";
+  if (o.emit_driver) {
+    out.driver.name = o.prefix + "driver.c";
     out.driver.text = emit_driver(ctx, plans, out.header.name);
   }
   return out;

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "codegen/budget.h"
 #include "codegen/options.h"
 #include "model/model.h"
 
@@ -17,7 +18,7 @@ struct GeneratedIntegrator {
   GeneratedFile header;
   GeneratedFile source;
   GeneratedFile driver;  // empty unless options.emit_driver
-  long estimated_bytes = 0;  // header and source, as estimated before emitting (codegen/size_estimate.h)
+  Budget budget;  // as estimated before emitting (codegen/budget.h)
 };
 
 // The generator version recorded in every header.
@@ -26,5 +27,9 @@ const char* generator_version();
 // Throws std::invalid_argument for options that do not fit the model or
 // method, or a model above the size limits, with a message for the user.
 GeneratedIntegrator generate(model::Model& model, Options options);
+
+// What generate() would produce, without generating it and without the
+// --max-code-kb check (irkgen --report); the same errors otherwise.
+Budget estimate(model::Model& model, const Options& options);
 
 }  // namespace irkgen::codegen

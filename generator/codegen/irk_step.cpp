@@ -25,44 +25,9 @@ class IrkEmitter {
   StepCode run() {
     StepCode code;
     const int nk = ctx_.nk();
-    code.memory = {
-        {"real", "x", ctx_.nx(), "state x_n at the start of the current step"},
-        {"real", "k", nk, ctx_.nz() == 0 ? "stage derivatives k_i (thesis eq. 2.15): k[i*NX + r]"
-                                          : "stage unknowns K_i = (k_i, Z_i) (thesis 4.1.2): k[i*(NX+NZ) + r], "
-                                            "der(x) for r < NX, z after"},
-    };
-    if (ctx_.nz() > 0) code.memory.push_back({"real", "z", ctx_.nz(), "algebraic state z_n"});
+    code.memory = irk_memory(ctx_, newton_, algebraic_.get());
     if (ctx_.newton_check())
       code.declarations.line(ctx_.pr.real() + " newton_previous, newton_last;  /* the step's last two Newton corrections */");
-    if (newton_.rows > 0) {
-      code.memory.push_back({"real", "lu", newton_.lu_size,
-                             std::string(qr() ? "Householder QR factors (R above the diagonal, reflectors below, tau "
-                                                "on it)"
-                                              : "LU factors") +
-                                 " of the diagonal blocks of M = dF/dK, block-triangular over " +
-                                 newton_.describe(ctx_.model) +
-                                 " ({} factorised here, () at generation time, [] identity)"});
-      if (!qr())
-        code.memory.push_back({"int", "lu_perm", newton_.rows, "row permutations: K index of each factor row"});
-      code.memory.push_back({"real", "lu_dinv", newton_.rows, std::string("reciprocals of the diagonals of ") +
-                                                                  (qr() ? "R" : "U")});
-    }
-    if (ctx_.varying() > 0)
-      code.memory.push_back({"real", "jac", ctx_.stages() * ctx_.varying(),
-                             std::string("varying entries of df/d") +
-                                 (ctx_.fns.ode_form ? "(x, u, p)" : "(x, u, p, xdot, z)") + " at each stage: jac[i*" +
-                                 std::to_string(ctx_.varying()) + " + slot]"});
-    if (ctx_.sensitivities()) {
-      code.memory.push_back({"real", "sens", ctx_.nx() * ctx_.nw(), "dx_n/dw, row-major: sens[r*NW + w]"});
-      code.memory.push_back({"real", "dk", nk * ctx_.nw(), "dK/dw, column-major: dk[w*NK + k index]"});
-      if (ctx_.nz() > 0) code.memory.push_back({"real", "sens_z", ctx_.nz() * ctx_.nw(), "dz_n/dw, row-major: sens_z[r*NW + w]"});
-    }
-    if (scheme() == Sensitivities::IndAd && ctx_.varying() > 0)
-      code.memory.push_back({"real", "jac_sens", ctx_.stages() * ctx_.varying(),
-                             "the varying entries of jac at the converged stages, for the IND-AD iterations"});
-    if (scheme() == Sensitivities::Fd)
-      code.memory.push_back({"real", "k_guess", nk, "the step's initial guess of K, where the perturbed iterations start"});
-    if (algebraic_) algebraic_->add_memory(code.memory);
     if (qr() && newton_.rows > 0) code.math.push_back(graph::Op::Sqrt);
     system_.emit_functions(code.functions);
     sensitivity_schemes_.emit_functions(code.functions);
@@ -236,6 +201,44 @@ class IrkEmitter {
 };
 
 }  // namespace
+
+std::vector<MemoryMember> irk_memory(const EmitContext& ctx, const NewtonStructure& newton,
+                                     const AlgebraicSystem* algebraic) {
+  const bool qr = ctx.options.linear_solver == LinearSolver::Qr;
+  const int nk = ctx.nk();
+  std::vector<MemoryMember> memory = {
+      {"real", "x", ctx.nx(), "state x_n at the start of the current step"},
+      {"real", "k", nk, ctx.nz() == 0 ? "stage derivatives k_i (thesis eq. 2.15): k[i*NX + r]"
+                                      : "stage unknowns K_i = (k_i, Z_i) (thesis 4.1.2): k[i*(NX+NZ) + r], "
+                                        "der(x) for r < NX, z after"},
+  };
+  if (ctx.nz() > 0) memory.push_back({"real", "z", ctx.nz(), "algebraic state z_n"});
+  if (newton.rows > 0) {
+    memory.push_back({"real", "lu", newton.lu_size,
+                      std::string(qr ? "Householder QR factors (R above the diagonal, reflectors below, tau on it)"
+                                     : "LU factors") +
+                          " of the diagonal blocks of M = dF/dK, block-triangular over " + newton.describe(ctx.model) +
+                          " ({} factorised here, () at generation time, [] identity)"});
+    if (!qr) memory.push_back({"int", "lu_perm", newton.rows, "row permutations: K index of each factor row"});
+    memory.push_back({"real", "lu_dinv", newton.rows, std::string("reciprocals of the diagonals of ") + (qr ? "R" : "U")});
+  }
+  if (ctx.varying() > 0)
+    memory.push_back({"real", "jac", ctx.stages() * ctx.varying(),
+                      std::string("varying entries of df/d") + (ctx.fns.ode_form ? "(x, u, p)" : "(x, u, p, xdot, z)") +
+                          " at each stage: jac[i*" + std::to_string(ctx.varying()) + " + slot]"});
+  if (ctx.sensitivities()) {
+    memory.push_back({"real", "sens", ctx.nx() * ctx.nw(), "dx_n/dw, row-major: sens[r*NW + w]"});
+    memory.push_back({"real", "dk", nk * ctx.nw(), "dK/dw, column-major: dk[w*NK + k index]"});
+    if (ctx.nz() > 0) memory.push_back({"real", "sens_z", ctx.nz() * ctx.nw(), "dz_n/dw, row-major: sens_z[r*NW + w]"});
+  }
+  if (ctx.options.sens == Sensitivities::IndAd && ctx.varying() > 0)
+    memory.push_back({"real", "jac_sens", ctx.stages() * ctx.varying(),
+                      "the varying entries of jac at the converged stages, for the IND-AD iterations"});
+  if (ctx.options.sens == Sensitivities::Fd)
+    memory.push_back({"real", "k_guess", nk, "the step's initial guess of K, where the perturbed iterations start"});
+  if (algebraic) algebraic->add_memory(memory);
+  return memory;
+}
 
 StepCode emit_irk(const EmitContext& ctx, const NewtonStructure& newton) { return IrkEmitter(ctx, newton).run(); }
 

@@ -1,5 +1,6 @@
 #include "codegen/size_estimate.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -16,18 +17,22 @@ constexpr long kBytesPerTerm = 24;
 constexpr long kBytesPerExchange = 40;
 constexpr long kBytesPerComparison = 90;
 constexpr long kBytesPerTableEntry = 12;
-constexpr long kFixedBytes = 8000;       // headers, comments, the step loop
+// Headers, comments, declarations, the step loop and the checks; implicit
+// methods add the Newton iteration's and the step's functions around them.
+constexpr long kFixedBytes = 9000;
+constexpr long kFixedImplicitBytes = 5000;
 constexpr long kAlgebraicBytes = 6000;   // DAEs: the algebraic system's functions
 
-// Operations of a straight-line program computing the model's values and,
-// with `jacobian`, its varying Jacobian entries: the nodes they reach. Node
-// ids are topologically ordered (children first), so one backward sweep
-// marks them.
-long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool jacobian) {
+// Operations of a straight-line program computing the model's values of
+// rows first_row.. and, with `jacobian`, their varying Jacobian entries: the
+// nodes they reach. Node ids are topologically ordered (children first), so
+// one backward sweep marks them.
+long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool jacobian, int first_row = 0) {
   std::vector<bool> used(g.size());
-  for (graph::NodeId v : fns.values) used[static_cast<std::size_t>(v)] = true;
+  for (std::size_t row = static_cast<std::size_t>(first_row); row < fns.values.size(); ++row)
+    used[static_cast<std::size_t>(fns.values[row])] = true;
   for (const ModelFunctions::Entry& e : fns.jac)
-    if (jacobian && !e.constant) used[static_cast<std::size_t>(e.node)] = true;
+    if (jacobian && !e.constant && e.row >= first_row) used[static_cast<std::size_t>(e.node)] = true;
   long ops = 0;
   for (std::size_t id = g.size(); id-- > 0;) {
     if (!used[id]) continue;
@@ -40,24 +45,81 @@ long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool j
   return ops;
 }
 
-// Factorisation lines of one LU plan: the multiply-adds and, per column, a
-// comparison per candidate pivot row and, with more than one candidate, the
-// row exchange.
-// A QR plan's are its multiply-adds and, per column, the reflector's set-up.
-long factorization_bytes(const NewtonBlock& block) {
-  if (block.householder) return block.qr.flops * kBytesPerFlop + block.qr.m * kBytesPerExchange;
-  const LuPlan& plan = block.plan;
-  long pivoting = 0;
-  for (const std::vector<int>& rows : plan.candidates)
-    pivoting += static_cast<long>(rows.size()) * kBytesPerComparison + (rows.size() > 1 ? plan.m * kBytesPerExchange : 0);
-  return plan.flops * kBytesPerFlop + pivoting;
-}
-
 long filled(const Pattern& fill) {
   long n = 0;
   for (const auto& row : fill)
     for (bool b : row) n += b;
   return n;
+}
+
+// Multiply-adds of the stage states X_i = x_n + h sum_j a_ij k_j of every stage.
+long stage_state_terms(const EmitContext& ctx) {
+  long terms = 0;
+  for (int i = 0; i < ctx.stages(); ++i)
+    for (int j = 0; j < ctx.stages(); ++j) terms += ctx.tableau.a(i, j) != 0 ? ctx.nx() : 0;
+  return terms;
+}
+
+// The emitters' pieces, counted once: `printed` multiply-add terms and
+// program operations, `flops` what one execution of each piece costs.
+struct Pieces {
+  long values = 0, jacobian = 0;  // operations of the model's values, and with its varying Jacobian entries
+  long printed_jacobian = 0;      // the Jacobian's program and a line per entry
+  long algebraic_jacobian = 0;    // operations of g's values and Jacobian entries
+  long state_entries = 0;         // Jacobian entries by a state
+  long fill = 0;                  // entries of M's run-time blocks
+  long lu_flops = 0;              // multiply-adds of their factorisations
+  long pivoting = 0;              // their pivot comparisons and row-exchange entries
+  long pivoting_bytes = 0;
+  long solve_terms = 0;           // multiply-adds of one solve with M
+  long rows = 0;                  // unknowns of the run-time blocks
+  long sens_entries = 0;          // structurally nonzero dx/dw and dz/dw
+};
+
+Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
+  const ModelFunctions& f = ctx.fns;
+  const long s = ctx.stages(), nx = ctx.nx();
+  Pieces p;
+  p.values = program_operations(ctx.model.graph, f, false);
+  p.jacobian = program_operations(ctx.model.graph, f, true);
+  p.printed_jacobian = p.jacobian + static_cast<long>(f.jac.size());
+  if (ctx.nz() > 0) p.algebraic_jacobian = program_operations(ctx.model.graph, f, true, ctx.nx());
+  for (const ModelFunctions::Entry& e : f.jac) p.state_entries += e.col < nx;
+  for (int q = 0; q < ctx.ny(); ++q)
+    for (int w = 0; w < ctx.nw(); ++w) p.sens_entries += f.sens[q][w] && f.direction_used(w);
+  if (!newton) return p;
+  std::vector<int> block_of(static_cast<std::size_t>(ctx.ny()));
+  for (std::size_t b = 0; b < newton->blocks.size(); ++b) {
+    const NewtonBlock& block = newton->blocks[b];
+    for (int q : block.members) block_of[static_cast<std::size_t>(q)] = static_cast<int>(b);
+    if (!block.runtime()) continue;
+    const long fill = filled(block.fill());
+    p.fill += fill;
+    p.solve_terms += fill;
+    p.rows += block.size();
+    if (block.householder) {
+      p.lu_flops += block.qr.flops;
+      p.pivoting += block.qr.m;
+      p.pivoting_bytes += block.qr.m * kBytesPerExchange;
+      continue;
+    }
+    p.lu_flops += block.plan.flops;
+    for (const std::vector<int>& rows : block.plan.candidates) {
+      const long exchange = rows.size() > 1 ? block.plan.m : 0;
+      p.pivoting += static_cast<long>(rows.size()) + exchange;
+      p.pivoting_bytes += static_cast<long>(rows.size()) * kBytesPerComparison + exchange * kBytesPerExchange;
+    }
+  }
+  // The couplings to blocks solved before: through x every stage reaches
+  // every stage (h A), through der(x) and z only its own.
+  for (const ModelFunctions::Entry& e : f.jac) {
+    const bool through_x = e.col < nx;
+    const int unknown = through_x ? e.col : e.col >= f.z_column(0) ? nx + e.col - f.z_column(0) : e.col - f.xdot_column(0);
+    if (e.col >= nx && e.col < f.xdot_column(0)) continue;  // u, p
+    if (block_of[static_cast<std::size_t>(unknown)] != block_of[static_cast<std::size_t>(e.row)])
+      p.solve_terms += through_x ? s * s : s;
+  }
+  return p;
 }
 
 }  // namespace
@@ -73,78 +135,103 @@ void check_unknowns(const model::Model& model, const methods::Tableau& tableau, 
       "--max-unknowns " + std::to_string(unknowns));
 }
 
-long estimate_source_bytes(const EmitContext& ctx, const NewtonStructure* newton,
+CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton,
                            const std::vector<OutputGroupPlan>& plans) {
-  const ModelFunctions& f = ctx.fns;
-  const long s = ctx.stages(), nw = ctx.nw(), nx = ctx.nx();
-  // The model functions: values and Jacobian (the public functions wrap
-  // them), for implicit DAEs once more for the algebraic rows.
-  const long values = program_operations(ctx.model.graph, f, false);
-  const long jacobian = program_operations(ctx.model.graph, f, true) + static_cast<long>(f.jac.size());
-  const long copies = newton && ctx.nz() > 0 ? 2 : 1;
-  long bytes = kFixedBytes + copies * (values + jacobian) * kBytesPerOperation;
-  if (newton && ctx.nz() > 0) {  // the algebraic system: consistency, end point, dz/dw
-    const long nz = ctx.nz();
-    bytes += kAlgebraicBytes + nz * (nz * (1 + nw) + nx * nw) * kBytesPerTerm;
+  const long s = ctx.stages(), nw = ctx.nw(), nx = ctx.nx(), nz = ctx.nz(), nk = ctx.nk();
+  const Pieces p = count_pieces(ctx, newton);
+  const long stage_states = stage_state_terms(ctx);
+  // Printed: the model functions (values and Jacobian; the public functions
+  // wrap them), for implicit DAEs once more for the algebraic rows.
+  const long copies = newton && nz > 0 ? 2 : 1;
+  long terms = copies * (p.values + p.printed_jacobian);
+  long bytes = kFixedBytes + (newton ? kFixedImplicitBytes : 0) + terms * kBytesPerOperation;
+  long pivoting_bytes = p.pivoting_bytes;
+  long algebraic_terms = 0;
+  if (newton && nz > 0) {  // the algebraic system: consistency, end point, dz/dw
+    algebraic_terms = nz * (nz * (1 + nw) + nx * nw);
+    bytes += kAlgebraicBytes;
   }
-  // Jacobian entries by state of each row: the terms of a sensitivity
-  // right-hand side per direction and stage.
-  long state_entries = 0;
-  for (const ModelFunctions::Entry& e : f.jac) state_entries += e.col < nx;
+  // Per stage unknown: its residual, its Newton update, its start value and
+  // its extrapolation from every stage; M's assembly and factorisation; FD's
+  // perturbed iterations call the nominal solve, the other schemes solve once
+  // per direction (IND-AD once per iteration, in a function).
+  long newton_terms = 0, flop_terms = 0;
   if (newton) {
-    // Per stage unknown: its residual, its Newton update, its start value and
-    // its extrapolation from every stage.
-    bytes += ctx.nk() * (s + 3) * kBytesPerTerm;
-    std::vector<int> block_of(static_cast<std::size_t>(ctx.ny()));
-    long solve_terms = 0;
-    for (std::size_t b = 0; b < newton->blocks.size(); ++b) {
-      const NewtonBlock& block = newton->blocks[b];
-      for (int q : block.members) block_of[static_cast<std::size_t>(q)] = static_cast<int>(b);
-      if (!block.runtime()) continue;
-      const long fill = filled(block.fill());
-      bytes += fill * s * kBytesPerTerm + factorization_bytes(block);  // assembly and factorisation
-      solve_terms += fill;
-    }
-    // The couplings to blocks solved before: through x every stage reaches
-    // every stage (h A), through der(x) and z only its own.
-    for (const ModelFunctions::Entry& e : f.jac) {
-      const bool through_x = e.col < nx;
-      const int unknown = through_x ? e.col : e.col >= f.z_column(0) ? nx + e.col - f.z_column(0) : e.col - f.xdot_column(0);
-      if (e.col >= nx && e.col < f.xdot_column(0)) continue;  // u, p
-      if (block_of[static_cast<std::size_t>(unknown)] != block_of[static_cast<std::size_t>(e.row)])
-        solve_terms += through_x ? s * s : s;
-    }
-    // FD's perturbed iterations call the nominal solve; the other schemes
-    // solve once per direction (IND-AD once per iteration, in a function).
     const long solves = 1 + (ctx.sensitivities() && ctx.options.sens != Sensitivities::Fd ? nw : 0);
-    bytes += solves * solve_terms * kBytesPerTerm;
+    newton_terms = nk * (s + 3) + p.fill * s + solves * p.solve_terms;
+    flop_terms = p.lu_flops;
   }
-  const long nk = ctx.nk();
+  long sensitivity_terms = 0;
   switch (ctx.options.sens) {
     case Sensitivities::IftR:
-    case Sensitivities::Ift: bytes += nw * s * (state_entries + ctx.ny()) * kBytesPerTerm; break;
+    case Sensitivities::Ift: sensitivity_terms = nw * s * (p.state_entries + ctx.ny()); break;
     case Sensitivities::IndAd:  // the residual with dX_i and dF/dK dK, the update, the extrapolation of dK
-      bytes += nw * (s * (state_entries + ctx.ny()) + s * nx * (s + 1) + 2 * nk + s * nk) * kBytesPerTerm;
+      sensitivity_terms = nw * (s * (p.state_entries + ctx.ny()) + s * nx * (s + 1) + 2 * nk + s * nk);
       break;
     case Sensitivities::Fd:  // the perturbed start, the difference quotients, the extrapolation of dK
-      bytes += nw * (nx + 3 * nk + s * nk) * kBytesPerTerm;
+      // (its terms, with 17-digit coefficients, print twice as long)
+      sensitivity_terms = nw * (nx + 3 * nk + 2 * s * nk);
       break;
     case Sensitivities::None: break;
   }
-  for (const OutputGroupPlan& g : plans)
-    bytes += static_cast<long>(g.points.size()) * kBytesPerTableEntry +
-             static_cast<long>(g.taus.size()) * (s + 2) * kBytesPerTerm +
-             g.ny() * (ctx.sensitivities() ? nw + 1 : 1) * s * kBytesPerTerm;
-  return bytes;
-}
+  long output_terms = 0, table_entries = 0, output_flops = 0;
+  for (const OutputGroupPlan& g : plans) {
+    const long points = static_cast<long>(g.points.size());
+    const long per_point = g.ny() * (ctx.sensitivities() ? nw + 1 : 1) * s;
+    table_entries += points;
+    output_terms += static_cast<long>(g.taus.size()) * (s + 2) + per_point;
+    output_flops += points * 2 * ((s + 1) * ctx.ny() + per_point);
+  }
+  const long multiply_adds = algebraic_terms + newton_terms + sensitivity_terms + output_terms;
+  bytes += multiply_adds * kBytesPerTerm + flop_terms * kBytesPerFlop + pivoting_bytes + table_entries * kBytesPerTableEntry;
 
-void check_code_size(long estimated_bytes, const Options& options) {
-  const long kb = (estimated_bytes + 1023) / 1024;
-  if (kb <= options.max_code_kb) return;
-  throw std::invalid_argument("the generated source would be about " + std::to_string(kb) +
-                              " KB, above the limit of " + std::to_string(options.max_code_kb) +
-                              " KB: use a method with fewer stages, --sens none, or raise the limit with "
-                              "--max-code-kb " + std::to_string(kb));
+  CodeEstimate e;
+  e.source_bytes = bytes;
+  e.printed_terms = terms + multiply_adds + flop_terms + table_entries;
+  e.printed_pivoting = p.pivoting;
+  // Executed, per call. The sensitivities are specialised to the unknowns
+  // each direction reaches: `directions` of them on average reach every state.
+  const double directions = ctx.sensitivities() ? static_cast<double>(p.sens_entries) / ctx.ny() : 0;
+  auto per_direction = [&](double flops) { return static_cast<long>(directions * flops); };
+  const long inputs = 1 + nx + nz + ctx.model.nu() + ctx.model.np();
+  const long advance = 2 * nx * s + nx + per_direction(2 * nx * s);
+  long step = 0, first = 0;
+  if (!newton) {
+    const long stage_flops = 2 * stage_states + s * (ctx.sensitivities() ? p.jacobian : p.values);
+    step = stage_flops + advance + per_direction(2 * stage_states + 2 * s * p.state_entries);
+  } else {
+    const long L = ctx.options.newton;
+    const long solve = 2 * p.solve_terms + p.rows;
+    const long iteration = 2 * stage_states + s * p.values + nk + solve + nk + (ctx.newton_check() ? 4 * nk + 2 : 0);
+    const long matrix = 2 * stage_states + s * p.jacobian + p.fill + 2 * p.lu_flops + 2 * p.rows;
+    const long rhs = 2 * s * (p.state_entries + ctx.ny());
+    const long extrapolation = ctx.options.init == Init::Extrapolate && s > 1 ? 2 * nk * s : 0;
+    step = L * iteration + matrix + advance + extrapolation;
+    switch (ctx.options.sens) {
+      case Sensitivities::IftR: step += per_direction(rhs + solve); break;
+      case Sensitivities::Ift: step += matrix + per_direction(rhs + solve); break;
+      case Sensitivities::IndAd:
+        step += s * p.jacobian + L * per_direction(rhs + solve + 2 * s * nx * (s + 1) + 2 * nk) +
+                per_direction(extrapolation);
+        break;
+      case Sensitivities::Fd: {  // every used direction repeats the whole iteration
+        long used = 0;
+        for (int w = 0; w < nw; ++w) used += ctx.fns.direction_used(w);
+        step += used * (L * iteration + 3 * nk + extrapolation);
+        break;
+      }
+      case Sensitivities::None: break;
+    }
+    first = std::max(ctx.options.newton_init, 1) * matrix + ctx.options.newton_init * iteration;
+    if (nz > 0) {  // Newton iterations on g(z) = 0 with N = dg/dz, then dz/dw once
+      const long iteration = p.algebraic_jacobian + 2 * (nz * nz * nz / 3 + nz * nz);
+      const long sensitivities = per_direction(2 * nz * (nz + nx));
+      first += ctx.options.alg_init * iteration + sensitivities;
+      if (!ctx.tableau.stiffly_accurate()) step += ctx.options.alg_newton * iteration + sensitivities;
+    }
+  }
+  e.flops_per_call = inputs + first + ctx.options.steps * step + output_flops;
+  return e;
 }
 
 }  // namespace irkgen::codegen

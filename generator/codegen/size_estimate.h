@@ -17,14 +17,20 @@ namespace irkgen::codegen {
 // Throws std::invalid_argument above options.max_unknowns.
 void check_unknowns(const model::Model& model, const methods::Tableau& tableau, const Options& options);
 
-// The generated header's and source's size in bytes, estimated from what the emitters
-// will print (statement counts of the model functions, the Newton matrix,
-// its factorisation and solves, the sensitivity solves, the output tables)
-// before printing it. `newton` is null for explicit methods.
-long estimate_source_bytes(const EmitContext& ctx, const NewtonStructure* newton,
+// What the emitters will print and what one call will execute, counted
+// before printing from the model functions, the Newton matrix, its
+// factorisation and solves, the sensitivity solves and the output tables:
+// the base of --max-code-kb and of --report (codegen/budget.h).
+struct CodeEstimate {
+  long source_bytes = 0;   // the generated header and source
+  long printed_terms = 0;  // arithmetic statements and multiply-add terms in the source
+  long printed_pivoting = 0;  // pivot comparisons and row-exchange entries in the source
+  long flops_per_call = 0;    // + - * / and math functions one call executes (a multiply-add is two)
+};
+
+// `newton` is null for explicit methods.
+CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton,
                            const std::vector<OutputGroupPlan>& plans);
 
-// Throws std::invalid_argument if the estimate exceeds options.max_code_kb.
-void check_code_size(long estimated_bytes, const Options& options);
 
 }  // namespace irkgen::codegen

@@ -11,6 +11,8 @@
 
 namespace irkgen::codegen {
 
+class AlgebraicSystem;
+
 // A member of the generated memory struct.
 struct MemoryMember {
   std::string type;  // "real" for the real type, or "int"
@@ -35,9 +37,13 @@ struct StepCode {
 // Explicit Runge-Kutta; sensitivities by the variational equations
 // integrated with the same tableau (thesis 3.3).
 StepCode emit_erk(const EmitContext& ctx);
+std::vector<MemoryMember> erk_memory(const EmitContext& ctx);
 
 // Collocation (Gauss-Legendre, Radau IIA) with fixed Newton iterations
 // (thesis Alg. 2.4) and IFT-R sensitivities (thesis 3.1.1).
 StepCode emit_irk(const EmitContext& ctx, const NewtonStructure& newton);
+// Its memory struct's members; `algebraic` is null for ODEs.
+std::vector<MemoryMember> irk_memory(const EmitContext& ctx, const NewtonStructure& newton,
+                                     const AlgebraicSystem* algebraic);
 
 }  // namespace irkgen::codegen

@@ -27,12 +27,24 @@ if(IRKGEN_VALGRIND)
   irkgen_contract_test(valgrind valgrind)
 endif()
 
+# irkgen --report against the real figures (budget.py): the source, the RAM
+# of the memory struct, the Cortex-M text per core class and precision
+# (arm-none-eabi-gcc -O2) and the floating-point operations of a call, each
+# within a factor of 1.5.
+find_program(IRKGEN_ARM_GCC_FOR_BUDGET arm-none-eabi-gcc)
+find_package(Python3 COMPONENTS Interpreter)
+if(IRKGEN_ARM_GCC_FOR_BUDGET)
+  add_test(NAME contract.budget
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/budget.py --irkgen $<TARGET_FILE:irkgen> --check
+                   --jobs 2)
+  set_tests_properties(contract.budget PROPERTIES LABELS "native;contract" TIMEOUT 600 PROCESSORS 2)
+endif()
+
 # The status matrix (flag_matrix.py): target/status_matrix.c and its
 # integrators built with each flag set of status_matrix.cmake by gcc and
 # clang, in both precisions; statuses and results against the -O2 build.
 # The Cortex-M builds of the same matrix are tests/qemu's.
 include(status_matrix.cmake)
-find_package(Python3 COMPONENTS Interpreter)
 foreach(precision double single)
   irkgen_status_sources(${precision} ${precision} status_sources_${precision})
 endforeach()

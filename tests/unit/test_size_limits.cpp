@@ -1,7 +1,7 @@
 // Size limits (codegen/size_estimate.h): the estimate of the generated source
-// is within a factor of two of what is generated, and generation above
-// --max-unknowns or --max-code-kb refuses with the figure and the option
-// that raises the limit.
+// is within a factor of 1.5 of what is generated, and generation above
+// --max-unknowns or --max-code-kb refuses with the figure, the cheapest
+// change that fits and the option that raises the limit.
 #include <stdexcept>
 #include <string>
 
@@ -38,7 +38,7 @@ model::Model load(const std::string& name) {
   return model::load(dir + "/" + (name.rfind("test:", 0) == 0 ? name.substr(5) : name) + ".irk");
 }
 
-TEST(SizeEstimate, WithinAFactorOfTwoOfTheGeneratedSource) {
+TEST(SizeEstimate, WithinAFactorOfOneAndAHalfOfTheGeneratedSource) {
   std::vector<Case> cases;
   for (const char* m : {"crane", "powerkite", "vanderpol", "pendulum", "kite_dae", "test:smooth", "test:mass_matrix",
                         "test:fully_implicit", "dense 8"})
@@ -68,8 +68,9 @@ TEST(SizeEstimate, WithinAFactorOfTwoOfTheGeneratedSource) {
     o.max_code_kb = 1L << 30;
     const GeneratedIntegrator g = generate(m, o);
     const long actual = static_cast<long>(g.header.text.size() + g.source.text.size());
-    EXPECT_LE(g.estimated_bytes, 2 * actual) << c.model << " " << c.method << " " << to_string(c.sens) << " " << c.output;
-    EXPECT_GE(2 * g.estimated_bytes, actual) << c.model << " " << c.method << " " << to_string(c.sens) << " " << c.output;
+    const double ratio = static_cast<double>(g.budget.code.source_bytes) / static_cast<double>(actual);
+    EXPECT_LE(ratio, 1.5) << c.model << " " << c.method << " " << to_string(c.sens) << " " << c.output;
+    EXPECT_GE(ratio, 1 / 1.5) << c.model << " " << c.method << " " << to_string(c.sens) << " " << c.output;
     ++checked;
   }
   EXPECT_GT(checked, 80);
@@ -114,6 +115,32 @@ TEST(SizeLimits, UnknownsAtTheLimitPassAndTheCodeSizeLimitDecides) {
   EXPECT_NE(refusal(m, o).find("90 unknowns per step, above the limit of 60"), std::string::npos);
   o.max_unknowns = 90;
   EXPECT_NE(refusal(m, o).find("--max-code-kb"), std::string::npos);
+}
+
+// The refusal names the first of fewer stages, --sens none, or both, that
+// fits, and what it names does fit.
+TEST(SizeLimits, TheRefusalNamesAChangeThatFits) {
+  model::Model m = load("dense 8");  // gl6 about 400 KB, gl4 180, gl2 65; --sens none: 240, 100, 36
+  Options o;
+  o.method = "gl6";
+  o.max_code_kb = 300;
+  const std::string message = refusal(m, o);
+  const std::string lead = "the cheapest way to fit is ";
+  const std::size_t at = message.find(lead);
+  ASSERT_NE(at, std::string::npos) << message;
+  const std::string change = message.substr(at + lead.size(), message.find(" (about", at) - at - lead.size());
+  EXPECT_EQ(change, "--method gl4") << message;  // the same family, one stage less
+  o.method = "gl4";
+  EXPECT_EQ(refusal(m, o), "generated");
+  o.max_code_kb = 60;  // neither gl2 nor gl4 --sens none fit; gl2 --sens none does
+  const std::string smaller = refusal(m, o);
+  EXPECT_NE(smaller.find(lead + "--method gl2 --sens none (about "), std::string::npos) << smaller;
+  o.method = "gl2";
+  o.sens = Sensitivities::None;
+  EXPECT_EQ(refusal(m, o), "generated");
+  o.method = "gl4";
+  o.max_code_kb = 30;
+  EXPECT_NE(refusal(m, o).find("neither fewer stages nor --sens none fits it"), std::string::npos);
 }
 
 TEST(SizeLimits, LimitsMustBePositive) {
