@@ -44,6 +44,9 @@ if(IRKGEN_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+# The benchmarks build on demand (cmake --build build --target benchmarks, or
+# one program by name): their ~90 integrators at -O2 are a third of the test
+# build otherwise, and no test runs them.
 if(IRKGEN_BUILD_BENCH)
-  add_subdirectory(bench)
+  add_subdirectory(bench EXCLUDE_FROM_ALL)
 endif()

@@ -127,3 +127,13 @@ if(IRKGEN_ARM_GCC_PATH AND IRKGEN_ARM_SIZE_PATH)
   target_compile_definitions(bench_code_size PRIVATE IRKGEN_ARM_GCC="${IRKGEN_ARM_GCC_PATH}"
                              IRKGEN_ARM_SIZE="${IRKGEN_ARM_SIZE_PATH}" IRKGEN_ARM_FLAGS="${arm_flags}")
 endif()
+
+# Every program above: cmake --build build --target benchmarks.
+set(bench_programs main_job bench_crane reference_crane reference_vanderpol bench_dae bench_continuous_output)
+foreach(model vanderpol crane powerkite pendulum kite_dae)
+  list(APPEND bench_programs sundials_sweep_${model})
+endforeach()
+if(TARGET bench_code_size)
+  list(APPEND bench_programs bench_code_size)
+endif()
+add_custom_target(benchmarks DEPENDS ${bench_programs})

@@ -15,12 +15,13 @@ function(irkgen_test_integrator name)
   endif()
   cmake_parse_arguments(T "" "MODEL;METHOD;STEPS;PRECISION" "OUTPUT" ${ARGN})
   irkgen_generate(${name} ${ARGN})
-  # -O1: the numbers do not depend on the optimisation level (the status
+  # -O0: the numbers do not depend on the optimisation level (the status
   # matrix compares -O2 with -O3 and -Os bit for bit; x86-64 has no fused
-  # multiply-add without -mfma), and -O3 compiles the large integrators
-  # several times slower. -O2 code is tested by the status matrix, QEMU and
-  # the benchmarks.
-  target_compile_options(${name} PRIVATE -O1)
+  # multiply-add without -mfma), unrolled integrators compile three times
+  # faster than at -O1, and the accuracy tests still run in seconds.
+  # Optimised code is tested by the status matrix, the compile matrix, the
+  # fuzzers' harnesses, QEMU and the benchmarks.
+  target_compile_options(${name} PRIVATE -O0)
   set(PREFIX "${name}_")
   string(TOUPPER "${PREFIX}" MACRO)
   # The catalog reaches one output group.
@@ -270,11 +271,29 @@ get_property(catalog GLOBAL PROPERTY IRKGEN_CATALOG)
 set(catalog_text "")
 set(adapters "")
 set(libraries "")
+# The adapters compile in a few translation units of about 40 each: parsing
+# the C++ headers once per unit instead of once per adapter saves about five
+# CPU-minutes of the test build.
+set(batch_text "")
+set(batch 0)
+set(in_batch 0)
 foreach(name ${catalog})
   string(APPEND catalog_text "IRKGEN_INTEGRATOR(${name})\n")
-  list(APPEND adapters ${CMAKE_CURRENT_BINARY_DIR}/adapters/${name}.cpp)
+  string(APPEND batch_text "#include \"${CMAKE_CURRENT_BINARY_DIR}/adapters/${name}.cpp\"\n")
   list(APPEND libraries ${name})
+  math(EXPR in_batch "${in_batch} + 1")
+  if(in_batch EQUAL 40)
+    file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/catalog/adapters_${batch}.cpp CONTENT "${batch_text}")
+    list(APPEND adapters ${CMAKE_CURRENT_BINARY_DIR}/catalog/adapters_${batch}.cpp)
+    math(EXPR batch "${batch} + 1")
+    set(in_batch 0)
+    set(batch_text "")
+  endif()
 endforeach()
+if(in_batch GREATER 0)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/catalog/adapters_${batch}.cpp CONTENT "${batch_text}")
+  list(APPEND adapters ${CMAKE_CURRENT_BINARY_DIR}/catalog/adapters_${batch}.cpp)
+endif()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/catalog/catalog_list.inc CONTENT "${catalog_text}")
 add_library(irkgen_test_catalog STATIC support/integrator_catalog.cpp ${adapters})
 target_include_directories(irkgen_test_catalog PUBLIC support ${CMAKE_CURRENT_BINARY_DIR}/catalog)

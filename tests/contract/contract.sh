@@ -2,8 +2,9 @@
 # The generated-code contract, checked on real compiler output:
 #   contract.sh compile CC PRECISION [syntax]
 #                                      every model and method, C89 pedantic (or C++), -Werror:
-#                                      at -O1, so that gcc's flow-based warnings run, and linked
-#                                      into one program; with `syntax`, -fsyntax-only (the
+#                                      the small models at -O1, so that gcc's flow-based
+#                                      warnings run, linked into one program, the large ones
+#                                      -fsyntax-only; with `syntax`, all -fsyntax-only (the
 #                                      diagnostics that need no optimiser: all of clang's)
 #   contract.sh symbols                undefined symbols are the model's libm functions;
 #                                      every defined global symbol carries the prefix
@@ -44,8 +45,9 @@ cmd_compile() {
   local cc=$1 precision=$2 level=${3:-}
   local flags=$STRICT_C
   [[ $cc == g++ || $cc == clang++ ]] && flags=$STRICT_CXX
-  # -O1 so that the flow-based warnings run, without the full -O2 compile time; -fsyntax-only
-  # where only the front end's diagnostics are wanted.
+  # -O1 so that the flow-based warnings run, without the full -O2 compile time, on the small models,
+  # which reach every method, scheme and DAE form of the emitters; -fsyntax-only for the large ones
+  # and where only the front end's diagnostics are wanted.
   local optimise=-O1
   [[ $level == syntax ]] && optimise=-fsyntax-only
   local dir="$WORK/compile-$cc-$precision" model name method sens
@@ -54,6 +56,8 @@ cmd_compile() {
   for model in crane vanderpol powerkite pendulum kite_dae \
       "$TEST_MODELS"/{constant_linear,time_only,functions,mass_matrix,fully_implicit}.irk; do
     name=$(basename "$model" .irk)
+    local level_flags=-fsyntax-only
+    [[ $name =~ ^(crane|vanderpol)$ || $model == "$TEST_MODELS"/* ]] && level_flags=$optimise
     for method in $METHODS; do
       # Explicit methods refuse DAEs (cmd_cli checks the message).
       [[ $method == erk* && $name =~ ^(pendulum|kite_dae|mass_matrix|fully_implicit)$ ]] && continue
@@ -67,7 +71,7 @@ cmd_compile() {
         fi
         generate "$model" "$dir" "${name}_${method}_${sens//-/}_" --method "$method" --steps 3 \
           --precision "$precision" --sens "$sens" --emit-driver
-        $cc $flags $optimise -c "$dir/${name}_${method}_${sens//-/}_integrator.c" -o "$dir/obj/$name-$method-$sens.o" ||
+        $cc $flags $level_flags -c "$dir/${name}_${method}_${sens//-/}_integrator.c" -o "$dir/obj/$name-$method-$sens.o" ||
           fail "$cc $precision $name $method --sens $sens does not compile cleanly"
       done
     done
@@ -94,7 +98,7 @@ cmd_compile() {
   if [[ $cc != g++ && $cc != clang++ && $level != syntax ]]; then
     $cc "$dir/driver.o" "$dir"/obj/*.o -lm -o "$dir/all" || fail "integrators do not link into one program"
   fi
-  echo "ok: $cc $precision ${optimise}, 10 models (4 DAEs) x $(echo $METHODS | wc -w) methods"
+  echo "ok: $cc $precision ${optimise} (crane, vanderpol, test models; the rest -fsyntax-only), 10 models (4 DAEs) x $(echo $METHODS | wc -w) methods"
 }
 
 cmd_symbols() {
@@ -338,7 +342,7 @@ cmd_valgrind() {
   local crane="0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0.1 -0.2"
   local pendulum="0  1 -5 1 0.1 -0.5 0.1  -1.5 -0.3 -0.3 -3 19  0"
   run_memcheck() {  # NAME INPUT: compile the driver in $dir/NAME and run it under memcheck
-    gcc -std=c89 -O1 -g "$dir/$1"/*.c -lm -o "$dir/$1/driver"
+    gcc -std=c89 -O0 -g "$dir/$1"/*.c -lm -o "$dir/$1/driver"  # -O0: exact origins, fast to compile
     valgrind --quiet --error-exitcode=3 --leak-check=full --track-origins=yes "$dir/$1/driver" <<< "$2" \
       > "$dir/$1/out" 2> "$dir/$1/valgrind" || fail "$1: memcheck: $(head -20 "$dir/$1/valgrind")"
     grep -qx "status 0" "$dir/$1/out" || fail "$1: status $(head -1 "$dir/$1/out")"

@@ -9,7 +9,7 @@ set(IRKGEN_STATUS_INTEGRATORS
     "st_coupled_lu|coupled_linear|METHOD,gl2,STEPS,1,HORIZON,0.125"
     "st_coupled_qr|coupled_linear|METHOD,gl2,STEPS,1,HORIZON,0.125,LINEAR_SOLVER,qr"
     "st_vanderpol|vanderpol|METHOD,gl4,STEPS,50,HORIZON,5"
-    "st_pendulum|pendulum|METHOD,gl4,STEPS,10,HORIZON,1"
+    "st_pendulum|pendulum|METHOD,gl2,STEPS,10,HORIZON,1"
     "st_no_z|no_consistent_z|METHOD,gl2,STEPS,1"
     "st_smooth_out|smooth|METHOD,gl4,STEPS,4,HORIZON,1,OUTPUT,bad:4")
 

@@ -1,36 +1,49 @@
 # libFuzzer harnesses (clang with compiler-rt's libFuzzer, ASan + UBSan). The
-# tree builds with the default compiler, so each harness is one clang++
-# command over the generator sources it needs.
+# tree builds with the default compiler, so the generator's sources compile
+# once more with clang++ and the sanitizers, one object per source (in
+# parallel, shared by the two harnesses), and each harness links them.
 find_program(IRKGEN_CLANGXX NAMES clang++-14 clang++)
 if(NOT IRKGEN_CLANGXX)
   message(WARNING "clang++ not found: the fuzz harnesses and their tests are not built")
   return()
 endif()
 
-set(fuzz_flags -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
-               -I${PROJECT_SOURCE_DIR}/generator)
-set(frontend_sources model/lexer.cpp model/parser.cpp model/check.cpp model/structure.cpp graph/graph.cpp
-                     graph/derivative.cpp)
-list(TRANSFORM frontend_sources PREPEND ${PROJECT_SOURCE_DIR}/generator/)
-file(GLOB_RECURSE generator_headers ${PROJECT_SOURCE_DIR}/generator/*.h)
-
-add_custom_command(
-  OUTPUT fuzz_frontend
-  COMMAND ${IRKGEN_CLANGXX} ${fuzz_flags} ${frontend_sources} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_frontend.cpp
-          -o fuzz_frontend
-  DEPENDS ${frontend_sources} ${generator_headers} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_frontend.cpp
-  COMMENT "clang++ -fsanitize=fuzzer,address,undefined fuzz_frontend"
-  VERBATIM)
-get_target_property(core_sources irkgen_core SOURCES)
-list(TRANSFORM core_sources PREPEND ${PROJECT_SOURCE_DIR}/generator/)
+set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all)
 get_target_property(eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-add_custom_command(
-  OUTPUT fuzz_generator
-  COMMAND ${IRKGEN_CLANGXX} ${fuzz_flags} -I${eigen_include} ${core_sources}
-          ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_generator.cpp -o fuzz_generator
-  DEPENDS ${core_sources} ${generator_headers} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_generator.cpp
-  COMMENT "clang++ -fsanitize=fuzzer,address,undefined fuzz_generator"
-  VERBATIM)
+set(fuzz_flags -std=c++17 -O1 -g ${sanitizers} -I${PROJECT_SOURCE_DIR}/generator -I${eigen_include})
+file(GLOB_RECURSE generator_headers ${PROJECT_SOURCE_DIR}/generator/*.h)
+get_target_property(core_sources irkgen_core SOURCES)
+set(frontend_objects "")
+set(core_objects "")
+foreach(source ${core_sources})
+  string(REPLACE "/" "_" stem "${source}")
+  set(object ${CMAKE_CURRENT_BINARY_DIR}/objects/${stem}.o)
+  add_custom_command(
+    OUTPUT ${object}
+    COMMAND ${IRKGEN_CLANGXX} ${fuzz_flags} -fsanitize=fuzzer-no-link -c ${PROJECT_SOURCE_DIR}/generator/${source}
+            -o ${object}
+    DEPENDS ${PROJECT_SOURCE_DIR}/generator/${source} ${generator_headers}
+    COMMENT "clang++ -fsanitize=address,undefined ${source}"
+    VERBATIM)
+  list(APPEND core_objects ${object})
+  if(source MATCHES "^(model|graph)/")
+    list(APPEND frontend_objects ${object})
+  endif()
+endforeach()
+foreach(harness frontend generator)
+  if(harness STREQUAL "frontend")
+    set(objects ${frontend_objects})
+  else()
+    set(objects ${core_objects})
+  endif()
+  add_custom_command(
+    OUTPUT fuzz_${harness}
+    COMMAND ${IRKGEN_CLANGXX} ${fuzz_flags} -fsanitize=fuzzer ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${harness}.cpp ${objects}
+            -o fuzz_${harness}
+    DEPENDS ${objects} ${generator_headers} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${harness}.cpp
+    COMMENT "clang++ -fsanitize=fuzzer,address,undefined fuzz_${harness}"
+    VERBATIM)
+endforeach()
 add_custom_target(fuzz_harnesses ALL DEPENDS fuzz_frontend fuzz_generator)
 
 # The generator harness's seeds: every model behind four option bytes (gl4
