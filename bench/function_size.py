@@ -2,8 +2,9 @@
 """Compile time and peak memory against the size of the generated functions
 (--max-function-lines), for choosing its default: one model and method
 generated with each bound, compiled at -O2 by gcc, clang and
-arm-none-eabi-gcc (Cortex-M4F flags), with the source size and the longest
-function. Runs the compiles one at a time so that their times compare.
+arm-none-eabi-gcc (Cortex-M4F flags), with the source size, the longest
+function and the Cortex-M4F text. Runs the compiles one at a time so that
+their times compare.
 
   python3 bench/function_size.py --build build [--model models/chain.irk]
       [--const N=4] [--method gl4] [--precision single] [--lines 150,300,600,1200,0]
@@ -78,8 +79,12 @@ def main():
             row = "{:>8} {:>10.0f} {:>10}".format(bound if bound > 0 else "whole", os.path.getsize(source) / 1024.0,
                                                    longest_function(source))
             for cc in compilers:
-                seconds, kilobytes = compile_measured(cc, source, os.path.join(out, cc + ".o"))
+                obj = os.path.join(out, cc + ".o")
+                seconds, kilobytes = compile_measured(cc, source, obj)
                 row += " {:>14.1f} s {:>6.0f} MB".format(seconds, kilobytes / 1024.0)
+                if cc == "arm-none-eabi-gcc":
+                    size = subprocess.run(["arm-none-eabi-size", obj], check=True, capture_output=True, text=True)
+                    row += " text {:.0f} KB".format(int(size.stdout.splitlines()[-1].split()[0]) / 1024.0)
             print(row, flush=True)
 
 
