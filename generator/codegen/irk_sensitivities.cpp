@@ -62,14 +62,19 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
         if (w >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, w);
         right.line(element("dk", w * nk + i * ny + q) + " = " + v.str() + ";");
       }
-    CodeWriter solve, block;
-    NewtonSystem::SolveUses uses = system_.emit_solve(reached(w), solve);
-    uses.jac = false;  // declared for the whole function
+    CodeWriter block;
     block.open("");
     block.comment("direction w = " + std::to_string(w));
-    block.line(r + "* const b = dk + " + std::to_string(w * nk) + ";");
-    system_.declare_factors(uses, block);
-    profiled(ctx_, Phase::Solve, block, [&] { block.block(solve.str()); });
+    if (reaches_every_unknown(w)) {
+      block.line(ctx_.name("newton_solve") + "(mem, dk + " + std::to_string(w * nk) + ");");
+    } else {
+      CodeWriter solve;
+      NewtonSystem::SolveUses uses = system_.emit_solve(reached(w), solve);
+      uses.jac = false;  // declared for the whole function
+      block.line(r + "* const b = dk + " + std::to_string(w * nk) + ";");
+      system_.declare_factors(uses, block);
+      profiled(ctx_, Phase::Solve, block, [&] { block.block(solve.str()); });
+    }
     block.close();
     rhs.push_back(right.str());
     solves.push_back(block.str());
@@ -133,6 +138,17 @@ bool SensitivitySchemes::open_sensitivity_function(const std::string& doc, const
   return false;
 }
 
+// A direction that reaches every stage unknown calls the shared
+// P_newton_solve: its specialised solve would be the same statements, and
+// NW copies of a dense solve are most of a dense model's code. Below
+// kSharedSolveUnknowns the copy is short enough to keep (no call).
+bool SensitivitySchemes::reaches_every_unknown(int w) const {
+  if (ctx_.nk() < kSharedSolveUnknowns) return false;
+  for (int q = 0; q < ctx_.ny(); ++q)
+    if (!ctx_.fns.sens[q][w]) return false;
+  return true;
+}
+
 // Per used direction w, the stage unknowns it can reach.
 std::vector<bool> SensitivitySchemes::reached(int w) const {
   std::vector<bool> active(static_cast<std::size_t>(ctx_.ny()));
@@ -187,13 +203,18 @@ void SensitivitySchemes::sensitivity_iteration(CodeWriter& out) const {
       }
     }
     reads_jac = reads_jac || residual.str().find("jac_sens[") != std::string::npos;
-    CodeWriter solve;
-    const NewtonSystem::SolveUses uses = system_.emit_solve(active, solve);
     directions.open("");
     directions.comment("direction w = " + std::to_string(w));
-    system_.declare_factors(uses, directions);
-    directions.block(residual.str());
-    profiled(ctx_, Phase::Solve, directions, [&] { directions.block(solve.str()); });
+    if (reaches_every_unknown(w)) {
+      directions.block(residual.str());
+      directions.line(ctx_.name("newton_solve") + "(mem, b);");
+    } else {
+      CodeWriter solve;
+      const NewtonSystem::SolveUses uses = system_.emit_solve(active, solve);
+      system_.declare_factors(uses, directions);
+      directions.block(residual.str());
+      profiled(ctx_, Phase::Solve, directions, [&] { directions.block(solve.str()); });
+    }
     for (int i = 0; i < s; ++i)
       for (int q = 0; q < ny; ++q)
         if (active[static_cast<std::size_t>(q)]) directions.line(dk(i, q) + " -= " + element("b", i * ny + q) + ";");

@@ -13,6 +13,11 @@
 
 namespace irkgen::codegen {
 
+// Stage unknowns from which a direction reaching all of them calls the
+// shared Newton solve instead of a copy of it (codegen/size_estimate.cpp
+// counts the same).
+constexpr int kSharedSolveUnknowns = 8;
+
 class SensitivitySchemes {
  public:
   SensitivitySchemes(const EmitContext& ctx, const NewtonSystem& system) : ctx_(ctx), system_(system) {}
@@ -33,6 +38,7 @@ class SensitivitySchemes {
   bool open_sensitivity_function(const std::string& doc, const std::string& name, const std::string& params,
                                  CodeWriter& out) const;
   std::vector<bool> reached(int w) const;
+  bool reaches_every_unknown(int w) const;
 
   const EmitContext& ctx_;
   const NewtonSystem& system_;

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "codegen/irk_sensitivities.h"
+
 namespace irkgen::codegen {
 namespace {
 
@@ -22,17 +24,12 @@ constexpr long kBytesPerTableEntry = 12;
 constexpr long kFixedBytes = 9000;
 constexpr long kFixedImplicitBytes = 5000;
 constexpr long kAlgebraicBytes = 6000;   // DAEs: the algebraic system's functions
+constexpr long kOutputGroupBytes = 6000; // per output group: its functions inside and at the end of steps
 
-// Operations of a straight-line program computing the model's values of
-// rows first_row.. and, with `jacobian`, their varying Jacobian entries: the
-// nodes they reach. Node ids are topologically ordered (children first), so
-// one backward sweep marks them.
-long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool jacobian, int first_row = 0) {
-  std::vector<bool> used(g.size());
-  for (std::size_t row = static_cast<std::size_t>(first_row); row < fns.values.size(); ++row)
-    used[static_cast<std::size_t>(fns.values[row])] = true;
-  for (const ModelFunctions::Entry& e : fns.jac)
-    if (jacobian && !e.constant && e.row >= first_row) used[static_cast<std::size_t>(e.node)] = true;
+// Operations of a straight-line program computing the nodes `used` marks:
+// the nodes they reach. Node ids are topologically ordered (children
+// first), so one backward sweep marks them.
+long program_operations(const graph::Graph& g, std::vector<bool> used) {
   long ops = 0;
   for (std::size_t id = g.size(); id-- > 0;) {
     if (!used[id]) continue;
@@ -43,6 +40,26 @@ long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool j
     if (n.b >= 0) used[static_cast<std::size_t>(n.b)] = true;
   }
   return ops;
+}
+
+// ... of the model's values of rows first_row.. and, with `jacobian`, their
+// varying Jacobian entries.
+long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool jacobian, int first_row = 0) {
+  std::vector<bool> used(g.size());
+  for (std::size_t row = static_cast<std::size_t>(first_row); row < fns.values.size(); ++row)
+    used[static_cast<std::size_t>(fns.values[row])] = true;
+  for (const ModelFunctions::Entry& e : fns.jac)
+    if (jacobian && !e.constant && e.row >= first_row) used[static_cast<std::size_t>(e.node)] = true;
+  return program_operations(g, used);
+}
+
+// ... of an output group's values and varying Jacobian entries.
+long program_operations(const graph::Graph& g, const OutputGroupPlan& plan) {
+  std::vector<bool> used(g.size());
+  for (graph::NodeId v : plan.group->values) used[static_cast<std::size_t>(v)] = true;
+  for (const ModelFunctions::Entry& e : plan.jac)
+    if (!e.constant) used[static_cast<std::size_t>(e.node)] = true;
+  return program_operations(g, used);
 }
 
 long filled(const Pattern& fill) {
@@ -74,6 +91,7 @@ struct Pieces {
   long solve_terms = 0;           // multiply-adds of one solve with M
   long rows = 0;                  // unknowns of the run-time blocks
   long sens_entries = 0;          // structurally nonzero dx/dw and dz/dw
+  long specialised_solves = 0;    // used directions that do not reach every unknown: their own solve
 };
 
 Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
@@ -85,8 +103,13 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
   p.printed_jacobian = p.jacobian + static_cast<long>(f.jac.size());
   if (ctx.nz() > 0) p.algebraic_jacobian = program_operations(ctx.model.graph, f, true, ctx.nx());
   for (const ModelFunctions::Entry& e : f.jac) p.state_entries += e.col < nx;
-  for (int q = 0; q < ctx.ny(); ++q)
-    for (int w = 0; w < ctx.nw(); ++w) p.sens_entries += f.sens[q][w] && f.direction_used(w);
+  for (int w = 0; w < ctx.nw(); ++w) {
+    if (!f.direction_used(w)) continue;
+    long reached = 0;
+    for (int q = 0; q < ctx.ny(); ++q) reached += f.sens[q][w];
+    p.sens_entries += reached;
+    p.specialised_solves += reached < ctx.ny() || ctx.nk() < kSharedSolveUnknowns;
+  }
   if (!newton) return p;
   std::vector<int> block_of(static_cast<std::size_t>(ctx.ny()));
   for (std::size_t b = 0; b < newton->blocks.size(); ++b) {
@@ -153,11 +176,12 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
   }
   // Per stage unknown: its residual, its Newton update, its start value and
   // its extrapolation from every stage; M's assembly and factorisation; FD's
-  // perturbed iterations call the nominal solve, the other schemes solve once
-  // per direction (IND-AD once per iteration, in a function).
+  // perturbed iterations call the nominal solve, the other schemes print a
+  // solve per direction that does not reach every unknown (IND-AD in a
+  // function called per iteration); the others call the nominal one.
   long newton_terms = 0, flop_terms = 0;
   if (newton) {
-    const long solves = 1 + (ctx.sensitivities() && ctx.options.sens != Sensitivities::Fd ? nw : 0);
+    const long solves = 1 + (ctx.sensitivities() && ctx.options.sens != Sensitivities::Fd ? p.specialised_solves : 0);
     newton_terms = nk * (s + 3) + p.fill * s + solves * p.solve_terms;
     flop_terms = p.lu_flops;
   }
@@ -179,6 +203,10 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
     const long points = static_cast<long>(g.points.size());
     const long per_point = g.ny() * (ctx.sensitivities() ? nw + 1 : 1) * s;
     table_entries += points;
+    // the group's program (values and Jacobian entries), in the integrator and its public function
+    const long program = 2 * (program_operations(ctx.model.graph, g) + static_cast<long>(g.jac.size()));
+    terms += program;
+    bytes += kOutputGroupBytes + program * kBytesPerOperation;
     output_terms += static_cast<long>(g.taus.size()) * (s + 2) + per_point;
     output_flops += points * 2 * ((s + 1) * ctx.ny() + per_point);
   }

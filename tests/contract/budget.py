@@ -42,7 +42,7 @@ CALIBRATION = [
 ]
 CHECKED = [
     ("crane", "--method radau3 --steps 2"),
-    ("crane", "--method gl6 --sens ift --steps 2"),
+    ("vanderpol", "--method gl6 --sens ift --steps 2"),
     ("crane", "--method erk2 --sens none"),
     ("vanderpol", "--method radau5 --sens ind-ad"),
     ("vanderpol", "--method gl4 --sens fd"),

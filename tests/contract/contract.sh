@@ -16,8 +16,9 @@
 #   contract.sh driver                 the --emit-driver output format and --bench
 #   contract.sh split                  functions split by --max-function-lines give the
 #                                      unsplit code's results bit for bit, none is longer
-#   contract.sh valgrind               memcheck-clean driver runs for every method (ODE,
-#                                      DAE, --sens none, continuous output)
+#   contract.sh valgrind               memcheck-clean driver runs for every method on the
+#                                      crane, gl2 gl4 radau1 radau5 on the pendulum (DAE,
+#                                      continuous output), --sens none
 # Environment: IRKGEN (the generator), MODELS (the models/ folder), TEST_MODELS
 # (tests/models: edge cases), WORK (scratch).
 set -euo pipefail
@@ -350,14 +351,15 @@ cmd_valgrind() {
   for method in $METHODS; do
     generate crane "$dir/crane_$method" crane_ --method "$method" --steps 3 --emit-driver
     run_memcheck "crane_$method" "$crane"
-    [[ $method == erk* ]] && continue
+    # The DAE with one method per family and stage count class (the emitters' DAE paths); the crane has them all.
+    [[ $method =~ ^(gl2|gl4|radau1|radau5)$ ]] || continue
     generate pendulum "$dir/pendulum_$method" pendulum_ --method "$method" --steps 3 --horizon 0.3 --emit-driver \
       --output forces:5
     run_memcheck "pendulum_$method" "$pendulum"
   done
   generate crane "$dir/crane_nosens" crane_ --sens none --steps 3 --emit-driver --output load:7
   run_memcheck crane_nosens "$crane"
-  echo "ok: memcheck clean for every method"
+  echo "ok: memcheck clean for every method on the crane, gl2 gl4 radau1 radau5 on the pendulum"
 }
 
 cmd=$1

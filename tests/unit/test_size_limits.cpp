@@ -120,10 +120,10 @@ TEST(SizeLimits, UnknownsAtTheLimitPassAndTheCodeSizeLimitDecides) {
 // The refusal names the first of fewer stages, --sens none, or both, that
 // fits, and what it names does fit.
 TEST(SizeLimits, TheRefusalNamesAChangeThatFits) {
-  model::Model m = load("dense 8");  // gl6 about 400 KB, gl4 180, gl2 65; --sens none: 240, 100, 36
+  model::Model m = load("dense 8");  // gl6 about 280 KB, gl4 130, gl2 50; --sens none: 240, 100, 36
   Options o;
   o.method = "gl6";
-  o.max_code_kb = 300;
+  o.max_code_kb = 200;
   const std::string message = refusal(m, o);
   const std::string lead = "the cheapest way to fit is ";
   const std::size_t at = message.find(lead);
@@ -132,7 +132,7 @@ TEST(SizeLimits, TheRefusalNamesAChangeThatFits) {
   EXPECT_EQ(change, "--method gl4") << message;  // the same family, one stage less
   o.method = "gl4";
   EXPECT_EQ(refusal(m, o), "generated");
-  o.max_code_kb = 60;  // neither gl2 nor gl4 --sens none fit; gl2 --sens none does
+  o.max_code_kb = 45;  // neither gl2 nor gl4 --sens none fit; gl2 --sens none does
   const std::string smaller = refusal(m, o);
   EXPECT_NE(smaller.find(lead + "--method gl2 --sens none (about "), std::string::npos) << smaller;
   o.method = "gl2";
