@@ -29,7 +29,7 @@ struct Core {
 };
 const std::vector<Core>& cores();
 
-// sizeof(<prefix>memory) under the ARM EAPI and x86-64 (int 4, real 4 or 8
+// sizeof(<prefix>memory) under the ARM EABI and x86-64 (int 4, real 4 or 8
 // bytes, each aligned to its size).
 long memory_bytes(const Budget& budget, Precision precision);
 // The documented bound on <prefix>integrate's stack (docs/TARGETS.md):

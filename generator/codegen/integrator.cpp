@@ -345,43 +345,48 @@ long kilobytes(long bytes) { return (bytes + 1023) / 1024; }
 // The methods of `method`'s family with fewer stages, most stages first:
 // gl6 -> gl4, gl2.
 std::vector<std::string> fewer_stages(const std::string& method) {
-  const std::size_t digits = method.find_first_of("0123456789");
-  const std::string family = method.substr(0, digits);
-  const int stages = methods::make_tableau(method).stages();
+  const methods::Tableau given = methods::make_tableau(method);
   std::vector<std::pair<int, std::string>> smaller;
-  for (const std::string& name : methods::method_names())
-    if (name.substr(0, name.find_first_of("0123456789")) == family) {
-      const int s = methods::make_tableau(name).stages();
-      if (s < stages) smaller.push_back({-s, name});
-    }
+  for (const std::string& name : methods::method_names()) {
+    const methods::Tableau t = methods::make_tableau(name);
+    if (t.family == given.family && t.stages() < given.stages()) smaller.push_back({-t.stages(), name});
+  }
   std::sort(smaller.begin(), smaller.end());
   std::vector<std::string> names;
   for (const auto& [s, name] : smaller) names.push_back(name);
   return names;
 }
 
-// Above --max-code-kb: refuses, naming the smallest change that fits, in this
-// order of cost to the user: fewer stages of the same family (the first one
-// that fits), the sensitivities dropped, or both.
+// Above --max-code-kb: refuses, naming the first change that fits, in this
+// order of cost to the user: fewer stages of the same family, the
+// sensitivities dropped, or both.
 void refuse_above_limit(model::Model& model, const Options& options, long bytes) {
-  std::string fits;
-  auto try_fit = [&](Options alternative, const std::string& flags) {
-    if (!fits.empty()) return;
-    alternative.max_code_kb = 1L << 40;
-    const long kb = kilobytes(Analysis(model, alternative).budget().code.source_bytes);
-    if (kb <= options.max_code_kb) fits = flags + " (about " + std::to_string(kb) + " KB)";
-  };
-  for (const bool drop_sensitivities : {false, true}) {
+  std::vector<std::pair<std::string, Options>> changes;  // the flags, and the options they give
+  auto change = [&](const std::string& method, bool drop_sensitivities) {
     Options o = options;
-    if (drop_sensitivities) {
-      if (o.sens == Sensitivities::None) break;
-      o.sens = Sensitivities::None;
-      try_fit(o, "--sens none");
-    }
-    for (const std::string& method : fewer_stages(options.method)) {
+    std::string flags;
+    if (!method.empty()) {
       o.method = method;
-      try_fit(o, "--method " + method + (drop_sensitivities ? " --sens none" : ""));
+      flags = "--method " + method;
     }
+    if (drop_sensitivities) {
+      o.sens = Sensitivities::None;
+      flags += std::string(flags.empty() ? "" : " ") + "--sens none";
+    }
+    changes.push_back({flags, o});
+  };
+  const std::vector<std::string> smaller = fewer_stages(options.method);
+  for (const std::string& method : smaller) change(method, false);
+  if (options.sens != Sensitivities::None) {
+    change("", true);
+    for (const std::string& method : smaller) change(method, true);
+  }
+  std::string fits;
+  for (auto& [flags, alternative] : changes) {
+    const long kb = kilobytes(Analysis(model, alternative).budget().code.source_bytes);
+    if (kb > options.max_code_kb) continue;
+    fits = flags + " (about " + std::to_string(kb) + " KB)";
+    break;
   }
   const long kb = kilobytes(bytes);
   throw std::invalid_argument(
@@ -401,14 +406,14 @@ GeneratedIntegrator generate(model::Model& model, Options options) {
   const EmitContext& ctx = analysis.ctx();
   const Options& o = ctx.options;
   const std::vector<OutputGroupPlan>& plans = analysis.plans();
-  const Budget budget = analysis.budget();
-  if (kilobytes(budget.code.source_bytes) > o.max_code_kb) refuse_above_limit(model, o, budget.code.source_bytes);
+  const CodeEstimate code = estimate_code(ctx, analysis.newton(), plans);
+  if (kilobytes(code.source_bytes) > o.max_code_kb) refuse_above_limit(model, o, code.source_bytes);
   const StepCode step = analysis.newton() ? emit_irk(ctx, *analysis.newton()) : emit_erk(ctx);
   const ContinuousOutput outputs(ctx, plans);
   const CPrinter& printer = ctx.pr;
 
   GeneratedIntegrator out;
-  out.budget = budget;
+  out.budget = {code, step.memory, ctx.nk()};
   out.header.name = o.prefix + "integrator.h";
   out.source.name = o.prefix + "integrator.c";
   std::string guard = printer.macro("INTEGRATOR_H");

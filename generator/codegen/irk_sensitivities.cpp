@@ -62,20 +62,21 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
         if (w >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, w);
         right.line(element("dk", w * nk + i * ny + q) + " = " + v.str() + ";");
       }
+    const std::string b = w == 0 ? "dk" : "dk + " + std::to_string(w * nk);
     CodeWriter block;
-    block.open("");
-    block.comment("direction w = " + std::to_string(w));
-    if (reaches_every_unknown(w)) {
-      block.line(ctx_.name("newton_solve") + "(mem, dk + " + std::to_string(w * nk) + ");");
+    if (shares_newton_solve(ctx_, w)) {
+      block.line(ctx_.name("newton_solve") + "(mem, " + b + ");  /* direction w = " + std::to_string(w) + " */");
     } else {
       CodeWriter solve;
       NewtonSystem::SolveUses uses = system_.emit_solve(reached(w), solve);
       uses.jac = false;  // declared for the whole function
-      block.line(r + "* const b = dk + " + std::to_string(w * nk) + ";");
+      block.open("");
+      block.comment("direction w = " + std::to_string(w));
+      block.line(r + "* const b = " + b + ";");
       system_.declare_factors(uses, block);
       profiled(ctx_, Phase::Solve, block, [&] { block.block(solve.str()); });
+      block.close();
     }
-    block.close();
     rhs.push_back(right.str());
     solves.push_back(block.str());
     lines.push_back(line_count(rhs.back()) + line_count(solves.back()));
@@ -138,14 +139,13 @@ bool SensitivitySchemes::open_sensitivity_function(const std::string& doc, const
   return false;
 }
 
-// A direction that reaches every stage unknown calls the shared
-// P_newton_solve: its specialised solve would be the same statements, and
-// NW copies of a dense solve are most of a dense model's code. Below
-// kSharedSolveUnknowns the copy is short enough to keep (no call).
-bool SensitivitySchemes::reaches_every_unknown(int w) const {
-  if (ctx_.nk() < kSharedSolveUnknowns) return false;
-  for (int q = 0; q < ctx_.ny(); ++q)
-    if (!ctx_.fns.sens[q][w]) return false;
+// NW copies of a dense solve are most of a dense model's code; below 8 stage
+// unknowns the copy is about as short as the call.
+bool shares_newton_solve(const EmitContext& ctx, int w) {
+  constexpr int kSharedSolveUnknowns = 8;
+  if (ctx.nk() < kSharedSolveUnknowns) return false;
+  for (int q = 0; q < ctx.ny(); ++q)
+    if (!ctx.fns.sens[q][w]) return false;
   return true;
 }
 
@@ -205,7 +205,7 @@ void SensitivitySchemes::sensitivity_iteration(CodeWriter& out) const {
     reads_jac = reads_jac || residual.str().find("jac_sens[") != std::string::npos;
     directions.open("");
     directions.comment("direction w = " + std::to_string(w));
-    if (reaches_every_unknown(w)) {
+    if (shares_newton_solve(ctx_, w)) {
       directions.block(residual.str());
       directions.line(ctx_.name("newton_solve") + "(mem, b);");
     } else {

@@ -13,10 +13,12 @@
 
 namespace irkgen::codegen {
 
-// Stage unknowns from which a direction reaching all of them calls the
-// shared Newton solve instead of a copy of it (codegen/size_estimate.cpp
-// counts the same).
-constexpr int kSharedSolveUnknowns = 8;
+// Whether sensitivity direction w calls the Newton iterations' solve
+// (P_newton_solve) instead of a copy specialised to the unknowns it reaches:
+// when it reaches all of them (the copy would be the same statements) and
+// there are enough of them for a call to be shorter. codegen/size_estimate.cpp
+// counts the same.
+bool shares_newton_solve(const EmitContext& ctx, int w);
 
 class SensitivitySchemes {
  public:
@@ -38,7 +40,6 @@ class SensitivitySchemes {
   bool open_sensitivity_function(const std::string& doc, const std::string& name, const std::string& params,
                                  CodeWriter& out) const;
   std::vector<bool> reached(int w) const;
-  bool reaches_every_unknown(int w) const;
 
   const EmitContext& ctx_;
   const NewtonSystem& system_;

@@ -105,10 +105,8 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
   for (const ModelFunctions::Entry& e : f.jac) p.state_entries += e.col < nx;
   for (int w = 0; w < ctx.nw(); ++w) {
     if (!f.direction_used(w)) continue;
-    long reached = 0;
-    for (int q = 0; q < ctx.ny(); ++q) reached += f.sens[q][w];
-    p.sens_entries += reached;
-    p.specialised_solves += reached < ctx.ny() || ctx.nk() < kSharedSolveUnknowns;
+    for (int q = 0; q < ctx.ny(); ++q) p.sens_entries += f.sens[q][w];
+    p.specialised_solves += !shares_newton_solve(ctx, w);
   }
   if (!newton) return p;
   std::vector<int> block_of(static_cast<std::size_t>(ctx.ny()));
@@ -168,7 +166,6 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
   const long copies = newton && nz > 0 ? 2 : 1;
   long terms = copies * (p.values + p.printed_jacobian);
   long bytes = kFixedBytes + (newton ? kFixedImplicitBytes : 0) + terms * kBytesPerOperation;
-  long pivoting_bytes = p.pivoting_bytes;
   long algebraic_terms = 0;
   if (newton && nz > 0) {  // the algebraic system: consistency, end point, dz/dw
     algebraic_terms = nz * (nz * (1 + nw) + nx * nw);
@@ -211,7 +208,7 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
     output_flops += points * 2 * ((s + 1) * ctx.ny() + per_point);
   }
   const long multiply_adds = algebraic_terms + newton_terms + sensitivity_terms + output_terms;
-  bytes += multiply_adds * kBytesPerTerm + flop_terms * kBytesPerFlop + pivoting_bytes + table_entries * kBytesPerTableEntry;
+  bytes += multiply_adds * kBytesPerTerm + flop_terms * kBytesPerFlop + p.pivoting_bytes + table_entries * kBytesPerTableEntry;
 
   CodeEstimate e;
   e.source_bytes = bytes;
@@ -252,10 +249,11 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
     }
     first = std::max(ctx.options.newton_init, 1) * matrix + ctx.options.newton_init * iteration;
     if (nz > 0) {  // Newton iterations on g(z) = 0 with N = dg/dz, then dz/dw once
-      const long iteration = p.algebraic_jacobian + 2 * (nz * nz * nz / 3 + nz * nz);
-      const long sensitivities = per_direction(2 * nz * (nz + nx));
-      first += ctx.options.alg_init * iteration + sensitivities;
-      if (!ctx.tableau.stiffly_accurate()) step += ctx.options.alg_newton * iteration + sensitivities;
+      const long algebraic_iteration = p.algebraic_jacobian + 2 * (nz * nz * nz / 3 + nz * nz);
+      const long algebraic_sensitivities = per_direction(2 * nz * (nz + nx));
+      first += ctx.options.alg_init * algebraic_iteration + algebraic_sensitivities;
+      if (!ctx.tableau.stiffly_accurate())
+        step += ctx.options.alg_newton * algebraic_iteration + algebraic_sensitivities;
     }
   }
   e.flops_per_call = inputs + first + ctx.options.steps * step + output_flops;
