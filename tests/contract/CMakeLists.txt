@@ -12,6 +12,7 @@ endfunction()
 # -fsyntax-only (clang's diagnostics and g++'s C++ checks need no optimiser).
 find_program(IRKGEN_CLANG clang)
 irkgen_contract_test(compile.gcc.double compile gcc double)
+set_tests_properties(contract.compile.gcc.double PROPERTIES COST 75)
 irkgen_contract_test(compile.gcc.single compile gcc single syntax)
 foreach(precision double single)
   irkgen_contract_test(compile.g++.${precision} compile g++ ${precision} syntax)
@@ -25,6 +26,7 @@ endforeach()
 find_program(IRKGEN_VALGRIND valgrind)
 if(IRKGEN_VALGRIND)
   irkgen_contract_test(valgrind valgrind)
+  set_tests_properties(contract.valgrind PROPERTIES COST 60)
 endif()
 
 # irkgen --report against the real figures (budget.py): the source, the RAM
@@ -37,7 +39,8 @@ if(IRKGEN_ARM_GCC_FOR_BUDGET)
   add_test(NAME contract.budget
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/budget.py --irkgen $<TARGET_FILE:irkgen> --check
                    --jobs 2)
-  set_tests_properties(contract.budget PROPERTIES LABELS "native;contract" TIMEOUT 600 PROCESSORS 2)
+  # COST: ctest starts the longest tests first, so that none of them is left running alone at the end.
+  set_tests_properties(contract.budget PROPERTIES LABELS "native;contract" TIMEOUT 600 PROCESSORS 2 COST 100)
 endif()
 
 # The status matrix (flag_matrix.py): target/status_matrix.c and its
