@@ -56,8 +56,8 @@ const char* const kUsage =
     "                    (default 60): the unrolled LU grows with their cube\n"
     "  --max-code-kb N   refuse when the generated source is estimated above N KB (default 2048),\n"
     "                    naming the cheapest change that fits\n"
-    "  --max-function-lines N  split unrolled functions longer than N lines into parts (default\n"
-    "                    600): compilers are superlinear in a function's size\n"
+    "  --max-function-lines N  split unrolled functions longer than N lines of 80 columns into\n"
+    "                    parts (default 600): compilers are superlinear in a function's size\n"
     "  --help, --version\n";
 
 struct UsageError {

@@ -94,6 +94,17 @@ std::string CPrinter::math_preamble(const std::vector<graph::Op>& ops) const {
   return out;
 }
 
+std::string CPrinter::separate_definition() const {
+  const std::string m = separate();
+  return "/* Keeps the parts of a split function separate: gcc's interprocedural analyses would otherwise let\n"
+         "   the callers hold values in registers across the calls (slow to compile, no faster to run). */\n"
+         "#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 8\n"
+         "#define " + m + " __attribute__((noipa))\n"
+         "#else\n"
+         "#define " + m + "\n"
+         "#endif\n";
+}
+
 std::string CPrinter::nonfinite_function() const {
   const bool single = precision_ == Precision::Single;
   const std::string r = real();

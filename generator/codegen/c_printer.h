@@ -41,6 +41,14 @@ class CPrinter {
   // that newlib and glibc hide under -std=c89, for the ops given.
   std::string math_preamble(const std::vector<graph::Op>& ops) const;
 
+  // "P_SEPARATE", which the parts of a split function carry
+  // (codegen/function_split.h), and its definition: gcc's noipa attribute.
+  // Parts are split for the compilers; without it gcc's interprocedural
+  // analyses let a caller keep values in registers across the calls, and its
+  // register allocation takes half again as long on the dense 40-unknown case.
+  std::string separate() const { return macro("SEPARATE"); }
+  std::string separate_definition() const;
+
   // The definition of the static function P_nonfinite(v): 1 when v is
   // infinite or NaN, read from its bytes so that flags assuming finite
   // values (-ffinite-math-only, -ffast-math, -Ofast) cannot fold it away.

@@ -4,7 +4,17 @@
 
 namespace irkgen::codegen {
 
-int line_count(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+int line_count(const std::string& text) {
+  constexpr std::size_t kColumns = 80;
+  int lines = 0;
+  for (std::size_t begin = 0; begin < text.size();) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    lines += static_cast<int>(std::max<std::size_t>(1, (end - begin + kColumns - 1) / kColumns));
+    begin = end + 1;
+  }
+  return lines;
+}
 
 std::vector<std::pair<std::size_t, std::size_t>> split_runs(const std::vector<int>& chunk_lines, int max_lines) {
   std::vector<std::pair<std::size_t, std::size_t>> runs;
@@ -32,6 +42,33 @@ std::string part_name(const std::string& function, std::size_t j) { return funct
 
 std::string split_note(int max_lines) {
   return "split for the compilers: one function of " + std::to_string(max_lines) + " lines at most";
+}
+
+void emit_statement_function(const std::string& doc, const std::string& name, const std::string& params,
+                             const std::string& args, const std::vector<std::string>& statements, int max_lines,
+                             const CPrinter& pr, CodeWriter& out) {
+  const auto runs = split_runs(statements, max_lines);
+  auto function = [&](const std::string& comment, const std::string& qualifiers, const std::string& fn) {
+    out.comment(comment);
+    out.line(qualifiers + " void " + fn + params);
+    out.open("");
+  };
+  if (runs.size() == 1) {
+    function(doc, "static", name);
+    for (const std::string& statement : statements) out.block(statement);
+  } else {
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      function("Part " + std::to_string(j + 1) + " of " + name + " (" + split_note(max_lines) + ").",
+               "static " + pr.separate(), part_name(name, j));
+      for (std::size_t i = runs[j].first; i < runs[j].second; ++i) out.block(statements[i]);
+      out.close();
+      out.line("");
+    }
+    function(doc + " In " + std::to_string(runs.size()) + " parts.", "static", name);
+    for (std::size_t j = 0; j < runs.size(); ++j) out.line(part_name(name, j) + args + ";");
+  }
+  out.close();
+  out.line("");
 }
 
 }  // namespace irkgen::codegen

@@ -11,8 +11,13 @@
 #include <utility>
 #include <vector>
 
+#include "codegen/c_printer.h"
+#include "codegen/code_writer.h"
+
 namespace irkgen::codegen {
 
+// The size a split measures: lines of 80 columns (a line of a long sum
+// counts as several, so a function of a few long sums is bounded too).
 int line_count(const std::string& text);
 
 // Consecutive runs [first, last) of chunks, given their line counts, whose
@@ -27,5 +32,13 @@ std::vector<std::pair<std::size_t, std::size_t>> split_runs(const std::vector<st
 std::string part_name(const std::string& function, std::size_t j);
 // Why a function is in parts, for its comment.
 std::string split_note(int max_lines);
+
+// static void NAME PARAMS { statements } under the comment `doc`, for
+// statements that read and write nothing but the parameters (ARGS passes
+// them on): longer than max_lines, the statements go to NAME_part<j>
+// functions (CPrinter::separate()) that NAME calls in turn.
+void emit_statement_function(const std::string& doc, const std::string& name, const std::string& params,
+                             const std::string& args, const std::vector<std::string>& statements, int max_lines,
+                             const CPrinter& pr, CodeWriter& out);
 
 }  // namespace irkgen::codegen

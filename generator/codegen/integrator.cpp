@@ -9,6 +9,7 @@
 #include "codegen/constant_check.h"
 #include "codegen/continuous_output.h"
 #include "codegen/driver.h"
+#include "codegen/function_split.h"
 #include "codegen/size_estimate.h"
 #include "codegen/steps.h"
 #include "codegen/straight_line.h"
@@ -177,6 +178,25 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
 void emit_integrate(const EmitContext& ctx, const StepCode& step, const ContinuousOutput& outputs,
                     const std::vector<OutputGroupPlan>& plans, CodeWriter& out) {
   const int nx = ctx.nx(), nz = ctx.nz(), nw = ctx.nw();
+  const std::string r = ctx.pr.real();
+  if (ctx.sensitivities()) {  // NX x NW assignments each: functions of their own, in parts when long
+    std::vector<std::string> start, store;
+    for (int i = 0; i < nx; ++i)
+      for (int w = 0; w < nw; ++w)
+        start.push_back(element("mem->sens", i * nw + w) + " = " + ctx.lit(i == w ? 1 : 0) + ";\n");
+    for (int i = 0; i < nz * nw; ++i) start.push_back(element("mem->sens_z", i) + " = " + ctx.lit(0) + ";\n");
+    for (int i = 0; i < nx * nw; ++i) store.push_back(element("dx_end", i) + " = " + element("mem->sens", i) + ";\n");
+    for (int i = 0; i < nz * nw; ++i) store.push_back(element("dz_end", i) + " = " + element("mem->sens_z", i) + ";\n");
+    const int lines = ctx.options.max_function_lines;
+    emit_statement_function(nz > 0 ? "dx_0/dw = [I 0 0]; dz/dw is written by every step." : "dx_0/dw = [I 0 0].",
+                            ctx.name("start_sensitivities"), "(" + ctx.name("memory") + "* mem)", "(mem)", start,
+                            lines, ctx.pr, out);
+    emit_statement_function("dx_end = dx/dw" + std::string(nz > 0 ? ", dz_end = dz/dw." : "."),
+                            ctx.name("store_sensitivities"),
+                            "(const " + ctx.name("memory") + "* mem, " + r + "* dx_end" +
+                                (nz > 0 ? ", " + r + "* dz_end)" : ")"),
+                            nz > 0 ? "(mem, dx_end, dz_end)" : "(mem, dx_end)", store, lines, ctx.pr, out);
+  }
   out.line("void " + ctx.name("init") + "(" + ctx.name("memory") + "* mem)");
   out.open("");
   for (int i = 0; i < ctx.nk(); ++i) out.line("mem->k[" + std::to_string(i) + "] = " + ctx.lit(0) + ";");
@@ -200,15 +220,9 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
   emit_finite_check(ctx, inputs, "STATUS_BAD_INPUT", out);
   for (int i = 0; i < nx; ++i) out.line(element("mem->x", i) + " = " + element("x0", i) + ";");
   for (int i = 0; i < nz; ++i) out.line(element("mem->z", i) + " = " + element("z0", i) + ";");
-  if (ctx.sensitivities()) {
-    out.comment(nz > 0 ? "dx_0/dw = [I 0 0]; dz/dw is written by every step" : "dx_0/dw = [I 0 0]");
-    for (int i = 0; i < nx; ++i)
-      for (int w = 0; w < nw; ++w) out.line(element("mem->sens", i * nw + w) + " = " + ctx.lit(i == w ? 1 : 0) + ";");
-    for (int i = 0; i < nz * nw; ++i) out.line(element("mem->sens_z", i) + " = " + ctx.lit(0) + ";");
-  }
+  if (ctx.sensitivities()) out.line(ctx.name("start_sensitivities") + "(mem);");
   out.block(step.before_loop.str());
   out.open("for (step = 0; step < " + ctx.macro("STEPS") + "; ++step)");
-  const std::string r = ctx.pr.real();
   out.line("const " + r + " t = t0 + (" + r + ")step * " + ctx.macro("STEP_SIZE") + ";");
   out.block(step.solve.str());
   outputs.emit_inside_step(out);
@@ -220,10 +234,8 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
   if (ctx.sensitivities() && nz > 0) emit_finite_check(ctx, "mem->sens_z", nz * nw, out);
   for (int i = 0; i < nx; ++i) out.line(element("x_end", i) + " = " + element("mem->x", i) + ";");
   for (int i = 0; i < nz; ++i) out.line(element("z_end", i) + " = " + element("mem->z", i) + ";");
-  if (ctx.sensitivities()) {
-    for (int i = 0; i < nx * nw; ++i) out.line(element("dx_end", i) + " = " + element("mem->sens", i) + ";");
-    for (int i = 0; i < nz * nw; ++i) out.line(element("dz_end", i) + " = " + element("mem->sens_z", i) + ";");
-  }
+  if (ctx.sensitivities())
+    out.line(ctx.name("store_sensitivities") + (nz > 0 ? "(mem, dx_end, dz_end);" : "(mem, dx_end);"));
   out.line("return " + ctx.macro("STATUS_OK") + ";");
   out.close();
 }
@@ -248,6 +260,8 @@ void emit_source(const EmitContext& ctx, const StepCode& step, const ContinuousO
   out.line("");
   out.block(ctx.pr.math_preamble(ops));
   out.line("#define " + ctx.macro("PIVOT_ABS") + "(v) ((v) < 0 ? -(v) : (v))");
+  out.line("");
+  out.block(ctx.pr.separate_definition());
   out.line("");
   out.block(ctx.pr.nonfinite_function());
   out.line("");

@@ -47,8 +47,11 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     return;
   }
   // Per used direction: its right-hand side and its solve, specialised to the
-  // unknowns the direction reaches.
-  std::vector<std::string> rhs, solves;
+  // unknowns the direction reaches. Each right-hand side is followed by its
+  // solve: printed one after the other, the right-hand sides of several
+  // directions share Jacobian entries the compilers keep in registers across
+  // them (gcc's register allocator then takes seven times as long).
+  std::vector<std::string> directions_code;
   std::vector<int> lines;  // per direction
   for (int w = 0; w < nw; ++w) {
     if (!ctx_.fns.direction_used(w)) continue;
@@ -77,33 +80,28 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
       profiled(ctx_, Phase::Solve, block, [&] { block.block(solve.str()); });
       block.close();
     }
-    rhs.push_back(right.str());
-    solves.push_back(block.str());
-    lines.push_back(line_count(rhs.back()) + line_count(solves.back()));
+    directions_code.push_back(right.str() + block.str());
+    lines.push_back(line_count(directions_code.back()));
   }
-  // The right-hand sides of directions [first, last), then their solves.
+  // Directions [first, last).
   auto directions = [&](std::size_t first, std::size_t last) {
-    std::string right, solved;
-    for (std::size_t d = first; d < last; ++d) {
-      right += rhs[d];
-      solved += solves[d];
-    }
-    if ((right + solved).find("sens[") != std::string::npos) out.line("const " + r + "* const sens = mem->sens;");
+    std::string code;
+    for (std::size_t d = first; d < last; ++d) code += directions_code[d];
+    if (code.find("sens[") != std::string::npos) out.line("const " + r + "* const sens = mem->sens;");
     out.line(r + "* const dk = mem->dk;");
-    if ((right + solved).find("jac[") != std::string::npos) out.line("const " + r + "* const jac = mem->jac;");
-    out.block(right);
-    out.block(solved);
+    if (code.find("jac[") != std::string::npos) out.line("const " + r + "* const jac = mem->jac;");
+    out.block(code);
   };
   const auto runs = split_runs(lines, ctx_.options.max_function_lines);
   if (runs.size() == 1) {
     open_sensitivity_function(doc, "sensitivities", params, out);
-    directions(0, rhs.size());
+    directions(0, directions_code.size());
   } else {
     for (std::size_t j = 0; j < runs.size(); ++j) {
       out.comment("Part " + std::to_string(j + 1) + " of " + ctx_.name("sensitivities") + ": " +
                   std::to_string(runs[j].second - runs[j].first) + " directions (" +
                   split_note(ctx_.options.max_function_lines) + ").");
-      out.line("static void " + part_name(ctx_.name("sensitivities"), j) + params);
+      out.line("static " + ctx_.pr.separate() + " void " + part_name(ctx_.name("sensitivities"), j) + params);
       out.open("");
       directions(runs[j].first, runs[j].second);
       out.close();
@@ -285,22 +283,29 @@ void SensitivitySchemes::finite_differences(CodeWriter& out) const {
 }
 
 // dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw and, for Radau IIA DAEs,
-// dz_{n+1}/dw = dZ_s/dw (thesis eq. 4.4): statements for advance().
-void SensitivitySchemes::update(CodeWriter& out) const {
+// dz_{n+1}/dw = dZ_s/dw (thesis eq. 4.4).
+void SensitivitySchemes::emit_update(CodeWriter& out) const {
   const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
   const ModelFunctions& f = ctx_.fns;
+  std::vector<std::string> statements;
   for (int rr = 0; rr < nx; ++rr)
     for (int w = 0; w < nw; ++w) {
       if (!f.sens[rr][w] || !ctx_.fns.direction_used(w)) continue;
       LinearCombination v(ctx_);
       for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), element("mem->dk", w * nk + i * ny + rr));
-      out.line(element("mem->sens", rr * nw + w) + " += " + v.str() + ";");
+      statements.push_back(element("mem->sens", rr * nw + w) + " += " + v.str() + ";\n");
     }
   if (ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate())
     for (int c = 0; c < ctx_.nz(); ++c)
       for (int w = 0; w < nw; ++w)
         if (f.sens[nx + c][w] && ctx_.fns.direction_used(w))
-          out.line(element("mem->sens_z", c * nw + w) + " = " + element("mem->dk", w * nk + (s - 1) * ny + nx + c) + ";");
+          statements.push_back(element("mem->sens_z", c * nw + w) + " = " +
+                               element("mem->dk", w * nk + (s - 1) * ny + nx + c) + ";\n");
+  if (statements.empty()) statements.push_back("(void)mem;  /* no direction reaches the stages */\n");
+  emit_statement_function(std::string("dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw") +
+                              (ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate() ? ", dz_{n+1}/dw = dZ_s/dw." : "."),
+                          ctx_.name("advance_sensitivities"), "(" + ctx_.name("memory") + "* mem)", "(mem)",
+                          statements, ctx_.options.max_function_lines, ctx_.pr, out);
 }
 
 }  // namespace irkgen::codegen

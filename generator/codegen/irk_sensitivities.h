@@ -28,8 +28,10 @@ class SensitivitySchemes {
   // IFT-R), P_stage_jacobians and P_sensitivity_iteration (IND-AD),
   // P_perturbed_iteration and P_finite_differences (FD).
   void emit_functions(CodeWriter& out) const;
-  // Statements of advance(): dx_{n+1}/dw and, for Radau IIA DAEs, dz_{n+1}/dw.
-  void update(CodeWriter& out) const;
+  // static void P_advance_sensitivities(P_memory* mem), called by advance():
+  // dx_{n+1}/dw and, for Radau IIA DAEs, dz_{n+1}/dw (NX x NW statements, in
+  // parts when long).
+  void emit_update(CodeWriter& out) const;
 
  private:
   void sensitivities(CodeWriter& out) const;

@@ -132,13 +132,14 @@ class IrkEmitter {
                  ? "; z_{n+1} = Z_s (stiffly accurate, thesis eq. 4.4)"
                  : "; z_{n+1} predicted by the polynomial through (t_n, z_n), (t_n + c_i h, Z_i) at t_{n+1} (thesis "
                    "eq. 4.10)";
+    if (ctx_.sensitivities()) sensitivity_schemes_.emit_update(out);
     out.comment(doc + ".");
     out.line("static int " + ctx_.name("advance") + "(" + ctx_.name("memory") + "* mem)");
     out.open("");
     out.line(r + "* const x = mem->x;");
     out.line("const " + r + "* const k = mem->k;");
     emit_state_update(ctx_, "x", "k", out);
-    if (ctx_.sensitivities()) sensitivity_schemes_.update(out);
+    if (ctx_.sensitivities()) out.line(ctx_.name("advance_sensitivities") + "(mem);");
     if (nz > 0) {
       const methods::Vector weights = methods::interpolation_weights(ctx_.tableau.c, 1);
       for (int c = 0; c < nz; ++c) {

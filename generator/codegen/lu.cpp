@@ -111,11 +111,11 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
   }
   const std::string signature = "(" + r + "* a, int* perm, " + r + "* dinv)";
   // static int fn(a, perm, dinv) { scratch; chunks [first, last) ...: the caller closes it.
-  auto open_chunks = [&](const std::string& fn, std::size_t first, std::size_t last) {
+  auto open_chunks = [&](const std::string& qualifiers, const std::string& fn, std::size_t first, std::size_t last) {
     const bool search = std::find(searches.begin() + first, searches.begin() + last, true) != searches.begin() + last;
     const bool eliminate =
         std::find(eliminates.begin() + first, eliminates.begin() + last, true) != eliminates.begin() + last;
-    out.line("static int " + fn + signature);
+    out.line(qualifiers + " int " + fn + signature);
     out.open("");
     if (search) {
       out.line(r + " pivot_abs, tmp;");
@@ -132,12 +132,12 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
   const auto runs = split_runs(chunks, max_lines);
   if (runs.size() == 1) {
     out.comment(doc);
-    open_chunks(name, 0, chunks.size());
+    open_chunks("static", name, 0, chunks.size());
   } else {
     for (std::size_t j = 0; j < runs.size(); ++j) {
       out.comment("Part " + std::to_string(j + 1) + " of " + name + ", in order of its columns (" +
                   split_note(max_lines) + ").");
-      open_chunks(part_name(name, j), runs[j].first, runs[j].second);
+      open_chunks("static " + pr.separate(), part_name(name, j), runs[j].first, runs[j].second);
       out.line("return " + pr.macro("STATUS_OK") + ";");
       out.close();
       out.line("");
@@ -206,15 +206,32 @@ LuFactors constant_factors(const ConstantLu& c, const std::vector<int>& labels, 
   return f;
 }
 
-void emit_lu_solve(const LuFactors& f, const std::vector<int>& labels, const CPrinter& pr, CodeWriter& out) {
+namespace {
+
+// One step of a solve and the arguments it reads.
+struct SolveStep {
+  std::string code;
+  bool reads_b = false, reads_perm = false, reads_lu = false, reads_dinv = false;
+};
+
+// The steps of the solve (thesis Alg. 2.5), in order: y = P b, the forward
+// substitution of each column of L, the back substitution of each row of U,
+// b = y. The values are scalars y<i> declared by the first step, or, for a
+// solve in parts, entries y[i] of an array the parts share.
+std::vector<SolveStep> solve_steps(const LuFactors& f, const std::vector<int>& labels, const CPrinter& pr,
+                                   bool in_array) {
   const int m = f.m;
-  const std::string r = pr.real();
-  auto y = [](int i) { return "y" + std::to_string(i); };
-  out.open("");
-  for (int i = 0; i < m; ++i) out.line(r + " " + y(i) + " = b[" + f.source(i) + "];");
-  for (int k = 0; k < m; ++k)
+  auto y = [in_array](int i) { return in_array ? element("y", i) : "y" + std::to_string(i); };
+  std::vector<SolveStep> steps;
+  CodeWriter load;
+  for (int i = 0; i < m; ++i) load.line((in_array ? "" : pr.real() + " ") + y(i) + " = b[" + f.source(i) + "];");
+  steps.push_back({load.str(), true, true, false, false});
+  for (int k = 0; k < m; ++k) {
+    CodeWriter column;
     for (int i = k + 1; i < m; ++i)
-      if (f.nonzero(i, k)) out.line(y(i) + " -= " + f.entry(i, k) + " * " + y(k) + ";");
+      if (f.nonzero(i, k)) column.line(y(i) + " -= " + f.entry(i, k) + " * " + y(k) + ";");
+    if (!column.str().empty()) steps.push_back({column.str(), false, false, true, false});
+  }
   for (int i = m - 1; i >= 0; --i) {
     std::string sum = y(i);
     bool any = false;
@@ -223,10 +240,83 @@ void emit_lu_solve(const LuFactors& f, const std::vector<int>& labels, const CPr
         sum += " - " + f.entry(i, j) + " * " + y(j);
         any = true;
       }
-    out.line(y(i) + " = " + (any ? "(" + sum + ")" : sum) + " * " + f.reciprocal(i) + ";");
+    steps.push_back({y(i) + " = " + (any ? "(" + sum + ")" : sum) + " * " + f.reciprocal(i) + ";\n", false, false, any,
+                     true});
   }
-  for (int i = 0; i < m; ++i) out.line("b[" + std::to_string(labels[i]) + "] = " + y(i) + ";");
+  CodeWriter store;
+  for (int i = 0; i < m; ++i) store.line("b[" + std::to_string(labels[i]) + "] = " + y(i) + ";");
+  steps.push_back({store.str(), true, false, false, false});
+  return steps;
+}
+
+// "(void)lu; " for each argument of a solve function that `steps` do not read.
+std::string unused_arguments(const std::vector<SolveStep>& steps, std::size_t first, std::size_t last) {
+  bool b = false, perm = false, lu = false, dinv = false;
+  for (std::size_t i = first; i < last; ++i) {
+    b = b || steps[i].reads_b;
+    perm = perm || steps[i].reads_perm;
+    lu = lu || steps[i].reads_lu;
+    dinv = dinv || steps[i].reads_dinv;
+  }
+  std::string text;
+  if (!lu) text += "(void)lu; ";
+  if (!perm) text += "(void)perm; ";
+  if (!dinv) text += "(void)dinv; ";
+  if (!b) text += "(void)b; ";
+  if (!text.empty()) text.pop_back();
+  return text;
+}
+
+}  // namespace
+
+void emit_lu_solve(const LuFactors& f, const std::vector<int>& labels, const CPrinter& pr, CodeWriter& out) {
+  out.open("");
+  for (const SolveStep& step : solve_steps(f, labels, pr, false)) out.block(step.code);
   out.close();
+}
+
+void emit_lu_solve_function(const LuFactors& f, const std::vector<int>& labels, const CPrinter& pr,
+                            const std::string& name, const std::string& doc, int max_lines, CodeWriter& out) {
+  const std::string r = pr.real();
+  const std::string signature = "(const " + r + "* lu, const int* perm, const " + r + "* dinv, " + r + "* b";
+  std::vector<int> lines;
+  for (const SolveStep& step : solve_steps(f, labels, pr, false)) lines.push_back(line_count(step.code));
+  const auto runs = split_runs(lines, max_lines);
+  const std::vector<SolveStep> steps = solve_steps(f, labels, pr, runs.size() > 1);
+  // Steps [first, last); the unused arguments are named after the first
+  // step, which may hold the declarations of y<i>.
+  auto body = [&](std::size_t first, std::size_t last) {
+    const std::string unused = unused_arguments(steps, first, last);
+    for (std::size_t i = first; i < last; ++i) {
+      out.block(steps[i].code);
+      if (i == first && !unused.empty()) out.line(unused);
+    }
+  };
+  if (runs.size() == 1) {
+    out.comment(doc);
+    out.line("static " + pr.separate() + " void " + name + signature + ")");
+    out.open("");
+    body(0, steps.size());
+    out.close();
+    out.line("");
+    return;
+  }
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    out.comment("Part " + std::to_string(j + 1) + " of " + name + ", in the order of its substitutions, on y[] (" +
+                split_note(max_lines) + ").");
+    out.line("static " + pr.separate() + " void " + part_name(name, j) + signature + ", " + r + "* y)");
+    out.open("");
+    body(runs[j].first, runs[j].second);
+    out.close();
+    out.line("");
+  }
+  out.comment(doc + " In " + std::to_string(runs.size()) + " parts.");
+  out.line("static " + pr.separate() + " void " + name + signature + ")");
+  out.open("");
+  out.line(r + " y[" + std::to_string(f.m) + "];");
+  for (std::size_t j = 0; j < runs.size(); ++j) out.line(part_name(name, j) + "(lu, perm, dinv, b, y);");
+  out.close();
+  out.line("");
 }
 
 }  // namespace irkgen::codegen

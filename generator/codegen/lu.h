@@ -69,6 +69,14 @@ LuFactors runtime_factors(const LuPlan& plan, int lu_offset, int row_offset);
 // read from b[source(i)] and the solution for row k written to b[labels[k]].
 void emit_lu_solve(const LuFactors& factors, const std::vector<int>& labels, const CPrinter& pr, CodeWriter& out);
 
+// The same solve of run-time factors as a function, static void
+// NAME(const real* lu, const int* perm, const real* dinv, real* b), for a
+// block solved from several places (the Newton iterations, the sensitivity
+// directions). Longer than max_lines, its values go into an array y[m] and
+// its substitutions into parts NAME_part<j>(lu, perm, dinv, b, y).
+void emit_lu_solve_function(const LuFactors& factors, const std::vector<int>& labels, const CPrinter& pr,
+                            const std::string& name, const std::string& doc, int max_lines, CodeWriter& out);
+
 // LU with partial pivoting of a constant matrix at generation time. Returns
 // false if a pivot column is zero.
 struct ConstantLu {

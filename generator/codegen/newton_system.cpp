@@ -12,6 +12,7 @@ bool NewtonSystem::qr() const { return ctx_.options.linear_solver == LinearSolve
 
 void NewtonSystem::emit_functions(CodeWriter& out) {
   emit_factorizations(out);
+  emit_block_solves(out);
   newton_matrix(out);
   newton_solve(out);
   newton_iteration(out);
@@ -44,6 +45,25 @@ void NewtonSystem::emit_factorizations(CodeWriter& out) {
       emit_lu_factorize(block.plan, ctx_.pr, factorize_name(f), users, ctx_.options.max_function_lines, out);
   }
 }
+
+bool has_solve_function(const NewtonBlock& block) {
+  constexpr int kSolveFunctionUnknowns = 8;
+  return block.runtime() && !block.householder && block.size() >= kSolveFunctionUnknowns;
+}
+
+void NewtonSystem::emit_block_solves(CodeWriter& out) const {
+  for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
+    const NewtonBlock& block = newton_.blocks[b];
+    if (!has_solve_function(block)) continue;
+    emit_lu_solve_function(runtime_factors(block.plan, block.lu_offset, block.row_offset), block.unknowns, ctx_.pr,
+                           block_solve_name(b),
+                           "Solves the block of " + block_name(ctx_.model, block) +
+                               " in place with its factors (thesis Alg. 2.5): b[i] for its stage unknowns i.",
+                           ctx_.options.max_function_lines, out);
+  }
+}
+
+std::string NewtonSystem::block_solve_name(std::size_t b) const { return ctx_.name("block_solve_" + std::to_string(b)); }
 
 std::string NewtonSystem::factorize_name(std::size_t f) const {
   return ctx_.name((qr() ? "qr_factorize_" : "lu_factorize_") + std::to_string(f));
@@ -98,7 +118,7 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
       out.comment("Rows " + std::to_string(first) + ".." + std::to_string(last - 1) + " of the block of " +
                   block_name(ctx_.model, block) + " for " + ctx_.name("newton_matrix") + " (" +
                   split_note(ctx_.options.max_function_lines) + ").");
-      out.line("static void " + part + "(" + ctx_.name("memory") + "* mem)");
+      out.line("static " + ctx_.pr.separate() + " void " + part + "(" + ctx_.name("memory") + "* mem)");
       out.open("");
       out.line(r + "* const lu = mem->lu;");
       if (text.find("jac[") != std::string::npos) out.line("const " + r + "* const jac = mem->jac;");
@@ -143,7 +163,8 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
 NewtonSystem::SolveUses NewtonSystem::emit_solve(const std::vector<bool>& active, CodeWriter& out) const {
   const int s = ctx_.stages(), ny = ctx_.ny();
   SolveUses uses;
-  for (const NewtonBlock& block : newton_.blocks) {
+  for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
+    const NewtonBlock& block = newton_.blocks[b];
     if (!active[static_cast<std::size_t>(block.members.front())]) continue;
     for (int i = 0; i < s; ++i)
       for (int row : block.members) {
@@ -165,7 +186,9 @@ NewtonSystem::SolveUses NewtonSystem::emit_solve(const std::vector<bool>& active
     if (block.constant) emit_lu_solve(constant_factors(block.constant_lu, block.unknowns, ctx_.pr), block.unknowns, ctx_.pr, out);
     if (block.runtime()) {
       uses.factors = true;
-      if (qr())
+      if (has_solve_function(block))
+        out.line(block_solve_name(b) + "(lu, perm, dinv, b);");
+      else if (qr())
         emit_qr_solve(block.qr, block.lu_offset, block.row_offset, block.unknowns, ctx_.pr, out);
       else
         emit_lu_solve(runtime_factors(block.plan, block.lu_offset, block.row_offset), block.unknowns, ctx_.pr, out);

@@ -14,12 +14,19 @@
 
 namespace irkgen::codegen {
 
+// Whether a block's solve is a function of its own, P_block_solve_<b>,
+// called by the Newton solve and by every sensitivity solve that reaches it,
+// instead of printed in each: run-time LU blocks of 8 unknowns or more.
+// codegen/size_estimate.cpp counts the same.
+bool has_solve_function(const NewtonBlock& block);
+
 class NewtonSystem {
  public:
   NewtonSystem(const EmitContext& ctx, const NewtonStructure& newton) : ctx_(ctx), newton_(newton) {}
 
-  // P_lu_factorize_<n> (or qr) per distinct block structure, P_newton_matrix,
-  // P_newton_solve and P_newton_iteration.
+  // P_lu_factorize_<n> (or qr) per distinct block structure, P_block_solve_<b>
+  // (has_solve_function), P_newton_matrix, P_newton_solve and
+  // P_newton_iteration.
   void emit_functions(CodeWriter& out);
   // P_perturbed_iteration: the iteration on a given x_n and K (--sens fd).
   void perturbed_iteration(CodeWriter& out) const;
@@ -49,6 +56,8 @@ class NewtonSystem {
   bool qr() const;
   std::string factorize_name(std::size_t f) const;
   void emit_factorizations(CodeWriter& out);
+  void emit_block_solves(CodeWriter& out) const;
+  std::string block_solve_name(std::size_t b) const;
   void newton_matrix(CodeWriter& out) const;
   void newton_solve(CodeWriter& out) const;
   void newton_iteration(CodeWriter& out) const;

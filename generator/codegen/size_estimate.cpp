@@ -89,6 +89,7 @@ struct Pieces {
   long pivoting = 0;              // their pivot comparisons and row-exchange entries
   long pivoting_bytes = 0;
   long solve_terms = 0;           // multiply-adds of one solve with M
+  long shared_solve_terms = 0;    // ... of it in block solve functions (has_solve_function): printed once
   long rows = 0;                  // unknowns of the run-time blocks
   long sens_entries = 0;          // structurally nonzero dx/dw and dz/dw
   long specialised_solves = 0;    // used directions that do not reach every unknown: their own solve
@@ -117,6 +118,7 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
     const long fill = filled(block.fill());
     p.fill += fill;
     p.solve_terms += fill;
+    if (has_solve_function(block)) p.shared_solve_terms += fill;
     p.rows += block.size();
     if (block.householder) {
       p.lu_flops += block.qr.flops;
@@ -175,11 +177,12 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
   // its extrapolation from every stage; M's assembly and factorisation; FD's
   // perturbed iterations call the nominal solve, the other schemes print a
   // solve per direction that does not reach every unknown (IND-AD in a
-  // function called per iteration); the others call the nominal one.
+  // function called per iteration); the others call the nominal one. The
+  // blocks with a solve function are printed once.
   long newton_terms = 0, flop_terms = 0;
   if (newton) {
     const long solves = 1 + (ctx.sensitivities() && ctx.options.sens != Sensitivities::Fd ? p.specialised_solves : 0);
-    newton_terms = nk * (s + 3) + p.fill * s + solves * p.solve_terms;
+    newton_terms = nk * (s + 3) + p.fill * s + solves * (p.solve_terms - p.shared_solve_terms) + p.shared_solve_terms;
     flop_terms = p.lu_flops;
   }
   long sensitivity_terms = 0;
