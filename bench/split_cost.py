@@ -5,8 +5,12 @@ unsplit and at each bound, cross-compiled at -O2 with a firmware that calls
 it once between the instruction-count markers, and run under QEMU
 (mps2-an386) with the project's plugin. Prints the instructions per call,
 their ratio to the unsplit code, and whether the results are the same bits.
+With --baseline, the code of another irkgen (e.g. built from an earlier
+commit) at its default bound is one more row.
 
   python3 bench/split_cost.py --build build [--lines 600,300] [--model models/chain.irk]
+      [--x0 0.3333333,0.6666667,0,...] [--u 0.1,-0.1,0.2] [--method gl4] [--steps 4]
+      [--baseline OTHER/irkgen]
 
 Needs the native build's insn_count plugin (built with the QEMU tests).
 """
@@ -21,14 +25,13 @@ sys.path.insert(0, os.path.join(ROOT, "qemu"))
 import run as qemu_run  # noqa: E402
 
 CPU = ["-mcpu=cortex-m4", "-mthumb", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard"]
-# The chain's rest position for N = 4 (tests/support/model_scenarios.h); u moves the end.
 MAIN = """#include "counter.h"
 #include "semihost.h"
 #include "m_integrator.h"
 static m_memory mem;
 static m_real x[M_NX], dx[M_NX * M_NW];
-static const m_real x0[M_NX] = {0.3333333f, 0.6666667f, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0};
-static const m_real u[M_NU] = {0.1f, -0.1f, 0.2f};
+static const m_real x0[M_NX] = {%s};
+static const m_real u[M_NU] = {%s};
 int main(void)
 {
     int status;
@@ -43,15 +46,19 @@ int main(void)
     return status;
 }
 """
+# The chain's rest position for N = 4 (tests/support/model_scenarios.h); u moves the end.
+CHAIN_X0 = "0.3333333f, 0.6666667f, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0"
+CHAIN_U = "0.1f, -0.1f, 0.2f"
 
 
-def firmware(irkgen, model, bound, work):
-    out = os.path.join(work, "b{}".format(bound))
-    subprocess.run([irkgen, model, "-o", out, "--prefix", "m_", "--method", "gl4", "--steps", "4", "--precision",
-                    "single", "--max-function-lines", str(bound)], check=True)
+def firmware(irkgen, args, bound, name, work):
+    out = os.path.join(work, name)
+    subprocess.run([irkgen, args.model, "-o", out, "--prefix", "m_", "--method", args.method, "--steps",
+                    str(args.steps), "--precision", "single"] +
+                   (["--max-function-lines", str(bound)] if bound else []), check=True)
     main = os.path.join(out, "main.c")
     with open(main, "w") as f:
-        f.write(MAIN)
+        f.write(MAIN % (args.x0, args.u))
     target = os.path.join(ROOT, "target")
     elf = out + ".elf"
     subprocess.run(["arm-none-eabi-gcc"] + CPU + ["-O2", "-std=c89", "-ffunction-sections", "-fdata-sections",
@@ -67,24 +74,32 @@ def main():
     p.add_argument("--build", required=True)
     p.add_argument("--model", default=os.path.join(ROOT, "models", "chain.irk"))
     p.add_argument("--lines", default="600,300")
+    p.add_argument("--x0", default=CHAIN_X0, help="initializer of x0 (C, single precision)")
+    p.add_argument("--u", default=CHAIN_U, help="initializer of u")
+    p.add_argument("--method", default="gl4")
+    p.add_argument("--steps", type=int, default=4)
+    p.add_argument("--baseline", help="another irkgen whose code (default bound) is compared too")
     args = p.parse_args()
     irkgen = os.path.join(args.build, "generator", "irkgen")
     plugin = os.path.join(args.build, "tests", "qemu", "insn_count.so")
     bounds = [10000000] + [int(v) for v in args.lines.split(",")]
-    print("{} gl4, 4 steps, single, Cortex-M4F (QEMU mps2-an386): instructions per call".format(
-        os.path.basename(args.model)))
+    print("{} {}, {} steps, single, Cortex-M4F (QEMU mps2-an386): instructions per call".format(
+        os.path.basename(args.model), args.method, args.steps))
     print("{:>10} {:>14} {:>10} {:>14}".format("lines", "instructions", "vs whole", "results"))
+    runs = [(irkgen, bound, "whole" if bound == bounds[0] else str(bound)) for bound in bounds]
+    if args.baseline:
+        runs.append((args.baseline, None, "baseline"))
     with tempfile.TemporaryDirectory() as work:
         reference = None
-        for bound in bounds:
-            elf = firmware(irkgen, args.model, bound, work)
+        for generator, bound, label in runs:
+            elf = firmware(generator, args, bound, label, work)
             ns = argparse.Namespace(machine="mps2-an386", plugin=plugin, elf=elf, timeout=120)
             output, instructions, _ = qemu_run.measure(ns)
             results = [l for l in output.splitlines() if l.split()[:1] in (["x"], ["dx"])]
             if reference is None:
                 reference = (instructions, results)
             print("{:>10} {:>14} {:>10.3f} {:>14}".format(
-                "whole" if bound == bounds[0] else bound, instructions, instructions / reference[0],
+                label, instructions, instructions / reference[0],
                 "same bits" if results == reference[1] else "DIFFER"), flush=True)
 
 

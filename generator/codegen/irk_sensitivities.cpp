@@ -163,13 +163,14 @@ void SensitivitySchemes::sensitivity_iteration(CodeWriter& out) const {
   const int nx = ctx_.nx(), nz = ctx_.nz(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
   const ModelFunctions& f = ctx_.fns;
   const std::string r = ctx_.pr.real();
-  if (!open_sensitivity_function("One IND-AD iteration (thesis eq. 3.12): dK/dw <- dK/dw - M^-1 (dF/dx_n "
-                                 "dx_n/dw + dF/d(u, p) + dF/dK dK/dw), dF at the converged stages, M that of the "
-                                 "Newton iterations.",
-                                 "sensitivity_iteration", "(" + ctx_.name("memory") + "* mem)", out))
+  const std::string doc = "One IND-AD iteration (thesis eq. 3.12): dK/dw <- dK/dw - M^-1 (dF/dx_n dx_n/dw + "
+                          "dF/d(u, p) + dF/dK dK/dw), dF at the converged stages, M that of the Newton iterations.";
+  const std::string params = "(" + ctx_.name("memory") + "* mem)";
+  if (!any_direction()) {
+    open_sensitivity_function(doc, "sensitivity_iteration", params, out);
     return;
-  CodeWriter directions;
-  bool reads_sens = false, reads_jac = false;
+  }
+  std::vector<std::string> blocks;  // per direction, with its own declarations
   for (int w = 0; w < nw; ++w) {
     if (!f.direction_used(w)) continue;
     const std::vector<bool> active = reached(w);
@@ -182,7 +183,6 @@ void SensitivitySchemes::sensitivity_iteration(CodeWriter& out) const {
         dx.add(element("sens", c * nw + w));
         for (int j = 0; j < s; ++j) dx.add(ctx_.h * ctx_.tableau.a(i, j), dk(j, c));
         residual.line(element("dX", c) + " = " + dx.str() + ";");
-        reads_sens = true;
       }
       for (int q = 0; q < ny; ++q) {
         if (!active[static_cast<std::size_t>(q)]) continue;
@@ -200,9 +200,16 @@ void SensitivitySchemes::sensitivity_iteration(CodeWriter& out) const {
         residual.line(element("b", i * ny + q) + " = " + v.str() + ";");
       }
     }
-    reads_jac = reads_jac || residual.str().find("jac_sens[") != std::string::npos;
+    const bool reads_sens = residual.str().find("sens[") != std::string::npos;
+    CodeWriter directions;
     directions.open("");
     directions.comment("direction w = " + std::to_string(w));
+    if (reads_sens) directions.line("const " + r + "* const sens = mem->sens;");
+    if (residual.str().find("jac_sens[") != std::string::npos)
+      directions.line("const " + r + "* const jac_sens = mem->jac_sens;");
+    directions.line(r + "* const dk = mem->dk;");
+    if (reads_sens) directions.line(r + " dX[" + std::to_string(nx) + "];");
+    directions.line(r + " b[" + std::to_string(nk) + "];");
     if (shares_newton_solve(ctx_, w)) {
       directions.block(residual.str());
       directions.line(ctx_.name("newton_solve") + "(mem, b);");
@@ -217,15 +224,10 @@ void SensitivitySchemes::sensitivity_iteration(CodeWriter& out) const {
       for (int q = 0; q < ny; ++q)
         if (active[static_cast<std::size_t>(q)]) directions.line(dk(i, q) + " -= " + element("b", i * ny + q) + ";");
     directions.close();
+    blocks.push_back(directions.str());
   }
-  if (reads_sens) out.line("const " + r + "* const sens = mem->sens;");
-  if (reads_jac) out.line("const " + r + "* const jac_sens = mem->jac_sens;");
-  out.line(r + "* const dk = mem->dk;");
-  if (reads_sens) out.line(r + " dX[" + std::to_string(nx) + "];");
-  out.line(r + " b[" + std::to_string(nk) + "];");
-  out.block(directions.str());
-  out.close();
-  out.line("");
+  emit_statement_function(doc, ctx_.name("sensitivity_iteration"), params, "(mem)", blocks,
+                          ctx_.options.max_function_lines, ctx_.pr, out);
 }
 
 // IND by finite differences (thesis 3.2.1, eq. 3.8): per direction w the
@@ -236,50 +238,54 @@ void SensitivitySchemes::finite_differences(CodeWriter& out) const {
   const int nx = ctx_.nx(), nu = ctx_.fns.nu, nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
   const ModelFunctions& f = ctx_.fns;
   const std::string r = ctx_.pr.real(), eps = ctx_.macro("FD_EPS");
-  if (!open_sensitivity_function("IND by finite differences (thesis 3.2.1, eq. 3.8): per direction w, this "
-                                 "step's " + std::to_string(ctx_.options.newton) +
-                                     " Newton iterations from K_0 + FD_EPS dK/dw on x_n + FD_EPS dx_n/dw (or u, p "
-                                     "+ FD_EPS e_w) with the nominal M; dK/dw = (K_w - K) / FD_EPS.",
-                                 "finite_differences", system_.params(), out))
+  const std::string doc = "IND by finite differences (thesis 3.2.1, eq. 3.8): per direction w, this step's " +
+                          std::to_string(ctx_.options.newton) +
+                          " Newton iterations from K_0 + FD_EPS dK/dw on x_n + FD_EPS dx_n/dw (or u, p + FD_EPS e_w) "
+                          "with the nominal M; dK/dw = (K_w - K) / FD_EPS.";
+  if (!any_direction()) {
+    open_sensitivity_function(doc, "finite_differences", system_.params(), out);
     return;
-  bool perturbs_u = false, perturbs_p = false;
-  for (int w = nx; w < nw; ++w)
-    if (f.direction_used(w)) (w < nx + nu ? perturbs_u : perturbs_p) = true;
-  out.line("const " + r + "* const x = mem->x;");
-  out.line("const " + r + "* const k = mem->k;");
-  out.line("const " + r + "* const k_guess = mem->k_guess;");
-  out.line("const " + r + "* const sens = mem->sens;");
-  out.line(r + "* const dk = mem->dk;");
-  out.line(r + " xw[" + std::to_string(nx) + "];");
-  out.line(r + " kw[" + std::to_string(nk) + "];");
-  if (perturbs_u) out.line(r + " uw[" + std::to_string(nu) + "];");
-  if (perturbs_p) out.line(r + " pw[" + std::to_string(f.np) + "];");
+  }
+  std::vector<std::string> blocks;  // per direction, with its own declarations
   for (int w = 0; w < nw; ++w) {
     if (!f.direction_used(w)) continue;
     const std::vector<bool> active = reached(w);
-    out.comment("direction w = " + std::to_string(w));
-    for (int c = 0; c < nx; ++c)
-      out.line(element("xw", c) + " = " + element("x", c) +
-               (f.sens[c][w] ? " + " + eps + " * " + element("sens", c * nw + w) : "") + ";");
     const bool in_u = w >= nx && w < nx + nu, in_p = w >= nx + nu;
+    bool reads_sens = false;
+    for (int c = 0; c < nx; ++c) reads_sens = reads_sens || f.sens[c][w];
+    CodeWriter d;
+    d.open("");
+    d.comment("direction w = " + std::to_string(w));
+    d.line("const " + r + "* const x = mem->x;");
+    d.line("const " + r + "* const k = mem->k;");
+    d.line("const " + r + "* const k_guess = mem->k_guess;");
+    if (reads_sens) d.line("const " + r + "* const sens = mem->sens;");
+    d.line(r + "* const dk = mem->dk;");
+    d.line(r + " xw[" + std::to_string(nx) + "];");
+    d.line(r + " kw[" + std::to_string(nk) + "];");
+    if (in_u) d.line(r + " uw[" + std::to_string(nu) + "];");
+    if (in_p) d.line(r + " pw[" + std::to_string(f.np) + "];");
+    for (int c = 0; c < nx; ++c)
+      d.line(element("xw", c) + " = " + element("x", c) +
+             (f.sens[c][w] ? " + " + eps + " * " + element("sens", c * nw + w) : "") + ";");
     for (int j = 0; in_u && j < nu; ++j)
-      out.line(element("uw", j) + " = " + element("u", j) + (j == w - nx ? " + " + eps : "") + ";");
+      d.line(element("uw", j) + " = " + element("u", j) + (j == w - nx ? " + " + eps : "") + ";");
     for (int j = 0; in_p && j < f.np; ++j)
-      out.line(element("pw", j) + " = " + element("p", j) + (j == w - nx - nu ? " + " + eps : "") + ";");
+      d.line(element("pw", j) + " = " + element("p", j) + (j == w - nx - nu ? " + " + eps : "") + ";");
     for (int i = 0; i < nk; ++i)
-      out.line(element("kw", i) + " = " + element("k_guess", i) +
-               (active[static_cast<std::size_t>(i % ny)] ? " + " + eps + " * " + element("dk", w * nk + i) : "") +
-               ";");
+      d.line(element("kw", i) + " = " + element("k_guess", i) +
+             (active[static_cast<std::size_t>(i % ny)] ? " + " + eps + " * " + element("dk", w * nk + i) : "") + ";");
     for (int l = 0; l < ctx_.options.newton; ++l)
-      out.line(ctx_.name("perturbed_iteration") + "(mem, xw, kw, t, " + (in_u ? "uw" : "u") + ", " +
-               (in_p ? "pw" : "p") + ");");
+      d.line(ctx_.name("perturbed_iteration") + "(mem, xw, kw, t, " + (in_u ? "uw" : "u") + ", " +
+             (in_p ? "pw" : "p") + ");");
     for (int i = 0; i < nk; ++i)
       if (active[static_cast<std::size_t>(i % ny)])
-        out.line(element("dk", w * nk + i) + " = (" + element("kw", i) + " - " + element("k", i) + ") / " + eps +
-                 ";");
+        d.line(element("dk", w * nk + i) + " = (" + element("kw", i) + " - " + element("k", i) + ") / " + eps + ";");
+    d.close();
+    blocks.push_back(d.str());
   }
-  out.close();
-  out.line("");
+  emit_statement_function(doc, ctx_.name("finite_differences"), system_.params(), "(mem, t, u, p)", blocks,
+                          ctx_.options.max_function_lines, ctx_.pr, out);
 }
 
 // dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw and, for Radau IIA DAEs,

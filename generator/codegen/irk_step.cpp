@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "codegen/algebraic.h"
+#include "codegen/function_split.h"
 #include "codegen/irk_sensitivities.h"
 #include "codegen/newton_blocks.h"
 #include "codegen/newton_system.h"
@@ -171,27 +172,40 @@ class IrkEmitter {
       }
   }
 
+  // The stages' extrapolation, then per direction that of dK/dw: blocks of
+  // their own (each with its copy k_old) when there are directions, so that
+  // a long function splits between them.
   void extrapolate_stages(CodeWriter& out) const {
     const int nk = ctx_.nk();
     const std::string r = ctx_.pr.real();
-    out.comment(std::string("The next step's stages extrapolated from the collocation polynomial, K_i <- sum_j D_ij "
-                            "K_j (thesis eq. 2.50-2.51)") +
-                (uses_step_history() ? ", and so their derivatives dK/dw, the next guess of the sensitivity iterations."
-                                     : "."));
-    out.line("static void " + ctx_.name("extrapolate_stages") + "(" + ctx_.name("memory") + "* mem)");
-    out.open("");
-    out.line(r + "* const k = mem->k;");
-    out.line(r + " k_old[" + std::to_string(nk) + "];");
-    for (int i = 0; i < nk; ++i) out.line(element("k_old", i) + " = " + element("k", i) + ";");
-    extrapolate(0, "k", out);
+    const std::string doc =
+        std::string("The next step's stages extrapolated from the collocation polynomial, K_i <- sum_j D_ij K_j "
+                    "(thesis eq. 2.50-2.51)") +
+        (uses_step_history() ? ", and so their derivatives dK/dw, the next guess of the sensitivity iterations."
+                             : ".");
+    std::vector<std::string> blocks;
+    auto add = [&](int offset, const std::string& array) {
+      CodeWriter b;
+      if (array == "k") b.line(r + "* const k = mem->k;");
+      b.line(r + " k_old[" + std::to_string(nk) + "];");
+      for (int i = 0; i < nk; ++i) b.line(element("k_old", i) + " = " + element(array, offset + i) + ";");
+      extrapolate(offset, array, b);
+      blocks.push_back(b.str());
+    };
+    add(0, "k");
     if (uses_step_history())
-      for (int w = 0; w < ctx_.nw(); ++w) {
-        if (!ctx_.fns.direction_used(w)) continue;
-        for (int i = 0; i < nk; ++i) out.line(element("k_old", i) + " = " + element("mem->dk", w * nk + i) + ";");
-        extrapolate(w * nk, "mem->dk", out);
+      for (int w = 0; w < ctx_.nw(); ++w)
+        if (ctx_.fns.direction_used(w)) add(w * nk, "mem->dk");
+    if (blocks.size() > 1)
+      for (std::string& block : blocks) {
+        CodeWriter braced;
+        braced.open("");
+        braced.block(block);
+        braced.close();
+        block = braced.str();
       }
-    out.close();
-    out.line("");
+    emit_statement_function(doc, ctx_.name("extrapolate_stages"), "(" + ctx_.name("memory") + "* mem)", "(mem)",
+                            blocks, ctx_.options.max_function_lines, ctx_.pr, out);
   }
 
   const EmitContext& ctx_;

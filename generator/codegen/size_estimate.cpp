@@ -25,6 +25,7 @@ constexpr long kFixedBytes = 9000;
 constexpr long kFixedImplicitBytes = 5000;
 constexpr long kAlgebraicBytes = 6000;   // DAEs: the algebraic system's functions
 constexpr long kOutputGroupBytes = 6000; // per output group: its functions inside and at the end of steps
+constexpr long kDirectionBlockBytes = 250;  // IND-AD and FD: a direction's block, its comment and declarations
 
 // Operations of a straight-line program computing the nodes `used` marks:
 // the nodes they reach. Node ids are topologically ordered (children
@@ -186,6 +187,8 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
     flop_terms = p.lu_flops;
   }
   long sensitivity_terms = 0;
+  if (ctx.options.sens == Sensitivities::IndAd || ctx.options.sens == Sensitivities::Fd)
+    for (int w = 0; w < nw; ++w) bytes += ctx.fns.direction_used(w) ? kDirectionBlockBytes : 0;
   switch (ctx.options.sens) {
     case Sensitivities::IftR:
     case Sensitivities::Ift: sensitivity_terms = nw * s * (p.state_entries + ctx.ny()); break;
