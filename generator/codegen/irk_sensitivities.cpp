@@ -50,7 +50,8 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
   // unknowns the direction reaches. Each right-hand side is followed by its
   // solve: printed one after the other, the right-hand sides of several
   // directions share Jacobian entries the compilers keep in registers across
-  // them (gcc's register allocator then takes seven times as long).
+  // them (arm-none-eabi-gcc took 2.8 times as long on a part of two of the
+  // dense model's directions).
   std::vector<std::string> directions_code;
   std::vector<int> lines;  // per direction
   for (int w = 0; w < nw; ++w) {
