@@ -46,21 +46,29 @@ std::string split_note(int max_lines) {
 
 void emit_statement_function(const std::string& doc, const std::string& name, const std::string& params,
                              const std::string& args, const std::vector<std::string>& statements, int max_lines,
-                             const CPrinter& pr, CodeWriter& out) {
+                             const CPrinter& pr, CodeWriter& out,
+                             const std::function<std::string(const std::string&)>& declarations) {
   const auto runs = split_runs(statements, max_lines);
   auto function = [&](const std::string& comment, const std::string& qualifiers, const std::string& fn) {
     out.comment(comment);
     out.line(qualifiers + " void " + fn + params);
     out.open("");
   };
+  // The statements [first, last) with their declarations.
+  auto body = [&](std::size_t first, std::size_t last) {
+    std::string code;
+    for (std::size_t i = first; i < last; ++i) code += statements[i];
+    if (declarations) out.block(declarations(code));
+    out.block(code);
+  };
   if (runs.size() == 1) {
     function(doc, "static", name);
-    for (const std::string& statement : statements) out.block(statement);
+    body(0, statements.size());
   } else {
     for (std::size_t j = 0; j < runs.size(); ++j) {
       function("Part " + std::to_string(j + 1) + " of " + name + " (" + split_note(max_lines) + ").",
                "static " + pr.separate(), part_name(name, j));
-      for (std::size_t i = runs[j].first; i < runs[j].second; ++i) out.block(statements[i]);
+      body(runs[j].first, runs[j].second);
       out.close();
       out.line("");
     }

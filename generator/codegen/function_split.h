@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,9 +37,11 @@ std::string split_note(int max_lines);
 // static void NAME PARAMS { statements } under the comment `doc`, for
 // statements that read and write nothing but the parameters (ARGS passes
 // them on): longer than max_lines, the statements go to NAME_part<j>
-// functions (CPrinter::separate()) that NAME calls in turn.
+// functions (CPrinter::separate()) that NAME calls in turn. `declarations`,
+// when given, returns the declarations a function's statements need.
 void emit_statement_function(const std::string& doc, const std::string& name, const std::string& params,
                              const std::string& args, const std::vector<std::string>& statements, int max_lines,
-                             const CPrinter& pr, CodeWriter& out);
+                             const CPrinter& pr, CodeWriter& out,
+                             const std::function<std::string(const std::string&)>& declarations = {});
 
 }  // namespace irkgen::codegen

@@ -53,7 +53,6 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
   // them (arm-none-eabi-gcc took 2.8 times as long on a part of two of the
   // dense model's directions).
   std::vector<std::string> directions_code;
-  std::vector<int> lines;  // per direction
   for (int w = 0; w < nw; ++w) {
     if (!ctx_.fns.direction_used(w)) continue;
     CodeWriter right;
@@ -82,38 +81,17 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
       block.close();
     }
     directions_code.push_back(right.str() + block.str());
-    lines.push_back(line_count(directions_code.back()));
   }
-  // Directions [first, last).
-  auto directions = [&](std::size_t first, std::size_t last) {
-    std::string code;
-    for (std::size_t d = first; d < last; ++d) code += directions_code[d];
-    if (code.find("sens[") != std::string::npos) out.line("const " + r + "* const sens = mem->sens;");
-    out.line(r + "* const dk = mem->dk;");
-    if (code.find("jac[") != std::string::npos) out.line("const " + r + "* const jac = mem->jac;");
-    out.block(code);
+  // The pointers a function of some directions reads.
+  auto declarations = [&](const std::string& code) {
+    CodeWriter d;
+    if (code.find("sens[") != std::string::npos) d.line("const " + r + "* const sens = mem->sens;");
+    d.line(r + "* const dk = mem->dk;");
+    if (code.find("jac[") != std::string::npos) d.line("const " + r + "* const jac = mem->jac;");
+    return d.str();
   };
-  const auto runs = split_runs(lines, ctx_.options.max_function_lines);
-  if (runs.size() == 1) {
-    open_sensitivity_function(doc, "sensitivities", params, out);
-    directions(0, directions_code.size());
-  } else {
-    for (std::size_t j = 0; j < runs.size(); ++j) {
-      out.comment("Part " + std::to_string(j + 1) + " of " + ctx_.name("sensitivities") + ": " +
-                  std::to_string(runs[j].second - runs[j].first) + " directions (" +
-                  split_note(ctx_.options.max_function_lines) + ").");
-      out.line("static " + ctx_.pr.separate() + " void " + part_name(ctx_.name("sensitivities"), j) + params);
-      out.open("");
-      directions(runs[j].first, runs[j].second);
-      out.close();
-      out.line("");
-    }
-    open_sensitivity_function(doc + " In " + std::to_string(runs.size()) + " parts.", "sensitivities", params, out);
-    for (std::size_t j = 0; j < runs.size(); ++j)
-      out.line(part_name(ctx_.name("sensitivities"), j) + "(mem);");
-  }
-  out.close();
-  out.line("");
+  emit_statement_function(doc, ctx_.name("sensitivities"), params, "(mem)", directions_code,
+                          ctx_.options.max_function_lines, ctx_.pr, out, declarations);
 }
 
 bool SensitivitySchemes::any_direction() const {
@@ -201,7 +179,8 @@ void SensitivitySchemes::sensitivity_iteration(CodeWriter& out) const {
         residual.line(element("b", i * ny + q) + " = " + v.str() + ";");
       }
     }
-    const bool reads_sens = residual.str().find("sens[") != std::string::npos;
+    bool reads_sens = false;  // dX_i is printed: the direction reaches a state
+    for (int c = 0; c < nx; ++c) reads_sens = reads_sens || f.sens[c][w];
     CodeWriter directions;
     directions.open("");
     directions.comment("direction w = " + std::to_string(w));
