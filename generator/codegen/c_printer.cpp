@@ -96,9 +96,10 @@ std::string CPrinter::math_preamble(const std::vector<graph::Op>& ops) const {
 
 std::string CPrinter::separate_definition() const {
   const std::string m = separate();
-  return "/* Keeps the parts of a split function separate: gcc's interprocedural analyses would otherwise let\n"
-         "   the callers hold values in registers across the calls (slow to compile, no faster to run).\n"
-         "   Define it before compiling to override. */\n"
+  return "/* Keeps the parts of a split function separate: gcc's interprocedural\n"
+         "   analyses would otherwise let the callers hold values in registers across\n"
+         "   the calls (slow to compile, no faster to run). Define it before compiling\n"
+         "   to override. */\n"
          "#ifndef " + m + "\n"
          "#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 8\n"
          "#define " + m + " __attribute__((noipa))\n"
