@@ -1,16 +1,18 @@
 # irkgen_generate(<name> MODEL <file.irk> [METHOD m] [STEPS n] [HORIZON T]
 #                 [PRECISION double|single] [PREFIX p] [SENS ift-r|none]
-#                 [NEWTON L] [NEWTON_INIT L0] [ALG_NEWTON L] [ALG_INIT L0]
-#                 [INIT extrapolate|warm] [OUTPUT NAME:GRID ...] [CONST NAME=VALUE ...]
-#                 [DRIVER])
+#                 [NEWTON L] [NEWTON_INIT L0] [NEWTON_RECOVER R] [NEWTON_TOL TOL]
+#                 [ALG_NEWTON L] [ALG_INIT L0] [INIT extrapolate|warm]
+#                 [ERROR_ESTIMATE] [ATOL a] [RTOL r]
+#                 [OUTPUT NAME:GRID ...] [CONST NAME=VALUE ...] [DRIVER])
 #
 # Runs the generator at build time into ${CMAKE_CURRENT_BINARY_DIR}/<name>/ and
 # creates a static library <name> with the integrator (plus <name>_driver, an
 # executable, with DRIVER). Regenerates when the model, the options or the
 # generator change.
 function(irkgen_generate name)
-  cmake_parse_arguments(G "DRIVER" "MODEL;METHOD;STEPS;HORIZON;PRECISION;PREFIX;SENS;LINEAR_SOLVER;NEWTON;NEWTON_INIT;ALG_NEWTON;ALG_INIT;INIT"
-                        "OUTPUT;CONST" ${ARGN})
+  set(options METHOD STEPS HORIZON PRECISION SENS LINEAR_SOLVER NEWTON NEWTON_INIT NEWTON_RECOVER NEWTON_TOL
+      ALG_NEWTON ALG_INIT INIT ATOL RTOL)
+  cmake_parse_arguments(G "DRIVER;ERROR_ESTIMATE" "MODEL;PREFIX;${options}" "OUTPUT;CONST" ${ARGN})
   if(NOT G_MODEL)
     message(FATAL_ERROR "irkgen_generate(${name}): MODEL is required")
   endif()
@@ -20,13 +22,16 @@ function(irkgen_generate name)
   get_filename_component(model "${G_MODEL}" ABSOLUTE)
   set(out "${CMAKE_CURRENT_BINARY_DIR}/${name}")
   set(args "${model}" -o "${out}" --prefix "${G_PREFIX}")
-  foreach(opt METHOD STEPS HORIZON PRECISION SENS LINEAR_SOLVER NEWTON NEWTON_INIT ALG_NEWTON ALG_INIT INIT)
+  foreach(opt ${options})
     if(DEFINED G_${opt})
       string(TOLOWER "${opt}" flag)
       string(REPLACE "_" "-" flag "${flag}")
       list(APPEND args "--${flag}" "${G_${opt}}")
     endif()
   endforeach()
+  if(G_ERROR_ESTIMATE)
+    list(APPEND args --error-estimate)
+  endif()
   foreach(spec ${G_OUTPUT})
     list(APPEND args --output "${spec}")
   endforeach()

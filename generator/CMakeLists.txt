@@ -21,6 +21,8 @@ add_library(irkgen_core STATIC
   codegen/irk_step.cpp
   codegen/irk_sensitivities.cpp
   codegen/newton_system.cpp
+  codegen/newton_convergence.cpp
+  codegen/error_estimate.cpp
   codegen/size_estimate.cpp
   codegen/budget.cpp
   codegen/algebraic.cpp

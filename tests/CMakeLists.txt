@@ -188,6 +188,31 @@ foreach(spec pendulum:gl4:50:5 pendulum:gl6:10:5 pendulum:radau5:50:5 mass_matri
   endforeach()
 endforeach()
 irkgen_test_integrator(kite_dae_gl4_n100 MODEL ${IRKGEN_MODELS}/kite_dae.irk METHOD gl4 STEPS 100 HORIZON 1)
+# Newton robustness (docs/ROBUSTNESS.md, test_models.cpp). Robertson's
+# kinetics: the first step crosses the fast initial layer from K = 0 and
+# converges only in its recovery. The crane over 1 s in 4 gl4 steps: steps
+# recovered, sensitivities still those of the converged stages. The crane
+# with the Richardson error estimate at 4, 16 and 32 steps.
+set(IRKGEN_STIFF_MODELS "${PROJECT_SOURCE_DIR}/bench/stiff")
+irkgen_test_integrator(rober_radau5_n512 MODEL ${IRKGEN_STIFF_MODELS}/rober.irk METHOD radau5 STEPS 512 HORIZON 40
+                       SENS none)
+irkgen_test_integrator(rober_radau5_n512_norecover MODEL ${IRKGEN_STIFF_MODELS}/rober.irk METHOD radau5 STEPS 512
+                       HORIZON 40 SENS none NEWTON_RECOVER 0)
+irkgen_test_integrator(rober_radau5_n512_single MODEL ${IRKGEN_STIFF_MODELS}/rober.irk METHOD radau5 STEPS 512
+                       HORIZON 40 SENS none PRECISION single)
+irkgen_test_integrator(crane_gl4_n4_h1 MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 HORIZON 1)
+irkgen_test_integrator(crane_gl4_n4_h1_tight MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 HORIZON 1
+                       NEWTON 8 NEWTON_TOL 1e-13)
+foreach(n 4 16 32)
+  irkgen_test_integrator(crane_gl4_n${n}_h1_estimate MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS ${n} HORIZON 1
+                         ERROR_ESTIMATE)
+endforeach()
+irkgen_test_integrator(pendulum_radau5_n4_estimate MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD radau5 STEPS 4
+                       HORIZON 1 ERROR_ESTIMATE)
+irkgen_test_integrator(pendulum_radau5_n64 MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD radau5 STEPS 64 HORIZON 1
+                       NEWTON 8)
+irkgen_test_integrator(crane_erk4_n64_h1_estimate MODEL ${IRKGEN_MODELS}/crane.irk METHOD erk4 STEPS 64 HORIZON 1
+                       ERROR_ESTIMATE)
 # Steps too large for two Newton iterations: STATUS_NEWTON (test_models.cpp).
 irkgen_test_integrator(kite_dae_gl4_n2 MODEL ${IRKGEN_MODELS}/kite_dae.irk METHOD gl4 STEPS 2 HORIZON 1)
 irkgen_test_integrator(vanderpol_gl4_n50_h5 MODEL ${IRKGEN_MODELS}/vanderpol.irk METHOD gl4 STEPS 50 HORIZON 5)
@@ -315,7 +340,7 @@ target_compile_definitions(test_methods PRIVATE IRKGEN_MODELS="${IRKGEN_MODELS}"
                                                IRKGEN_TEST_MODELS="${IRKGEN_TEST_MODELS}")
 
 irkgen_gtest(test_accuracy accuracy/test_orders.cpp accuracy/test_thesis_tables.cpp
-             accuracy/test_sensitivities.cpp accuracy/test_models.cpp accuracy/test_dae.cpp
+             accuracy/test_sensitivities.cpp accuracy/test_models.cpp accuracy/test_newton.cpp accuracy/test_dae.cpp
              accuracy/test_continuous_output.cpp accuracy/test_linear_solvers.cpp)
 target_link_libraries(test_accuracy PRIVATE irkgen_test_catalog)
 

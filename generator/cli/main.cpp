@@ -31,6 +31,14 @@ const char* const kUsage =
     "  --steps N         equal steps per call (default 1)\n"
     "  --newton L        Newton iterations per step, implicit methods (default 2)\n"
     "  --newton-init L0  extra iterations in a call's first step (default 1)\n"
+    "  --newton-recover R  a step whose iterations do not converge refactorises the Newton matrix\n"
+    "                    at its current iterate and iterates again, at most R times (default 8;\n"
+    "                    0: such a step returns STATUS_NEWTON at once)\n"
+    "  --newton-tol TOL  bound of the estimated remaining Newton error theta/(1-theta) |delta|,\n"
+    "                    relative to 1 + |K| (default 1e-5 double, 1e-3 single)\n"
+    "  --error-estimate  estimate each step's local error; their sum in mem->error_estimate,\n"
+    "                    STATUS_INACCURATE when above 1 (every output still written)\n"
+    "  --atol A, --rtol R  the estimate's scale atol + rtol |x| (defaults 1e-6, 1e-3)\n"
     "  --alg-newton L    DAEs: Newton iterations on g(t_n+1, x_n+1, z) = 0 per step (default 1;\n"
     "                    Radau IIA takes z_n+1 = Z_s instead)\n"
     "  --alg-init L      DAEs: Newton iterations making z0 consistent before the first step (default 5)\n"
@@ -105,6 +113,11 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
     else if (a == "--steps") inv.options.steps = static_cast<int>(parse_integer(a, value()));
     else if (a == "--newton") inv.options.newton = static_cast<int>(parse_integer(a, value()));
     else if (a == "--newton-init") inv.options.newton_init = static_cast<int>(parse_integer(a, value()));
+    else if (a == "--newton-recover") inv.options.newton_recover = static_cast<int>(parse_integer(a, value()));
+    else if (a == "--newton-tol") inv.options.newton_tol = parse_real(a, value());
+    else if (a == "--error-estimate") inv.options.error_estimate = true;
+    else if (a == "--atol") inv.options.atol = parse_real(a, value());
+    else if (a == "--rtol") inv.options.rtol = parse_real(a, value());
     else if (a == "--alg-newton") inv.options.alg_newton = static_cast<int>(parse_integer(a, value()));
     else if (a == "--max-unknowns") inv.options.max_unknowns = parse_integer(a, value());
     else if (a == "--max-code-kb") inv.options.max_code_kb = parse_integer(a, value());

@@ -44,7 +44,7 @@ long memory_bytes(const Budget& budget, Precision precision) {
   const long real = real_size(precision);
   long bytes = 0;
   for (const MemoryMember& m : budget.memory) {
-    const long align = m.type == "int" ? 4 : real;
+    const long align = m.type == "real" ? real : 4;  // int and long: 32 bits on Cortex-M
     bytes = (bytes + align - 1) / align * align + m.size * align;
   }
   return (bytes + real - 1) / real * real;

@@ -3,6 +3,8 @@
 // (thesis 3.3).
 #include "codegen/steps.h"
 
+#include "codegen/error_estimate.h"
+
 namespace irkgen::codegen {
 
 std::vector<MemoryMember> erk_memory(const EmitContext& ctx) {
@@ -15,6 +17,7 @@ std::vector<MemoryMember> erk_memory(const EmitContext& ctx) {
     memory.push_back({"real", "sens", nx * nw, "dx_n/dw, row-major: sens[r*NW + w]"});
     if (!ctx.fns.jac.empty()) memory.push_back({"real", "dk", ctx.nk() * nw, "dk_i/dw, row-major: dk[(i*NX + r)*NW + w]"});
   }
+  add_error_estimate_memory(ctx, memory);
   return memory;
 }
 

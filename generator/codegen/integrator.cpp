@@ -9,7 +9,9 @@
 #include "codegen/constant_check.h"
 #include "codegen/continuous_output.h"
 #include "codegen/driver.h"
+#include "codegen/error_estimate.h"
 #include "codegen/function_split.h"
+#include "codegen/newton_convergence.h"
 #include "codegen/size_estimate.h"
 #include "codegen/steps.h"
 #include "codegen/straight_line.h"
@@ -49,7 +51,7 @@ std::string member_type(const EmitContext& ctx, const MemoryMember& m) {
 }
 
 void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousOutput& outputs,
-                 const std::string& guard, CodeWriter& out) {
+                 const std::string& guard, const std::string& companion, CodeWriter& out) {
   const model::Model& m = ctx.model;
   const std::string r = ctx.pr.real();
   const std::string mem = ctx.name("memory");
@@ -59,6 +61,11 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
   out.line("#ifndef " + guard);
   out.line("#define " + guard);
   out.line("");
+  if (!companion.empty()) {
+    out.comment("The error estimate's companion integrator (--error-estimate, codegen/error_estimate.h).");
+    out.block(companion);
+    out.line("");
+  }
   out.line("#ifdef __cplusplus");
   out.line("extern \"C\" {");
   out.line("#endif");
@@ -96,7 +103,10 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
     out.line("");
   }
   outputs.emit_header(out);
-  out.comment("Status codes returned by " + ctx.name("integrate") + ". On any nonzero status the " +
+  out.comment("Status codes returned by " + ctx.name("integrate") + ". On any nonzero status " +
+              (ctx.options.error_estimate ? std::string("but STATUS_INACCURATE (which writes every output) ")
+                                          : std::string()) +
+              "the " +
               (outputs.empty() ? std::string("outputs are left unchanged.")
                                : std::string("end values are left unchanged; the output groups' arrays may hold the "
                                              "points before the failure.")));
@@ -113,8 +123,9 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
            " held an infinite or NaN value: nothing was computed */");
   if (ctx.newton_check())
     out.line("#define " + ctx.macro("STATUS_NEWTON") +
-             " 5  /* a step's Newton iterations diverged: the last correction was not finite, or not smaller than "
-             "the one before (use more --steps) */");
+             " 5  /* a step's Newton iterations did not converge (NEWTON_TOL), not even after NEWTON_RECOVER "
+             "recoveries: use more --steps */");
+  emit_error_estimate_macros(ctx, out);
   if (ctx.nz() > 0) {
     out.line("");
     out.comment("Consistency of z0: max_i |dz_i| / (1 + |z_i|) of the last Newton correction on g(t0, x0, z) = 0 "
@@ -122,12 +133,7 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
     out.line("#define " + ctx.macro("CONSISTENCY_TOL") + " " +
              ctx.lit(ctx.sqrt_epsilon()));
   }
-  if (ctx.newton_check()) {
-    out.line("");
-    out.comment("Newton corrections whose squared size |delta|^2 / (1 + |K|^2) is below this (the real type's "
-                "epsilon) count as converged in the divergence check.");
-    out.line("#define " + ctx.macro("NEWTON_TOL") + " " + ctx.lit(ctx.epsilon()));
-  }
+  emit_newton_macros(ctx, out);
   if (ctx.options.sens == Sensitivities::Fd) {
     out.line("");
     out.comment("Perturbation of the finite-difference sensitivities (--sens fd, thesis eq. 3.8): the power of two "
@@ -141,7 +147,8 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
               std::string("no allocation happens). Several instances may coexist."));
   out.open("typedef struct " + mem + "_");
   for (const MemoryMember& mm : step.memory)
-    out.line(member_type(ctx, mm) + " " + mm.name + "[" + std::to_string(mm.size) + "];  /* " + mm.doc + " */");
+    out.line(member_type(ctx, mm) + " " + mm.name + (mm.scalar ? "" : "[" + std::to_string(mm.size) + "]") + ";  /* " +
+             mm.doc + " */");
   out.close(" " + mem + ";");
   out.line("");
   out.comment("Puts the memory in a defined state. " + ctx.name("integrate") +
@@ -207,6 +214,7 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
   out.line("int status;");
   out.line("int step;");
   out.block(step.declarations.str());
+  emit_error_estimate_declarations(ctx, out);
   outputs.emit_declarations(out);
   if (!ctx.sensitivities()) {
     std::string unused = nz > 0 ? "(void)dx_end; (void)dz_end;" : "(void)dx_end;";
@@ -220,6 +228,7 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
   emit_finite_check(ctx, inputs, "STATUS_BAD_INPUT", out);
   for (int i = 0; i < nx; ++i) out.line(element("mem->x", i) + " = " + element("x0", i) + ";");
   for (int i = 0; i < nz; ++i) out.line(element("mem->z", i) + " = " + element("z0", i) + ";");
+  emit_error_estimate_start(ctx, out);
   if (ctx.sensitivities()) out.line(ctx.name("start_sensitivities") + "(mem);");
   out.block(step.before_loop.str());
   out.open("for (step = 0; step < " + ctx.macro("STEPS") + "; ++step)");
@@ -230,22 +239,31 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
   outputs.emit_step_end(out);
   out.block(step.next.str());
   out.close();
+  emit_error_estimate_finish(ctx, out);
   if (ctx.sensitivities()) emit_finite_check(ctx, "mem->sens", nx * nw, out);
   if (ctx.sensitivities() && nz > 0) emit_finite_check(ctx, "mem->sens_z", nz * nw, out);
   for (int i = 0; i < nx; ++i) out.line(element("x_end", i) + " = " + element("mem->x", i) + ";");
   for (int i = 0; i < nz; ++i) out.line(element("z_end", i) + " = " + element("mem->z", i) + ";");
   if (ctx.sensitivities())
     out.line(ctx.name("store_sensitivities") + (nz > 0 ? "(mem, dx_end, dz_end);" : "(mem, dx_end);"));
-  out.line("return " + ctx.macro("STATUS_OK") + ";");
+  out.line("return " + final_status(ctx) + ";");
   out.close();
 }
 
 void emit_source(const EmitContext& ctx, const StepCode& step, const ContinuousOutput& outputs,
-                 const std::vector<OutputGroupPlan>& plans, const std::string& header_name, CodeWriter& out) {
+                 const std::vector<OutputGroupPlan>& plans, const std::string& header_name,
+                 const std::string& companion, CodeWriter& out) {
   const model::Model& m = ctx.model;
-  out.comment(ctx.name("integrator.c") + ": generated by irkgen " + generator_version() + " from " + m.file_name() +
-              "; do not edit. Options: " + ctx.options.describe());
-  out.line("#include \"" + header_name + "\"");
+  if (!ctx.options.embedded) {
+    out.comment(ctx.name("integrator.c") + ": generated by irkgen " + generator_version() + " from " + m.file_name() +
+                "; do not edit. Options: " + ctx.options.describe());
+    out.line("#include \"" + header_name + "\"");
+  }
+  if (!companion.empty()) {
+    out.line("");
+    out.comment("The error estimate's companion integrator (its declarations are in " + header_name + ").");
+    out.block(companion);
+  }
   std::vector<graph::NodeId> roots = ctx.fns.values;
   for (const auto& e : ctx.fns.jac) roots.push_back(e.node);
   for (const OutputGroupPlan& g : plans) {
@@ -279,6 +297,10 @@ void validate(const Options& o, const methods::Tableau& t) {
     if (o.newton < 1 || o.newton > 100) throw std::invalid_argument("--newton must be between 1 and 100");
     if (o.newton_init < 0 || o.newton_init > 100)
       throw std::invalid_argument("--newton-init must be between 0 and 100");
+    if (o.newton_recover < 0 || o.newton_recover > 100)
+      throw std::invalid_argument("--newton-recover must be between 0 and 100");
+    if (o.newton_tol != 0 && !(o.newton_tol > 0 && o.newton_tol < 1))
+      throw std::invalid_argument("--newton-tol must be between 0 and 1");
     if (o.alg_newton < 0 || o.alg_newton > 100) throw std::invalid_argument("--alg-newton must be between 0 and 100");
     if (o.alg_init < 1 || o.alg_init > 100) throw std::invalid_argument("--alg-init must be between 1 and 100");
   }
@@ -286,6 +308,8 @@ void validate(const Options& o, const methods::Tableau& t) {
     throw std::invalid_argument(std::string("--sens ") + to_string(o.sens) + " chooses how an implicit method " +
                                 "differentiates its Newton iterations; the explicit method " + o.method +
                                 " differentiates its stages exactly: use the default (ift-r) or none");
+  if (o.error_estimate && !(o.atol >= 0 && o.rtol >= 0 && o.atol + o.rtol > 0 && o.atol < 1e30L && o.rtol < 1e30L))
+    throw std::invalid_argument("--atol and --rtol must be non-negative and not both zero");
   if (o.max_unknowns < 1) throw std::invalid_argument("--max-unknowns must be positive");
   if (o.max_code_kb < 1) throw std::invalid_argument("--max-code-kb must be positive");
 }
@@ -299,7 +323,8 @@ namespace {
 class Analysis {
  public:
   Analysis(model::Model& model, const Options& options)
-      : options_(with_prefix(model, options)),
+      : model_(model),
+        options_(with_prefix(model, options)),
         tableau_(checked_tableau(model, options_)),
         printer_(options_.prefix, options_.precision),
         fns_(analyse(model)),
@@ -325,10 +350,25 @@ class Analysis {
       b.memory = erk_memory(ctx_);
     }
     b.nk = ctx_.nk();
+    if (options_.error_estimate) add_companion(b);
     return b;
   }
 
  private:
+  // The --error-estimate companion's code and memory, which the main
+  // integrator's files and memory struct hold.
+  void add_companion(Budget& b) const {
+    const Budget c = Analysis(model_, companion_options(options_)).budget();
+    b.code.source_bytes += c.code.source_bytes;
+    b.code.printed_terms += c.code.printed_terms;
+    b.code.printed_pivoting += c.code.printed_pivoting;
+    b.code.flops_per_call += c.code.flops_per_call;
+    std::vector<MemoryMember> memory;
+    for (const MemoryMember& m : b.memory)
+      if (m.name != "coarse") memory.push_back(m);
+    memory.insert(memory.end(), c.memory.begin(), c.memory.end());
+    b.memory = memory;
+  }
   static Options with_prefix(const model::Model& model, Options options) {
     if (options.prefix.empty()) options.prefix = model.name + "_";
     return options;
@@ -345,6 +385,7 @@ class Analysis {
     return tableau;
   }
 
+  model::Model& model_;
   const Options options_;
   const methods::Tableau tableau_;
   const CPrinter printer_;
@@ -420,20 +461,24 @@ GeneratedIntegrator generate(model::Model& model, Options options) {
   const EmitContext& ctx = analysis.ctx();
   const Options& o = ctx.options;
   const std::vector<OutputGroupPlan>& plans = analysis.plans();
-  const CodeEstimate code = estimate_code(ctx, analysis.newton(), plans);
-  if (kilobytes(code.source_bytes) > o.max_code_kb) refuse_above_limit(model, o, code.source_bytes);
+  const Budget budget = analysis.budget();
+  if (kilobytes(budget.code.source_bytes) > o.max_code_kb) refuse_above_limit(model, o, budget.code.source_bytes);
   const StepCode step = analysis.newton() ? emit_irk(ctx, *analysis.newton()) : emit_erk(ctx);
+  std::unique_ptr<GeneratedIntegrator> companion;
+  if (o.error_estimate) companion = std::make_unique<GeneratedIntegrator>(generate(model, companion_options(o)));
   const ContinuousOutput outputs(ctx, plans);
   const CPrinter& printer = ctx.pr;
 
   GeneratedIntegrator out;
-  out.budget = {code, step.memory, ctx.nk()};
+  out.budget = budget;
   out.header.name = o.prefix + "integrator.h";
   out.source.name = o.prefix + "integrator.c";
   std::string guard = printer.macro("INTEGRATOR_H");
   CodeWriter header, source;
-  emit_header(ctx, step, outputs, guard, header);
-  emit_source(ctx, step, outputs, plans, out.header.name, source);
+  const std::string companion_header = companion ? companion->header.text : std::string();
+  const std::string companion_source = companion ? companion->source.text : std::string();
+  emit_header(ctx, step, outputs, guard, companion_header, header);
+  emit_source(ctx, step, outputs, plans, out.header.name, companion_source, source);
   out.header.text = header.str();
   out.source.text = source.str();
   if (o.emit_driver) {

@@ -7,9 +7,11 @@
 #include <memory>
 
 #include "codegen/algebraic.h"
+#include "codegen/error_estimate.h"
 #include "codegen/function_split.h"
 #include "codegen/irk_sensitivities.h"
 #include "codegen/newton_blocks.h"
+#include "codegen/newton_convergence.h"
 #include "codegen/newton_system.h"
 #include "codegen/steps.h"
 
@@ -19,7 +21,11 @@ namespace {
 class IrkEmitter {
  public:
   IrkEmitter(const EmitContext& ctx, const NewtonStructure& newton)
-      : ctx_(ctx), newton_(newton), system_(ctx, newton), sensitivity_schemes_(ctx, system_) {
+      : ctx_(ctx),
+        newton_(newton),
+        system_(ctx, newton),
+        convergence_(ctx, system_),
+        sensitivity_schemes_(ctx, system_) {
     if (ctx.nz() > 0) algebraic_ = std::make_unique<AlgebraicSystem>(ctx);
   }
 
@@ -27,10 +33,10 @@ class IrkEmitter {
     StepCode code;
     const int nk = ctx_.nk();
     code.memory = irk_memory(ctx_, newton_, algebraic_.get());
-    if (ctx_.newton_check())
-      code.declarations.line(ctx_.pr.real() + " newton_previous, newton_last;  /* the step's last two Newton corrections */");
+    convergence_.emit_declarations(code.declarations);
     if (qr() && newton_.rows > 0) code.math.push_back(graph::Op::Sqrt);
     system_.emit_functions(code.functions);
+    convergence_.emit_functions(code.functions);
     sensitivity_schemes_.emit_functions(code.functions);
     advance(code.functions);
     if (extrapolates()) extrapolate_stages(code.functions);
@@ -43,6 +49,7 @@ class IrkEmitter {
         std::string("First step only (thesis Alg. 4.1, lines 2-6): ") +
         (ctx_.nz() > 0 ? "k_i = 0, Z_i = z0" : "K = 0") + ", then " + std::to_string(ctx_.options.newton_init) +
         " extra Newton iteration(s), each with M factorised at the current K.");
+    convergence_.emit_start(code.before_loop);
     for (int i = 0; i < ctx_.stages(); ++i)
       for (int q = 0; q < ctx_.ny(); ++q)
         code.before_loop.line(element("mem->k", i * ctx_.ny() + q) + " = " +
@@ -66,7 +73,7 @@ class IrkEmitter {
     }
     if (scheme() == Sensitivities::Fd)
       for (int i = 0; i < nk; ++i) body.line(element("mem->k_guess", i) + " = " + element("mem->k", i) + ";");
-    newton_iterations(body);
+    convergence_.emit_iterations(body);
     switch (scheme()) {
       case Sensitivities::IftR:
       case Sensitivities::Ift:
@@ -100,26 +107,6 @@ class IrkEmitter {
   // IND-AD and FD start a step's sensitivity iterations from the previous
   // step's dK/dw, carried over like K (thesis eq. 3.12: dK_0/dw = dh/dw).
   bool uses_step_history() const { return scheme() == Sensitivities::IndAd || scheme() == Sensitivities::Fd; }
-
-  // The step's Newton iterations and, with two or more, the divergence check:
-  // the last correction not smaller than the one before (and not negligible)
-  // means the iteration does not contract. Slow contraction is not flagged: a
-  // fixed number of iterations is the method (thesis Alg. 2.4), and its
-  // results are still usable.
-  void newton_iterations(CodeWriter& body) const {
-    const int n = ctx_.options.newton;
-    const bool checked = ctx_.newton_check();
-    const std::string call = ctx_.name("newton_iteration") + "(mem, t, u, p);";
-    for (int i = 0; i < n; ++i)
-      body.line(!checked ? call : i == n - 2 ? "newton_previous = " + call : i == n - 1 ? "newton_last = " + call
-                                                                                   : "(void)" + call);
-    if (!checked) return;
-    body.comment("Divergence check: the last correction is not finite, or not smaller than the one before.");
-    body.open("if (" + ctx_.pr.nonfinite_condition({"newton_last"}) + " || (newton_last > " +
-              ctx_.macro("NEWTON_TOL") + " && newton_last >= newton_previous))");
-    body.line("return " + ctx_.macro("STATUS_NEWTON") + ";");
-    body.close();
-  }
 
   bool extrapolates() const { return ctx_.options.init == Init::Extrapolate && ctx_.stages() > 1; }
 
@@ -211,6 +198,7 @@ class IrkEmitter {
   const EmitContext& ctx_;
   const NewtonStructure& newton_;
   NewtonSystem system_;
+  NewtonConvergence convergence_;
   SensitivitySchemes sensitivity_schemes_;
   std::unique_ptr<AlgebraicSystem> algebraic_;  // DAEs only
 };
@@ -252,6 +240,8 @@ std::vector<MemoryMember> irk_memory(const EmitContext& ctx, const NewtonStructu
   if (ctx.options.sens == Sensitivities::Fd)
     memory.push_back({"real", "k_guess", nk, "the step's initial guess of K, where the perturbed iterations start"});
   if (algebraic) algebraic->add_memory(memory);
+  add_newton_diagnostics(memory);
+  add_error_estimate_memory(ctx, memory);
   return memory;
 }
 

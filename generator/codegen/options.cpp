@@ -84,6 +84,9 @@ std::string Options::describe() const {
   const std::string horizon_text = shortest(horizon);
   return "--method " + method + " --horizon " + horizon_text + " --steps " + std::to_string(steps) +
          " --newton " + std::to_string(newton) + " --newton-init " + std::to_string(newton_init) +
+         " --newton-recover " + std::to_string(newton_recover) +
+         (newton_tol > 0 ? " --newton-tol " + shortest(newton_tol) : std::string()) +
+         (error_estimate ? " --error-estimate --atol " + shortest(atol) + " --rtol " + shortest(rtol) : std::string()) +
          " --alg-newton " + std::to_string(alg_newton) + " --alg-init " + std::to_string(alg_init) +
          " --init " + to_string(init) + " --sens " + to_string(sens) + " --linear-solver " + to_string(linear_solver) + " --precision " +
          to_string(precision) + " --prefix " + prefix + (emit_driver ? " --emit-driver" : "") + (profile ? " --profile" : "") +

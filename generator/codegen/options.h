@@ -47,6 +47,12 @@ struct Options {
   int steps = 1;
   int newton = 2;       // Newton iterations per step
   int newton_init = 1;  // extra iterations in a call's first step
+  // A step whose iterations have not converged (newton_tol) refactorises M
+  // at its current iterate and iterates again, at most this many times.
+  int newton_recover = 8;
+  long double newton_tol = 0;  // bound of the remaining Newton error; 0: the precision's default
+  bool error_estimate = false;  // a local error estimate per step, its sum in mem->error_estimate
+  long double atol = 1e-6L, rtol = 1e-3L;  // its scale atol + rtol |x|
   int alg_newton = 1;   // DAEs: Newton iterations on g(t_{n+1}, x_{n+1}, z) = 0 per step (thesis eq. 4.3d)
   int alg_init = 5;     // DAEs: Newton iterations making z0 consistent before the first step
   Init init = Init::Extrapolate;
@@ -55,6 +61,9 @@ struct Options {
   Precision precision = Precision::Double;
   std::string prefix;   // empty: the model name followed by '_'
   bool emit_driver = false;
+  // Generated into another integrator's files (the --error-estimate
+  // companion): the source omits its file comment and its #include.
+  bool embedded = false;
   bool profile = false;  // calls P_profile_enter/leave around factorisations, solves and Jacobians
   std::vector<OutputRequest> outputs;  // continuous output groups, in command-line order
   std::map<std::string, long double> consts;  // --const NAME=VALUE: the model's consts replaced

@@ -23,6 +23,8 @@ constexpr long kBytesPerTableEntry = 12;
 // methods add the Newton iteration's and the step's functions around them.
 constexpr long kFixedBytes = 9000;
 constexpr long kFixedImplicitBytes = 5000;
+constexpr long kConvergenceBytes = 2200;  // --newton 2 or more: the convergence test and its header text
+constexpr long kRecoveryBytes = 480;      // per --newton-recover: one unrolled recovery
 constexpr long kAlgebraicBytes = 6000;   // DAEs: the algebraic system's functions
 constexpr long kOutputGroupBytes = 6000; // per output group: its functions inside and at the end of steps
 constexpr long kDirectionBlockBytes = 250;  // IND-AD and FD: a direction's block, its comment and declarations
@@ -169,6 +171,7 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
   const long copies = newton && nz > 0 ? 2 : 1;
   long terms = copies * (p.values + p.printed_jacobian);
   long bytes = kFixedBytes + (newton ? kFixedImplicitBytes : 0) + terms * kBytesPerOperation;
+  if (ctx.newton_check()) bytes += kConvergenceBytes + kRecoveryBytes * ctx.options.newton_recover;
   long algebraic_terms = 0;
   if (newton && nz > 0) {  // the algebraic system: consistency, end point, dz/dw
     algebraic_terms = nz * (nz * (1 + nw) + nx * nw);

@@ -15,10 +15,11 @@ class AlgebraicSystem;
 
 // A member of the generated memory struct.
 struct MemoryMember {
-  std::string type;  // "real" for the real type, or "int"
+  std::string type;  // "real" for the real type, "int" or "long"
   std::string name;
   int size;
   std::string doc;
+  bool scalar = false;  // a single value, declared without [1]
 };
 
 struct StepCode {

@@ -23,6 +23,9 @@ set(firmware_specs
     "crane_gl4_n4_double|crane|METHOD,gl4,STEPS,4,PRECISION,double"
     "vanderpol_gl2_n4_single|vanderpol|METHOD,gl2,STEPS,4,PRECISION,single"
     "vanderpol_gl2_n4_double|vanderpol|METHOD,gl2,STEPS,4,PRECISION,double"
+    # The Richardson error estimate's companion integration on the boards (status 0: below 1).
+    "crane_gl4_n16_estimate_single|crane|METHOD,gl4,STEPS,16,HORIZON,1,PRECISION,single,ERROR_ESTIMATE"
+    "crane_gl4_n16_estimate_double|crane|METHOD,gl4,STEPS,16,HORIZON,1,PRECISION,double,ERROR_ESTIMATE"
     "crane_main_single|crane|PRECISION,single"    # the main job: defaults, single precision,
     "crane_main_double|crane|PRECISION,double")   # and its double-precision twin
 

@@ -10,6 +10,15 @@
 
 namespace irkgen_test {
 
+// What the memory struct reports after a call; -1 where the integrator has
+// no such member (explicit methods or --newton 1; no --error-estimate).
+struct Diagnostics {
+  long iterations = -1;  // mem->newton_iterations
+  long recovered = -1;   // mem->newton_recovered
+  double theta2 = -1;    // mem->newton_theta2_max
+  double estimate = -1;  // mem->error_estimate
+};
+
 struct GeneratedIntegrator {
   const char* name;    // CMake name, e.g. "crane_gl4_n3"
   const char* model;   // model file stem, e.g. "crane"
@@ -43,6 +52,8 @@ struct GeneratedIntegrator {
   // The group's values at given (t, xdot, x, z, u, p) (null without a group).
   void (*output)(double t, const double* xdot, const double* x, const double* z, const double* u, const double* p,
                  double* y);
+  // Of the last call on this integrator.
+  Diagnostics (*diagnostics)();
 
   int nw() const { return nx + nu + np; }
   // The model as a problem for cvodes_solve (explicit ODEs) or idas_solve.

@@ -31,6 +31,7 @@ inline Scenario scenario(const std::string& model) {
   if (model == "fully_implicit") return {{0.4, -0.3}, {0.2}, {}};
   if (model == "kite_dae")
     return {{43.30127018922193, 0.0, 25.0, 0.0, 10.0, 0.0, 50.0, 0.0, 0.0, 0.8, 0.0}, {0.0, 0.0, 0.8}, {}, {0.4}};
+  if (model == "rober") return {{1.0, 0.0, 0.0}, {}, {}};
   if (model == "no_consistent_z") return {{1.0}, {}, {}, {0.7}};
   // N = 4: the free masses on the line to the end at (1, 0, 0), at rest; u moves the end.
   if (model == "chain" || model == "chain4_scalar")

@@ -1,0 +1,43 @@
+// --error-estimate: the error at T estimated by Richardson extrapolation
+// (Hairer, Norsett and Wanner, Solving ODEs I, II.4): the same method from
+// the same x0 with a different number of steps, N_c = ceil(N/2) (N >= 2) or
+// 2 (N = 1), in a companion integrator generated beside the main one (prefix
+// <prefix>coarse_, no sensitivities, no outputs). With error C h^p,
+//   x_h - x(T) ~ (x_h - x_H) / (1 - (H/h)^p),
+// scaled by atol + rtol |x| and maximised over the states (and z), into
+// mem->error_estimate; STATUS_INACCURATE when it exceeds 1.
+//
+// Why not an embedded formula from the step's own stages: their accuracy is
+// the stage order s, not the method's 2s (Gauss) or 2s-1 (Radau), so any
+// combination of them estimates the error of a method of order at most s+1;
+// on the crane in 30 gl4 steps such an estimate was 353 (in units of atol +
+// rtol |x|) against a true error of 1e-9 of that unit.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "codegen/code_writer.h"
+#include "codegen/emit_context.h"
+#include "codegen/options.h"
+#include "codegen/steps.h"
+
+namespace irkgen::codegen {
+
+// The companion integrator's options; its step count is companion_steps.
+Options companion_options(const Options& main);
+int companion_steps(int steps);
+
+void add_error_estimate_memory(const EmitContext& ctx, std::vector<MemoryMember>& memory);
+// STATUS_INACCURATE's line, ATOL, RTOL and the extrapolation's divisor.
+void emit_error_estimate_macros(const EmitContext& ctx, CodeWriter& out);
+// Locals of P_integrate; the companion's call before the first step (x0 and
+// z0 still the caller's); the estimate after the last.
+void emit_error_estimate_declarations(const EmitContext& ctx, CodeWriter& out);
+void emit_error_estimate_start(const EmitContext& ctx, CodeWriter& out);
+void emit_error_estimate_finish(const EmitContext& ctx, CodeWriter& out);
+// What P_integrate returns after the last step: STATUS_OK, or with the
+// estimate STATUS_INACCURATE when it exceeds 1.
+std::string final_status(const EmitContext& ctx);
+
+}  // namespace irkgen::codegen

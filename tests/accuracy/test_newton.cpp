@@ -1,0 +1,111 @@
+// Newton robustness and the error estimate (docs/ROBUSTNESS.md): the bounded
+// recovery, the convergence test's diagnostics, sensitivities of recovered
+// steps, and the Richardson estimate against the true error.
+#include <cmath>
+
+#include "scenarios.h"
+
+namespace irkgen_test {
+namespace {
+
+constexpr int kStatusNewton = 5, kStatusInaccurate = 6;
+
+// Robertson's kinetics at T = 40 (Hairer and Wanner II, IV.10; IVP test set).
+const std::vector<double> kRoberAt40 = {0.7158270687193267, 9.185534764557270e-06, 0.2841637457458814};
+
+double rober_error(const std::vector<double>& x) {
+  double e = 0;  // relative, with y2's floor at its own size
+  for (std::size_t i = 0; i < x.size(); ++i) e = std::fmax(e, std::fabs(x[i] - kRoberAt40[i]) / kRoberAt40[i]);
+  return e;
+}
+
+TEST(NewtonRecovery, RobertsonsFirstStepConvergesAfterARecovery) {
+  // Two modified iterations from K = 0 do not cross the initial layer; with
+  // the recovery the call returns the published solution, without it 5.
+  const GeneratedIntegrator& g = integrator("rober_radau5_n512");
+  const RunResult r = run(g);
+  EXPECT_LE(rober_error(r.x), 1e-6);
+  const Diagnostics d = g.diagnostics();
+  EXPECT_GE(d.recovered, 1);
+  EXPECT_GT(d.iterations, 512 * 2 + 1);
+  EXPECT_GT(d.theta2, 0.0);
+  EXPECT_EQ(run(integrator("rober_radau5_n512_norecover"), scenario("rober"), 0.0, true).status, kStatusNewton);
+}
+
+TEST(NewtonRecovery, SinglePrecisionDoesNotFlagRoundingNoise) {
+  const GeneratedIntegrator& g = integrator("rober_radau5_n512_single");
+  const RunResult r = run(g);
+  EXPECT_LE(rober_error(r.x), 1e-3);
+}
+
+TEST(NewtonRecovery, DiagnosticsCountEveryIteration) {
+  // Small steps: every step converges in its two iterations.
+  const GeneratedIntegrator& g = integrator("crane_gl4_n100");
+  run(g);
+  const Diagnostics d = g.diagnostics();
+  EXPECT_EQ(d.recovered, 0);
+  EXPECT_EQ(d.iterations, 1 + 100 * 2);  // --newton-init 1, --newton 2
+  EXPECT_GE(d.theta2, 0.0);  // rates are recorded above NEWTON_FLOOR only
+  EXPECT_LT(d.theta2, 0.01);
+}
+
+TEST(NewtonRecovery, SensitivitiesOfRecoveredStepsAreThoseOfTheConvergedStages) {
+  // 4 gl4 steps over 1 s: the default iterations recover some steps. Their
+  // IFT-R sensitivities agree with central differences of the same
+  // discretisation iterated to convergence.
+  const GeneratedIntegrator& g = integrator("crane_gl4_n4_h1");
+  const GeneratedIntegrator& tight = integrator("crane_gl4_n4_h1_tight");
+  const Scenario s = scenario("crane");
+  const RunResult r = run(g, s);
+  ASSERT_GE(g.diagnostics().recovered, 1);
+  expect_close(r.dx, central_differences(tight, s).dx, g.nx, g.nw(), 1e-5, g.name);
+}
+
+// mem->error_estimate against the true error at T in the estimate's units,
+// max_r |x_r - ref_r| / (atol + rtol |ref_r|) with the defaults 1e-6, 1e-3.
+double scaled_error(const std::vector<double>& x, const std::vector<double>& ref) {
+  double e = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) e = std::fmax(e, std::fabs(x[i] - ref[i]) / (1e-6 + 1e-3 * std::fabs(ref[i])));
+  return e;
+}
+
+TEST(ErrorEstimate, RichardsonIsWithinAFactorOfTenOfTheTrueError) {
+  for (const char* name : {"crane_gl4_n16_h1_estimate", "crane_gl4_n32_h1_estimate", "crane_erk4_n64_h1_estimate"}) {
+    const GeneratedIntegrator& g = integrator(name);
+    const ReferenceResult ref = reference(g);
+    const RunResult r = run(g, scenario(g.model), 0.0, true);
+    const double truth = scaled_error(r.x, ref.x), estimate = g.diagnostics().estimate;
+    EXPECT_EQ(r.status, estimate > 1 ? kStatusInaccurate : 0) << name;
+    EXPECT_GT(estimate, truth / 10) << name;
+    EXPECT_LT(estimate, truth * 10) << name;
+  }
+}
+
+TEST(ErrorEstimate, DaeEstimateCoversZ) {
+  // 4 steps, where the discretisation error dominates: the estimate does not
+  // see the Newton error left by NEWTON_TOL, which both integrations share.
+  const GeneratedIntegrator& g = integrator("pendulum_radau5_n4_estimate");
+  const RunResult r = run(g, scenario(g.model), 0.0, true);
+  const RunResult fine = run(integrator("pendulum_radau5_n64"));
+  std::vector<double> y = r.x, y_fine = fine.x;
+  y.insert(y.end(), r.z.begin(), r.z.end());
+  y_fine.insert(y_fine.end(), fine.z.begin(), fine.z.end());
+  const double truth = scaled_error(y, y_fine), estimate = g.diagnostics().estimate;
+  EXPECT_GT(estimate, truth / 10);
+  EXPECT_LT(estimate, truth * 10);
+}
+
+TEST(ErrorEstimate, InaccurateCallsStillWriteEveryOutput) {
+  // 4 steps over 1 s: about 1 in the estimate's units off; the outputs are
+  // those of the same integrator without the estimate.
+  const GeneratedIntegrator& g = integrator("crane_gl4_n4_h1_estimate");
+  const RunResult r = run(g, scenario("crane"), 0.0, true);
+  EXPECT_EQ(r.status, kStatusInaccurate);
+  EXPECT_GT(g.diagnostics().estimate, 1.0);
+  const RunResult plain = run(integrator("crane_gl4_n4_h1"));
+  EXPECT_EQ(r.x, plain.x);
+  EXPECT_EQ(r.dx, plain.dx);
+}
+
+}  // namespace
+}  // namespace irkgen_test
