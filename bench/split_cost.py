@@ -51,11 +51,12 @@ CHAIN_X0 = "0.3333333f, 0.6666667f, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0"
 CHAIN_U = "0.1f, -0.1f, 0.2f"
 
 
-def firmware(irkgen, args, bound, name, work):
+def firmware(irkgen, args, bound, name, work, options=()):
+    """The firmware ELF of one integrator; `options` are more irkgen flags."""
     out = os.path.join(work, name)
     subprocess.run([irkgen, args.model, "-o", out, "--prefix", "m_", "--method", args.method, "--steps",
                     str(args.steps), "--precision", "single"] +
-                   (["--max-function-lines", str(bound)] if bound else []), check=True)
+                   (["--max-function-lines", str(bound)] if bound else []) + list(options), check=True)
     main = os.path.join(out, "main.c")
     with open(main, "w") as f:
         f.write(MAIN % (args.x0, args.u))
