@@ -6,10 +6,14 @@
 //  - the status is one the header defines; on a nonzero status x_end,
 //    dx_end, z_end and dz_end are unchanged;
 //  - on STATUS_OK every output (and continuous-output value) is finite;
-//  - for well-scaled inputs where both builds succeed, the single build
-//    agrees with the double one within the bound of its rounding of the
-//    inputs propagated by the sensitivities, plus its rounding in every step:
+//  - for well-scaled inputs where both builds succeed without a Newton
+//    recovery, the single build agrees with the double one within the bound
+//    of its rounding of the inputs propagated by the sensitivities, plus its
+//    rounding in every step:
 //    |xs_i - xd_i| <= kRoundingGrowth * eps_single * (1 + |xd_i| + sum_j |dxd_i/dw_j| |w_j|).
+//    (A recovery in one build runs more iterations than the other: the two
+//    results then differ by Newton errors within their NEWTON_TOL, not by
+//    rounding.)
 //
 // Built per integrator (tests/fuzz/CMakeLists.txt) with IRKGEN_DOUBLE /
 // IRKGEN_SINGLE (function prefixes), IRKGEN_DOUBLE_MACRO / IRKGEN_SINGLE_MACRO
@@ -74,8 +78,19 @@ struct Outputs {
   }
 };
 
+// The steps that needed a Newton recovery, of the last call.
+template <class Memory>
+long recovered(const Memory& mem) {
+#ifdef IRKGEN_NEWTON_CHECK
+  return mem.newton_recovered;
+#else
+  (void)mem;
+  return 0;
+#endif
+}
+
 template <class Real, class Memory, class Integrate>
-int run(Integrate integrate, const std::vector<double>& w, Outputs<Real>& out) {
+int run(Integrate integrate, const std::vector<double>& w, Outputs<Real>& out, long& recoveries) {
   std::vector<Real> in(n_inputs + 1);
   for (int i = 0; i < n_inputs; ++i) {
     // Out-of-range conversions to float are undefined: saturate to +-Inf as IEEE rounding would.
@@ -91,14 +106,16 @@ int run(Integrate integrate, const std::vector<double>& w, Outputs<Real>& out) {
   (void)p;
 #if DM(NZ) > 0
   const Real* z0 = x0 + nx;
-  return integrate(&mem, in[0], x0, z0, u, p, out.x.data(), out.dx.data(), out.z.data(), out.dz.data()
+  const int status = integrate(&mem, in[0], x0, z0, u, p, out.x.data(), out.dx.data(), out.z.data(), out.dz.data()
 #else
-  return integrate(&mem, in[0], x0, u, p, out.x.data(), out.dx.data()
+  const int status = integrate(&mem, in[0], x0, u, p, out.x.data(), out.dx.data()
 #endif
 #ifdef IRKGEN_GROUP
-                   , out.y.data(), out.dy.data()
+                               , out.y.data(), out.dy.data()
 #endif
   );
+  recoveries = recovered(mem);
+  return status;
 }
 
 // Each input from three bytes: a selector and a 16-bit fraction r in [-1, 1].
@@ -163,11 +180,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   Outputs<D(real)> od;
   Outputs<S(real)> os;
-  const int sd = run<D(real), D(memory)>(D(integrate), w, od);
-  const int ss = run<S(real), S(memory)>(S(integrate), w, os);
+  long recovered_double = 0, recovered_single = 0;
+  const int sd = run<D(real), D(memory)>(D(integrate), w, od, recovered_double);
+  const int ss = run<S(real), S(memory)>(S(integrate), w, os, recovered_single);
   check_one(sd, od, finite);
   check_one(ss, os, finite_single);
   if (!well_scaled || sd != DM(STATUS_OK) || ss != SM(STATUS_OK) || !DM(SENSITIVITIES)) return 0;
+  if (recovered_double > 0 || recovered_single > 0) return 0;
   for (int i = 0; i < nx; ++i) {
     double propagated = 0;
     for (int j = 0; j < nw; ++j) {
