@@ -11,8 +11,7 @@ Every run is generated, compiled natively at -O1 with its driver, and run once.
 Columns: steps, status (5 = STATUS_NEWTON, 6 = STATUS_INACCURATE), relative error at T
 (max_r |x_r - ref_r| / (|ref_r| + atol/rtol), over x and z), steps recovered, largest theta,
 mem->error_estimate, the true error in the estimate's units (max_r |x_r - ref_r| / (atol +
-rtol |ref_r|)), and status and error of --newton 8. Then the issue's targets (a)-(c) counted,
-and (b) again for an estimate against a companion of 2N steps, from the next row's run.
+rtol |ref_r|)), and status and error of --newton 8. Then the issue's targets (a)-(c) counted.
 
   bench/robustness.py --irkgen build/generator/irkgen [--problems orego hires] [--jobs 2]
 """
@@ -130,13 +129,7 @@ def study(args, pool, name, method):
         rel, scaled = errors(d["x"], ref)
         rows.append(dict(steps=c, status=d["status"], rel=rel, scaled=scaled, recovered=d["recovered"],
                          theta=d["theta"], estimate=d["estimate"], n8_status=w["status"],
-                         n8_rel=errors(w["x"], ref)[0], x=d["x"]))
-    # What a companion of 2N steps would estimate, from the next row's run (the counts double).
-    order = {"gl4": 4, "radau5": 5}[method]
-    for r, finer in zip(rows, rows[1:]):
-        if r["x"] and finer["x"] and finer["steps"] == 2 * r["steps"]:
-            r["fine_estimate"] = max(abs(a - b) / ((1 - 2.0 ** -order) * (ATOL + RTOL * abs(a)))
-                                     for a, b in zip(r["x"], finer["x"]))
+                         n8_rel=errors(w["x"], ref)[0]))
     return n, rows
 
 
@@ -153,7 +146,7 @@ def main():
     args = ap.parse_args()
     DEFAULT.extend(args.options.split())
     fmt = lambda v: "-" if v is None else ("inf" if v == math.inf else "%.1e" % v)
-    a_bad = b_total = b_good = c_total = c_bad = fine_total = fine_good = 0
+    a_bad = b_total = b_good = c_total = c_bad = 0
     print("| problem | method | N* | steps | status | rel. error | recovered | max theta | estimate | true "
           "(units) | --newton 8 status, error |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -173,9 +166,6 @@ def main():
                     if r["status"] in (0, 6) and r["rel"] > 100 * ROUNDING and r["estimate"] is not None:
                         b_total += 1
                         b_good += r["scaled"] / 10 <= r["estimate"] <= r["scaled"] * 10
-                    if r["rel"] > 100 * ROUNDING and r["rel"] != math.inf and "fine_estimate" in r:
-                        fine_total += 1
-                        fine_good += r["scaled"] / 10 <= r["fine_estimate"] <= r["scaled"] * 10
                     if r["rel"] > 0.1:
                         c_total += 1
                         c_bad += r["status"] == 0 and (r["estimate"] or 0) <= 1
@@ -183,8 +173,6 @@ def main():
     print("(a) runs with a nonzero Newton status where --newton 8 is accurate to 1e-3: %d" % a_bad)
     print("(b) estimate within a factor of 10 of the true error: %d of %d runs (%.0f %%)" % (
         b_good, b_total, 100.0 * b_good / max(b_total, 1)))
-    print("(b') the same with a companion of 2N steps (the next row's run), rows that have one: %d of %d (%.0f %%)"
-          % (fine_good, fine_total, 100.0 * fine_good / max(fine_total, 1)))
     print("(c) runs with a relative error above 0.1 and status 0 with an estimate of at most 1: %d of %d" % (
         c_bad, c_total))
 

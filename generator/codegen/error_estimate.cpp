@@ -5,11 +5,11 @@
 
 namespace irkgen::codegen {
 
-int companion_steps(int steps) { return steps >= 2 ? (steps + 1) / 2 : 2; }
+int companion_steps(int steps) { return 2 * steps; }
 
 Options companion_options(const Options& main) {
   Options o = main;
-  o.prefix = main.prefix + "coarse_";
+  o.prefix = main.prefix + "companion_";
   o.steps = companion_steps(main.steps);
   o.sens = Sensitivities::None;
   o.outputs.clear();
@@ -28,10 +28,10 @@ long double extrapolation_divisor(const EmitContext& ctx) {
   return std::fabs(1 - std::pow(ratio, static_cast<long double>(ctx.tableau.order)));
 }
 
-// err = max(err, |v - v_coarse| / DIVISOR / (ATOL + RTOL |v|)).
-void emit_scaled_max(const EmitContext& ctx, const std::string& v, const std::string& coarse, CodeWriter& out) {
+// err = max(err, |v - v_companion| / DIVISOR / (ATOL + RTOL |v|)).
+void emit_scaled_max(const EmitContext& ctx, const std::string& v, const std::string& companion, CodeWriter& out) {
   const std::string abs = ctx.macro("PIVOT_ABS");
-  out.line("ratio = " + abs + "(" + v + " - " + coarse + ") / (" + ctx.macro("RICHARDSON_DIVISOR") + " * (" +
+  out.line("ratio = " + abs + "(" + v + " - " + companion + ") / (" + ctx.macro("RICHARDSON_DIVISOR") + " * (" +
            ctx.macro("ATOL") + " + " + ctx.macro("RTOL") + " * " + abs + "(" + v + ")));");
   out.line("if (ratio > mem->error_estimate) mem->error_estimate = ratio;");
 }
@@ -46,7 +46,7 @@ void add_error_estimate_memory(const EmitContext& ctx, std::vector<MemoryMember>
                         " by Richardson extrapolation against the companion integrator; 1e30 when the companion "
                         "failed; above 1 the call returns STATUS_INACCURATE",
                     true});
-  memory.push_back({ctx.name("coarse_memory"), "coarse", 1,
+  memory.push_back({ctx.name("companion_memory"), "companion", 1,
                     "the companion integrator's memory (" + std::to_string(companion_steps(ctx.options.steps)) +
                         " steps)",
                     true});
@@ -58,7 +58,7 @@ void emit_error_estimate_macros(const EmitContext& ctx, CodeWriter& out) {
            " 6  /* the error estimate (mem->error_estimate) exceeded 1: every output is written, but less "
            "accurate than ATOL and RTOL ask (use more --steps) */");
   out.line("");
-  out.comment("The error estimate (--error-estimate): |x_r - x_coarse_r| / RICHARDSON_DIVISOR, with x_coarse "
+  out.comment("The error estimate (--error-estimate): |x_r - x_companion_r| / RICHARDSON_DIVISOR, with x_companion "
               "the companion's " + std::to_string(companion_steps(ctx.options.steps)) + " steps, in units of ATOL + "
               "RTOL |x_r| (--atol, --rtol). RICHARDSON_DIVISOR = |1 - (STEPS / " +
               std::to_string(companion_steps(ctx.options.steps)) + ")^" + std::to_string(ctx.tableau.order) +
@@ -71,10 +71,10 @@ void emit_error_estimate_macros(const EmitContext& ctx, CodeWriter& out) {
 void emit_error_estimate_declarations(const EmitContext& ctx, CodeWriter& out) {
   if (!ctx.options.error_estimate) return;
   const std::string r = ctx.pr.real();
-  out.line(r + " x_coarse[" + std::to_string(ctx.nx()) + "];  /* the companion's x(T) */");
-  if (ctx.nz() > 0) out.line(r + " z_coarse[" + std::to_string(ctx.nz()) + "];");
+  out.line(r + " x_companion[" + std::to_string(ctx.nx()) + "];  /* the companion's x(T) */");
+  if (ctx.nz() > 0) out.line(r + " z_companion[" + std::to_string(ctx.nz()) + "];");
   out.line(r + " ratio;");
-  out.line("int coarse_status;");
+  out.line("int companion_status;");
 }
 
 void emit_error_estimate_start(const EmitContext& ctx, CodeWriter& out) {
@@ -82,20 +82,20 @@ void emit_error_estimate_start(const EmitContext& ctx, CodeWriter& out) {
   const bool dae = ctx.nz() > 0;
   out.comment("The error estimate's companion: the same integration in " +
               std::to_string(companion_steps(ctx.options.steps)) + " steps, without sensitivities.");
-  out.line("coarse_status = " + ctx.name("coarse_integrate") + "(&mem->coarse, t0, x0, " + (dae ? "z0, " : "") +
-           "u, p, x_coarse, 0" + (dae ? ", z_coarse, 0" : "") + ");");
+  out.line("companion_status = " + ctx.name("companion_integrate") + "(&mem->companion, t0, x0, " + (dae ? "z0, " : "") +
+           "u, p, x_companion, 0" + (dae ? ", z_companion, 0" : "") + ");");
 }
 
 void emit_error_estimate_finish(const EmitContext& ctx, CodeWriter& out) {
   if (!ctx.options.error_estimate) return;
   out.comment("Richardson's estimate of the error at T (codegen/error_estimate.h).");
   out.line("mem->error_estimate = " + ctx.lit(0) + ";");
-  out.open("if (coarse_status != " + ctx.macro("STATUS_OK") + ")");
+  out.open("if (companion_status != " + ctx.macro("STATUS_OK") + ")");
   out.line("mem->error_estimate = " + ctx.lit(1e30L) + ";");
   out.close();
   out.open("else");
-  for (int i = 0; i < ctx.nx(); ++i) emit_scaled_max(ctx, element("mem->x", i), element("x_coarse", i), out);
-  for (int i = 0; i < ctx.nz(); ++i) emit_scaled_max(ctx, element("mem->z", i), element("z_coarse", i), out);
+  for (int i = 0; i < ctx.nx(); ++i) emit_scaled_max(ctx, element("mem->x", i), element("x_companion", i), out);
+  for (int i = 0; i < ctx.nz(); ++i) emit_scaled_max(ctx, element("mem->z", i), element("z_companion", i), out);
   out.close();
 }
 

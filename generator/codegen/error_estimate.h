@@ -1,17 +1,20 @@
 // --error-estimate: the error at T estimated by Richardson extrapolation
 // (Hairer, Norsett and Wanner, Solving ODEs I, II.4): the same method from
-// the same x0 with a different number of steps, N_c = ceil(N/2) (N >= 2) or
-// 2 (N = 1), in a companion integrator generated beside the main one (prefix
-// <prefix>coarse_, no sensitivities, no outputs). With error C h^p,
-//   x_h - x(T) ~ (x_h - x_H) / (1 - (H/h)^p),
+// the same x0 in twice the steps, in a companion integrator generated beside
+// the main one (prefix <prefix>companion_, no sensitivities, no outputs).
+// With error C h^p,
+//   x_h - x(T) ~ (x_h - x_{h/2}) / (1 - 2^-p),
 // scaled by atol + rtol |x| and maximised over the states (and z), into
 // mem->error_estimate; STATUS_INACCURATE when it exceeds 1.
 //
-// Why not an embedded formula from the step's own stages: their accuracy is
-// the stage order s, not the method's 2s (Gauss) or 2s-1 (Radau), so any
-// combination of them estimates the error of a method of order at most s+1;
-// on the crane in 30 gl4 steps such an estimate was 353 (in units of atol +
-// rtol |x|) against a true error of 1e-9 of that unit.
+// Why twice the steps: half as many (half the cost) failed where the main
+// integration was fine, or was far from the asymptotic regime; on the stiff
+// suite of docs/ROBUSTNESS.md 56 % of the runs were within a factor of 10 of
+// the true error with N/2, 97 % with 2N. Why not an embedded formula from the
+// step's own stages: they are accurate to the stage order s only, so any
+// combination of them estimates the error of a method of order at most s+1
+// (on the crane in 30 gl4 steps: 353 in units of atol + rtol |x| against a
+// true error of 1e-9 of that unit).
 #pragma once
 
 #include <string>

@@ -308,6 +308,8 @@ void validate(const Options& o, const methods::Tableau& t) {
     throw std::invalid_argument(std::string("--sens ") + to_string(o.sens) + " chooses how an implicit method " +
                                 "differentiates its Newton iterations; the explicit method " + o.method +
                                 " differentiates its stages exactly: use the default (ift-r) or none");
+  if (o.error_estimate && o.steps > 50000000)
+    throw std::invalid_argument("--error-estimate doubles --steps in its companion: at most 50000000 steps");
   if (o.error_estimate && !(o.atol >= 0 && o.rtol >= 0 && o.atol + o.rtol > 0 && o.atol < 1e30L && o.rtol < 1e30L))
     throw std::invalid_argument("--atol and --rtol must be non-negative and not both zero");
   if (o.max_unknowns < 1) throw std::invalid_argument("--max-unknowns must be positive");
@@ -365,7 +367,7 @@ class Analysis {
     b.code.flops_per_call += c.code.flops_per_call;
     std::vector<MemoryMember> memory;
     for (const MemoryMember& m : b.memory)
-      if (m.name != "coarse") memory.push_back(m);
+      if (m.name != "companion") memory.push_back(m);
     memory.insert(memory.end(), c.memory.begin(), c.memory.end());
     b.memory = memory;
   }

@@ -96,7 +96,7 @@ TEST(ErrorEstimate, DaeEstimateCoversZ) {
 }
 
 TEST(ErrorEstimate, InaccurateCallsStillWriteEveryOutput) {
-  // 4 steps over 1 s: about 1 in the estimate's units off; the outputs are
+  // 4 steps over 1 s: hundreds of units off (0.7 relative); the outputs are
   // those of the same integrator without the estimate.
   const GeneratedIntegrator& g = integrator("crane_gl4_n4_h1_estimate");
   const RunResult r = run(g, scenario("crane"), 0.0, true);
