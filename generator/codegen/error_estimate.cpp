@@ -46,7 +46,7 @@ void add_error_estimate_memory(const EmitContext& ctx, std::vector<MemoryMember>
                         " by Richardson extrapolation against the companion integrator; 1e30 when the companion "
                         "failed; above 1 the call returns STATUS_INACCURATE",
                     true});
-  memory.push_back({ctx.name("companion_memory"), "companion", 1,
+  memory.push_back({ctx.name("companion_memory"), kCompanionMember, 1,
                     "the companion integrator's memory (" + std::to_string(companion_steps(ctx.options.steps)) +
                         " steps)",
                     true});
@@ -77,6 +77,10 @@ void emit_error_estimate_declarations(const EmitContext& ctx, CodeWriter& out) {
   out.line("int companion_status;");
 }
 
+void emit_error_estimate_reset(const EmitContext& ctx, CodeWriter& out) {
+  if (ctx.options.error_estimate) out.line("mem->error_estimate = " + ctx.lit(0) + ";");
+}
+
 void emit_error_estimate_start(const EmitContext& ctx, CodeWriter& out) {
   if (!ctx.options.error_estimate) return;
   const bool dae = ctx.nz() > 0;
@@ -89,7 +93,6 @@ void emit_error_estimate_start(const EmitContext& ctx, CodeWriter& out) {
 void emit_error_estimate_finish(const EmitContext& ctx, CodeWriter& out) {
   if (!ctx.options.error_estimate) return;
   out.comment("Richardson's estimate of the error at T (codegen/error_estimate.h).");
-  out.line("mem->error_estimate = " + ctx.lit(0) + ";");
   out.open("if (companion_status != " + ctx.macro("STATUS_OK") + ")");
   out.line("mem->error_estimate = " + ctx.lit(1e30L) + ";");
   out.close();

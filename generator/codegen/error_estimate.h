@@ -27,6 +27,10 @@
 
 namespace irkgen::codegen {
 
+// The memory member holding the companion's memory struct (the budgets
+// count the companion's own members instead).
+constexpr const char* kCompanionMember = "companion";
+
 // The companion integrator's options; its step count is companion_steps.
 Options companion_options(const Options& main);
 int companion_steps(int steps);
@@ -34,9 +38,11 @@ int companion_steps(int steps);
 void add_error_estimate_memory(const EmitContext& ctx, std::vector<MemoryMember>& memory);
 // STATUS_INACCURATE's line, ATOL, RTOL and the extrapolation's divisor.
 void emit_error_estimate_macros(const EmitContext& ctx, CodeWriter& out);
-// Locals of P_integrate; the companion's call before the first step (x0 and
-// z0 still the caller's); the estimate after the last.
+// Locals of P_integrate; mem->error_estimate = 0 at the start of every call
+// (before its inputs are checked); the companion's call before the first step
+// (x0 and z0 still the caller's); the estimate after the last.
 void emit_error_estimate_declarations(const EmitContext& ctx, CodeWriter& out);
+void emit_error_estimate_reset(const EmitContext& ctx, CodeWriter& out);
 void emit_error_estimate_start(const EmitContext& ctx, CodeWriter& out);
 void emit_error_estimate_finish(const EmitContext& ctx, CodeWriter& out);
 // What P_integrate returns after the last step: STATUS_OK, or with the

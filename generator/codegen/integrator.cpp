@@ -221,6 +221,8 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
     for (const OutputGroupPlan& g : plans) unused += " (void)dy_" + g.group->name + ";";
     out.line(unused);
   }
+  out.block(step.call_start.str());
+  emit_error_estimate_reset(ctx, out);
   std::vector<std::string> inputs = {"t0"};
   for (const auto& [name, size] : checked_inputs(ctx))
     for (int i = 0; i < size; ++i) inputs.push_back(element(name, i));
@@ -367,7 +369,7 @@ class Analysis {
     b.code.flops_per_call += c.code.flops_per_call;
     std::vector<MemoryMember> memory;
     for (const MemoryMember& m : b.memory)
-      if (m.name != "companion") memory.push_back(m);
+      if (m.name != kCompanionMember) memory.push_back(m);
     memory.insert(memory.end(), c.memory.begin(), c.memory.end());
     b.memory = memory;
   }

@@ -34,6 +34,7 @@ class IrkEmitter {
     const int nk = ctx_.nk();
     code.memory = irk_memory(ctx_, newton_, algebraic_.get());
     convergence_.emit_declarations(code.declarations);
+    convergence_.emit_reset(code.call_start);
     if (qr() && newton_.rows > 0) code.math.push_back(graph::Op::Sqrt);
     system_.emit_functions(code.functions);
     convergence_.emit_functions(code.functions);
@@ -49,7 +50,6 @@ class IrkEmitter {
         std::string("First step only (thesis Alg. 4.1, lines 2-6): ") +
         (ctx_.nz() > 0 ? "k_i = 0, Z_i = z0" : "K = 0") + ", then " + std::to_string(ctx_.options.newton_init) +
         " extra Newton iteration(s), each with M factorised at the current K.");
-    convergence_.emit_start(code.before_loop);
     for (int i = 0; i < ctx_.stages(); ++i)
       for (int q = 0; q < ctx_.ny(); ++q)
         code.before_loop.line(element("mem->k", i * ctx_.ny() + q) + " = " +
@@ -60,6 +60,7 @@ class IrkEmitter {
         code.before_loop.line(std::string(ctx_.newton_check() ? "(void)" : "") + ctx_.name("newton_iteration") +
                               "(mem, t0, u, p);");
     }
+    convergence_.emit_first_step_count(code.before_loop);
 
     if (uses_step_history())
       code.before_loop.line(

@@ -39,13 +39,14 @@ void emit_newton_macros(const EmitContext& ctx, CodeWriter& out) {
               "1, counts as converged.");
   out.line("#define " + ctx.macro("NEWTON_TOL") + " " + ctx.lit(newton_tolerance(ctx)));
   out.line("#define " + ctx.macro("NEWTON_FLOOR") + " " + ctx.lit(floor * floor));
+  // A step's own factorisations: IFT-R's one at the converged stages (which
+  // the next step's iterations reuse), IFT's at the initial guess and at the
+  // converged stages, the other schemes' at the initial guess.
+  const int factorisations = ctx.options.sens == Sensitivities::Ift ? 2 : 1;
   out.comment("A step that has not converged refactorises M at its current iterate and iterates again, at most "
               "NEWTON_RECOVER times (--newton-recover); then STATUS_NEWTON. Worst case per step: NEWTON + "
-              "NEWTON_RECOVER iterations and 1 + NEWTON_RECOVER factorisations (" +
-              std::string(ctx.options.sens == Sensitivities::IftR || ctx.options.sens == Sensitivities::Ift
-                              ? "plus the sensitivities' one"
-                              : "the sensitivities' work unchanged") +
-              ").");
+              "NEWTON_RECOVER iterations and " + std::to_string(factorisations) +
+              " + NEWTON_RECOVER factorisations of M.");
   out.line("#define " + ctx.macro("NEWTON_RECOVER") + " " + std::to_string(ctx.options.newton_recover));
 }
 
@@ -107,10 +108,15 @@ void NewtonConvergence::emit_declarations(CodeWriter& out) const {
     out.line(ctx_.pr.real() + " newton_previous, newton_last;  /* the step's last two squared Newton corrections */");
 }
 
-void NewtonConvergence::emit_start(CodeWriter& out) const {
-  out.line("mem->newton_iterations = " + std::to_string(ctx_.options.newton_init) + ";");
+void NewtonConvergence::emit_reset(CodeWriter& out) const {
+  out.line("mem->newton_iterations = 0;");
   out.line("mem->newton_recovered = 0;");
   out.line("mem->newton_theta2_max = " + ctx_.lit(0) + ";");
+}
+
+void NewtonConvergence::emit_first_step_count(CodeWriter& out) const {
+  if (ctx_.options.newton_init > 0)
+    out.line("mem->newton_iterations += " + std::to_string(ctx_.options.newton_init) + ";");
 }
 
 void NewtonConvergence::emit_iterations(CodeWriter& out) const {

@@ -29,9 +29,12 @@ class NewtonConvergence {
 
   // P_newton_converged and, with --newton-recover, P_newton_recover.
   void emit_functions(CodeWriter& out) const;
-  // Locals of P_integrate, and the diagnostics reset before the first step.
+  // Locals of P_integrate; the diagnostics reset at the start of every call
+  // (before its inputs are checked); the count of the first step's extra
+  // iterations, after them.
   void emit_declarations(CodeWriter& out) const;
-  void emit_start(CodeWriter& out) const;
+  void emit_reset(CodeWriter& out) const;
+  void emit_first_step_count(CodeWriter& out) const;
   // A step's Newton iterations, the convergence test and the recovery.
   void emit_iterations(CodeWriter& out) const;
 

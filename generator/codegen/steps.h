@@ -26,6 +26,7 @@ struct StepCode {
   std::vector<MemoryMember> memory;  // arrays the step functions need in the memory struct
   CodeWriter functions;              // static helper functions
   CodeWriter declarations;           // locals of <prefix>integrate the step code uses
+  CodeWriter call_start;             // statements at the start of every call, before its inputs are checked
   CodeWriter before_loop;            // statements before the step loop
   // The loop body in three parts, t the step's start time; the continuous
   // output of the step goes between them.
