@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Instruction cost on the Cortex-M4F (QEMU mps2-an386, single precision, -O2) of the
-Newton convergence test, the bounded recovery and the error estimate (issue 16): the crane,
+Newton convergence test, the bounded recovery, a second first-step iteration and the error
+estimate (issue 16): the crane,
 gl4, one step over 0.1 s (the QEMU baseline's integrator), per row one set of irkgen options,
 counted between the firmware's markers with the project's insn_count plugin. With --baseline,
 the code of another irkgen (e.g. built from the commit before the convergence test) is the
@@ -19,6 +20,7 @@ import split_cost  # noqa: E402
 ROOT = split_cost.ROOT
 CRANE_X0 = "0.5f, 0.1f, 0.7f, -0.1f, 0.5f, -0.07f, 0.2f, -0.3f"
 ROWS = [("default", []), ("--newton-recover 0", ["--newton-recover", "0"]),
+        ("--newton-init 2", ["--newton-init", "2"]),
         ("--error-estimate", ["--error-estimate", "--rtol", "1"])]  # loose: the firmware's exit status is 0
 
 
