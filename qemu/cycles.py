@@ -9,8 +9,9 @@ wait states, dual issue or branch prediction:
   Cortex-M7: Cortex-M7 TRM (ARM DDI 0489) instruction timing chapter, single
     issue assumed (the M7 dual-issues many pairs, so real counts are lower).
 Branches are charged as taken (1 + a 2-cycle refill on M3/M4, 1 on M7 with its
-predictor); load/store multiple 1 + N with N = 4 when the histogram has no
-register count; integer division the middle of its 2-12 range.
+predictor); load/store multiple 1 + N for the N words the plugin records
+("vldmia/1", "push/4"; N = 4 when a mnemonic has no count); integer division
+the middle of its 2-12 range.
 """
 import re
 
@@ -40,6 +41,8 @@ _TABLE = [
 def cycles(mnemonic, core):
     """Cycles charged to one execution of mnemonic on core (cortex-m3/m4/m7)."""
     m7 = core == "cortex-m7"
+    if "/" in mnemonic:  # load/store multiple with its word count
+        return 1 + int(mnemonic.split("/")[1])
     for pattern, m4_cycles, m7_cycles in _TABLE:
         if re.match(pattern, mnemonic):
             value = m7_cycles if m7 else m4_cycles

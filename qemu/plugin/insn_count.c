@@ -32,29 +32,56 @@ void qemu_plugin_register_atexit_cb(qemu_plugin_id_t id, qemu_plugin_udata_cb_t 
 __attribute__((visibility("default"))) int qemu_plugin_version = 1;
 
 #define MAX_MNEMONICS 512
-#define MAX_REGIONS 16
+#define MAX_REGIONS 1024  /* the NMPC example marks 4 phases of 80 real-time iterations */
 
 static uint64_t begin_addr, end_addr;
 static char out_path[1024];
-static char mnemonics[MAX_MNEMONICS][16];
+static char mnemonics[MAX_MNEMONICS][24];
 static int n_mnemonics;
 static uint64_t counts[MAX_REGIONS][MAX_MNEMONICS];
 static int region = -1;   /* index of the open region, or -1 */
 static int n_regions;
 
-/* "vmul.f32 s0, s1, s2" -> "vmul.f32"; the .w/.n width qualifier is dropped. */
+/* Words a register list "{r4, r5, lr}", "{s16-s19}" or "{d8-d9}" moves (a
+   d register is two). */
+static int register_words(const char* text)
+{
+    int words = 0;
+    const char* p = strchr(text, '{');
+    while (p && *p != '}') {
+        int first, last, count = 1;
+        char kind;
+        ++p;
+        while (*p == ' ') ++p;
+        kind = *p;
+        if (sscanf(p, "%*[a-z]%d-%*[a-z]%d", &first, &last) == 2 && last >= first) count = last - first + 1;
+        words += kind == 'd' ? 2 * count : count;
+        p = strpbrk(p, ",}");
+    }
+    return words;
+}
+
+/* "vmul.f32 s0, s1, s2" -> "vmul.f32"; the .w/.n width qualifier is dropped.
+   Multiple loads and stores get the words they move: "vldmia/1", "push/4"
+   (qemu/cycles.py charges them 1 + N cycles). */
 static int intern_mnemonic(const char* disas)
 {
-    char name[16];
+    char name[24];
     size_t n = 0;
     int i;
     while (*disas == ' ') ++disas;
-    while (disas[n] && disas[n] != ' ' && disas[n] != '\t' && n < sizeof name - 1) {
+    while (disas[n] && disas[n] != ' ' && disas[n] != '\t' && n < 15) {
         name[n] = disas[n];
         ++n;
     }
     name[n] = '\0';
     if (n > 2 && (strcmp(name + n - 2, ".w") == 0 || strcmp(name + n - 2, ".n") == 0)) name[n - 2] = '\0';
+    if (strncmp(name, "ldm", 3) == 0 || strncmp(name, "stm", 3) == 0 || strcmp(name, "push") == 0 ||
+        strcmp(name, "pop") == 0 || strncmp(name, "vldm", 4) == 0 || strncmp(name, "vstm", 4) == 0 ||
+        strcmp(name, "vpush") == 0 || strcmp(name, "vpop") == 0) {
+        const int words = register_words(disas + n);
+        if (words > 0) sprintf(name + strlen(name), "/%d", words < 99 ? words : 99);
+    }
     for (i = 0; i < n_mnemonics; ++i)
         if (strcmp(mnemonics[i], name) == 0) return i;
     if (n_mnemonics == MAX_MNEMONICS) return MAX_MNEMONICS - 1;
