@@ -344,6 +344,16 @@ irkgen_gtest(test_accuracy accuracy/test_orders.cpp accuracy/test_thesis_tables.
              accuracy/test_continuous_output.cpp accuracy/test_linear_solvers.cpp)
 target_link_libraries(test_accuracy PRIVATE irkgen_test_catalog)
 
+# The crane NMPC example (examples/nmpc_crane) built against the installed
+# package: its QP solver's tests and the closed loop, natively in double and
+# single precision; the native double trajectory is the reference of the
+# firmware runs in qemu/.
+add_test(NAME example.nmpc_crane.native
+         COMMAND bash ${PROJECT_SOURCE_DIR}/examples/nmpc_crane/test.sh native ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/nmpc_crane)
+set_tests_properties(example.nmpc_crane.native PROPERTIES LABELS "native;example" TIMEOUT 300
+                     FIXTURES_SETUP nmpc_crane_native)
+
 add_subdirectory(contract)
 add_subdirectory(fuzz)
 add_subdirectory(qemu)

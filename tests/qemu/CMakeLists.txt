@@ -136,3 +136,13 @@ add_test(NAME qemu.netduinoplus2.example
          COMMAND bash ${PROJECT_SOURCE_DIR}/examples/netduinoplus2/test.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/example)
 set_tests_properties(qemu.netduinoplus2.example PROPERTIES LABELS qemu TIMEOUT 300)
+# The crane NMPC's closed loop as firmware, against the native double loop.
+foreach(run mps2-an386:single mps2-an500:double)
+  string(REPLACE ":" ";" run "${run}")
+  list(GET run 0 board)
+  list(GET run 1 precision)
+  add_test(NAME qemu.${board}.nmpc_crane
+           COMMAND bash ${PROJECT_SOURCE_DIR}/examples/nmpc_crane/test.sh ${board} ${precision} ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/nmpc_crane_${board} ${PROJECT_BINARY_DIR}/tests/nmpc_crane/native.json)
+  set_tests_properties(qemu.${board}.nmpc_crane PROPERTIES LABELS qemu TIMEOUT 300 FIXTURES_REQUIRED nmpc_crane_native)
+endforeach()

@@ -1,0 +1,49 @@
+# Real-time iteration NMPC of the overhead crane (thesis section 6.8) with an
+# irkgen integrator, built out of tree against the installed package:
+#   natively (the closed loop with wall-clock timing, and the QP solver's tests)
+#     cmake -S examples/nmpc_crane -B build-nmpc -DCMAKE_PREFIX_PATH=<prefix>
+#   or as firmware for a board of boards/ (run under qemu-system-arm)
+#     cmake -S examples/nmpc_crane -B build-nmpc-m4 -DNMPC_BOARD=mps2-an386 -DNMPC_PRECISION=single \
+#       -DCMAKE_TOOLCHAIN_FILE=<prefix>/share/irkgen/toolchains/arm-none-eabi.cmake -DCMAKE_PREFIX_PATH=<prefix>
+cmake_minimum_required(VERSION 3.20)
+project(nmpc_crane C)
+find_package(irkgen REQUIRED)
+
+set(NMPC_METHOD gl4 CACHE STRING "the controller's integration method")
+set(NMPC_STEPS 1 CACHE STRING "the controller's integrator steps per 0.1 s sample (gl4: 1e-3 accurate with one, docs/NMPC.md)")
+set(NMPC_PRECISION double CACHE STRING "single or double, controller and plant")
+set(NMPC_BOARD "" CACHE STRING "a board of the irkgen package for a firmware build; empty: native")
+set(NMPC_OPTIMIZE -O2 CACHE STRING "optimisation flag of the controller and the QP solver")
+set(NMPC_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/../../models/crane.irk CACHE FILEPATH "the crane model")
+
+add_executable(closed_loop closed_loop.c nmpc.c qp.c)
+target_compile_options(closed_loop PRIVATE ${NMPC_OPTIMIZE} -std=c89 -pedantic -Wall -Wextra -Werror)
+if(NMPC_PRECISION STREQUAL "single")
+  target_compile_definitions(closed_loop PRIVATE NMPC_SINGLE)
+endif()
+if(NMPC_BOARD)
+  target_sources(closed_loop PRIVATE timing_target.c)
+  irkgen_add_board_support(closed_loop BOARD ${NMPC_BOARD})
+  set_target_properties(closed_loop PROPERTIES SUFFIX .elf)
+else()
+  target_sources(closed_loop PRIVATE timing_native.c ${IRKGEN_SHARE_DIR}/target/semihost.c)
+  target_include_directories(closed_loop PRIVATE ${IRKGEN_SHARE_DIR}/target)
+  target_compile_definitions(closed_loop PRIVATE IRKGEN_HOSTED TIMING_REPEATS=5)
+  target_link_libraries(closed_loop PRIVATE m)
+endif()
+# The controller's integrator: one sample per call, with sensitivities.
+irkgen_add_integrator(closed_loop MODEL ${NMPC_MODEL} METHOD ${NMPC_METHOD} STEPS ${NMPC_STEPS} HORIZON 0.1
+                      PRECISION ${NMPC_PRECISION} PREFIX crane_)
+# The plant: Radau IIA order 5, 100 steps per sample in ten calls, no sensitivities.
+irkgen_add_integrator(closed_loop MODEL ${NMPC_MODEL} METHOD radau5 STEPS 10 HORIZON 0.01 SENS none
+                      PRECISION ${NMPC_PRECISION} PREFIX plant_)
+
+if(NOT NMPC_BOARD)
+  # The QP solver's tests, at the example's sizes and precision.
+  add_executable(test_qp test_qp.c qp.c)
+  target_compile_options(test_qp PRIVATE ${NMPC_OPTIMIZE} -std=c89 -pedantic -Wall -Wextra -Werror)
+  if(NMPC_PRECISION STREQUAL "single")
+    target_compile_definitions(test_qp PRIVATE NMPC_SINGLE)
+  endif()
+  target_link_libraries(test_qp PRIVATE crane_integrator m)
+endif()

@@ -1,0 +1,215 @@
+#!/usr/bin/env python3
+"""Reads the output of the crane NMPC's closed loop (closed_loop.c), natively
+or from a firmware under QEMU, and checks it.
+
+  closed_loop.py summary OUTPUT_FILE [--single]
+  closed_loop.py check OUTPUT_FILE [--single] [--save JSON] [--against JSON --bound B]
+  closed_loop.py qemu ELF --machine M --core C --plugin SO --output OUTPUT_FILE [--phases JSON]
+
+`qemu` runs a firmware build of the closed loop under qemu-system-arm with the
+instruction-count plugin, writes the firmware's output to OUTPUT_FILE and
+prints, per phase of the real-time iteration (closed_loop.c marks each as one
+region), the mean and largest instructions and estimated cycles (qemu/cycles.py)
+over the samples.
+
+`check` fails unless every real-time iteration succeeded, the plant kept
+every constraint of the OCP (controls, |uT|, |phi| at every plant call) within
+the tolerance, and the load ends within 1e-2 of its reference; with --against,
+the largest difference of the plant states from the saved trajectory (another
+build, e.g. the native double one), relative to each state's range, must be
+within B.
+"""
+import argparse
+import json
+import math
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "qemu"))
+import cycles  # noqa: E402
+
+NX, NU = 8, 2
+XT, VT, XL, VL, PHI, OMEGA, UT, UL = range(NX)
+SAMPLE_TIME = 0.1
+# The limits of the plant and the OCP (nmpc.h).
+LIMITS = {"du": 10.0, "uT": 8.0, "phi": 0.05}
+REFERENCE = {"xT": 1.0, "xL": 0.5}
+REFERENCE_CHANGE = 5
+
+
+def decode(words, single):
+    ints = [int(w, 16) for w in words]
+    if single:
+        return [struct.unpack("<f", struct.pack("<I", v))[0] for v in ints]
+    return [struct.unpack("<d", struct.pack("<II", ints[i], ints[i + 1]))[0] for i in range(0, len(ints), 2)]
+
+
+def parse(text, single):
+    """{'samples': [{'t', 'x', 'u', 'phi_peak', 'active'}], 'failures': n, 'ok': bool, 'timing': {...}}"""
+    samples, failures, timing = [], 0, {}
+    for line in text.splitlines():
+        f = line.split()
+        if not f:
+            continue
+        if f[0] == "sample":
+            v = decode(f[1:], single)
+            samples.append({"t": SAMPLE_TIME * len(samples), "x": v[:NX], "u": v[NX:NX + NU],
+                            "phi_peak": v[NX + NU], "active": int(v[NX + NU + 1])})
+        elif f[0] == "rti_status":
+            failures += 1
+        elif f[0] == "timing" and f[1] != "runs":
+            timing[f[1]] = {"mean_us": float(f[3]), "max_us": float(f[5])}
+    return {"samples": samples, "failures": failures, "ok": "ok" in text.split(), "timing": timing}
+
+
+def metrics(run):
+    """Closed-loop cost (the OCP's stage cost summed over the samples), the
+    largest constraint violation, the load's final distance from the reference."""
+    weights_q = [10, 1, 10, 1, 10, 1, 1e-3, 1e-3]  # nmpc.c's weight_Q and weight_R
+    weights_r = [1e-3, 1e-3]
+    cost, violation = 0.0, 0.0
+    for k, s in enumerate(run["samples"]):
+        ref = [0, 0, 0.7, 0, 0, 0, 0, 0] if k < REFERENCE_CHANGE else [REFERENCE["xT"], 0, REFERENCE["xL"], 0, 0, 0, 0, 0]
+        cost += sum(w * (x - r) ** 2 for w, x, r in zip(weights_q, s["x"], ref))
+        cost += sum(w * u ** 2 for w, u in zip(weights_r, s["u"]))
+        violation = max(violation, max(abs(u) for u in s["u"]) - LIMITS["du"], abs(s["x"][UT]) - LIMITS["uT"],
+                        s["phi_peak"] - LIMITS["phi"])
+    last = run["samples"][-1]["x"]
+    load = (last[XT] + last[XL] * math.sin(last[PHI]), last[XL] * math.cos(last[PHI]))
+    distance = math.hypot(load[0] - REFERENCE["xT"], load[1] - REFERENCE["xL"])
+    active = sum(1 for s in run["samples"] if s["active"] > 0)
+    return {"cost": cost, "violation": violation, "final_distance": distance, "active_samples": active}
+
+
+def largest_difference(run, other):
+    """The largest difference of a plant state from the other run's, relative
+    to the larger of 1 and that state's largest magnitude in the other run."""
+    if len(run["samples"]) != len(other["samples"]):
+        return math.inf
+    largest = 0.0
+    for i in range(NX):
+        scale = max(1.0, max(abs(t["x"][i]) for t in other["samples"]))
+        largest = max(largest, max(abs(s["x"][i] - t["x"][i]) for s, t in zip(run["samples"], other["samples"])) / scale)
+    return largest
+
+
+PHASES = ("integration", "condensing", "qp", "rest")
+
+
+def run_qemu(args):
+    """Runs the firmware with the plugin; returns (output, per-phase lists of (instructions, cycles))."""
+    names = subprocess.run(["arm-none-eabi-nm", args.output_elf], check=True, capture_output=True, text=True).stdout
+    address = {f[2]: int(f[0], 16) for f in (l.split() for l in names.splitlines()) if len(f) == 3}
+    with tempfile.TemporaryDirectory() as tmp:
+        counts = os.path.join(tmp, "counts.txt")
+        plugin = "{},begin={:#x},end={:#x},out={}".format(args.plugin, address["irkgen_marker_begin"],
+                                                         address["irkgen_marker_end"], counts)
+        proc = subprocess.run(["qemu-system-arm", "-machine", args.machine, "-nographic", "-monitor", "none",
+                               "-serial", "none", "-semihosting-config", "enable=on,target=native", "-icount",
+                               "shift=0", "-kernel", args.output_elf, "-plugin", plugin],
+                              capture_output=True, text=True, timeout=args.timeout)
+        regions = {}
+        for line in open(counts) if os.path.exists(counts) else []:
+            f = line.split()
+            region = regions.setdefault(int(f[1]), {"total": 0, "histogram": {}})
+            if f[2] == "instructions":
+                region["total"] = int(f[3])
+            else:
+                region["histogram"][f[3]] = int(f[4])
+    phases = {name: [] for name in PHASES}
+    markers = regions.get(0, {"total": 0, "histogram": {}})  # the empty region: the markers' own cost
+    for r in range(1, len(regions)):
+        histogram = dict(regions[r]["histogram"])
+        for name, count in markers["histogram"].items():
+            histogram[name] = histogram.get(name, 0) - count
+        phases[PHASES[(r - 1) % len(PHASES)]].append((regions[r]["total"] - markers["total"],
+                                                      cycles.estimate(histogram, args.core)))
+    return proc.returncode, proc.stdout + proc.stderr, phases
+
+
+def phase_figures(phases):
+    """{phase: {mean_instructions, mean_cycles, max_cycles}} and the whole iteration's."""
+    figures = {}
+    for name, values in phases.items():
+        figures[name] = {"mean_instructions": sum(v[0] for v in values) / len(values),
+                         "mean_cycles": sum(v[1] for v in values) / len(values),
+                         "max_cycles": max(v[1] for v in values)}
+    totals = [sum(phases[name][k][1] for name in PHASES) for k in range(len(phases[PHASES[0]]))]
+    instructions = [sum(phases[name][k][0] for name in PHASES) for k in range(len(phases[PHASES[0]]))]
+    figures["rti"] = {"mean_instructions": sum(instructions) / len(instructions),
+                      "mean_cycles": sum(totals) / len(totals), "max_cycles": max(totals)}
+    return figures
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("command", choices=("summary", "check", "qemu"))
+    p.add_argument("output", help="the closed loop's output (for qemu: the ELF)")
+    p.add_argument("--machine")
+    p.add_argument("--core")
+    p.add_argument("--plugin")
+    p.add_argument("--output", dest="output_file")
+    p.add_argument("--phases", help="qemu: write the per-phase figures to this JSON file")
+    p.add_argument("--timeout", type=float, default=300)
+    p.add_argument("--single", action="store_true")
+    p.add_argument("--tolerance", type=float, default=1e-6, help="constraint violation allowed")
+    p.add_argument("--save")
+    p.add_argument("--against")
+    p.add_argument("--bound", type=float, default=1e-9)
+    args = p.parse_args()
+    if args.command == "qemu":
+        args.output_elf = args.output
+        code, output, phases = run_qemu(args)
+        with open(args.output_file, "w") as f:
+            f.write(output)
+        if code != 0 or not phases["integration"]:
+            sys.exit("FAIL: the firmware exited with {}\n{}".format(code, output[-2000:]))
+        figures = phase_figures(phases)
+        for name in PHASES + ("rti",):
+            print("{:12s} instructions {:9.0f}  cycles mean {:9.0f} max {:9.0f}".format(
+                name, figures[name]["mean_instructions"], figures[name]["mean_cycles"], figures[name]["max_cycles"]))
+        if args.phases:
+            with open(args.phases, "w") as f:
+                json.dump(figures, f)
+        return
+    run = parse(open(args.output).read(), args.single)
+    if not run["samples"]:
+        sys.exit("FAIL: no samples in the output")
+    m = metrics(run)
+    print("samples {} failures {} cost {:.6g} largest violation {:.3g} final load distance {:.3g} "
+          "samples with active constraints {}".format(len(run["samples"]), run["failures"], m["cost"], m["violation"],
+                                                      m["final_distance"], m["active_samples"]))
+    if args.command == "summary":
+        for s in run["samples"]:
+            print("{:5.1f} xT {:8.5f} xL {:8.5f} phi {:9.5f} uT {:8.4f} du {:9.4f} {:9.4f} active {}".format(
+                s["t"], s["x"][XT], s["x"][XL], s["x"][PHI], s["x"][UT], s["u"][0], s["u"][1], s["active"]))
+        return
+    if args.save:
+        with open(args.save, "w") as f:
+            json.dump(run, f)
+    problems = []
+    if run["failures"] or not run["ok"]:
+        problems.append("{} real-time iterations failed".format(run["failures"]))
+    if m["violation"] > args.tolerance:
+        problems.append("a constraint is violated by {:.3g} (tolerance {:.3g})".format(m["violation"], args.tolerance))
+    if m["final_distance"] > 1e-2:
+        problems.append("the load ends {:.3g} from its reference".format(m["final_distance"]))
+    if m["active_samples"] == 0:
+        problems.append("no constraint became active: the scenario does not test them")
+    if args.against:
+        other = json.load(open(args.against))
+        difference = largest_difference(run, other)
+        print("largest relative state difference from {}: {:.3g} (bound {:.3g})".format(os.path.basename(args.against),
+                                                                              difference, args.bound))
+        if difference > args.bound:
+            problems.append("the trajectory differs from {} by {:.3g}".format(args.against, difference))
+    if problems:
+        sys.exit("FAIL: " + "; ".join(problems))
+    print("closed loop ok")
+
+
+if __name__ == "__main__":
+    main()

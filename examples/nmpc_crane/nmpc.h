@@ -1,0 +1,88 @@
+/* Real-time iteration NMPC of the overhead crane (thesis section 6.8, eq.
+   6.11): least-squares tracking over NMPC_N intervals of one sample time,
+   single shooting with an irkgen integrator and its sensitivities, condensed
+   to a dense QP in the control increments, solved by qp.h. One call of
+   nmpc_rti per sample is one Gauss-Newton iteration (Diehl's real-time
+   iteration); its four phases are separate functions so that callers can
+   time them. C89, no allocation: the caller owns the nmpc struct. */
+#ifndef NMPC_H
+#define NMPC_H
+
+#include "nmpc_config.h"
+#include "qp.h"
+
+/* State and control indices of models/crane.irk. */
+enum { NMPC_XT, NMPC_VT, NMPC_XL, NMPC_VL, NMPC_PHI, NMPC_OMEGA, NMPC_UT, NMPC_UL };
+enum { NMPC_DUT, NMPC_DUL };
+
+/* Status codes of nmpc_rti (and of its phases). */
+#define NMPC_STATUS_OK 0
+#define NMPC_STATUS_INTEGRATOR 1 /* an integrator call failed: nmpc.integrator_status; the controls are unchanged */
+#define NMPC_STATUS_QP 2         /* the QP failed: nmpc.qp_status; the controls are unchanged */
+#define NMPC_STATUS_BAD_INPUT 3  /* the measured state or the reference is not finite */
+
+/* The OCP's bounds (thesis eq. 6.11), chosen so that they become active in
+   the example's reference change. */
+#define NMPC_DU_MAX 10.0   /* |duT|, |duL|: rate of the velocity set points */
+#define NMPC_UT_MAX 8.0    /* |uT|: the trolley's velocity set point (the acceleration input) */
+#define NMPC_PHI_MAX 0.05 /* |phi|: the cable angle, rad */
+/* The OCP bounds phi at its nodes only, on the model's one-step-per-sample
+   prediction, linearised once per sample (RTI): between the nodes and through
+   that error the plant's angle overshoots a bound the OCP keeps by up to
+   3e-4 rad in the example. The OCP therefore keeps |phi| <= NMPC_PHI_MAX -
+   NMPC_PHI_BACKOFF, so that the plant stays within NMPC_PHI_MAX. */
+#define NMPC_PHI_BACKOFF 0.001
+
+typedef struct nmpc_ {
+    nmpc_real w[NMPC_NV];                                /* controls of the horizon, w[k*NU + i] */
+    nmpc_real x[(NMPC_N + 1) * NMPC_NX];                 /* simulated states at the nodes, x[k*NX + i] */
+    nmpc_real dx[NMPC_N * NMPC_NX * CRANE_NW];           /* interval k: d x_{k+1}/d(x_k, w_k), row-major NX x NW */
+    /* Condensing works on compressed, stacked columns. Column i of B = dF/du
+       can be nonzero only in the rows b_row[i][0..b_count[i]) (its pattern,
+       from the model's Jacobian in nmpc_init), and so can column i of every
+       G_{m+1,j} = d x_{m+1} / d w_j. The column of control i at interval j
+       over all later nodes, d x_{m+1}[b_row[i][k]] / d w_j[i] for m >= j, is
+       one contiguous vector: G[(i*N + j)*N*NX + (m - j)*b_count[i] + k]. A
+       Hessian entry is then one dot product of two such vectors (weighted by
+       W in WG). Cross terms of controls i != j use only the rows both can be
+       nonzero in: C holds those entries, stacked the same way, WC weighted. */
+    nmpc_real G[NMPC_NU * NMPC_N * NMPC_N * NMPC_NX];
+    nmpc_real WG[NMPC_NU * NMPC_N * NMPC_N * NMPC_NX];
+    nmpc_real C[NMPC_NU * NMPC_N * NMPC_N * NMPC_NX];
+    nmpc_real WC[NMPC_NU * NMPC_N * NMPC_N * NMPC_NX];
+    nmpc_real Ai[NMPC_NX * NMPC_NX];                     /* A[b_row[i], b_row[i]] of one interval */
+    nmpc_real lambda[2][NMPC_NX];                        /* the gradient's backward recursion */
+    int b_row[NMPC_NU][NMPC_NX];
+    int b_count[NMPC_NU];
+    /* The rows where columns of both controls can be nonzero, as positions
+       in the compressed column of control i (NU = 2: the other control's
+       rows are the same set). */
+    int common_position[NMPC_NU][NMPC_NX];
+    int common_count;
+    /* Position of each bounded state in each compressed column, or -1. */
+    int bound_position[NMPC_NBX][NMPC_NU];
+    qp_problem qp;
+    qp_solver solver;
+    crane_memory integrator;
+    int integrator_status;
+    int qp_status;
+} nmpc;
+
+/* Zero controls over the horizon; the sensitivities' pattern. */
+void nmpc_init(nmpc* c);
+/* Phase 1: integrates the horizon from x0 with the current controls, with the
+   sensitivities of every interval. */
+int nmpc_simulate(nmpc* c, const nmpc_real* x0);
+/* Phase 2: condensing; the QP's Hessian, gradient and constraints in the
+   increments of w for the reference state xref. */
+void nmpc_condense(nmpc* c, const nmpc_real* xref);
+/* Phase 3: the QP. */
+int nmpc_solve_qp(nmpc* c);
+/* Phase 4: w += the QP's increment (when qp_ok), writes the first control
+   to u0 and shifts the horizon by one sample for the next iteration. */
+void nmpc_apply_and_shift(nmpc* c, int qp_ok, nmpc_real* u0);
+/* One real-time iteration: the four phases. u0 receives the control to apply
+   now, also on a nonzero status (then the previous plan's, shifted). */
+int nmpc_rti(nmpc* c, const nmpc_real* x0, const nmpc_real* xref, nmpc_real* u0);
+
+#endif

@@ -1,0 +1,342 @@
+/* Goldfarb-Idnani dual active-set QP solver (qp.h). Notation of the paper:
+   n the normal and b the right-hand side of a constraint n'v >= b, J = L^-T Q
+   and R with J'N = [R; 0] for the active normals N, d = J'n, the primal step
+   z = J2 d2 (the columns of J past the active ones) and the dual step
+   r = R^-1 d1. */
+#include <math.h>
+
+#include "qp.h"
+
+/* A constraint is violated when n'v - b < -QP_FEASIBILITY * (1 + |b|). */
+#define QP_FEASIBILITY ((QP_REAL)(sizeof(QP_REAL) == sizeof(float) ? 1e-6 : 1e-12))
+/* n is taken as dependent on the active normals when |d2|^2 <= this * |d|^2. */
+#define QP_DEPENDENT ((QP_REAL)(sizeof(QP_REAL) == sizeof(float) ? 1e-10 : 1e-24))
+
+#define NV QP_NV
+
+static int is_nan(QP_REAL x)
+{
+    return x != x;
+}
+
+static int is_finite(QP_REAL x)
+{
+    return x == x && x - x == x - x;
+}
+
+/* Constraint c = 2*row + side: row < NV is the bound of v[row], otherwise the
+   general row row - NV; side 0 is the lower bound (n = +e or +a), side 1 the
+   upper one (n = -e or -a, b = -ub). */
+static QP_REAL bound_of(const qp_problem* p, int c)
+{
+    const int row = c / 2;
+    if (row < NV) return c % 2 ? -p->ub[row] : p->lb[row];
+    return c % 2 ? -p->ubA[row - NV] : p->lbA[row - NV];
+}
+
+static int is_present(const qp_problem* p, int c)
+{
+    const QP_REAL b = bound_of(p, c);
+    return b > -QP_INFINITY && b < QP_INFINITY;
+}
+
+/* n'v - b at the current v. */
+static QP_REAL slack(const qp_solver* s, const qp_problem* p, int c)
+{
+    const int row = c / 2;
+    const QP_REAL value = row < NV ? s->v[row] : s->Av[row - NV];
+    return (c % 2 ? -value : value) - bound_of(p, c);
+}
+
+/* Finiteness is checked on sums (a NaN or an infinity makes the sum
+   non-finite), which costs one addition per entry; the nonzero range of
+   every row of A is found on the way. */
+static int check_input(qp_solver* s, const qp_problem* p)
+{
+    QP_REAL sum = 0;
+    int i, j;
+    for (i = 0; i < NV * NV; ++i) sum += p->H[i];
+    for (i = 0; i < NV; ++i) sum += p->g[i];
+    for (i = 0; i < QP_NA; ++i) {
+        const QP_REAL* a = p->A + i * NV;
+        int begin = NV, end = 0;
+        for (j = 0; j < NV; ++j) {
+            sum += a[j];
+            if (a[j] != 0) {
+                if (begin == NV) begin = j;
+                end = j + 1;
+            }
+        }
+        s->row_begin[i] = begin;
+        s->row_end[i] = end;
+    }
+    if (!is_finite(sum)) return QP_STATUS_BAD_INPUT;
+    for (i = 0; i < NV; ++i)
+        if (is_nan(p->lb[i]) || is_nan(p->ub[i])) return QP_STATUS_BAD_INPUT;
+    for (i = 0; i < QP_NA; ++i)
+        if (is_nan(p->lbA[i]) || is_nan(p->ubA[i])) return QP_STATUS_BAD_INPUT;
+    for (i = 0; i < NV + QP_NA; ++i)
+        if (bound_of(p, 2 * i) > -bound_of(p, 2 * i + 1)) {
+            s->blocking = 2 * i;
+            return QP_STATUS_INFEASIBLE;
+        }
+    return QP_STATUS_OK;
+}
+
+/* J = L^-T from the Cholesky factor L of H (computed in R, then inverted
+   into J row by row). Returns 0 when a pivot is not positive. */
+static int factorise(qp_solver* s, const qp_problem* p)
+{
+    QP_REAL* L = s->R;
+    int i, j, k;
+    for (j = 0; j < NV; ++j) {
+        const QP_REAL* Lj = L + j * NV;
+        QP_REAL pivot = p->H[j * NV + j];
+        for (k = 0; k < j; ++k) pivot -= Lj[k] * Lj[k];
+        if (!(pivot > 0)) return 0;
+        L[j * NV + j] = QP_SQRT(pivot);
+        s->diagonal_inverse[j] = 1 / L[j * NV + j];
+        for (i = j + 1; i < NV; ++i) {
+            const QP_REAL* Li = L + i * NV;
+            QP_REAL sum = p->H[i * NV + j];
+            for (k = 0; k < j; ++k) sum -= Li[k] * Lj[k];
+            L[i * NV + j] = sum * s->diagonal_inverse[j];
+        }
+    }
+    /* Row k of J = column k of L^-1: forward substitution of e_k. */
+    for (k = 0; k < NV; ++k) {
+        QP_REAL* Jk = s->J + k * NV;
+        for (i = 0; i < k; ++i) Jk[i] = 0;
+        Jk[k] = s->diagonal_inverse[k];
+        for (i = k + 1; i < NV; ++i) {
+            const QP_REAL* Li = L + i * NV;
+            QP_REAL sum = 0;
+            for (j = k; j < i; ++j) sum -= Li[j] * Jk[j];
+            Jk[i] = sum * s->diagonal_inverse[i];
+        }
+    }
+    return 1;
+}
+
+/* Av += t * A step, over each row's nonzero range. */
+static void update_Av(qp_solver* s, const qp_problem* p, const QP_REAL* step, QP_REAL t)
+{
+    int i, j;
+    for (i = 0; i < QP_NA; ++i) {
+        const QP_REAL* a = p->A + i * NV;
+        QP_REAL sum = 0;
+        for (j = s->row_begin[i]; j < s->row_end[i]; ++j) sum += a[j] * step[j];
+        s->Av[i] += t * sum;
+    }
+}
+
+/* v = -H^-1 g = -J J' g, the unconstrained minimum (J = L^-T is upper
+   triangular here: J' g runs over i <= k, J d over k >= i). */
+static void unconstrained_minimum(qp_solver* s, const qp_problem* p)
+{
+    int i, k;
+    for (k = 0; k < NV; ++k) s->d[k] = 0;
+    for (i = 0; i < NV; ++i) {
+        const QP_REAL* Ji = s->J + i * NV;
+        const QP_REAL gi = p->g[i];
+        for (k = i; k < NV; ++k) s->d[k] += Ji[k] * gi;
+    }
+    for (i = 0; i < NV; ++i) {
+        const QP_REAL* Ji = s->J + i * NV;
+        QP_REAL sum = 0;
+        for (k = i; k < NV; ++k) sum -= Ji[k] * s->d[k];
+        s->v[i] = sum;
+    }
+    for (i = 0; i < QP_NA; ++i) s->Av[i] = 0;
+    update_Av(s, p, s->v, 1);
+}
+
+/* The inactive present constraint with the most negative slack among those
+   violated beyond the tolerance, or -1. */
+static int most_violated(const qp_solver* s, const qp_problem* p)
+{
+    int c, worst = -1;
+    QP_REAL worst_value = 0;
+    for (c = 0; c < QP_NC; ++c) {
+        QP_REAL b, value;
+        if (s->is_active[c] || !is_present(p, c)) continue;
+        b = bound_of(p, c);
+        value = slack(s, p, c);
+        if (value < -QP_FEASIBILITY * (1 + (b < 0 ? -b : b)) && value < worst_value) {
+            worst_value = value;
+            worst = c;
+        }
+    }
+    return worst;
+}
+
+/* d = J'n for constraint c: a row of J for a bound, else the rows of J
+   combined over the nonzeros of the row of A. */
+static void project_normal(qp_solver* s, const qp_problem* p, int c)
+{
+    const int row = c / 2;
+    const QP_REAL sign = c % 2 ? -1 : 1;
+    int i, k;
+    if (row < NV) {
+        for (k = 0; k < NV; ++k) s->d[k] = sign * s->J[row * NV + k];
+        return;
+    }
+    for (k = 0; k < NV; ++k) s->d[k] = 0;
+    for (i = s->row_begin[row - NV]; i < s->row_end[row - NV]; ++i) {
+        const QP_REAL a = sign * p->A[(row - NV) * NV + i];
+        const QP_REAL* Ji = s->J + i * NV;
+        for (k = 0; k < NV; ++k) s->d[k] += a * Ji[k];
+    }
+}
+
+/* z = J2 d2 with q active constraints; returns |d2|^2 (= z'n). */
+static QP_REAL primal_direction(qp_solver* s, int q)
+{
+    QP_REAL norm2 = 0;
+    int i, k;
+    for (k = q; k < NV; ++k) norm2 += s->d[k] * s->d[k];
+    for (i = 0; i < NV; ++i) {
+        QP_REAL sum = 0;
+        for (k = q; k < NV; ++k) sum += s->J[i * NV + k] * s->d[k];
+        s->z[i] = sum;
+    }
+    return norm2;
+}
+
+/* r = R^-1 d1 by back substitution. */
+static void dual_direction(qp_solver* s, int q)
+{
+    int i, k;
+    for (k = q - 1; k >= 0; --k) {
+        QP_REAL sum = s->d[k];
+        for (i = k + 1; i < q; ++i) sum -= s->R[k * NV + i] * s->r[i];
+        s->r[k] = sum / s->R[k * NV + k];
+    }
+}
+
+/* A Givens rotation (c, s) with c a + s b = h, -s a + c b = 0. */
+static void givens(QP_REAL a, QP_REAL b, QP_REAL* c, QP_REAL* s)
+{
+    const QP_REAL h = QP_SQRT(a * a + b * b);
+    *c = a / h;
+    *s = b / h;
+}
+
+/* Columns j and j+1 of J rotated by (c, s). */
+static void rotate_J(qp_solver* s, int j, QP_REAL c, QP_REAL sn)
+{
+    int i;
+    for (i = 0; i < NV; ++i) {
+        const QP_REAL a = s->J[i * NV + j], b = s->J[i * NV + j + 1];
+        s->J[i * NV + j] = c * a + sn * b;
+        s->J[i * NV + j + 1] = -sn * a + c * b;
+    }
+}
+
+/* Adds constraint c as the q-th active one: rotations zero d[q+1..NV) into
+   d[q], and d[0..q] becomes column q of R. */
+static void add_constraint(qp_solver* s, int q, int c)
+{
+    int j;
+    for (j = NV - 1; j > q; --j) {
+        QP_REAL cs, sn;
+        if (s->d[j] == 0) continue;
+        givens(s->d[j - 1], s->d[j], &cs, &sn);
+        s->d[j - 1] = cs * s->d[j - 1] + sn * s->d[j];
+        s->d[j] = 0;
+        rotate_J(s, j - 1, cs, sn);
+    }
+    for (j = 0; j <= q; ++j) s->R[j * NV + q] = s->d[j];
+    s->active[q] = c;
+    s->is_active[c] = 1;
+}
+
+/* Drops active constraint l of q (the candidate's multiplier at u[q] moves
+   down with the others) and restores R to triangular form with rotations of
+   rows l..q-2, applied to the same columns of J. */
+static void drop_constraint(qp_solver* s, int q, int l)
+{
+    int i, j, k;
+    s->is_active[s->active[l]] = 0;
+    for (k = l; k < q - 1; ++k) {
+        for (i = 0; i <= k + 1; ++i) s->R[i * NV + k] = s->R[i * NV + k + 1];
+        s->active[k] = s->active[k + 1];
+        s->u[k] = s->u[k + 1];
+    }
+    s->u[q - 1] = s->u[q];
+    for (j = l; j < q - 1; ++j) {
+        QP_REAL cs, sn;
+        const QP_REAL below = s->R[(j + 1) * NV + j];
+        if (below == 0) continue;
+        givens(s->R[j * NV + j], below, &cs, &sn);
+        for (k = j; k < q - 1; ++k) {
+            const QP_REAL a = s->R[j * NV + k], b = s->R[(j + 1) * NV + k];
+            s->R[j * NV + k] = cs * a + sn * b;
+            s->R[(j + 1) * NV + k] = -sn * a + cs * b;
+        }
+        rotate_J(s, j, cs, sn);
+    }
+}
+
+static void write_multipliers(qp_solver* s, int q)
+{
+    int i;
+    for (i = 0; i < NV + QP_NA; ++i) s->multiplier[i] = 0;
+    for (i = 0; i < q; ++i) {
+        const int c = s->active[i];
+        s->multiplier[c / 2] = c % 2 ? -s->u[i] : s->u[i];
+    }
+    s->active_count = q;
+}
+
+int qp_solve(qp_solver* s, const qp_problem* p)
+{
+    int q = 0, c, k;
+    const int status = check_input(s, p);
+    s->iterations = 0;
+    s->active_count = 0;
+    s->blocking = -1;
+    if (status != QP_STATUS_OK) return status;
+    if (!factorise(s, p)) return QP_STATUS_NOT_CONVEX;
+    unconstrained_minimum(s, p);
+    for (c = 0; c < QP_NC; ++c) s->is_active[c] = 0;
+    while ((c = most_violated(s, p)) >= 0) {
+        s->u[q] = 0;
+        for (;;) {
+            QP_REAL d_norm2 = 0, z_norm2, partial = QP_INFINITY, full = QP_INFINITY, t;
+            int drop = -1;
+            if (++s->iterations > QP_MAX_ITERATIONS) return QP_STATUS_MAX_ITERATIONS;
+            project_normal(s, p, c);
+            for (k = 0; k < NV; ++k) d_norm2 += s->d[k] * s->d[k];
+            z_norm2 = primal_direction(s, q);
+            dual_direction(s, q);
+            for (k = 0; k < q; ++k)
+                if (s->r[k] > 0 && s->u[k] / s->r[k] < partial) {
+                    partial = s->u[k] / s->r[k];
+                    drop = k;
+                }
+            if (z_norm2 > QP_DEPENDENT * d_norm2) full = -slack(s, p, c) / z_norm2;
+            if (drop < 0 && full >= QP_INFINITY) {
+                s->blocking = c;
+                write_multipliers(s, q);
+                return QP_STATUS_INFEASIBLE;
+            }
+            t = full < partial ? full : partial;
+            if (full < QP_INFINITY) {
+                for (k = 0; k < NV; ++k) s->v[k] += t * s->z[k];
+                update_Av(s, p, s->z, t);
+            }
+            for (k = 0; k < q; ++k) s->u[k] -= t * s->r[k];
+            s->u[q] += t;
+            if (full <= partial) {
+                add_constraint(s, q, c);
+                ++q;
+                break;
+            }
+            drop_constraint(s, q, drop);
+            --q;
+        }
+    }
+    write_multipliers(s, q);
+    return QP_STATUS_OK;
+}

@@ -1,0 +1,72 @@
+/* Dense strictly convex QP solver for small problems with sizes fixed at build
+   time (C89, no allocation, no recursion):
+
+     minimise    1/2 v'Hv + g'v       over v in R^QP_NV
+     subject to  lb  <= v   <= ub     (bounds)
+                 lbA <= A v <= ubA    (QP_NA general rows, A row-major)
+
+   The method is the dual active-set method of Goldfarb and Idnani (Math.
+   Programming 27, 1983): start at the unconstrained minimum -H^-1 g, add the
+   most violated constraint, drop constraints whose multiplier would turn
+   negative. It keeps the factors J = L^-T Q and R of the active normals
+   (Cholesky H = L L', Givens rotations), so every step is O(QP_NV^2) after
+   the O(QP_NV^3) Cholesky. A bound at or beyond +-QP_INFINITY is absent.
+
+   The including project supplies qp_config.h with QP_REAL (float or double),
+   QP_NV, QP_NA and QP_SQRT (sqrt or sqrtf). */
+#ifndef QP_H
+#define QP_H
+
+#include "qp_config.h"
+
+#define QP_INFINITY ((QP_REAL)1e30)
+/* Constraints: 2 per bound pair, 2 per general row (lower and upper side). */
+#define QP_NC (2 * (QP_NV + QP_NA))
+/* Every active-set change adds or drops one constraint; a solve that needs
+   more changes than this returns QP_STATUS_MAX_ITERATIONS. */
+#define QP_MAX_ITERATIONS (4 * QP_NC)
+
+/* Status codes of qp_solve. */
+#define QP_STATUS_OK 0
+#define QP_STATUS_INFEASIBLE 1     /* the constraints admit no point: the violated one is in qp_solver.blocking */
+#define QP_STATUS_MAX_ITERATIONS 2 /* QP_MAX_ITERATIONS active-set changes without optimality */
+#define QP_STATUS_NOT_CONVEX 3     /* H is not numerically positive definite (a Cholesky pivot <= 0) */
+#define QP_STATUS_BAD_INPUT 4      /* a NaN in H, g or a bound, or an infinite value in H, g or A (or values whose sum overflows) */
+
+typedef struct qp_problem_ {
+    QP_REAL H[QP_NV * QP_NV]; /* symmetric, row-major; only the lower triangle is read */
+    QP_REAL g[QP_NV];
+    QP_REAL lb[QP_NV];
+    QP_REAL ub[QP_NV];
+    QP_REAL A[QP_NA * QP_NV]; /* A[i*QP_NV + j] */
+    QP_REAL lbA[QP_NA];
+    QP_REAL ubA[QP_NA];
+} qp_problem;
+
+typedef struct qp_solver_ {
+    /* Results. */
+    QP_REAL v[QP_NV];               /* the minimiser */
+    QP_REAL multiplier[QP_NV + QP_NA]; /* y with H v + g = y[0..NV) + A' y[NV..): > 0 at a lower side, < 0 at an upper side */
+    int iterations;                 /* active-set changes of the last solve */
+    int active_count;               /* constraints active at the solution */
+    int blocking;                   /* QP_STATUS_INFEASIBLE: the constraint that could not be added (2*row + side) */
+    /* Workspace. */
+    QP_REAL J[QP_NV * QP_NV];       /* L^-T Q, row-major */
+    QP_REAL R[QP_NV * QP_NV];       /* upper triangular, column k for active constraint k: R[i*QP_NV + k] */
+    QP_REAL Av[QP_NA];              /* A v at the current v */
+    QP_REAL diagonal_inverse[QP_NV]; /* 1 / L[i][i] */
+    int row_begin[QP_NA];           /* the nonzeros of row i of A are in columns [row_begin, row_end) */
+    int row_end[QP_NA];
+    QP_REAL d[QP_NV];               /* J' n of the constraint being added */
+    QP_REAL z[QP_NV];               /* primal step direction */
+    QP_REAL r[QP_NV + 1];           /* dual step direction of the active multipliers */
+    QP_REAL u[QP_NV + 1];           /* active multipliers, the candidate's last */
+    int active[QP_NV + 1];          /* constraint index (2*row + side) of each active constraint */
+    unsigned char is_active[QP_NC];
+} qp_solver;
+
+/* Solves the problem; the results are in s. Returns a QP_STATUS_ code; s->v
+   is the minimiser only for QP_STATUS_OK. */
+int qp_solve(qp_solver* s, const qp_problem* p);
+
+#endif

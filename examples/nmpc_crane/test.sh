@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# ctest: the crane NMPC example built out of tree against the installed
+# package (cmake --install of the native build), as a user would build it.
+#   test.sh native NATIVE_BUILD WORK
+#       the QP solver's tests and the closed loop, natively in double and in
+#       single precision; the double loop's trajectory is WORK/native.json
+#   test.sh BOARD PRECISION NATIVE_BUILD WORK REFERENCE_JSON
+#       the closed loop as firmware under qemu-system-arm, checked against
+#       the native double trajectory
+# Bounds: constraints kept to 1e-6 in double and 1e-5 (a few float ulps of
+# the bounds) in single; a double-precision board agrees with the native
+# double loop to 1e-9 relative, single precision to 1e-2 (both measured in
+# docs/NMPC.md).
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+check="python3 $here/closed_loop.py"
+
+install() {  # NATIVE_BUILD WORK
+  rm -rf "$2"
+  cmake --install "$1" --prefix "$2/prefix" >/dev/null
+}
+
+configure() {  # WORK NAME [cmake arguments]
+  local work=$1 name=$2
+  shift 2
+  cmake -S "$here" -B "$work/$name" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$work/prefix" "$@" >/dev/null
+  cmake --build "$work/$name" >/dev/null
+}
+
+if [[ $1 == native ]]; then
+  build=$2 work=$3
+  install "$build" "$work"
+  configure "$work" double -DNMPC_PRECISION=double
+  configure "$work" single -DNMPC_PRECISION=single
+  "$work/double/test_qp"
+  "$work/single/test_qp"
+  "$work/double/closed_loop" > "$work/double.txt"
+  $check check "$work/double.txt" --tolerance 1e-6 --save "$work/native.json"
+  "$work/single/closed_loop" > "$work/single.txt"
+  $check check "$work/single.txt" --single --tolerance 1e-5 --against "$work/native.json" --bound 1e-2
+  exit 0
+fi
+
+board=$1 precision=$2 build=$3 work=$4 reference=$5
+install "$build" "$work"
+configure "$work" firmware -DNMPC_BOARD="$board" -DNMPC_PRECISION="$precision" \
+  -DCMAKE_TOOLCHAIN_FILE="$work/prefix/share/irkgen/toolchains/arm-none-eabi.cmake"
+machine=$(sed -n 's/^set(IRKGEN_BOARD_QEMU_MACHINE \([^ )]*\).*/\1/p' "$work/prefix/share/irkgen/boards/$board/board.cmake")
+core=$(sed -n 's/^set(IRKGEN_BOARD_CORE \([^ )]*\).*/\1/p' "$work/prefix/share/irkgen/boards/$board/board.cmake")
+$check qemu "$work/firmware/closed_loop.elf" --machine "$machine" --core "$core" \
+  --plugin "$build/tests/qemu/insn_count.so" --output "$work/firmware.txt"
+if [[ $precision == single ]]; then
+  $check check "$work/firmware.txt" --single --tolerance 1e-5 --against "$reference" --bound 1e-2
+else
+  $check check "$work/firmware.txt" --tolerance 1e-6 --against "$reference" --bound 1e-9
+fi
