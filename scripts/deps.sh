@@ -34,3 +34,23 @@ irkgen_build() {
     cmake --build "$dir" --parallel "$(nproc)"
   fi
 }
+
+# irkgen_report SCRIPT TARGET... -- ARGS...: the set-up of a report script:
+# installs the packages and python3-matplotlib, builds the TARGETs in
+# $IRKGEN_BUILD (default build/) and runs bench/SCRIPT --build BUILD ARGS
+# with Debian's python3 (which has the matplotlib it installed).
+irkgen_report() {
+  local script=$1 root targets=()
+  shift
+  while [[ $# -gt 0 && $1 != -- ]]; do
+    targets+=("$1")
+    shift
+  done
+  [[ $# -gt 0 ]] && shift
+  root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+  irkgen_packages="$irkgen_packages python3-matplotlib"
+  irkgen_install_deps
+  local build=${IRKGEN_BUILD:-$root/build}
+  irkgen_build "$build" "${targets[@]}"
+  exec /usr/bin/python3 "$root/bench/$script" --build "$build" "$@"
+}

@@ -5,9 +5,5 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/deps.sh"
-irkgen_packages="$irkgen_packages python3-matplotlib"
-irkgen_install_deps
-build=${IRKGEN_BUILD:-$here/../build}
-irkgen_build "$build" irkgen bench_continuous_output sundials_sweep_vanderpol sundials_sweep_crane \
-  sundials_sweep_powerkite sundials_sweep_pendulum sundials_sweep_kite_dae
-exec /usr/bin/python3 "$here/../bench/report.py" --build "$build" "$@"
+irkgen_report report.py irkgen bench_continuous_output sundials_sweep_vanderpol sundials_sweep_crane \
+  sundials_sweep_powerkite sundials_sweep_pendulum sundials_sweep_kite_dae -- "$@"

@@ -10,7 +10,7 @@ project(nmpc_crane C)
 find_package(irkgen REQUIRED)
 
 set(NMPC_METHOD gl4 CACHE STRING "the controller's integration method")
-set(NMPC_STEPS 1 CACHE STRING "the controller's integrator steps per 0.1 s sample (gl4: 1e-3 accurate with one, docs/NMPC.md)")
+set(NMPC_STEPS 2 CACHE STRING "the controller's integrator steps per 0.1 s sample (gl4: 1e-3 accurate over the horizon with two, docs/NMPC.md)")
 set(NMPC_PRECISION double CACHE STRING "single or double, controller and plant")
 set(NMPC_BOARD "" CACHE STRING "a board of the irkgen package for a firmware build; empty: native")
 set(NMPC_OPTIMIZE -O2 CACHE STRING "optimisation flag of the controller and the QP solver")

@@ -115,6 +115,14 @@ static nmpc_real* stacked(nmpc_real* base, const nmpc* c, int i, int j, int m)
     return base + (i * N + j) * N * NX + (m - j) * c->b_count[i];
 }
 
+static nmpc_real dot(const nmpc_real* a, const nmpc_real* b, int n)
+{
+    nmpc_real sum = 0;
+    int k;
+    for (k = 0; k < n; ++k) sum += a[k] * b[k];
+    return sum;
+}
+
 /* The G columns, forward: G_{j+1,j} = B_j, G_{m+1,j} = A_m G_{m,j} with the
    gathered A_i; then W G, and the common rows for the cross terms. */
 static void condense_states(nmpc* c)
@@ -135,9 +143,7 @@ static void condense_states(nmpc* c)
                 nmpc_real* out = in + n;
                 const nmpc_real* row = c->Ai;
                 for (r = 0; r < n; ++r, row += n) {
-                    nmpc_real sum = 0;
-                    for (l = 0; l < n; ++l) sum += row[l] * in[l];
-                    out[r] = sum;
+                    out[r] = dot(row, in, n);
                 }
             }
         }
@@ -158,14 +164,6 @@ static void condense_states(nmpc* c)
                 }
             }
         }
-}
-
-static nmpc_real dot(const nmpc_real* a, const nmpc_real* b, int n)
-{
-    nmpc_real sum = 0;
-    int k;
-    for (k = 0; k < n; ++k) sum += a[k] * b[k];
-    return sum;
 }
 
 /* Hessian, lower triangle: H[(i,a), (j,b)] = sum over the nodes m+1 > i >= j

@@ -34,23 +34,26 @@ static QP_REAL bound_of(const qp_problem* p, int c)
     return c % 2 ? -p->ubA[row - NV] : p->lbA[row - NV];
 }
 
-static int is_present(const qp_problem* p, int c)
-{
-    const QP_REAL b = bound_of(p, c);
-    return b > -QP_INFINITY && b < QP_INFINITY;
-}
-
-/* n'v - b at the current v. */
-static QP_REAL slack(const qp_solver* s, const qp_problem* p, int c)
+/* n'v - b at the current v (b from qp_solver.b: an absent bound's +-1e30 or
+   beyond keeps its slack huge and positive, so it is never violated). */
+static QP_REAL slack(const qp_solver* s, int c)
 {
     const int row = c / 2;
     const QP_REAL value = row < NV ? s->v[row] : s->Av[row - NV];
-    return (c % 2 ? -value : value) - bound_of(p, c);
+    return (c % 2 ? -value : value) - s->b[c];
 }
 
 /* Finiteness is checked on sums (a NaN or an infinity makes the sum
    non-finite), which costs one addition per entry; the nonzero range of
    every row of A is found on the way. */
+static QP_REAL dot(const QP_REAL* a, const QP_REAL* b, int n)
+{
+    QP_REAL sum = 0;
+    int k;
+    for (k = 0; k < n; ++k) sum += a[k] * b[k];
+    return sum;
+}
+
 static int check_input(qp_solver* s, const qp_problem* p)
 {
     QP_REAL sum = 0;
@@ -91,16 +94,12 @@ static int factorise(qp_solver* s, const qp_problem* p)
     int i, j, k;
     for (j = 0; j < NV; ++j) {
         const QP_REAL* Lj = L + j * NV;
-        QP_REAL pivot = p->H[j * NV + j];
-        for (k = 0; k < j; ++k) pivot -= Lj[k] * Lj[k];
+        const QP_REAL pivot = p->H[j * NV + j] - dot(Lj, Lj, j);
         if (!(pivot > 0)) return 0;
         L[j * NV + j] = QP_SQRT(pivot);
         s->diagonal_inverse[j] = 1 / L[j * NV + j];
         for (i = j + 1; i < NV; ++i) {
-            const QP_REAL* Li = L + i * NV;
-            QP_REAL sum = p->H[i * NV + j];
-            for (k = 0; k < j; ++k) sum -= Li[k] * Lj[k];
-            L[i * NV + j] = sum * s->diagonal_inverse[j];
+            L[i * NV + j] = (p->H[i * NV + j] - dot(L + i * NV, Lj, j)) * s->diagonal_inverse[j];
         }
     }
     /* Row k of J = column k of L^-1: forward substitution of e_k. */
@@ -108,12 +107,7 @@ static int factorise(qp_solver* s, const qp_problem* p)
         QP_REAL* Jk = s->J + k * NV;
         for (i = 0; i < k; ++i) Jk[i] = 0;
         Jk[k] = s->diagonal_inverse[k];
-        for (i = k + 1; i < NV; ++i) {
-            const QP_REAL* Li = L + i * NV;
-            QP_REAL sum = 0;
-            for (j = k; j < i; ++j) sum -= Li[j] * Jk[j];
-            Jk[i] = sum * s->diagonal_inverse[i];
-        }
+        for (i = k + 1; i < NV; ++i) Jk[i] = -dot(L + i * NV + k, Jk + k, i - k) * s->diagonal_inverse[i];
     }
     return 1;
 }
@@ -121,12 +115,11 @@ static int factorise(qp_solver* s, const qp_problem* p)
 /* Av += t * A step, over each row's nonzero range. */
 static void update_Av(qp_solver* s, const qp_problem* p, const QP_REAL* step, QP_REAL t)
 {
-    int i, j;
+    int i;
     for (i = 0; i < QP_NA; ++i) {
-        const QP_REAL* a = p->A + i * NV;
-        QP_REAL sum = 0;
-        for (j = s->row_begin[i]; j < s->row_end[i]; ++j) sum += a[j] * step[j];
-        s->Av[i] += t * sum;
+        const int begin = s->row_begin[i];
+        if (s->row_end[i] > begin)
+            s->Av[i] += t * dot(p->A + i * NV + begin, step + begin, s->row_end[i] - begin);
     }
 }
 
@@ -141,30 +134,28 @@ static void unconstrained_minimum(qp_solver* s, const qp_problem* p)
         const QP_REAL gi = p->g[i];
         for (k = i; k < NV; ++k) s->d[k] += Ji[k] * gi;
     }
-    for (i = 0; i < NV; ++i) {
-        const QP_REAL* Ji = s->J + i * NV;
-        QP_REAL sum = 0;
-        for (k = i; k < NV; ++k) sum -= Ji[k] * s->d[k];
-        s->v[i] = sum;
-    }
+    for (i = 0; i < NV; ++i) s->v[i] = -dot(s->J + i * NV + i, s->d + i, NV - i);
     for (i = 0; i < QP_NA; ++i) s->Av[i] = 0;
     update_Av(s, p, s->v, 1);
 }
 
-/* The inactive present constraint with the most negative slack among those
-   violated beyond the tolerance, or -1. */
-static int most_violated(const qp_solver* s, const qp_problem* p)
+/* The inactive constraint with the most negative slack among those violated
+   beyond their tolerance, or -1: both sides of every row at once. */
+static int most_violated(const qp_solver* s)
 {
-    int c, worst = -1;
+    int row, worst = -1;
     QP_REAL worst_value = 0;
-    for (c = 0; c < QP_NC; ++c) {
-        QP_REAL b, value;
-        if (s->is_active[c] || !is_present(p, c)) continue;
-        b = bound_of(p, c);
-        value = slack(s, p, c);
-        if (value < -QP_FEASIBILITY * (1 + (b < 0 ? -b : b)) && value < worst_value) {
-            worst_value = value;
+    for (row = 0; row < NV + QP_NA; ++row) {
+        const int c = 2 * row;
+        const QP_REAL value = row < NV ? s->v[row] : s->Av[row - NV];
+        const QP_REAL lower = value - s->b[c], upper = -value - s->b[c + 1];
+        if (lower < -s->tolerance[c] && lower < worst_value && !s->is_active[c]) {
+            worst_value = lower;
             worst = c;
+        }
+        if (upper < -s->tolerance[c + 1] && upper < worst_value && !s->is_active[c + 1]) {
+            worst_value = upper;
+            worst = c + 1;
         }
     }
     return worst;
@@ -195,11 +186,7 @@ static QP_REAL primal_direction(qp_solver* s, int q)
     QP_REAL norm2 = 0;
     int i, k;
     for (k = q; k < NV; ++k) norm2 += s->d[k] * s->d[k];
-    for (i = 0; i < NV; ++i) {
-        QP_REAL sum = 0;
-        for (k = q; k < NV; ++k) sum += s->J[i * NV + k] * s->d[k];
-        s->z[i] = sum;
-    }
+    for (i = 0; i < NV; ++i) s->z[i] = dot(s->J + i * NV + q, s->d + q, NV - q);
     return norm2;
 }
 
@@ -233,20 +220,26 @@ static void rotate_J(qp_solver* s, int j, QP_REAL c, QP_REAL sn)
     }
 }
 
-/* Adds constraint c as the q-th active one: rotations zero d[q+1..NV) into
-   d[q], and d[0..q] becomes column q of R. */
-static void add_constraint(qp_solver* s, int q, int c)
+/* Adds constraint c as the q-th active one: a Householder reflection P of
+   the columns q.. of J maps d[q..NV) to (-sigma, 0, ...), |sigma| = |d2|,
+   and d[0..q] becomes column q of R. P = I - beta w w' with w = d2 +
+   sigma e_q, beta = 1 / (sigma w_q); row i of J needs J2[i] w = z[i] +
+   sigma J[i][q] with the primal step z = J2 d2 of this same J. */
+static void add_constraint(qp_solver* s, int q, int c, QP_REAL d2_norm2)
 {
-    int j;
-    for (j = NV - 1; j > q; --j) {
-        QP_REAL cs, sn;
-        if (s->d[j] == 0) continue;
-        givens(s->d[j - 1], s->d[j], &cs, &sn);
-        s->d[j - 1] = cs * s->d[j - 1] + sn * s->d[j];
-        s->d[j] = 0;
-        rotate_J(s, j - 1, cs, sn);
+    QP_REAL* w = s->d;
+    QP_REAL sigma = QP_SQRT(d2_norm2), beta;
+    int i, k;
+    if (w[q] < 0) sigma = -sigma;
+    w[q] += sigma;
+    beta = 1 / (sigma * w[q]);
+    for (i = 0; i < NV; ++i) {
+        QP_REAL* Ji = s->J + i * NV;
+        const QP_REAL scale = beta * (s->z[i] + sigma * Ji[q]);
+        for (k = q; k < NV; ++k) Ji[k] -= scale * w[k];
     }
-    for (j = 0; j <= q; ++j) s->R[j * NV + q] = s->d[j];
+    for (i = 0; i < q; ++i) s->R[i * NV + q] = s->d[i];
+    s->R[q * NV + q] = -sigma;
     s->active[q] = c;
     s->is_active[c] = 1;
 }
@@ -299,8 +292,13 @@ int qp_solve(qp_solver* s, const qp_problem* p)
     if (status != QP_STATUS_OK) return status;
     if (!factorise(s, p)) return QP_STATUS_NOT_CONVEX;
     unconstrained_minimum(s, p);
-    for (c = 0; c < QP_NC; ++c) s->is_active[c] = 0;
-    while ((c = most_violated(s, p)) >= 0) {
+    for (c = 0; c < QP_NC; ++c) {
+        const QP_REAL b = bound_of(p, c);
+        s->b[c] = b;
+        s->tolerance[c] = QP_FEASIBILITY * (1 + (b < 0 ? -b : b));
+        s->is_active[c] = 0;
+    }
+    while ((c = most_violated(s)) >= 0) {
         s->u[q] = 0;
         for (;;) {
             QP_REAL d_norm2 = 0, z_norm2, partial = QP_INFINITY, full = QP_INFINITY, t;
@@ -315,7 +313,7 @@ int qp_solve(qp_solver* s, const qp_problem* p)
                     partial = s->u[k] / s->r[k];
                     drop = k;
                 }
-            if (z_norm2 > QP_DEPENDENT * d_norm2) full = -slack(s, p, c) / z_norm2;
+            if (z_norm2 > QP_DEPENDENT * d_norm2) full = -slack(s, c) / z_norm2;
             if (drop < 0 && full >= QP_INFINITY) {
                 s->blocking = c;
                 write_multipliers(s, q);
@@ -329,7 +327,7 @@ int qp_solve(qp_solver* s, const qp_problem* p)
             for (k = 0; k < q; ++k) s->u[k] -= t * s->r[k];
             s->u[q] += t;
             if (full <= partial) {
-                add_constraint(s, q, c);
+                add_constraint(s, q, c, z_norm2);
                 ++q;
                 break;
             }

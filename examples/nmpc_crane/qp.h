@@ -62,6 +62,8 @@ typedef struct qp_solver_ {
     QP_REAL r[QP_NV + 1];           /* dual step direction of the active multipliers */
     QP_REAL u[QP_NV + 1];           /* active multipliers, the candidate's last */
     int active[QP_NV + 1];          /* constraint index (2*row + side) of each active constraint */
+    QP_REAL b[QP_NC];               /* right-hand side of each constraint n'v >= b */
+    QP_REAL tolerance[QP_NC];       /* violation allowed: QP_FEASIBILITY (1 + |b|) */
     unsigned char is_active[QP_NC];
 } qp_solver;
 

@@ -7,10 +7,10 @@
 #   test.sh BOARD PRECISION NATIVE_BUILD WORK REFERENCE_JSON
 #       the closed loop as firmware under qemu-system-arm, checked against
 #       the native double trajectory
-# Bounds: constraints kept to 1e-6 in double and 1e-5 (a few float ulps of
-# the bounds) in single; a double-precision board agrees with the native
-# double loop to 1e-9 relative, single precision to 1e-2 (both measured in
-# docs/NMPC.md).
+# Bounds: constraints kept to 1e-6 in double and 2e-5 in single (the QP's
+# float feasibility tolerance, 1e-6 (1 + |bound|) with bounds up to 10); a
+# double-precision board agrees with the native double loop to 1e-9
+# relative, single precision to 1e-2 (both measured in docs/NMPC.md).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 check="python3 $here/closed_loop.py"
@@ -37,7 +37,7 @@ if [[ $1 == native ]]; then
   "$work/double/closed_loop" > "$work/double.txt"
   $check check "$work/double.txt" --tolerance 1e-6 --save "$work/native.json"
   "$work/single/closed_loop" > "$work/single.txt"
-  $check check "$work/single.txt" --single --tolerance 1e-5 --against "$work/native.json" --bound 1e-2
+  $check check "$work/single.txt" --single --tolerance 2e-5 --against "$work/native.json" --bound 1e-2
   exit 0
 fi
 
@@ -50,7 +50,7 @@ core=$(sed -n 's/^set(IRKGEN_BOARD_CORE \([^ )]*\).*/\1/p' "$work/prefix/share/i
 $check qemu "$work/firmware/closed_loop.elf" --machine "$machine" --core "$core" \
   --plugin "$build/tests/qemu/insn_count.so" --output "$work/firmware.txt"
 if [[ $precision == single ]]; then
-  $check check "$work/firmware.txt" --single --tolerance 1e-5 --against "$reference" --bound 1e-2
+  $check check "$work/firmware.txt" --single --tolerance 2e-5 --against "$reference" --bound 1e-2
 else
   $check check "$work/firmware.txt" --tolerance 1e-6 --against "$reference" --bound 1e-9
 fi
