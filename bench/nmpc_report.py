@@ -274,6 +274,21 @@ def write_doc(args, accuracy_rows, chosen, native, boards, runs, board_runs):
           "condensing and {:.0f}% QP; the integration alone, {:.0f} cycles, is {:.2f} ms at {} MHz.\n".format(
               share["integration"], share["condensing"], share["qp"], f["integration"]["mean_cycles"],
               f["integration"]["mean_cycles"] / mhz / 1000, mhz))
+    t = native["gl4"]
+    total = sum(t[ph]["mean_us"] for ph in closed_loop.PHASES)
+    m4 = boards[("mps2-an386", "gl4")]
+    w("## What dominates\n")
+    w("Natively, one gl4 RTI takes {:.1f} µs, {:.1f} times less than the thesis's 320 µs: {:.0f}% integration "
+      "(the ten integrator calls with their sensitivities, {:.2f} µs per call), {:.0f}% condensing, {:.0f}% QP. On "
+      "the Cortex-M4F the mean gl4 RTI is {:.0f} estimated cycles, {:.2f} ms at 168 MHz, and the largest {:.2f} ms; "
+      "the integration alone takes {:.0f} cycles ({:.2f} ms, {:.0f} per call), so a 1 kHz RTI needs a faster "
+      "integrator before the condensing ({:.0f} cycles) and the QP ({:.0f} on average, {:.0f} in the samples with "
+      "the most active constraints) matter.\n".format(
+          total, 320 / total, 100 * t["integration"]["mean_us"] / total, t["integration"]["mean_us"] / 10,
+          100 * t["condensing"]["mean_us"] / total, 100 * t["qp"]["mean_us"] / total, m4["rti"]["mean_cycles"],
+          m4["rti"]["mean_cycles"] / 168e3, m4["rti"]["max_cycles"] / 168e3, m4["integration"]["mean_cycles"],
+          m4["integration"]["mean_cycles"] / 168e3, m4["integration"]["mean_cycles"] / 10,
+          m4["condensing"]["mean_cycles"], m4["qp"]["mean_cycles"], m4["qp"]["max_cycles"]))
     w("## Closed loop\n")
     w("Closed-loop cost (the OCP's stage cost summed over the 80 samples), the largest violation of a bound by the "
       "plant (at its 10 checks per sample; negative: never reached), the load's final distance from its reference, "

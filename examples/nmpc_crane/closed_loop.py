@@ -68,7 +68,7 @@ def parse(text, single):
 def metrics(run):
     """Closed-loop cost (the OCP's stage cost summed over the samples), the
     largest constraint violation, the load's final distance from the reference."""
-    weights_q = [10, 1, 10, 1, 10, 1, 1e-3, 1e-3]  # nmpc.c's weight_Q and weight_R
+    weights_q = [10, 1, 10, 1, 10, 1, 1e-3, 1e-3]  # nmpc.c's nmpc_weight_Q and nmpc_weight_R
     weights_r = [1e-3, 1e-3]
     cost, violation = 0.0, 0.0
     for k, s in enumerate(run["samples"]):

@@ -21,9 +21,9 @@
 /* Tracking weights of eq. 6.11 (diagonal): the trolley and cable positions
    and the cable angle dominate, the velocities damp; the controls' own
    states and rates are nearly free. */
-static const nmpc_real weight_Q[NX] = {10, 1, 10, 1, 10, 1, 1e-3, 1e-3};
-static const nmpc_real weight_P[NX] = {10, 1, 10, 1, 10, 1, 1e-3, 1e-3};
-static const nmpc_real weight_R[NU] = {1e-3, 1e-3};
+const nmpc_real nmpc_weight_Q[NMPC_NX] = {10, 1, 10, 1, 10, 1, 1e-3, 1e-3};
+const nmpc_real nmpc_weight_P[NMPC_NX] = {10, 1, 10, 1, 10, 1, 1e-3, 1e-3};
+const nmpc_real nmpc_weight_R[NMPC_NU] = {1e-3, 1e-3};
 /* The bounded states, in the order of the QP's general rows at every node. */
 static const int bounded_state[NMPC_NBX] = {NMPC_UT, NMPC_PHI};
 static const nmpc_real state_max[NMPC_NBX] = {(nmpc_real)NMPC_UT_MAX, (nmpc_real)(NMPC_PHI_MAX - NMPC_PHI_BACKOFF)};
@@ -156,7 +156,7 @@ static void condense_states(nmpc* c)
             nmpc_real* C = c->C + (i * N + j) * N * NX;
             nmpc_real* WC = c->WC + (i * N + j) * N * NX;
             for (m = j; m < N; ++m, G += n, WG += n) {
-                const nmpc_real* W = m == N - 1 ? weight_P : weight_Q;
+                const nmpc_real* W = m == N - 1 ? nmpc_weight_P : nmpc_weight_Q;
                 for (k = 0; k < n; ++k) WG[k] = W[c->b_row[i][k]] * G[k];
                 for (k = 0; k < c->common_count; ++k) {
                     *C++ = G[c->common_position[i][k]];
@@ -185,7 +185,7 @@ static void condense_hessian(nmpc* c)
                         H[j * NU + b] = dot(c->C + (a * N + i) * N * NX, c->WC + (b * N + j) * N * NX + (i - j) * cc,
                                             (N - i) * cc);
                 }
-            H[i * NU + a] += weight_R[a];
+            H[i * NU + a] += nmpc_weight_R[a];
         }
 }
 
@@ -195,19 +195,19 @@ static void condense_gradient(nmpc* c, const nmpc_real* xref)
     nmpc_real* next = c->lambda[0];
     nmpc_real* now = c->lambda[1];
     int i, r, l, a, k;
-    for (r = 0; r < NX; ++r) next[r] = weight_P[r] * (c->x[N * NX + r] - xref[r]);
+    for (r = 0; r < NX; ++r) next[r] = nmpc_weight_P[r] * (c->x[N * NX + r] - xref[r]);
     for (i = N - 1; i >= 0; --i) {
         const nmpc_real* dx = c->dx + i * NX * NW;
         const nmpc_real* x = c->x + i * NX;
         nmpc_real* swap;
         for (a = 0; a < NU; ++a) {
             const nmpc_real* B = stacked(c->G, c, a, i, i);
-            nmpc_real sum = weight_R[a] * c->w[i * NU + a];
+            nmpc_real sum = nmpc_weight_R[a] * c->w[i * NU + a];
             for (k = 0; k < c->b_count[a]; ++k) sum += B[k] * next[c->b_row[a][k]];
             c->qp.g[i * NU + a] = sum;
         }
         if (i == 0) break;
-        for (l = 0; l < NX; ++l) now[l] = weight_Q[l] * (x[l] - xref[l]);
+        for (l = 0; l < NX; ++l) now[l] = nmpc_weight_Q[l] * (x[l] - xref[l]);
         for (r = 0; r < NX; ++r)
             for (l = 0; l < NX; ++l) now[l] += dx[r * NW + l] * next[r];
         swap = next;

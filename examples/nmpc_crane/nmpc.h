@@ -33,6 +33,12 @@ enum { NMPC_DUT, NMPC_DUL };
    NMPC_PHI_BACKOFF, so that the plant stays within NMPC_PHI_MAX. */
 #define NMPC_PHI_BACKOFF 0.001
 
+/* The OCP's diagonal weights: stage cost 1/2 |x - xref|^2_Q + 1/2 |w|^2_R at
+   the nodes 1..N-1 and the controls, 1/2 |x_N - xref|^2_P at the end. */
+extern const nmpc_real nmpc_weight_Q[NMPC_NX];
+extern const nmpc_real nmpc_weight_P[NMPC_NX];
+extern const nmpc_real nmpc_weight_R[NMPC_NU];
+
 typedef struct nmpc_ {
     nmpc_real w[NMPC_NV];                                /* controls of the horizon, w[k*NU + i] */
     nmpc_real x[(NMPC_N + 1) * NMPC_NX];                 /* simulated states at the nodes, x[k*NX + i] */

@@ -2,7 +2,7 @@
 # ctest: the crane NMPC example built out of tree against the installed
 # package (cmake --install of the native build), as a user would build it.
 #   test.sh native NATIVE_BUILD WORK
-#       the QP solver's tests and the closed loop, natively in double and in
+#       the QP solver's and the RTI's tests and the closed loop, natively in double and in
 #       single precision; the double loop's trajectory is WORK/native.json
 #   test.sh BOARD PRECISION NATIVE_BUILD WORK REFERENCE_JSON
 #       the closed loop as firmware under qemu-system-arm, checked against
@@ -34,6 +34,8 @@ if [[ $1 == native ]]; then
   configure "$work" single -DNMPC_PRECISION=single
   "$work/double/test_qp"
   "$work/single/test_qp"
+  "$work/double/test_nmpc"
+  "$work/single/test_nmpc"
   "$work/double/closed_loop" > "$work/double.txt"
   $check check "$work/double.txt" --tolerance 1e-6 --save "$work/native.json"
   "$work/single/closed_loop" > "$work/single.txt"
