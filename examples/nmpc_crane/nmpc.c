@@ -2,8 +2,8 @@
    the integrator's map over one sample, A_m = dF/dx and B_m = dF/dw its
    sensitivities, the Gauss-Newton QP in the increments dw of the controls is
 
-     min  sum_{n=1..N} |xbar_n + sum_{j<n} G_{n,j} dw_j - xref|^2_{W_n}
-          + sum_j |w_j + dw_j|^2_R
+     min  1/2 sum_{n=1..N} |xbar_n + sum_{j<n} G_{n,j} dw_j - xref|^2_{W_n}
+          + 1/2 sum_j |w_j + dw_j|^2_R
      s.t. bounds on w + dw, bounds on uT and phi at the nodes 1..N
 
    with G_{j+1,j} = B_j and G_{n+1,j} = A_n G_{n,j} (condensing of single
@@ -139,12 +139,9 @@ static void condense_states(nmpc* c)
                 for (l = 0; l < n; ++l) c->Ai[r * n + l] = dx[rows[r] * NW + rows[l]];
             }
             for (j = 0; j < m; ++j) {
-                nmpc_real* in = stacked(c->G, c, i, j, m - 1);
-                nmpc_real* out = in + n;
-                const nmpc_real* row = c->Ai;
-                for (r = 0; r < n; ++r, row += n) {
-                    out[r] = dot(row, in, n);
-                }
+                nmpc_real* out = stacked(c->G, c, i, j, m);
+                const nmpc_real* in = out - n;
+                for (r = 0; r < n; ++r) out[r] = dot(c->Ai + r * n, in, n);
             }
         }
     }
