@@ -75,7 +75,10 @@ def write_markdown(path, rows, floors, plot):
               "**rounding** is the distance of a single-precision run from the double-precision run of the same",
               "integrator (Cortex-M7), max over states of the relative difference; the floor is its largest value",
               "over the step counts and boards. Once the discretisation error (the double column) is below the",
-              "floor, more steps buy nothing in float.", "",
+              "floor, more steps buy nothing in float. The distance is not only rounding: the Newton iterations",
+              "stop at each precision's own tolerance (`--newton-tol` 1e-3 in single, 1e-5 in double) and, at",
+              "coarse steps, may refactorise a different number of times (docs/ROBUSTNESS.md), so the largest",
+              "distances are at the fewest steps, where the discretisation error is far larger still.", "",
               "| model | method | single-precision floor | smallest double-precision error studied |",
               "| --- | --- | --- | --- |"]
     for (model, method), (floor, best) in sorted(floors.items()):
