@@ -87,6 +87,7 @@ void nmpc_init(nmpc* c)
     for (i = 0; i < NMPC_NV; ++i) c->w[i] = 0;
     /* Entries of the constraint rows past their node are never written again. */
     for (i = 0; i < NMPC_NA * NMPC_NV; ++i) c->qp.A[i] = 0;
+    for (i = 0; i < QP_NC; ++i) c->solver.is_active[i] = 0;
     c->integrator_status = 0;
     c->qp_status = 0;
     crane_init(&c->integrator);
@@ -214,10 +215,18 @@ static void condense_gradient(nmpc* c, const nmpc_real* xref)
 }
 
 /* Bounds on w + dw, and the rows of G for the bounded states at every node
-   (the entries past node m stay zero from nmpc_init). */
+   (the entries past node m stay zero from nmpc_init). The previous QP's
+   active set, shifted by one interval like the controls, is the QP's
+   preferred set (its last interval keeps its own). */
 static void condense_constraints(nmpc* c)
 {
-    int m, j, b, i;
+    int m, j, b, i, k;
+    for (k = 0; k < QP_NC; ++k) {
+        const int row = k / 2, per_interval = row < NMPC_NV ? NU : NMPC_NBX;
+        const int base = row < NMPC_NV ? 0 : NMPC_NV;
+        const int next = (row - base) / per_interval < N - 1 ? k + 2 * per_interval : k;
+        c->qp.preferred[k] = c->solver.is_active[next];
+    }
     for (i = 0; i < NMPC_NV; ++i) {
         c->qp.lb[i] = -(nmpc_real)NMPC_DU_MAX - c->w[i];
         c->qp.ub[i] = (nmpc_real)NMPC_DU_MAX - c->w[i];

@@ -86,30 +86,36 @@ static int check_input(qp_solver* s, const qp_problem* p)
     return QP_STATUS_OK;
 }
 
-/* J = L^-T from the Cholesky factor L of H (computed in R, then inverted
-   into J row by row). Returns 0 when a pivot is not positive. */
+/* The Cholesky factor L of H, in R (until invert_factor). Returns 0 when a
+   pivot is not positive. */
 static int factorise(qp_solver* s, const qp_problem* p)
 {
     QP_REAL* L = s->R;
-    int i, j, k;
+    int i, j;
     for (j = 0; j < NV; ++j) {
         const QP_REAL* Lj = L + j * NV;
         const QP_REAL pivot = p->H[j * NV + j] - dot(Lj, Lj, j);
         if (!(pivot > 0)) return 0;
         L[j * NV + j] = QP_SQRT(pivot);
         s->diagonal_inverse[j] = 1 / L[j * NV + j];
-        for (i = j + 1; i < NV; ++i) {
+        for (i = j + 1; i < NV; ++i)
             L[i * NV + j] = (p->H[i * NV + j] - dot(L + i * NV, Lj, j)) * s->diagonal_inverse[j];
-        }
     }
-    /* Row k of J = column k of L^-1: forward substitution of e_k. */
+    return 1;
+}
+
+/* J = L^-T, row k of J = column k of L^-1 by forward substitution of e_k;
+   only needed once a constraint is to be added. R is free afterwards. */
+static void invert_factor(qp_solver* s)
+{
+    const QP_REAL* L = s->R;
+    int i, k;
     for (k = 0; k < NV; ++k) {
         QP_REAL* Jk = s->J + k * NV;
         for (i = 0; i < k; ++i) Jk[i] = 0;
         Jk[k] = s->diagonal_inverse[k];
         for (i = k + 1; i < NV; ++i) Jk[i] = -dot(L + i * NV + k, Jk + k, i - k) * s->diagonal_inverse[i];
     }
-    return 1;
 }
 
 /* Av += t * A step, over each row's nonzero range. */
@@ -123,39 +129,43 @@ static void update_Av(qp_solver* s, const qp_problem* p, const QP_REAL* step, QP
     }
 }
 
-/* v = -H^-1 g = -J J' g, the unconstrained minimum (J = L^-T is upper
-   triangular here: J' g runs over i <= k, J d over k >= i). */
+/* v = -H^-1 g, the unconstrained minimum: L y = -g, then L' v = y. */
 static void unconstrained_minimum(qp_solver* s, const qp_problem* p)
 {
+    const QP_REAL* L = s->R;
     int i, k;
-    for (k = 0; k < NV; ++k) s->d[k] = 0;
-    for (i = 0; i < NV; ++i) {
-        const QP_REAL* Ji = s->J + i * NV;
-        const QP_REAL gi = p->g[i];
-        for (k = i; k < NV; ++k) s->d[k] += Ji[k] * gi;
+    for (i = 0; i < NV; ++i) s->d[i] = (-p->g[i] - dot(L + i * NV, s->d, i)) * s->diagonal_inverse[i];
+    for (i = NV - 1; i >= 0; --i) {
+        QP_REAL sum = s->d[i];
+        for (k = i + 1; k < NV; ++k) sum -= L[k * NV + i] * s->v[k];
+        s->v[i] = sum * s->diagonal_inverse[i];
     }
-    for (i = 0; i < NV; ++i) s->v[i] = -dot(s->J + i * NV + i, s->d + i, NV - i);
     for (i = 0; i < QP_NA; ++i) s->Av[i] = 0;
     update_Av(s, p, s->v, 1);
 }
 
 /* The inactive constraint with the most negative slack among those violated
-   beyond their tolerance, or -1: both sides of every row at once. */
-static int most_violated(const qp_solver* s)
+   beyond their tolerance, preferred ones (qp_problem.preferred) first, or -1:
+   both sides of every row at once. */
+static int most_violated(const qp_solver* s, const qp_problem* p)
 {
-    int row, worst = -1;
+    int c, worst = -1, worst_preferred = 0;
     QP_REAL worst_value = 0;
-    for (row = 0; row < NV + QP_NA; ++row) {
-        const int c = 2 * row;
+    for (c = 0; c < QP_NC; c += 2) {
+        const int row = c / 2;
         const QP_REAL value = row < NV ? s->v[row] : s->Av[row - NV];
-        const QP_REAL lower = value - s->b[c], upper = -value - s->b[c + 1];
-        if (lower < -s->tolerance[c] && lower < worst_value && !s->is_active[c]) {
-            worst_value = lower;
-            worst = c;
-        }
-        if (upper < -s->tolerance[c + 1] && upper < worst_value && !s->is_active[c + 1]) {
-            worst_value = upper;
-            worst = c + 1;
+        QP_REAL slack_of[2];
+        int side;
+        slack_of[0] = value - s->b[c];
+        slack_of[1] = -value - s->b[c + 1];
+        for (side = 0; side < 2; ++side) {
+            const int k = c + side, preferred = p->preferred[k] != 0;
+            if (slack_of[side] < -s->tolerance[k] && !s->is_active[k] &&
+                (preferred > worst_preferred || (preferred == worst_preferred && slack_of[side] < worst_value))) {
+                worst_value = slack_of[side];
+                worst = k;
+                worst_preferred = preferred;
+            }
         }
     }
     return worst;
@@ -298,7 +308,8 @@ int qp_solve(qp_solver* s, const qp_problem* p)
         s->tolerance[c] = QP_FEASIBILITY * (1 + (b < 0 ? -b : b));
         s->is_active[c] = 0;
     }
-    while ((c = most_violated(s)) >= 0) {
+    while ((c = most_violated(s, p)) >= 0) {
+        if (q == 0 && s->iterations == 0) invert_factor(s);
         s->u[q] = 0;
         for (;;) {
             QP_REAL d_norm2 = 0, z_norm2, partial = QP_INFINITY, full = QP_INFINITY, t;

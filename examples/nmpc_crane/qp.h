@@ -7,10 +7,13 @@
 
    The method is the dual active-set method of Goldfarb and Idnani (Math.
    Programming 27, 1983): start at the unconstrained minimum -H^-1 g, add the
-   most violated constraint, drop constraints whose multiplier would turn
-   negative. It keeps the factors J = L^-T Q and R of the active normals
-   (Cholesky H = L L', Givens rotations), so every step is O(QP_NV^2) after
-   the O(QP_NV^3) Cholesky. A bound at or beyond +-QP_INFINITY is absent.
+   most violated constraint (the preferred ones first: a warm start), drop
+   constraints whose multiplier would turn negative. It keeps the factors
+   J = L^-T Q and R of the active normals (Cholesky H = L L'; a Householder
+   reflection per added constraint, Givens rotations per dropped one), so
+   every step is O(QP_NV^2) after the Cholesky; J = L^-T itself is formed
+   only when a constraint is violated at the unconstrained minimum. A bound at
+   or beyond +-QP_INFINITY is absent.
 
    The including project supplies qp_config.h with QP_REAL (float or double),
    QP_NV, QP_NA and QP_SQRT (sqrt or sqrtf). */
@@ -41,6 +44,12 @@ typedef struct qp_problem_ {
     QP_REAL A[QP_NA * QP_NV]; /* A[i*QP_NV + j] */
     QP_REAL lbA[QP_NA];
     QP_REAL ubA[QP_NA];
+    /* Constraints (2*row + side, rows: the bounds, then A) to add first when
+       they are violated, e.g. the active set of the previous problem of a
+       sequence: any order of adding violated constraints keeps the method
+       exact, and a good guess saves the active-set changes of constraints
+       that are added and dropped again. All zero: most violated first. */
+    unsigned char preferred[QP_NC];
 } qp_problem;
 
 typedef struct qp_solver_ {

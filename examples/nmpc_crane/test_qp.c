@@ -22,6 +22,7 @@
 static qp_problem problem;
 static qp_solver solver;
 static unsigned long seed = 12345;
+static double point[NV]; /* a point that random_problem's constraints admit */
 static int failures;
 
 /* Uniform in [-1, 1) from a 32-bit linear congruential generator. */
@@ -40,7 +41,7 @@ static double tolerance(void)
    some are active at the solution and the problem is feasible. */
 static void random_problem(double shift, int structured, double bound_scale)
 {
-    double M[NV][NV], point[NV];
+    double M[NV][NV];
     int i, j, k;
     for (i = 0; i < NV; ++i)
         for (j = 0; j < NV; ++j) M[i][j] = uniform();
@@ -137,12 +138,17 @@ static int expect_status(const char* name, int expected)
     return 1;
 }
 
-static void random_group(const char* name, int count, double shift, int structured, double bound_scale)
+/* preferred: 0 none, 1 random constraints preferred, 2 the active set of
+   the problem solved just before (a warm start from a different problem). */
+static void random_group(const char* name, int count, double shift, int structured, double bound_scale,
+                         int preferred)
 {
-    int n, most_active = 0, most_iterations = 0, solved = 0;
+    int n, c, most_active = 0, most_iterations = 0, solved = 0;
     for (n = 0; n < count; ++n) {
         int status, active;
         random_problem(shift, structured, bound_scale);
+        for (c = 0; c < QP_NC; ++c)
+            problem.preferred[c] = (unsigned char)(preferred == 1 ? uniform() > 0.5 : preferred == 2 && solver.is_active[c]);
         status = qp_solve(&solver, &problem);
         if (status != QP_STATUS_OK) {
             printf("FAIL %s: problem %d returned status %d\n", name, n, status);
@@ -162,6 +168,7 @@ static void unconstrained(void)
 {
     int i;
     random_problem(1, 0, 1);
+    for (i = 0; i < QP_NC; ++i) problem.preferred[i] = 0;
     for (i = 0; i < NV; ++i) {
         problem.lb[i] = -QP_INFINITY;
         problem.ub[i] = QP_INFINITY;
@@ -190,9 +197,18 @@ static void degenerate(void)
     problem.ubA[1] = problem.ubA[0];
     problem.lbA[2] = problem.lb[3];
     problem.ubA[2] = problem.ub[3];
-    problem.lb[5] = problem.ub[5] = (QP_REAL)0.25; /* an equality through its bounds */
+    problem.lb[5] = problem.ub[5] = (QP_REAL)point[5]; /* an equality through its bounds, kept feasible */
     problem.g[3] = (QP_REAL)50;                    /* pushes v[3] to its lower bound: two constraints there */
     if (expect_status("degenerate", QP_STATUS_OK)) check_optimal("degenerate");
+    /* The same with the duplicated rows and the equality preferred. */
+    for (i = 0; i < QP_NC; ++i) problem.preferred[i] = 0;
+    for (i = 0; i < 2; ++i) {
+        problem.preferred[2 * (NV + 0) + i] = problem.preferred[2 * (NV + 1) + i] = 1;
+        problem.preferred[2 * (NV + 2) + i] = problem.preferred[2 * 5 + i] = 1;
+    }
+    if (expect_status("degenerate, dependent constraints preferred", QP_STATUS_OK))
+        check_optimal("degenerate, dependent constraints preferred");
+    for (i = 0; i < QP_NC; ++i) problem.preferred[i] = 0;
     /* More constraints active at the vertex than unknowns: every general row
        through the same point as the bounds. */
     random_problem(0.5, 0, 1);
@@ -258,9 +274,11 @@ static void bad_input(void)
 
 int main(void)
 {
-    random_group("random, well conditioned", 200, 1, 0, 1);
-    random_group("random, tight bounds", 200, 0.1, 0, 0.05);
-    random_group("random, condensed NMPC structure", 200, 0.01, 1, 0.2);
+    random_group("random, well conditioned", 200, 1, 0, 1, 0);
+    random_group("random, tight bounds", 200, 0.1, 0, 0.05, 0);
+    random_group("random, condensed NMPC structure", 200, 0.01, 1, 0.2, 0);
+    random_group("random, random constraints preferred", 200, 0.1, 1, 0.05, 1);
+    random_group("random, the previous problem's active set preferred", 200, 0.1, 1, 0.05, 2);
     unconstrained();
     degenerate();
     infeasible();
