@@ -15,15 +15,22 @@ file(GLOB_RECURSE generator_headers ${PROJECT_SOURCE_DIR}/generator/*.h)
 get_target_property(core_sources irkgen_core SOURCES)
 set(frontend_objects "")
 set(core_objects "")
+# Except methods/tableau.cpp: the Butcher tableaux depend on the method's name
+# and stage count only (their unit tests cover every method), and its Eigen
+# eigenvalue code takes a minute to compile instrumented, a quarter of that
+# without; it links uninstrumented.
 foreach(source ${core_sources})
   string(REPLACE "/" "_" stem "${source}")
   set(object ${CMAKE_CURRENT_BINARY_DIR}/objects/${stem}.o)
+  set(flags ${fuzz_flags} -fsanitize=fuzzer-no-link)
+  if(source STREQUAL "methods/tableau.cpp")
+    set(flags -std=c++17 -O1 -I${PROJECT_SOURCE_DIR}/generator -I${eigen_include})
+  endif()
   add_custom_command(
     OUTPUT ${object}
-    COMMAND ${IRKGEN_CLANGXX} ${fuzz_flags} -fsanitize=fuzzer-no-link -c ${PROJECT_SOURCE_DIR}/generator/${source}
-            -o ${object}
+    COMMAND ${IRKGEN_CLANGXX} ${flags} -c ${PROJECT_SOURCE_DIR}/generator/${source} -o ${object}
     DEPENDS ${PROJECT_SOURCE_DIR}/generator/${source} ${generator_headers}
-    COMMENT "clang++ -fsanitize=address,undefined ${source}"
+    COMMENT "clang++ ${source} for the fuzz harnesses"
     VERBATIM)
   list(APPEND core_objects ${object})
   if(source MATCHES "^(model|graph)/")
