@@ -46,7 +46,12 @@ if(NOT NMPC_BOARD)
     target_compile_definitions(test_qp PRIVATE NMPC_SINGLE)
   endif()
   target_link_libraries(test_qp PRIVATE crane_integrator m)
-  # The real-time iteration's failure paths and its gradient.
+  # QP_STATUS_MAX_ITERATIONS, with the limit lowered to 2.
+  add_executable(test_qp_limit test_qp_limit.c qp.c)
+  target_compile_options(test_qp_limit PRIVATE ${NMPC_OPTIMIZE} -std=c89 -pedantic -Wall -Wextra -Werror)
+  target_compile_definitions(test_qp_limit PRIVATE QP_MAX_ITERATIONS=2)
+  target_link_libraries(test_qp_limit PRIVATE crane_integrator m)
+  # The real-time iteration's failure paths and its condensed QP.
   add_executable(test_nmpc test_nmpc.c nmpc.c qp.c)
   target_compile_options(test_nmpc PRIVATE ${NMPC_OPTIMIZE} -std=c89 -pedantic -Wall -Wextra -Werror)
   if(NMPC_PRECISION STREQUAL "single")

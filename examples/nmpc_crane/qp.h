@@ -26,8 +26,11 @@
 /* Constraints: 2 per bound pair, 2 per general row (lower and upper side). */
 #define QP_NC (2 * (QP_NV + QP_NA))
 /* Every active-set change adds or drops one constraint; a solve that needs
-   more changes than this returns QP_STATUS_MAX_ITERATIONS. */
+   more changes than this returns QP_STATUS_MAX_ITERATIONS (the bound on a
+   solve's time). qp_config.h may set its own. */
+#ifndef QP_MAX_ITERATIONS
 #define QP_MAX_ITERATIONS (4 * QP_NC)
+#endif
 
 /* Status codes of qp_solve. */
 #define QP_STATUS_OK 0

@@ -34,6 +34,7 @@ if [[ $1 == native ]]; then
   configure "$work" single -DNMPC_PRECISION=single
   "$work/double/test_qp"
   "$work/single/test_qp"
+  "$work/double/test_qp_limit"
   "$work/double/test_nmpc"
   "$work/single/test_nmpc"
   "$work/double/closed_loop" > "$work/double.txt"
