@@ -10,7 +10,9 @@ endif()
 
 set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all)
 get_target_property(eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-set(fuzz_flags -std=c++17 -O1 -g ${sanitizers} -I${PROJECT_SOURCE_DIR}/generator -I${eigen_include})
+# Line tables, not full debug info: the sanitizers' reports keep file:line,
+# and the objects compile a quarter faster.
+set(fuzz_flags -std=c++17 -O1 -gline-tables-only ${sanitizers} -I${PROJECT_SOURCE_DIR}/generator -I${eigen_include})
 file(GLOB_RECURSE generator_headers ${PROJECT_SOURCE_DIR}/generator/*.h)
 get_target_property(core_sources irkgen_core SOURCES)
 set(frontend_objects "")
@@ -100,7 +102,7 @@ irkgen_fuzz_tests(generator TIMEOUT 20 MAX_LEN 4096 DICT ${CMAKE_CURRENT_SOURCE_
 #   irkgen_fuzz_integrator(<name> MODEL <model> <irkgen_generate options> [GROUP <group>])
 # The generated C compiles at -O0: the sanitizers instrument the same code,
 # and unrolled integrators compile five times faster than at -O1.
-set(integrator_flags -g -fsanitize=address,undefined -fno-sanitize-recover=all)
+set(integrator_flags -gline-tables-only -fsanitize=address,undefined -fno-sanitize-recover=all)
 function(irkgen_fuzz_integrator name)
   cmake_parse_arguments(F "" "MODEL;GROUP;METHOD" "" ${ARGN})
   set(objects "")
