@@ -118,6 +118,8 @@ def board_settings(work, board):
 
 def plot(runs, path):
     fig, axes = plt.subplots(3, 1, figsize=(8, 8.5), sharex=True)
+    setup = runs[0][1]["scenario"]
+    limits = setup["limits"]
     for label, r, style in runs:
         t = [s["t"] for s in r["samples"]]
         x = [s["x"] for s in r["samples"]]
@@ -127,15 +129,17 @@ def plot(runs, path):
         axes[0].plot(t, load_y, style, alpha=0.6, label="load depth, " + label)
         axes[1].step(t, [s["u"][0] for s in r["samples"]], style, where="post", label="duT, " + label)
         axes[1].step(t, [s["u"][1] for s in r["samples"]], style, where="post", alpha=0.6, label="duL, " + label)
-        axes[2].plot(t, [s["phi_peak"] / closed_loop.LIMITS["phi"] for s in r["samples"]], style,
+        axes[2].plot(t, [s["phi_peak"] / limits["phi"] for s in r["samples"]], style,
                      label="|phi| peak / limit, " + label)
-        axes[2].plot(t, [abs(v[6]) / closed_loop.LIMITS["uT"] for v in x], style, alpha=0.6,
+        axes[2].plot(t, [abs(v[closed_loop.UT]) / limits["uT"] for v in x], style, alpha=0.6,
                      label="|uT| / limit, " + label)
-    reference_t = [0, 0.1 * closed_loop.REFERENCE_CHANGE, 0.1 * closed_loop.REFERENCE_CHANGE, 8]
-    axes[0].plot(reference_t, [0, 0, closed_loop.REFERENCE["xT"], closed_loop.REFERENCE["xT"]], "k:", label="reference")
-    axes[0].plot(reference_t, [0.7, 0.7, closed_loop.REFERENCE["xL"], closed_loop.REFERENCE["xL"]], "k:")
-    axes[1].axhline(closed_loop.LIMITS["du"], color="k", lw=0.5)
-    axes[1].axhline(-closed_loop.LIMITS["du"], color="k", lw=0.5)
+    change = closed_loop.SAMPLE_TIME * setup["change"]
+    reference_t = [0, change, change, closed_loop.SAMPLE_TIME * len(runs[0][1]["samples"])]
+    for state, label in ((closed_loop.XT, "reference"), (closed_loop.XL, None)):
+        before, after = setup["start"][state], setup["target"][state]
+        axes[0].plot(reference_t, [before, before, after, after], "k:", label=label)
+    axes[1].axhline(limits["du"], color="k", lw=0.5)
+    axes[1].axhline(-limits["du"], color="k", lw=0.5)
     axes[2].axhline(1, color="k", lw=0.5)
     axes[0].set_ylabel("m")
     axes[1].set_ylabel("control rate")
@@ -204,6 +208,7 @@ def main():
 
 
 def write_doc(args, accuracy_rows, chosen, native, boards, runs, board_runs):
+    limits = runs["gl4"]["scenario"]["limits"]
     cpu = "unknown CPU"
     for line in open("/proc/cpuinfo"):
         if line.startswith("model name"):
@@ -220,8 +225,7 @@ def write_doc(args, accuracy_rows, chosen, native, boards, runs, board_runs):
       "|phi| <= {} rad (the OCP keeps 0.001 rad of back-off, `nmpc.h`). The closed loop starts at rest and moves "
       "the load's reference by 1 m sideways and 0.2 m up at t = 0.5 s; the plant is a radau5 integrator of the "
       "same model with 100 steps per sample.\n".format(
-          cpu, os.cpu_count(), platform.system(), closed_loop.LIMITS["du"], closed_loop.LIMITS["uT"],
-          closed_loop.LIMITS["phi"]))
+          cpu, os.cpu_count(), platform.system(), limits["du"], limits["uT"], limits["phi"]))
     w("## Step sizes\n")
     w("The fewest steps per 0.1 s sample with a horizon error of at most {:g} (ten chained calls from the thesis's "
       "crane state x0 = ({}) with u = ({}), largest state error relative to max(1, |x|), against radau5 with 1000 "
@@ -290,9 +294,9 @@ def write_doc(args, accuracy_rows, chosen, native, boards, runs, board_runs):
           m4["integration"]["mean_cycles"] / 168e3, m4["integration"]["mean_cycles"] / 10,
           m4["condensing"]["mean_cycles"], m4["qp"]["mean_cycles"], m4["qp"]["max_cycles"]))
     w("## Closed loop\n")
-    w("Closed-loop cost (the OCP's stage cost summed over the 80 samples), the largest violation of a bound by the "
-      "plant (at its 10 checks per sample; negative: never reached), the load's final distance from its reference, "
-      "and the samples whose QP had an active constraint:\n")
+    w("Closed-loop cost (the sum over the 80 samples of |x - xref|^2_Q + |u|^2_R with the OCP's weights), the "
+      "largest violation of a bound by the plant (at its 10 checks per sample; 0: never exceeded), the load's final "
+      "distance from its reference, and the samples whose QP had an active constraint:\n")
     w("| method | build | cost | largest violation | final distance | samples with active constraints |")
     w("| --- | --- | --- | --- | --- | --- |")
     for m in METHODS:

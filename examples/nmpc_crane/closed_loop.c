@@ -2,13 +2,14 @@
    integrator of the same model, plant_integrator.h) is simulated over
    CLOSED_LOOP_SAMPLES samples; at every sample the controller runs one
    real-time iteration from the plant's state and applies the first control
-   for one sample time. At t = REFERENCE_CHANGE the load's reference moves.
+   for one sample time. At sample REFERENCE_CHANGE the load's reference moves.
 
    The same file runs natively (IRKGEN_HOSTED: stdout, exit status, wall-clock
    timing in timing_native.c) and as firmware under QEMU (semihosting,
    instruction counts of the phases through the plugin's markers in
-   timing_target.c). Every sample prints one line: "sample" and the
-   hexadecimal words of the plant state at its start, the control applied,
+   timing_target.c). It first prints the scenario (print_scenario), then for
+   every sample one line: "sample" and the hexadecimal words of the plant
+   state at its start, the control applied,
    the largest |phi| the plant reached within the sample (after each of its
    PLANT_CALLS calls) and the number of constraints active in the QP. The loop
    runs TIMING_REPEATS times (natively, for the minimum time of every phase;
@@ -45,25 +46,47 @@ static int simulate_plant(nmpc_real t0, nmpc_real* x, const nmpc_real* u, nmpc_r
     return 1;
 }
 
+/* At rest with the load 0.7 below the trolley, the initial reference; then
+   1 to the right and 0.2 up. */
+static const nmpc_real start[NMPC_NX] = {0, 0, 0.7, 0, 0, 0, 0, 0};
+static const nmpc_real target[NMPC_NX] = {1, 0, 0.5, 0, 0, 0, 0, 0};
+
+/* The line "scenario" the checker reads (closed_loop.py): the bounds the
+   plant must keep (|du|, |uT|, |phi|), the sample of the reference change,
+   the initial state and reference, the target reference, and the weights Q
+   and R of the cost it reports. */
+static void print_scenario(void)
+{
+    nmpc_real words[4 + 2 * NMPC_NX + NMPC_NX + NMPC_NU];
+    int i;
+    words[0] = (nmpc_real)NMPC_DU_MAX;
+    words[1] = (nmpc_real)NMPC_UT_MAX;
+    words[2] = (nmpc_real)NMPC_PHI_MAX;
+    words[3] = (nmpc_real)REFERENCE_CHANGE;
+    for (i = 0; i < NMPC_NX; ++i) {
+        words[4 + i] = start[i];
+        words[4 + NMPC_NX + i] = target[i];
+        words[4 + 2 * NMPC_NX + i] = nmpc_weight_Q[i];
+    }
+    for (i = 0; i < NMPC_NU; ++i) words[4 + 3 * NMPC_NX + i] = nmpc_weight_R[i];
+    semihost_write_words("scenario", words, (int)sizeof words);
+}
+
 /* Returns the number of real-time iterations that failed. */
 static int run_closed_loop(int print)
 {
-    /* At rest with the load 0.7 below the trolley; then 1 to the right and
-       0.2 up. */
-    nmpc_real x[NMPC_NX] = {0, 0, 0.7, 0, 0, 0, 0, 0};
-    nmpc_real xref[NMPC_NX] = {0, 0, 0.7, 0, 0, 0, 0, 0};
-    int sample, failures = 0;
+    nmpc_real x[NMPC_NX], xref[NMPC_NX];
+    int sample, failures = 0, i;
+    for (i = 0; i < NMPC_NX; ++i) x[i] = xref[i] = start[i];
     nmpc_init(&controller);
     plant_init(&plant);
     timing_start();
     for (sample = 0; sample < CLOSED_LOOP_SAMPLES; ++sample) {
         nmpc_real line[NMPC_NX + NMPC_NU + 2];
         nmpc_real* u = line + NMPC_NX;
-        int status, i;
-        if (sample == REFERENCE_CHANGE) {
-            xref[NMPC_XT] = 1.0;
-            xref[NMPC_XL] = 0.5;
-        }
+        int status;
+        if (sample == REFERENCE_CHANGE)
+            for (i = 0; i < NMPC_NX; ++i) xref[i] = target[i];
         for (i = 0; i < NMPC_NX; ++i) line[i] = x[i];
         /* Every phase is timed, also when an earlier one failed: the runner
            reads the regions in groups of four. */
@@ -97,6 +120,7 @@ static int run_closed_loop(int print)
 int main(void)
 {
     int repeat, failures = 0;
+    print_scenario();
     for (repeat = 0; repeat < TIMING_REPEATS; ++repeat) failures = run_closed_loop(repeat == 0);
     timing_report();
     semihost_write(failures ? "failed\n" : "ok\n");

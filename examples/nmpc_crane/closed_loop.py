@@ -34,10 +34,6 @@ import cycles  # noqa: E402
 NX, NU = 8, 2
 XT, VT, XL, VL, PHI, OMEGA, UT, UL = range(NX)
 SAMPLE_TIME = 0.1
-# The limits of the plant and the OCP (nmpc.h).
-LIMITS = {"du": 10.0, "uT": 8.0, "phi": 0.05}
-REFERENCE = {"xT": 1.0, "xL": 0.5}
-REFERENCE_CHANGE = 5
 
 
 def decode(words, single):
@@ -47,14 +43,24 @@ def decode(words, single):
     return [struct.unpack("<d", struct.pack("<II", ints[i], ints[i + 1]))[0] for i in range(0, len(ints), 2)]
 
 
+def scenario(values):
+    """The program's "scenario" line (closed_loop.c, print_scenario)."""
+    return {"limits": {"du": values[0], "uT": values[1], "phi": values[2]}, "change": int(values[3]),
+            "start": values[4:4 + NX], "target": values[4 + NX:4 + 2 * NX], "Q": values[4 + 2 * NX:4 + 3 * NX],
+            "R": values[4 + 3 * NX:4 + 3 * NX + NU]}
+
+
 def parse(text, single):
-    """{'samples': [{'t', 'x', 'u', 'phi_peak', 'active'}], 'failures': n, 'ok': bool, 'timing': {...}}"""
-    samples, failures, timing = [], 0, {}
+    """{'scenario': {...}, 'samples': [{'t', 'x', 'u', 'phi_peak', 'active'}], 'failures': n, 'ok': bool,
+    'timing': {...}}"""
+    samples, failures, timing, setup = [], 0, {}, None
     for line in text.splitlines():
         f = line.split()
         if not f:
             continue
-        if f[0] == "sample":
+        if f[0] == "scenario":
+            setup = scenario(decode(f[1:], single))
+        elif f[0] == "sample":
             v = decode(f[1:], single)
             samples.append({"t": SAMPLE_TIME * len(samples), "x": v[:NX], "u": v[NX:NX + NU],
                             "phi_peak": v[NX + NU], "active": int(v[NX + NU + 1])})
@@ -62,24 +68,26 @@ def parse(text, single):
             failures += 1
         elif f[0] == "timing" and f[1] != "runs":
             timing[f[1]] = {"mean_us": float(f[3]), "max_us": float(f[5])}
-    return {"samples": samples, "failures": failures, "ok": "ok" in text.split(), "timing": timing}
+    return {"scenario": setup, "samples": samples, "failures": failures, "ok": "ok" in text.split(), "timing": timing}
 
 
 def metrics(run):
-    """Closed-loop cost (the OCP's stage cost summed over the samples), the
-    largest constraint violation, the load's final distance from the reference."""
-    weights_q = [10, 1, 10, 1, 10, 1, 1e-3, 1e-3]  # nmpc.c's nmpc_weight_Q and nmpc_weight_R
-    weights_r = [1e-3, 1e-3]
+    """Closed-loop cost (sum over the samples of |x - xref|^2_Q + |u|^2_R with
+    the OCP's weights, twice its stage cost), the largest violation of a bound
+    by the plant, the load's final distance from the reference."""
+    setup = run["scenario"]
+    limits = setup["limits"]
     cost, violation = 0.0, 0.0
     for k, s in enumerate(run["samples"]):
-        ref = [0, 0, 0.7, 0, 0, 0, 0, 0] if k < REFERENCE_CHANGE else [REFERENCE["xT"], 0, REFERENCE["xL"], 0, 0, 0, 0, 0]
-        cost += sum(w * (x - r) ** 2 for w, x, r in zip(weights_q, s["x"], ref))
-        cost += sum(w * u ** 2 for w, u in zip(weights_r, s["u"]))
-        violation = max(violation, max(abs(u) for u in s["u"]) - LIMITS["du"], abs(s["x"][UT]) - LIMITS["uT"],
-                        s["phi_peak"] - LIMITS["phi"])
+        ref = setup["start"] if k < setup["change"] else setup["target"]
+        cost += sum(w * (x - r) ** 2 for w, x, r in zip(setup["Q"], s["x"], ref))
+        cost += sum(w * u ** 2 for w, u in zip(setup["R"], s["u"]))
+        violation = max(violation, max(abs(u) for u in s["u"]) - limits["du"], abs(s["x"][UT]) - limits["uT"],
+                        s["phi_peak"] - limits["phi"])
     last = run["samples"][-1]["x"]
     load = (last[XT] + last[XL] * math.sin(last[PHI]), last[XL] * math.cos(last[PHI]))
-    distance = math.hypot(load[0] - REFERENCE["xT"], load[1] - REFERENCE["xL"])
+    target = setup["target"]
+    distance = math.hypot(load[0] - target[XT], load[1] - target[XL])
     active = sum(1 for s in run["samples"] if s["active"] > 0)
     return {"cost": cost, "violation": violation, "final_distance": distance, "active_samples": active}
 
@@ -176,8 +184,8 @@ def main():
                 json.dump(figures, f)
         return
     run = parse(open(args.output).read(), args.single)
-    if not run["samples"]:
-        sys.exit("FAIL: no samples in the output")
+    if not run["samples"] or not run["scenario"]:
+        sys.exit("FAIL: no scenario or no samples in the output")
     m = metrics(run)
     print("samples {} failures {} cost {:.6g} largest violation {:.3g} final load distance {:.3g} "
           "samples with active constraints {}".format(len(run["samples"]), run["failures"], m["cost"], m["violation"],
