@@ -43,9 +43,6 @@ static QP_REAL slack(const qp_solver* s, int c)
     return (c % 2 ? -value : value) - s->b[c];
 }
 
-/* Finiteness is checked on sums (a NaN or an infinity makes the sum
-   non-finite), which costs one addition per entry; the nonzero range of
-   every row of A is found on the way. */
 static QP_REAL dot(const QP_REAL* a, const QP_REAL* b, int n)
 {
     QP_REAL sum = 0;
@@ -54,6 +51,10 @@ static QP_REAL dot(const QP_REAL* a, const QP_REAL* b, int n)
     return sum;
 }
 
+/* Finiteness is checked on sums (a NaN or an infinity makes the sum
+   non-finite), which costs one addition per entry; the nonzero range of
+   every row of A is found on the way, and every constraint's right-hand
+   side and tolerance are set. */
 static int check_input(qp_solver* s, const qp_problem* p)
 {
     QP_REAL sum = 0;
@@ -78,8 +79,13 @@ static int check_input(qp_solver* s, const qp_problem* p)
         if (is_nan(p->lb[i]) || is_nan(p->ub[i])) return QP_STATUS_BAD_INPUT;
     for (i = 0; i < QP_NA; ++i)
         if (is_nan(p->lbA[i]) || is_nan(p->ubA[i])) return QP_STATUS_BAD_INPUT;
+    for (i = 0; i < QP_NC; ++i) {
+        const QP_REAL b = bound_of(p, i);
+        s->b[i] = b;
+        s->tolerance[i] = QP_FEASIBILITY * (1 + (b < 0 ? -b : b));
+    }
     for (i = 0; i < NV + QP_NA; ++i)
-        if (bound_of(p, 2 * i) > -bound_of(p, 2 * i + 1)) {
+        if (s->b[2 * i] > -s->b[2 * i + 1]) {
             s->blocking = 2 * i;
             return QP_STATUS_INFEASIBLE;
         }
@@ -302,12 +308,7 @@ int qp_solve(qp_solver* s, const qp_problem* p)
     if (status != QP_STATUS_OK) return status;
     if (!factorise(s, p)) return QP_STATUS_NOT_CONVEX;
     unconstrained_minimum(s, p);
-    for (c = 0; c < QP_NC; ++c) {
-        const QP_REAL b = bound_of(p, c);
-        s->b[c] = b;
-        s->tolerance[c] = QP_FEASIBILITY * (1 + (b < 0 ? -b : b));
-        s->is_active[c] = 0;
-    }
+    for (c = 0; c < QP_NC; ++c) s->is_active[c] = 0;
     while ((c = most_violated(s, p)) >= 0) {
         if (q == 0 && s->iterations == 0) invert_factor(s);
         s->u[q] = 0;
