@@ -91,6 +91,15 @@ def parse(output, double):
     return result
 
 
+def net_region(regions, r):
+    """Region r's instructions and histogram less those of region 0, the
+    empty region that measures the markers' own overhead."""
+    histogram = dict(regions[r]["histogram"])
+    for name, count in regions[0]["histogram"].items():
+        histogram[name] = histogram.get(name, 0) - count
+    return regions[r]["total"] - regions[0]["total"], histogram
+
+
 def measure(args):
     syms = symbols(args.elf)
     code, output, regions = run_qemu(args, args.elf, syms)
@@ -98,10 +107,7 @@ def measure(args):
         sys.exit("FAIL: firmware exited with {}\n{}".format(code, output))
     if 0 not in regions or 1 not in regions:
         sys.exit("FAIL: the plugin saw no marked region\n" + output)
-    histogram = dict(regions[1]["histogram"])
-    for name, count in regions[0]["histogram"].items():  # the markers' own overhead
-        histogram[name] = histogram.get(name, 0) - count
-    instructions = regions[1]["total"] - regions[0]["total"]
+    instructions, histogram = net_region(regions, 1)
     return output, instructions, histogram
 
 

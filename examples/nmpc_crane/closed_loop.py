@@ -24,12 +24,11 @@ import json
 import math
 import os
 import struct
-import subprocess
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "qemu"))
 import cycles  # noqa: E402
+import run as qemu_run  # noqa: E402
 
 NX, NU = 8, 2
 XT, VT, XL, VL, PHI, OMEGA, UT, UL = range(NX)
@@ -108,34 +107,15 @@ PHASES = ("integration", "condensing", "qp", "rest")
 
 
 def run_qemu(args):
-    """Runs the firmware with the plugin; returns (output, per-phase lists of (instructions, cycles))."""
-    names = subprocess.run(["arm-none-eabi-nm", args.output_elf], check=True, capture_output=True, text=True).stdout
-    address = {f[2]: int(f[0], 16) for f in (l.split() for l in names.splitlines()) if len(f) == 3}
-    with tempfile.TemporaryDirectory() as tmp:
-        counts = os.path.join(tmp, "counts.txt")
-        plugin = "{},begin={:#x},end={:#x},out={}".format(args.plugin, address["irkgen_marker_begin"],
-                                                         address["irkgen_marker_end"], counts)
-        proc = subprocess.run(["qemu-system-arm", "-machine", args.machine, "-nographic", "-monitor", "none",
-                               "-serial", "none", "-semihosting-config", "enable=on,target=native", "-icount",
-                               "shift=0", "-kernel", args.output_elf, "-plugin", plugin],
-                              capture_output=True, text=True, timeout=args.timeout)
-        regions = {}
-        for line in open(counts) if os.path.exists(counts) else []:
-            f = line.split()
-            region = regions.setdefault(int(f[1]), {"total": 0, "histogram": {}})
-            if f[2] == "instructions":
-                region["total"] = int(f[3])
-            else:
-                region["histogram"][f[3]] = int(f[4])
+    """Runs the firmware with the plugin (qemu/run.py); returns (exit status,
+    output, per-phase lists of (instructions, estimated cycles))."""
+    code, output, regions = qemu_run.run_qemu(args, args.output_elf, qemu_run.symbols(args.output_elf))
     phases = {name: [] for name in PHASES}
-    markers = regions.get(0, {"total": 0, "histogram": {}})  # the empty region: the markers' own cost
-    for r in range(1, len(regions)):
-        histogram = dict(regions[r]["histogram"])
-        for name, count in markers["histogram"].items():
-            histogram[name] = histogram.get(name, 0) - count
-        phases[PHASES[(r - 1) % len(PHASES)]].append((regions[r]["total"] - markers["total"],
-                                                      cycles.estimate(histogram, args.core)))
-    return proc.returncode, proc.stdout + proc.stderr, phases
+    if 0 in regions:
+        for r in range(1, len(regions)):
+            instructions, histogram = qemu_run.net_region(regions, r)
+            phases[PHASES[(r - 1) % len(PHASES)]].append((instructions, cycles.estimate(histogram, args.core)))
+    return code, output, phases
 
 
 def phase_figures(phases):
