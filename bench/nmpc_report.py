@@ -108,14 +108,6 @@ def build(build_dir, work, name, method, steps, precision, board=None):
     return out
 
 
-def board_settings(work, board):
-    text = open(os.path.join(work, "prefix", "share", "irkgen", "boards", board, "board.cmake")).read()
-    value = {}
-    for key in ("IRKGEN_BOARD_QEMU_MACHINE", "IRKGEN_BOARD_CORE"):
-        value[key] = text.split("set({} ".format(key))[1].split(")")[0].split()[0]
-    return value["IRKGEN_BOARD_QEMU_MACHINE"], value["IRKGEN_BOARD_CORE"]
-
-
 def plot(runs, path):
     fig, axes = plt.subplots(3, 1, figsize=(8, 8.5), sharex=True)
     setup = runs[0][1]["scenario"]
@@ -185,7 +177,8 @@ def main():
     boards = {}
     board_runs = {}
     for board, precision, core_name, mhz, part in BOARDS:
-        machine, core = board_settings(args.work, board)
+        machine, core = closed_loop.board_settings(os.path.join(args.work, "prefix", "share", "irkgen", "boards"),
+                                                   board)
         for m in METHODS:
             out = build(args.build, args.work, "{}_{}".format(board, m), m, chosen[m], precision, board)
             ns = argparse.Namespace(output_elf=os.path.join(out, "closed_loop.elf"), machine=machine, core=core,

@@ -4,10 +4,11 @@ or from a firmware under QEMU, and checks it.
 
   closed_loop.py summary OUTPUT_FILE [--single]
   closed_loop.py check OUTPUT_FILE [--single] [--save JSON] [--against JSON --bound B]
-  closed_loop.py qemu ELF --machine M --core C --plugin SO --output OUTPUT_FILE [--phases JSON]
+  closed_loop.py qemu ELF --board B --boards-dir DIR --plugin SO --output OUTPUT_FILE [--phases JSON]
 
-`qemu` runs a firmware build of the closed loop under qemu-system-arm with the
-instruction-count plugin, writes the firmware's output to OUTPUT_FILE and
+`qemu` runs a firmware build of the closed loop under qemu-system-arm (the
+QEMU machine and the core's timings from DIR/B/board.cmake, e.g. the installed
+package's share/irkgen/boards) with the instruction-count plugin, writes the firmware's output to OUTPUT_FILE and
 prints, per phase of the real-time iteration (closed_loop.c marks each as one
 region), the mean and largest instructions and estimated cycles (qemu/cycles.py)
 over the samples.
@@ -23,7 +24,6 @@ import argparse
 import json
 import math
 import os
-import struct
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "qemu"))
@@ -36,10 +36,7 @@ SAMPLE_TIME = 0.1
 
 
 def decode(words, single):
-    ints = [int(w, 16) for w in words]
-    if single:
-        return [struct.unpack("<f", struct.pack("<I", v))[0] for v in ints]
-    return [struct.unpack("<d", struct.pack("<II", ints[i], ints[i + 1]))[0] for i in range(0, len(ints), 2)]
+    return qemu_run.decode(words, 4 if single else 8)
 
 
 def scenario(values):
@@ -106,6 +103,13 @@ def largest_difference(run, other):
 PHASES = ("integration", "condensing", "qp", "rest")
 
 
+def board_settings(boards_dir, board):
+    """(QEMU machine, core) of a board from its board.cmake."""
+    text = open(os.path.join(boards_dir, board, "board.cmake")).read()
+    return tuple(text.split("set({} ".format(key))[1].split(")")[0].split()[0]
+                 for key in ("IRKGEN_BOARD_QEMU_MACHINE", "IRKGEN_BOARD_CORE"))
+
+
 def run_qemu(args):
     """Runs the firmware with the plugin (qemu/run.py); returns (exit status,
     output, per-phase lists of (instructions, estimated cycles))."""
@@ -136,8 +140,8 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("command", choices=("summary", "check", "qemu"))
     p.add_argument("output", help="the closed loop's output (for qemu: the ELF)")
-    p.add_argument("--machine")
-    p.add_argument("--core")
+    p.add_argument("--board")
+    p.add_argument("--boards-dir")
     p.add_argument("--plugin")
     p.add_argument("--output", dest="output_file")
     p.add_argument("--phases", help="qemu: write the per-phase figures to this JSON file")
@@ -150,6 +154,7 @@ def main():
     args = p.parse_args()
     if args.command == "qemu":
         args.output_elf = args.output
+        args.machine, args.core = board_settings(args.boards_dir, args.board)
         code, output, phases = run_qemu(args)
         with open(args.output_file, "w") as f:
             f.write(output)

@@ -48,9 +48,7 @@ board=$1 precision=$2 build=$3 work=$4 reference=$5
 install "$build" "$work"
 configure "$work" firmware -DNMPC_BOARD="$board" -DNMPC_PRECISION="$precision" \
   -DCMAKE_TOOLCHAIN_FILE="$work/prefix/share/irkgen/toolchains/arm-none-eabi.cmake"
-machine=$(sed -n 's/^set(IRKGEN_BOARD_QEMU_MACHINE \([^ )]*\).*/\1/p' "$work/prefix/share/irkgen/boards/$board/board.cmake")
-core=$(sed -n 's/^set(IRKGEN_BOARD_CORE \([^ )]*\).*/\1/p' "$work/prefix/share/irkgen/boards/$board/board.cmake")
-$check qemu "$work/firmware/closed_loop.elf" --machine "$machine" --core "$core" \
+$check qemu "$work/firmware/closed_loop.elf" --board "$board" --boards-dir "$work/prefix/share/irkgen/boards" \
   --plugin "$build/tests/qemu/insn_count.so" --output "$work/firmware.txt"
 if [[ $precision == single ]]; then
   $check check "$work/firmware.txt" --single --tolerance 2e-5 --against "$reference" --bound 1e-2
