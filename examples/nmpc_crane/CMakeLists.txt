@@ -16,11 +16,16 @@ set(NMPC_BOARD "" CACHE STRING "a board of the irkgen package for a firmware bui
 set(NMPC_OPTIMIZE -O2 CACHE STRING "optimisation flag of the controller and the QP solver")
 set(NMPC_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/../../models/crane.irk CACHE FILEPATH "the crane model")
 
-add_executable(closed_loop closed_loop.c nmpc.c qp.c)
-target_compile_options(closed_loop PRIVATE ${NMPC_OPTIMIZE} -std=c89 -pedantic -Wall -Wextra -Werror)
-if(NMPC_PRECISION STREQUAL "single")
-  target_compile_definitions(closed_loop PRIVATE NMPC_SINGLE)
-endif()
+# An executable of the example's C89 sources, in the controller's precision.
+function(nmpc_executable name)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${NMPC_OPTIMIZE} -std=c89 -pedantic -Wall -Wextra -Werror)
+  if(NMPC_PRECISION STREQUAL "single")
+    target_compile_definitions(${name} PRIVATE NMPC_SINGLE)
+  endif()
+endfunction()
+
+nmpc_executable(closed_loop closed_loop.c nmpc.c qp.c)
 if(NMPC_BOARD)
   target_sources(closed_loop PRIVATE timing_target.c)
   irkgen_add_board_support(closed_loop BOARD ${NMPC_BOARD})
@@ -39,23 +44,15 @@ irkgen_add_integrator(closed_loop MODEL ${NMPC_MODEL} METHOD radau5 STEPS 10 HOR
                       PRECISION ${NMPC_PRECISION} PREFIX plant_)
 
 if(NOT NMPC_BOARD)
-  # The QP solver's tests, at the example's sizes and precision.
-  add_executable(test_qp test_qp.c qp.c)
-  target_compile_options(test_qp PRIVATE ${NMPC_OPTIMIZE} -std=c89 -pedantic -Wall -Wextra -Werror)
-  if(NMPC_PRECISION STREQUAL "single")
-    target_compile_definitions(test_qp PRIVATE NMPC_SINGLE)
-  endif()
+  # The QP solver's tests, at the example's sizes and precision (the
+  # integrator's header gives the sizes).
+  nmpc_executable(test_qp test_qp.c qp.c)
   target_link_libraries(test_qp PRIVATE crane_integrator m)
   # QP_STATUS_MAX_ITERATIONS, with the limit lowered to 2.
-  add_executable(test_qp_limit test_qp_limit.c qp.c)
-  target_compile_options(test_qp_limit PRIVATE ${NMPC_OPTIMIZE} -std=c89 -pedantic -Wall -Wextra -Werror)
+  nmpc_executable(test_qp_limit test_qp_limit.c qp.c)
   target_compile_definitions(test_qp_limit PRIVATE QP_MAX_ITERATIONS=2)
   target_link_libraries(test_qp_limit PRIVATE crane_integrator m)
   # The real-time iteration's failure paths and its condensed QP.
-  add_executable(test_nmpc test_nmpc.c nmpc.c qp.c)
-  target_compile_options(test_nmpc PRIVATE ${NMPC_OPTIMIZE} -std=c89 -pedantic -Wall -Wextra -Werror)
-  if(NMPC_PRECISION STREQUAL "single")
-    target_compile_definitions(test_nmpc PRIVATE NMPC_SINGLE)
-  endif()
+  nmpc_executable(test_nmpc test_nmpc.c nmpc.c qp.c)
   target_link_libraries(test_nmpc PRIVATE crane_integrator m)
 endif()
