@@ -1,5 +1,6 @@
 # irkgen_generate(<name> MODEL <file.irk> [METHOD m] [STEPS n] [HORIZON T]
 #                 [PRECISION double|single] [PREFIX p] [SENS ift-r|none]
+#                 [LINEAR_SOLVER lu|qr] [STRUCTURE eliminate|none]
 #                 [NEWTON L] [NEWTON_INIT L0] [NEWTON_RECOVER R] [NEWTON_TOL TOL]
 #                 [ALG_NEWTON L] [ALG_INIT L0] [INIT extrapolate|warm]
 #                 [ERROR_ESTIMATE] [ATOL a] [RTOL r]
@@ -10,7 +11,7 @@
 # executable, with DRIVER). Regenerates when the model, the options or the
 # generator change.
 function(irkgen_generate name)
-  set(options METHOD STEPS HORIZON PRECISION SENS LINEAR_SOLVER NEWTON NEWTON_INIT NEWTON_RECOVER NEWTON_TOL
+  set(options METHOD STEPS HORIZON PRECISION SENS LINEAR_SOLVER STRUCTURE NEWTON NEWTON_INIT NEWTON_RECOVER NEWTON_TOL
       ALG_NEWTON ALG_INIT INIT ATOL RTOL)
   cmake_parse_arguments(G "DRIVER;ERROR_ESTIMATE" "MODEL;PREFIX;${options}" "OUTPUT;CONST" ${ARGN})
   if(NOT G_MODEL)

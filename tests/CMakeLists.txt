@@ -156,6 +156,18 @@ foreach(n 4 8 16)
                          NEWTON_INIT 3)
 endforeach()
 
+# --structure eliminate (the default) against none: the same linear systems
+# solved, eliminated rows or not, for every shipped model and implicit method
+# with the default Newton iterations, so the states depend on every solve.
+foreach(model crane vanderpol powerkite chain quadrotor pendulum kite_dae)
+  foreach(method gl2 gl4 gl6 radau5)
+    foreach(structure eliminate none)
+      irkgen_test_integrator(${model}_${method}_n4_${structure} MODEL ${IRKGEN_MODELS}/${model}.irk METHOD ${method}
+                             STEPS 4 HORIZON 0.1 STRUCTURE ${structure})
+    endforeach()
+  endforeach()
+endforeach()
+
 # DAEs (thesis chapter 4). Orders on the pendulum, Newton iterated to
 # convergence, at step counts in each method's asymptotic range.
 foreach(spec gl2:8:16:32 gl4:2:4:8 gl6:2:4:8 gl8:2:4:8 radau1:16:32:64 radau3:4:8:16 radau5:2:4:8)
@@ -341,7 +353,7 @@ target_compile_definitions(test_methods PRIVATE IRKGEN_MODELS="${IRKGEN_MODELS}"
 
 irkgen_gtest(test_accuracy accuracy/test_orders.cpp accuracy/test_thesis_tables.cpp
              accuracy/test_sensitivities.cpp accuracy/test_models.cpp accuracy/test_newton.cpp accuracy/test_dae.cpp
-             accuracy/test_continuous_output.cpp accuracy/test_linear_solvers.cpp)
+             accuracy/test_continuous_output.cpp accuracy/test_linear_solvers.cpp accuracy/test_structure.cpp)
 target_link_libraries(test_accuracy PRIVATE irkgen_test_catalog)
 
 # The crane NMPC example (examples/nmpc_crane) built against the installed

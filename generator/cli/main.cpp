@@ -48,6 +48,9 @@ const char* const kUsage =
     "                             reusing the Newton matrix, default), ift, ind-ad, fd, or none\n"
     "  --linear-solver lu|qr      factorisation of the Newton matrix: LU with partial pivoting\n"
     "                             (default) or Householder QR\n"
+    "  --structure eliminate|none eliminate the rows linear in their own unknowns with constant\n"
+    "                             coefficients (der(q) = v) from the Newton matrix at generation\n"
+    "                             time (default), or factorise every block whole\n"
     "  --precision double|single  real type of the generated code (default double)\n"
     "  --prefix NAME     prefix of every file and symbol (default: model name + '_')\n"
     "  --output NAME:N   evaluate the model's output group NAME at N equidistant points\n"
@@ -144,6 +147,11 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
       if (v == "lu") inv.options.linear_solver = irkgen::codegen::LinearSolver::Lu;
       else if (v == "qr") inv.options.linear_solver = irkgen::codegen::LinearSolver::Qr;
       else throw UsageError{"--linear-solver expects lu or qr, got '" + v + "'"};
+    } else if (a == "--structure") {
+      const std::string& v = value();
+      if (v == "eliminate") inv.options.structure = irkgen::codegen::Structure::Eliminate;
+      else if (v == "none") inv.options.structure = irkgen::codegen::Structure::None;
+      else throw UsageError{"--structure expects eliminate or none, got '" + v + "'"};
     } else if (a == "--precision") {
       const std::string& v = value();
       if (v == "double") inv.options.precision = irkgen::codegen::Precision::Double;

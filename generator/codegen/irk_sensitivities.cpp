@@ -87,7 +87,9 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     CodeWriter d;
     if (code.find("sens[") != std::string::npos) d.line("const " + r + "* const sens = mem->sens;");
     d.line(r + "* const dk = mem->dk;");
-    if (code.find("jac[") != std::string::npos) d.line("const " + r + "* const jac = mem->jac;");
+    // jac[...] in the right-hand sides, or the argument of a block solve
+    if (code.find("jac[") != std::string::npos || code.find(", jac, b)") != std::string::npos)
+      d.line("const " + r + "* const jac = mem->jac;");
     return d.str();
   };
   emit_statement_function(doc, ctx_.name("sensitivities"), params, "(mem)", directions_code,

@@ -196,6 +196,19 @@ bool ConstantLu::factorise(std::vector<std::vector<long double>> a) {
   return true;
 }
 
+std::vector<long double> ConstantLu::solve(const std::vector<long double>& b) const {
+  const std::size_t m = lu.size();
+  std::vector<long double> y(m);
+  for (std::size_t i = 0; i < m; ++i) y[i] = b[static_cast<std::size_t>(perm[i])];
+  for (std::size_t i = 0; i < m; ++i)
+    for (std::size_t j = 0; j < i; ++j) y[i] -= lu[i][j] * y[j];
+  for (std::size_t i = m; i-- > 0;) {
+    for (std::size_t j = i + 1; j < m; ++j) y[i] -= lu[i][j] * y[j];
+    y[i] /= lu[i][i];
+  }
+  return y;
+}
+
 LuFactors constant_factors(const ConstantLu& c, const std::vector<int>& labels, const CPrinter& pr) {
   LuFactors f;
   f.m = static_cast<int>(c.lu.size());

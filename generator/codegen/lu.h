@@ -83,6 +83,8 @@ struct ConstantLu {
   std::vector<std::vector<long double>> lu;  // L below the diagonal (unit), U on and above
   std::vector<int> perm;                     // row i of the factors is row perm[i] of the matrix
   bool factorise(std::vector<std::vector<long double>> a);
+  // A^-1 b, with the factors of A.
+  std::vector<long double> solve(const std::vector<long double>& b) const;
 };
 
 // The factors of a constant factorisation, as literals; row i reads b[labels[perm[i]]].

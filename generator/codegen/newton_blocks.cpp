@@ -47,38 +47,191 @@ std::vector<std::vector<int>> components(const ModelFunctions& fns) {
   return out;
 }
 
+using Matrix = std::vector<std::vector<long double>>;
+
+std::vector<int> stage_unknowns(const EmitContext& ctx, const std::vector<int>& members) {
+  std::vector<int> unknowns;
+  for (int i = 0; i < ctx.stages(); ++i)
+    for (int q : members) unknowns.push_back(i * ctx.ny() + q);
+  return unknowns;
+}
+
+// Calls term(coefficient, entry) for the terms of the reduced block's entry
+// (row, col) (block-local, the stage unknowns in the order of block.unknowns):
+// M's, then those of -M_RE C (newton_blocks.h). entry is nullptr for a
+// constant coefficient.
+template <class Term>
+void reduced_terms(const EmitContext& ctx, const NewtonBlock& block, int row, int col, Term term) {
+  const int ny = ctx.ny();
+  const int row_unknown = block.unknowns[static_cast<std::size_t>(row)];
+  const int col_unknown = block.unknowns[static_cast<std::size_t>(col)];
+  const int i = row_unknown / ny, r = row_unknown % ny;
+  newton_terms(ctx, i, col_unknown / ny, r, col_unknown % ny, term);
+  const Elimination& el = block.eliminated;
+  for (std::size_t k = 0; k < el.unknowns.size(); ++k) {
+    const long double c = el.recovery[k][static_cast<std::size_t>(col)];
+    if (c == 0) continue;
+    newton_terms(ctx, i, el.unknowns[k] / ny, r, el.unknowns[k] % ny,
+                 [&](long double coefficient, const ModelFunctions::Entry* entry) { term(-coefficient * c, entry); });
+  }
+}
+
+Pattern reduced_pattern(const EmitContext& ctx, const NewtonBlock& block) {
+  const std::size_t m = block.unknowns.size();
+  Pattern p(m, std::vector<bool>(m, false));
+  for (std::size_t row = 0; row < m; ++row)
+    for (std::size_t col = 0; col < m; ++col)
+      reduced_terms(ctx, block, static_cast<int>(row), static_cast<int>(col),
+                    [&](long double, const ModelFunctions::Entry*) { p[row][col] = true; });
+  return p;
+}
+
+// M's entries in rows `rows` and columns `cols` (member lists, stage-major
+// over their stage unknowns), all of them constant.
+Matrix constant_part(const EmitContext& ctx, const std::vector<int>& rows, const std::vector<int>& cols) {
+  const int s = ctx.stages(), nr = static_cast<int>(rows.size()), nc = static_cast<int>(cols.size());
+  Matrix a(static_cast<std::size_t>(s * nr), std::vector<long double>(static_cast<std::size_t>(s * nc), 0));
+  for (int i = 0; i < s; ++i)
+    for (int j = 0; j < s; ++j)
+      for (int t = 0; t < nr; ++t)
+        for (int u = 0; u < nc; ++u)
+          newton_terms(ctx, i, j, rows[t], cols[u], [&](long double coefficient, const ModelFunctions::Entry* e) {
+            a[i * nr + t][j * nc + u] += coefficient * (e ? e->value : 1);
+          });
+  return a;
+}
+
+bool is_identity(const Matrix& a) {
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < a.size(); ++j)
+      if (a[i][j] != (i == j ? 1 : 0)) return false;
+  return true;
+}
+
+// Eliminates the rows of the run-time block whose entries in its unknowns
+// are all constant, when M_EE is regular and the reduced factorisation
+// costs fewer multiply-adds than the whole one.
+void eliminate_constant_rows(const EmitContext& ctx, const Pattern& whole, NewtonBlock& b) {
+  const int s = ctx.stages();
+  Elimination el;
+  std::vector<int> reduced;
+  for (int q : b.members) {
+    bool constant = true;
+    for (int i = 0; i < s; ++i)
+      for (int j = 0; j < s; ++j)
+        for (int c : b.members)
+          newton_terms(ctx, i, j, q, c, [&](long double, const ModelFunctions::Entry* e) {
+            constant = constant && (!e || e->constant);
+          });
+    (constant ? el.members : reduced).push_back(q);
+  }
+  if (el.members.empty() || reduced.empty()) return;
+  el.unknowns = stage_unknowns(ctx, el.members);
+  const Matrix m_ee = constant_part(ctx, el.members, el.members);
+  el.recovery = constant_part(ctx, el.members, reduced);
+  el.identity = is_identity(m_ee);
+  if (!el.identity) {
+    if (!el.lu.factorise(m_ee)) return;
+    const std::size_t rows = el.recovery.size(), cols = el.recovery.front().size();
+    for (std::size_t col = 0; col < cols; ++col) {
+      std::vector<long double> column(rows);
+      for (std::size_t k = 0; k < rows; ++k) column[k] = el.recovery[k][col];
+      column = el.lu.solve(column);
+      for (std::size_t k = 0; k < rows; ++k) el.recovery[k][col] = column[k];
+    }
+  }
+  NewtonBlock candidate = b;
+  candidate.reduced = reduced;
+  candidate.unknowns = stage_unknowns(ctx, reduced);
+  candidate.eliminated = el;
+  if (plan_lu(reduced_pattern(ctx, candidate)).flops < plan_lu(whole).flops) b = candidate;
+}
+
+// Greedy minimum degree on the symmetric pattern P + P^T (its elimination
+// graph; ties to the lowest index): an order of the block's unknowns whose
+// factors fill less.
+std::vector<int> minimum_degree(const Pattern& p) {
+  const std::size_t n = p.size();
+  std::vector<std::vector<bool>> adjacent(n, std::vector<bool>(n, false));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      if (i != j && (p[i][j] || p[j][i])) adjacent[i][j] = true;
+  std::vector<bool> done(n, false);
+  std::vector<int> order;
+  for (std::size_t step = 0; step < n; ++step) {
+    std::size_t best = n, best_degree = n + 1;
+    for (std::size_t v = 0; v < n; ++v) {
+      if (done[v]) continue;
+      const std::size_t degree = static_cast<std::size_t>(std::count(adjacent[v].begin(), adjacent[v].end(), true));
+      if (degree < best_degree) best = v, best_degree = degree;
+    }
+    done[best] = true;
+    order.push_back(static_cast<int>(best));
+    for (std::size_t a = 0; a < n; ++a) {
+      if (!adjacent[best][a]) continue;
+      adjacent[a][best] = false;
+      for (std::size_t b = 0; b < n; ++b)
+        if (b != a && adjacent[best][b]) adjacent[a][b] = true;
+    }
+    std::fill(adjacent[best].begin(), adjacent[best].end(), false);
+  }
+  return order;
+}
+
+// Reorders the run-time block's unknowns by minimum degree when that gives a
+// factorisation of fewer multiply-adds (pivoting included: the plan is a
+// superset of every pivot sequence's pattern).
+void order_for_sparsity(const EmitContext& ctx, NewtonBlock& b) {
+  const Pattern p = reduced_pattern(ctx, b);
+  const std::vector<int> order = minimum_degree(p);
+  Pattern permuted(p.size(), std::vector<bool>(p.size(), false));
+  for (std::size_t r = 0; r < p.size(); ++r)
+    for (std::size_t c = 0; c < p.size(); ++c) permuted[r][c] = p[static_cast<std::size_t>(order[r])][static_cast<std::size_t>(order[c])];
+  if (plan_lu(permuted).flops >= plan_lu(p).flops) return;
+  std::vector<int> unknowns;
+  for (int k : order) unknowns.push_back(b.unknowns[static_cast<std::size_t>(k)]);
+  b.unknowns = unknowns;
+  for (std::vector<long double>& row : b.eliminated.recovery) {
+    std::vector<long double> columns;
+    for (int k : order) columns.push_back(row[static_cast<std::size_t>(k)]);
+    row = columns;
+  }
+}
+
 }  // namespace
 
 NewtonStructure analyse_newton(const EmitContext& ctx) {
   NewtonStructure ns;
-  const int s = ctx.stages(), ny = ctx.ny();
+  const int s = ctx.stages();
   for (const std::vector<int>& comp : components(ctx.fns)) {
     NewtonBlock b;
     b.members = comp;
-    for (int i = 0; i < s; ++i)
-      for (int q : comp) b.unknowns.push_back(i * ny + q);
-    const int q = static_cast<int>(comp.size()), m = s * q;
-    // The block's entries, with their values where all are constant.
-    Pattern p(static_cast<std::size_t>(m), std::vector<bool>(static_cast<std::size_t>(m), false));
-    std::vector<std::vector<long double>> a(static_cast<std::size_t>(m), std::vector<long double>(static_cast<std::size_t>(m), 0));
+    b.reduced = comp;
+    b.unknowns = stage_unknowns(ctx, comp);
+    const int q = static_cast<int>(comp.size());
+    // Whether the block is the identity or constant, with its values then.
     b.identity = true;
     b.constant = true;
     for (int i = 0; i < s; ++i)
       for (int j = 0; j < s; ++j)
         for (int t = 0; t < q; ++t)
           for (int u = 0; u < q; ++u)
-            newton_terms(ctx, i, j, comp[t], comp[u], [&](long double coefficient, const ModelFunctions::Entry* e) {
-              p[i * q + t][j * q + u] = true;
+            newton_terms(ctx, i, j, comp[t], comp[u], [&](long double, const ModelFunctions::Entry* e) {
               b.identity = b.identity && !e;
               b.constant = b.constant && (!e || e->constant);
-              a[i * q + t][j * q + u] += coefficient * (e ? e->value : 1);
             });
     if (b.identity) b.constant = false;
     if (b.constant) {
-      if (!b.constant_lu.factorise(a))
+      if (!b.constant_lu.factorise(constant_part(ctx, comp, comp)))
         throw std::invalid_argument("the Newton matrix block of " + block_name(ctx.model, b) +
                                     " is singular at this step size; change --steps or --horizon");
     } else if (!b.identity) {
+      if (ctx.options.structure == Structure::Eliminate) {
+        eliminate_constant_rows(ctx, reduced_pattern(ctx, b), b);
+        order_for_sparsity(ctx, b);
+      }
+      const Pattern p = reduced_pattern(ctx, b);
+      const int m = static_cast<int>(b.unknowns.size());
       b.householder = ctx.options.linear_solver == LinearSolver::Qr;
       if (b.householder)
         b.qr = plan_qr(p);
@@ -96,9 +249,9 @@ NewtonStructure analyse_newton(const EmitContext& ctx) {
 
 namespace {
 
-std::string state_names(const model::Model& m, const NewtonBlock& block) {
+std::string state_names(const model::Model& m, const std::vector<int>& members) {
   std::string names;
-  for (int q : block.members) {
+  for (int q : members) {
     const bool state = q < m.nx();
     const std::string& name = state ? m.states[static_cast<std::size_t>(q)].name
                                     : m.algebraics[static_cast<std::size_t>(q - m.nx())].name;
@@ -107,31 +260,69 @@ std::string state_names(const model::Model& m, const NewtonBlock& block) {
   return names;
 }
 
+std::string block_unknowns(const model::Model& m, const NewtonBlock& block) {
+  if (block.eliminated.empty()) return state_names(m, block.members);
+  return state_names(m, block.reduced) + "; " + state_names(m, block.eliminated.members) + " eliminated";
+}
+
 }  // namespace
 
-std::string block_name(const model::Model& m, const NewtonBlock& block) { return "{" + state_names(m, block) + "}"; }
+std::string block_name(const model::Model& m, const NewtonBlock& block) { return "{" + block_unknowns(m, block) + "}"; }
 
 std::string NewtonStructure::describe(const model::Model& m) const {
   std::string out;
   for (const NewtonBlock& b : blocks) {
     const char* brackets = b.identity ? "[]" : b.constant ? "()" : "{}";
-    out += (out.empty() ? "" : " ") + std::string(1, brackets[0]) + state_names(m, b) + brackets[1];
+    out += (out.empty() ? "" : " ") + std::string(1, brackets[0]) + block_unknowns(m, b) + brackets[1];
   }
   return out;
 }
 
+namespace {
+
+// A run-time entry's terms in the order of their first appearance, each
+// Jacobian entry once, and its constant part.
+struct Combination {
+  std::vector<std::pair<const ModelFunctions::Entry*, long double>> terms;
+  long double constant = 0;
+};
+
+Combination combine(const EmitContext& ctx, const NewtonBlock& block, int row, int col) {
+  Combination v;
+  reduced_terms(ctx, block, row, col, [&](long double coefficient, const ModelFunctions::Entry* e) {
+    if (!e || e->constant) {
+      v.constant += coefficient * (e ? e->value : 1);
+      return;
+    }
+    auto it = std::find_if(v.terms.begin(), v.terms.end(), [e](const auto& term) { return term.first == e; });
+    if (it == v.terms.end())
+      v.terms.emplace_back(e, coefficient);
+    else
+      it->second += coefficient;
+  });
+  return v;
+}
+
+}  // namespace
+
 std::string newton_entry(const EmitContext& ctx, const NewtonBlock& block, int row, int col) {
-  const int q = static_cast<int>(block.members.size());
-  const int i = row / q, j = col / q;
+  const Combination c = combine(ctx, block, row, col);
+  const int i = block.unknowns[static_cast<std::size_t>(row)] / ctx.ny();
   LinearCombination v(ctx);
-  newton_terms(ctx, i, j, block.members[static_cast<std::size_t>(row % q)], block.members[static_cast<std::size_t>(col % q)],
-               [&](long double coefficient, const ModelFunctions::Entry* e) {
-                 if (e)
-                   v.add_jacobian(coefficient, i * ctx.varying(), e->row, e->col);
-                 else
-                   v.add_constant(coefficient);
-               });
-  return v.str();
+  for (const auto& [e, coefficient] : c.terms) v.add_jacobian(coefficient, i * ctx.varying(), e->row, e->col);
+  return v.add_constant(c.constant).str();
+}
+
+long assembly_terms(const EmitContext& ctx, const NewtonBlock& block) {
+  long terms = 0;
+  const Pattern& fill = block.fill();
+  for (std::size_t row = 0; row < fill.size(); ++row)
+    for (std::size_t col = 0; col < fill.size(); ++col) {
+      if (!fill[row][col]) continue;
+      const Combination c = combine(ctx, block, static_cast<int>(row), static_cast<int>(col));
+      terms += static_cast<long>(c.terms.size()) + (c.constant != 0);
+    }
+  return terms;
 }
 
 }  // namespace irkgen::codegen

@@ -11,6 +11,18 @@
 // nothing else in its block depends on has the identity as its block. This
 // is the fill-free equivalent of pivoting over the whole matrix for the
 // structure irkgen knows at generation time.
+//
+// Inside a run-time block, the rows E whose entries in the block's unknowns
+// are all constant (der(q) = v, linear subsystems) are eliminated at
+// generation time (--structure eliminate). With the block's other unknowns R,
+//   [M_EE M_ER; M_RE M_RR] [y_E; y_R] = [b_E; b_R],
+// M_EE and M_ER are constant, so C = M_EE^-1 M_ER is computed here and the
+// run-time matrix is the Schur complement S = M_RR - M_RE C, whose entries
+// are linear combinations of the stage Jacobians like M's own. A solve is
+//   b_E := M_EE^-1 b_E,  S y_R = b_R - M_RE b_E,  y_E = b_E - C y_R,
+// so the sensitivities of IFT-R go through the same reduced factorisation.
+// The unknowns of such a block are then ordered by minimum degree on its
+// pattern when that gives a factorisation of fewer multiply-adds.
 #pragma once
 
 #include <string>
@@ -22,9 +34,24 @@
 
 namespace irkgen::codegen {
 
+// The rows of a run-time block eliminated at generation time.
+struct Elimination {
+  std::vector<int> members;   // their unknowns q, ascending
+  std::vector<int> unknowns;  // their stage unknowns i*NY + q, stage-major
+  bool identity = false;      // M_EE = I (der(q) = v): nothing to solve with it
+  ConstantLu lu;              // M_EE's factors otherwise
+  // C = M_EE^-1 M_ER: row per eliminated stage unknown, column per reduced one.
+  std::vector<std::vector<long double>> recovery;
+  bool empty() const { return members.empty(); }
+};
+
 struct NewtonBlock {
   std::vector<int> members;   // the component's unknowns q, ascending
-  std::vector<int> unknowns;  // its stage unknowns i*NY + q, stage-major
+  std::vector<int> reduced;   // the members factorised: all but the eliminated ones
+  // The stage unknowns i*NY + q of `reduced` in the order factorised:
+  // stage-major, or by minimum degree where that fills less.
+  std::vector<int> unknowns;
+  Elimination eliminated;     // run-time blocks
   bool identity = false;      // diagonal block is I: nothing to factorise
   bool constant = false;      // entries known at generation time: factorised there
   ConstantLu constant_lu;     // constant blocks
@@ -45,7 +72,7 @@ struct NewtonStructure {
   int lu_size = 0;
   int rows = 0;  // sum of the run-time blocks' sizes
 
-  // "[uT] (vT) {phi omega} ...": [] identity, () constant, {} run time
+  // "[uT] (vT) {omega; phi eliminated} ...": [] identity, () constant, {} run time
   std::string describe(const model::Model& m) const;
 };
 
@@ -71,11 +98,15 @@ void newton_terms(const EmitContext& ctx, int i, int j, int q, int c, Term term)
     if (const ModelFunctions::Entry* e = f.entry(q, c)) term(sign * ctx.h * ctx.tableau.a(i, j), e);
 }
 
-// The value of the diagonal block's entry (row, col) (block-local) as a
-// linear combination of the stage Jacobians.
+// The value of the run-time block's entry (row, col) (block-local, over its
+// reduced unknowns): M's, less M_RE C with eliminated rows, as a linear
+// combination of the stage Jacobians.
 std::string newton_entry(const EmitContext& ctx, const NewtonBlock& block, int row, int col);
+// The multiply-adds of the run-time block's assembly, every entry of its fill.
+long assembly_terms(const EmitContext& ctx, const NewtonBlock& block);
 
-// "{phi omega}": the block's unknowns (states for der(x), algebraic states).
+// "{phi omega}": the block's unknowns (states for der(x), algebraic states);
+// "{omega; phi eliminated}" with eliminated rows.
 std::string block_name(const model::Model& m, const NewtonBlock& block);
 
 }  // namespace irkgen::codegen

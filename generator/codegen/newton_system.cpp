@@ -48,18 +48,43 @@ void NewtonSystem::emit_factorizations(CodeWriter& out) {
 
 bool has_solve_function(const NewtonBlock& block) {
   constexpr int kSolveFunctionUnknowns = 8;
-  return block.runtime() && !block.householder && block.size() >= kSolveFunctionUnknowns;
+  return block.runtime() && !block.householder &&
+         block.unknowns.size() + block.eliminated.unknowns.size() >= kSolveFunctionUnknowns;
+}
+
+bool has_lu_solve_function(const NewtonBlock& block) {
+  constexpr int kSolveFunctionUnknowns = 8;
+  return has_solve_function(block) && !block.eliminated.empty() && block.size() >= kSolveFunctionUnknowns;
 }
 
 void NewtonSystem::emit_block_solves(CodeWriter& out) const {
+  const std::string r = ctx_.pr.real();
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
     const NewtonBlock& block = newton_.blocks[b];
     if (!has_solve_function(block)) continue;
-    emit_lu_solve_function(runtime_factors(block.plan, block.lu_offset, block.row_offset), block.unknowns, ctx_.pr,
-                           block_solve_name(b),
-                           "Solves the block of " + block_name(ctx_.model, block) +
-                               " in place with its factors (thesis Alg. 2.5): b[i] for its stage unknowns i.",
-                           ctx_.options.max_function_lines, out);
+    const std::string doc = "Solves the block of " + block_name(ctx_.model, block) +
+                            " in place with its factors (thesis Alg. 2.5): b[i] for its stage unknowns i.";
+    const LuFactors factors = runtime_factors(block.plan, block.lu_offset, block.row_offset);
+    if (block.eliminated.empty()) {
+      emit_lu_solve_function(factors, block.unknowns, ctx_.pr, block_solve_name(b), doc,
+                             ctx_.options.max_function_lines, out);
+      continue;
+    }
+    if (has_lu_solve_function(block))
+      emit_lu_solve_function(factors, block.unknowns, ctx_.pr, block_solve_name(b) + "_lu",
+                             "The LU solve of " + block_solve_name(b) + ".", ctx_.options.max_function_lines, out);
+    CodeWriter body;
+    SolveUses uses;
+    emit_block_core(b, true, uses, body);
+    out.comment(doc + " The eliminated rows are solved and recovered around the LU solve (codegen/newton_blocks.h).");
+    out.line("static " + ctx_.pr.separate() + " void " + block_solve_name(b) + "(const " + r + "* lu, const int* perm, const " +
+             r + "* dinv, const " + r + "* jac, " + r + "* b)");
+    out.open("");
+    if (!uses.lu) out.line("(void)lu;");
+    if (!uses.jac) out.line("(void)jac;");
+    out.block(body.str());
+    out.close();
+    out.line("");
   }
 }
 
@@ -160,47 +185,142 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
   out.line("");
 }
 
+namespace {
+
+bool member(const std::vector<int>& members, int c) {
+  return std::find(members.begin(), members.end(), c) != members.end();
+}
+
+}  // namespace
+
+// b_row -= the products of `rows`' entries with the unknowns c that
+// `coupled(c)` selects (solved already: in b), for every stage.
+template <class Coupled>
+static void emit_couplings(const EmitContext& ctx, const std::vector<int>& rows, Coupled coupled,
+                           NewtonSystem::SolveUses& uses, CodeWriter& out) {
+  const int s = ctx.stages(), ny = ctx.ny();
+  for (int i = 0; i < s; ++i)
+    for (int row : rows) {
+      LinearCombination v(ctx);
+      bool any = false;
+      for (int j = 0; j < s; ++j)
+        for (int c = 0; c < ny; ++c) {
+          if (!coupled(c)) continue;
+          newton_terms(ctx, i, j, row, c, [&](long double coefficient, const ModelFunctions::Entry* e) {
+            any = true;
+            uses.jac = uses.jac || !e->constant;
+            v.add_jacobian(-coefficient, i * ctx.varying(), e->row, e->col, element("b", j * ny + c));
+          });
+        }
+      if (any) out.line(element("b", i * ny + row) + " += " + v.str() + ";");
+    }
+}
+
+// b_R -= M_RE b_E. Through x, M_RE's entries are h a_ij df_r/dx_e at stage
+// i: the stage combinations d_ie = sum_j h a_ij b_je are formed once, so a
+// Jacobian entry takes one multiply-add per stage instead of one per pair.
+void NewtonSystem::emit_eliminated_couplings(const NewtonBlock& block, SolveUses& uses, CodeWriter& out) const {
+  const ModelFunctions& f = ctx_.fns;
+  const int s = ctx_.stages(), ny = ctx_.ny(), nx = ctx_.nx();
+  const std::vector<int>& eliminated = block.eliminated.members;
+  const int ne = static_cast<int>(eliminated.size());
+  auto d = [&](int i, int t) { return element("d", i * ne + t); };
+  CodeWriter combinations, rows;
+  bool any_combination = false;
+  for (int i = 0; i < s; ++i)
+    for (int r : block.reduced) {
+      LinearCombination v(ctx_);
+      bool any = false;
+      for (int t = 0; t < ne; ++t) {
+        const int e = eliminated[static_cast<std::size_t>(t)];
+        auto add = [&](int column, const std::string& factor) {
+          const ModelFunctions::Entry* entry = f.entry(r, column);
+          if (!entry) return;
+          any = true;
+          uses.jac = uses.jac || !entry->constant;
+          v.add_jacobian(-f.sign(r), i * ctx_.varying(), r, column, factor);
+        };
+        if (e >= nx) {
+          add(f.z_column(e - nx), element("b", i * ny + e));
+          continue;
+        }
+        add(f.xdot_column(e), element("b", i * ny + e));
+        if (f.entry(r, e)) any_combination = true;
+        add(e, d(i, t));
+      }
+      if (any) rows.line(element("b", i * ny + r) + " += " + v.str() + ";");
+    }
+  if (!any_combination) {
+    out.block(rows.str());
+    return;
+  }
+  for (int i = 0; i < s; ++i)
+    for (int t = 0; t < ne; ++t) {
+      const int e = eliminated[static_cast<std::size_t>(t)];
+      if (e >= nx) continue;
+      LinearCombination v(ctx_);
+      for (int j = 0; j < s; ++j) v.add(ctx_.h * ctx_.tableau.a(i, j), element("b", j * ny + e));
+      combinations.line(d(i, t) + " = " + v.str() + ";");
+    }
+  out.open("");
+  out.line(ctx_.pr.real() + " d[" + std::to_string(s * ne) + "];  /* d[i*" + std::to_string(ne) +
+           " + t] = h sum_j a_ij b_j of eliminated state t */");
+  out.block(combinations.str());
+  out.block(rows.str());
+  out.close();
+}
+
+void NewtonSystem::emit_block_core(std::size_t b, bool in_function, SolveUses& uses, CodeWriter& out) const {
+  const NewtonBlock& block = newton_.blocks[b];
+  const Elimination& el = block.eliminated;
+  if (has_solve_function(block) && !in_function) {
+    uses.factors = uses.lu = true;
+    uses.jac = uses.jac || !el.empty();
+    out.line(block_solve_name(b) + (el.empty() ? "(lu, perm, dinv, b);" : "(lu, perm, dinv, jac, b);"));
+    return;
+  }
+  if (!el.empty()) {
+    if (!el.identity) emit_lu_solve(constant_factors(el.lu, el.unknowns, ctx_.pr), el.unknowns, ctx_.pr, out);
+    emit_eliminated_couplings(block, uses, out);
+  }
+  if (block.constant) emit_lu_solve(constant_factors(block.constant_lu, block.unknowns, ctx_.pr), block.unknowns, ctx_.pr, out);
+  if (block.runtime()) {
+    uses.factors = true;
+    uses.lu = uses.lu || qr() || block.size() > 1;
+    if (has_lu_solve_function(block))
+      out.line(block_solve_name(b) + "_lu(lu, perm, dinv, b);");
+    else if (qr())
+      emit_qr_solve(block.qr, block.lu_offset, block.row_offset, block.unknowns, ctx_.pr, out);
+    else
+      emit_lu_solve(runtime_factors(block.plan, block.lu_offset, block.row_offset), block.unknowns, ctx_.pr, out);
+  }
+  for (std::size_t k = 0; k < el.unknowns.size(); ++k) {  // y_E = b_E - C y_R
+    LinearCombination v(ctx_);
+    bool any = false;
+    for (std::size_t c = 0; c < block.unknowns.size(); ++c) {
+      any = any || el.recovery[k][c] != 0;
+      v.add(-el.recovery[k][c], element("b", block.unknowns[c]));
+    }
+    if (any) out.line(element("b", el.unknowns[k]) + " += " + v.str() + ";");
+  }
+}
+
 NewtonSystem::SolveUses NewtonSystem::emit_solve(const std::vector<bool>& active, CodeWriter& out) const {
-  const int s = ctx_.stages(), ny = ctx_.ny();
   SolveUses uses;
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
     const NewtonBlock& block = newton_.blocks[b];
     if (!active[static_cast<std::size_t>(block.members.front())]) continue;
-    for (int i = 0; i < s; ++i)
-      for (int row : block.members) {
-        LinearCombination v(ctx_);
-        bool coupled = false;
-        for (int j = 0; j < s; ++j)
-          for (int c = 0; c < ny; ++c) {
-            if (!active[static_cast<std::size_t>(c)] ||
-                std::find(block.members.begin(), block.members.end(), c) != block.members.end())
-              continue;
-            newton_terms(ctx_, i, j, row, c, [&](long double coefficient, const ModelFunctions::Entry* e) {
-              coupled = true;
-              uses.jac = uses.jac || !e->constant;
-              v.add_jacobian(-coefficient, i * ctx_.varying(), e->row, e->col, element("b", j * ny + c));
-            });
-          }
-        if (coupled) out.line(element("b", i * ny + row) + " += " + v.str() + ";");
-      }
-    if (block.constant) emit_lu_solve(constant_factors(block.constant_lu, block.unknowns, ctx_.pr), block.unknowns, ctx_.pr, out);
-    if (block.runtime()) {
-      uses.factors = true;
-      if (has_solve_function(block))
-        out.line(block_solve_name(b) + "(lu, perm, dinv, b);");
-      else if (qr())
-        emit_qr_solve(block.qr, block.lu_offset, block.row_offset, block.unknowns, ctx_.pr, out);
-      else
-        emit_lu_solve(runtime_factors(block.plan, block.lu_offset, block.row_offset), block.unknowns, ctx_.pr, out);
-    }
+    emit_couplings(ctx_, block.members,
+                   [&](int c) { return active[static_cast<std::size_t>(c)] && !member(block.members, c); }, uses, out);
+    emit_block_core(b, false, uses, out);
   }
   return uses;
 }
 
 void NewtonSystem::declare_factors(const SolveUses& uses, CodeWriter& out) const {
   const std::string r = ctx_.pr.real();
+  if (uses.lu) out.line("const " + r + "* const lu = mem->lu;");
   if (uses.factors) {
-    out.line("const " + r + "* const lu = mem->lu;");
     if (!qr()) out.line("const int* const perm = mem->lu_perm;");
     out.line("const " + r + "* const dinv = mem->lu_dinv;");
   }

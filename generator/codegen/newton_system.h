@@ -16,9 +16,12 @@ namespace irkgen::codegen {
 
 // Whether a block's solve is a function of its own, P_block_solve_<b>,
 // called by the Newton solve and by every sensitivity solve that reaches it,
-// instead of printed in each: run-time LU blocks of 8 unknowns or more.
-// codegen/size_estimate.cpp counts the same.
+// instead of printed in each: run-time LU blocks of 8 stage unknowns or more,
+// eliminated ones included. codegen/size_estimate.cpp counts the same.
 bool has_solve_function(const NewtonBlock& block);
+// Whether the LU solve of such a block with eliminated rows is a function of
+// its own too (P_block_solve_<b>_lu): 8 reduced unknowns or more.
+bool has_lu_solve_function(const NewtonBlock& block);
 
 class NewtonSystem {
  public:
@@ -46,7 +49,8 @@ class NewtonSystem {
   // nonzero in b (and so in y); the others are skipped.
   struct SolveUses {
     bool jac = false;      // reads the jac array
-    bool factors = false;  // reads lu, perm and dinv
+    bool factors = false;  // reads perm and dinv
+    bool lu = false;       // reads lu (every solve but that of a 1 x 1 LU)
   };
   SolveUses emit_solve(const std::vector<bool>& active, CodeWriter& out) const;
   // Pointers to what emit_solve's code reads, declared at the start of a block.
@@ -58,6 +62,12 @@ class NewtonSystem {
   void emit_factorizations(CodeWriter& out);
   void emit_block_solves(CodeWriter& out) const;
   std::string block_solve_name(std::size_t b) const;
+  // The solve of block b's own rows, the couplings to earlier blocks taken:
+  // with eliminated rows, b_E := M_EE^-1 b_E, b_R -= M_RE b_E, the LU solve
+  // and y_E = b_E - C y_R (newton_blocks.h); inside P_block_solve_<b> when
+  // `in_function`.
+  void emit_block_core(std::size_t b, bool in_function, SolveUses& uses, CodeWriter& out) const;
+  void emit_eliminated_couplings(const NewtonBlock& block, SolveUses& uses, CodeWriter& out) const;
   void newton_matrix(CodeWriter& out) const;
   void newton_solve(CodeWriter& out) const;
   void newton_iteration(CodeWriter& out) const;

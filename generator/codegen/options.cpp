@@ -16,6 +16,7 @@ const std::vector<const char*>& sensitivity_names() {
 }
 const char* to_string(Sensitivities sens) { return sensitivity_names()[static_cast<std::size_t>(sens)]; }
 const char* to_string(LinearSolver solver) { return solver == LinearSolver::Lu ? "lu" : "qr"; }
+const char* to_string(Structure structure) { return structure == Structure::Eliminate ? "eliminate" : "none"; }
 const char* to_string(Precision precision) { return precision == Precision::Double ? "double" : "single"; }
 
 namespace {
@@ -88,7 +89,8 @@ std::string Options::describe() const {
          (newton_tol > 0 ? " --newton-tol " + shortest(newton_tol) : std::string()) +
          (error_estimate ? " --error-estimate --atol " + shortest(atol) + " --rtol " + shortest(rtol) : std::string()) +
          " --alg-newton " + std::to_string(alg_newton) + " --alg-init " + std::to_string(alg_init) +
-         " --init " + to_string(init) + " --sens " + to_string(sens) + " --linear-solver " + to_string(linear_solver) + " --precision " +
+         " --init " + to_string(init) + " --sens " + to_string(sens) + " --linear-solver " + to_string(linear_solver) +
+         " --structure " + to_string(structure) + " --precision " +
          to_string(precision) + " --prefix " + prefix + (emit_driver ? " --emit-driver" : "") + (profile ? " --profile" : "") +
          (max_function_lines != Options().max_function_lines
               ? " --max-function-lines " + std::to_string(max_function_lines)

@@ -13,6 +13,11 @@ enum class Init { Extrapolate, Warm };
 // How the Newton matrix is factorised: LU with partial pivoting (thesis Alg.
 // 2.2) or Householder QR (thesis 2.4.2, C.2).
 enum class LinearSolver { Lu, Qr };
+// Whether rows linear in their own unknowns with constant coefficients (the
+// kinematic rows der(q) = v) are eliminated from the run-time blocks of the
+// Newton matrix at generation time (codegen/newton_blocks.h), or every
+// block is factorised whole, as before the elimination existed.
+enum class Structure { Eliminate, None };
 // Forward sensitivities of the collocation stages (thesis chapter 3): IFT with
 // reuse of the factorised Jacobian (3.1.1), IFT with a second factorisation
 // per step (3.1), IND by AD (3.2.2, eq. 3.12) and IND by finite differences
@@ -58,6 +63,7 @@ struct Options {
   Init init = Init::Extrapolate;
   Sensitivities sens = Sensitivities::IftR;
   LinearSolver linear_solver = LinearSolver::Lu;
+  Structure structure = Structure::Eliminate;
   Precision precision = Precision::Double;
   std::string prefix;   // empty: the model name followed by '_'
   bool emit_driver = false;
@@ -82,6 +88,7 @@ struct Options {
 const char* to_string(Init init);
 const char* to_string(Sensitivities sens);
 const char* to_string(LinearSolver solver);
+const char* to_string(Structure structure);
 const char* to_string(Precision precision);
 
 }  // namespace irkgen::codegen

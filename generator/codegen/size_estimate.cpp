@@ -23,6 +23,7 @@ constexpr long kBytesPerTableEntry = 12;
 // methods add the Newton iteration's and the step's functions around them.
 constexpr long kFixedBytes = 9000;
 constexpr long kFixedImplicitBytes = 5000;
+constexpr long kRuntimeBlockBytes = 1500;  // per run-time block: its factorisation's comment, checks and assembly lines
 constexpr long kConvergenceBytes = 2200;  // --newton 2 or more: the convergence test and its header text
 constexpr long kRecoveryBytes = 480;      // per --newton-recover: one unrolled recovery
 constexpr long kAlgebraicBytes = 6000;   // DAEs: the algebraic system's functions
@@ -88,15 +89,55 @@ struct Pieces {
   long algebraic_jacobian = 0;    // operations of g's values and Jacobian entries
   long state_entries = 0;         // Jacobian entries by a state
   long fill = 0;                  // entries of M's run-time blocks
+  long schur_terms = 0;           // the terms an elimination adds to their assembly (-M_RE C)
   long lu_flops = 0;              // multiply-adds of their factorisations
   long pivoting = 0;              // their pivot comparisons and row-exchange entries
   long pivoting_bytes = 0;
   long solve_terms = 0;           // multiply-adds of one solve with M
   long shared_solve_terms = 0;    // ... of it in block solve functions (has_solve_function): printed once
   long rows = 0;                  // unknowns of the run-time blocks
+  long runtime_blocks = 0;
   long sens_entries = 0;          // structurally nonzero dx/dw and dz/dw
   long specialised_solves = 0;    // used directions that do not reach every unknown: their own solve
 };
+
+// The multiply-adds a solve spends on a block's eliminated rows: M_EE^-1 b_E,
+// the stage combinations and b_R -= M_RE b_E, y_E = b_E - C y_R
+// (NewtonSystem::emit_eliminated_couplings).
+long elimination_terms(const EmitContext& ctx, const NewtonBlock& block) {
+  const Elimination& el = block.eliminated;
+  const ModelFunctions& f = ctx.fns;
+  const long s = ctx.stages();
+  auto nonzeros = [](const std::vector<std::vector<long double>>& m) {
+    long n = 0;
+    for (const std::vector<long double>& row : m) n += static_cast<long>(std::count_if(row.begin(), row.end(), [](long double v) { return v != 0; }));
+    return n;
+  };
+  long terms = nonzeros(el.recovery) + (el.identity ? 0 : nonzeros(el.lu.lu));
+  for (int e : el.members) {
+    if (e < ctx.nx()) terms += s * s;  // its stage combinations
+    for (int r : block.reduced) {
+      if (e >= ctx.nx()) {
+        terms += s * (f.entry(r, f.z_column(e - ctx.nx())) != nullptr);
+        continue;
+      }
+      terms += s * ((f.entry(r, e) != nullptr) + (f.entry(r, f.xdot_column(e)) != nullptr));
+    }
+  }
+  return terms;
+}
+
+// Multiply-adds of a factorisation of N = dg/dz and a solve with it, by its
+// pattern (codegen/algebraic.h), at most nz^3/3 + nz^2.
+long algebraic_lu_flops(const EmitContext& ctx) {
+  const ModelFunctions& f = ctx.fns;
+  const int nz = ctx.nz();
+  Pattern n(static_cast<std::size_t>(nz), std::vector<bool>(static_cast<std::size_t>(nz), false));
+  for (int q = 0; q < nz; ++q)
+    for (int c = 0; c < nz; ++c) n[q][c] = f.entry(f.nx + q, f.z_column(c)) != nullptr;
+  const LuPlan plan = plan_lu(n);
+  return plan.flops + filled(plan.fill);
+}
 
 Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
   const ModelFunctions& f = ctx.fns;
@@ -120,9 +161,12 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
     if (!block.runtime()) continue;
     const long fill = filled(block.fill());
     p.fill += fill;
-    p.solve_terms += fill;
-    if (has_solve_function(block)) p.shared_solve_terms += fill;
+    if (!block.eliminated.empty()) p.schur_terms += std::max(0L, assembly_terms(ctx, block) - fill);
+    const long block_solve = fill + elimination_terms(ctx, block);
+    p.solve_terms += block_solve;
+    if (has_solve_function(block)) p.shared_solve_terms += block_solve;
     p.rows += block.size();
+    ++p.runtime_blocks;
     if (block.householder) {
       p.lu_flops += block.qr.flops;
       p.pivoting += block.qr.m;
@@ -170,7 +214,8 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
   // wrap them), for implicit DAEs once more for the algebraic rows.
   const long copies = newton && nz > 0 ? 2 : 1;
   long terms = copies * (p.values + p.printed_jacobian);
-  long bytes = kFixedBytes + (newton ? kFixedImplicitBytes : 0) + terms * kBytesPerOperation;
+  long bytes = kFixedBytes + (newton ? kFixedImplicitBytes : 0) + p.runtime_blocks * kRuntimeBlockBytes +
+               terms * kBytesPerOperation;
   if (ctx.newton_check()) bytes += kConvergenceBytes + kRecoveryBytes * ctx.options.newton_recover;
   long algebraic_terms = 0;
   if (newton && nz > 0) {  // the algebraic system: consistency, end point, dz/dw
@@ -186,7 +231,7 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
   long newton_terms = 0, flop_terms = 0;
   if (newton) {
     const long solves = 1 + (ctx.sensitivities() && ctx.options.sens != Sensitivities::Fd ? p.specialised_solves : 0);
-    newton_terms = nk * (s + 3) + p.fill * s + solves * (p.solve_terms - p.shared_solve_terms) + p.shared_solve_terms;
+    newton_terms = nk * (s + 3) + p.fill * s + p.schur_terms + solves * (p.solve_terms - p.shared_solve_terms) + p.shared_solve_terms;
     flop_terms = p.lu_flops;
   }
   long sensitivity_terms = 0;
@@ -237,7 +282,7 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
     const long L = ctx.options.newton;
     const long solve = 2 * p.solve_terms + p.rows;
     const long iteration = 2 * stage_states + s * p.values + nk + solve + nk + (ctx.newton_check() ? 4 * nk + 2 : 0);
-    const long matrix = 2 * stage_states + s * p.jacobian + p.fill + 2 * p.lu_flops + 2 * p.rows;
+    const long matrix = 2 * stage_states + s * p.jacobian + p.fill + 2 * p.schur_terms + 2 * p.lu_flops + 2 * p.rows;
     const long rhs = 2 * s * (p.state_entries + ctx.ny());
     const long extrapolation = ctx.options.init == Init::Extrapolate && s > 1 ? 2 * nk * s : 0;
     step = L * iteration + matrix + advance + extrapolation;
@@ -258,7 +303,7 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
     }
     first = std::max(ctx.options.newton_init, 1) * matrix + ctx.options.newton_init * iteration;
     if (nz > 0) {  // Newton iterations on g(z) = 0 with N = dg/dz, then dz/dw once
-      const long algebraic_iteration = p.algebraic_jacobian + 2 * (nz * nz * nz / 3 + nz * nz);
+      const long algebraic_iteration = p.algebraic_jacobian + 2 * algebraic_lu_flops(ctx);
       const long algebraic_sensitivities = per_direction(2 * nz * (nz + nx));
       first += ctx.options.alg_init * algebraic_iteration + algebraic_sensitivities;
       if (!ctx.tableau.stiffly_accurate())
