@@ -511,6 +511,20 @@ class Report:
                   "relative difference of the states between the two.")
         self.table(["model", "method", "steps", "LU us/step", "QR us/step", "QR / LU", "state difference"], rows)
 
+    def structure(self):
+        """--structure none against eliminate (bench/structure_report.py)."""
+        out = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "structure_report.py"), "--build",
+                              self.args.build, "--runs", "3"], check=True, capture_output=True, text=True).stdout
+        self.heading("Structure exploitation: eliminated rows and minimum-degree order")
+        self.text("Every shipped model and implicit method with `--structure none` (every block of the Newton "
+                  "matrix factorised whole, the code before issue 14) and with the default `--structure "
+                  "eliminate` (rows constant in their block's unknowns eliminated at generation time, the run-time "
+                  "block ordered by minimum degree; docs/GENERATED_CODE.md). Printed by "
+                  "`bench/structure_report.py`; the arrows read none → eliminate.")
+        self.md.extend(line.replace("## ", "### ", 1) if line.startswith("## ") else line
+                       for line in out.rstrip().splitlines())
+        self.md.append("")
+
     def machine(self):
         cpu = "unknown CPU"
         try:
@@ -546,7 +560,7 @@ def sundials_version():
 
 
 SCENARIOS = scenarios()
-SECTIONS = ["schemes", "profile", "precision", "init", "dae", "sundials", "output", "solvers"]
+SECTIONS = ["schemes", "profile", "precision", "init", "dae", "sundials", "output", "solvers", "structure"]
 
 
 def main():

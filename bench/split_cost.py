@@ -60,10 +60,15 @@ def firmware(irkgen, args, bound, name, work, options=()):
     main = os.path.join(out, "main.c")
     with open(main, "w") as f:
         f.write(MAIN % (args.x0, args.u))
+    return link_firmware(out, [main, os.path.join(out, "m_integrator.c")], out + ".elf")
+
+
+def link_firmware(include, sources, elf):
+    """An mps2-an386 ELF (Cortex-M4F, -O2) of `sources` (C files or objects) with target/'s
+    startup, semihosting and counter, the generated header in `include`."""
     target = os.path.join(ROOT, "target")
-    elf = out + ".elf"
     subprocess.run(["arm-none-eabi-gcc"] + CPU + ["-O2", "-std=c89", "-ffunction-sections", "-fdata-sections",
-                    "-I" + target, "-I" + out, main, os.path.join(out, "m_integrator.c")] +
+                    "-I" + target, "-I" + include] + sources +
                    [os.path.join(target, f) for f in ("startup.c", "semihost.c", "counter.c")] +
                    ["-T", os.path.join(ROOT, "boards", "mps2.ld"), "-L", os.path.join(ROOT, "boards"),
                     "--specs=nosys.specs", "-nostartfiles", "-Wl,--gc-sections", "-lm", "-o", elf], check=True)
