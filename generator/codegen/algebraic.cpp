@@ -164,9 +164,10 @@ void AlgebraicSystem::emit_functions(CodeWriter& out) const {
   emit_matrix(out);
   emit_newton(out);
   const std::string r = ctx_.pr.real();
-  out.comment("Makes z consistent at (t0, x0) before the first step: " + std::to_string(ctx_.options.alg_init) +
-              " Newton iterations on 0 = g(t0, x0, z) from the caller's z0, N refactorised in each; "
-              "STATUS_INCONSISTENT unless the last correction is below CONSISTENCY_TOL.");
+  out.comment("Makes z consistent at (t0, x0) before the first step: at most " + std::to_string(ctx_.options.alg_init) +
+              " Newton iterations on 0 = g(t0, x0, z) from the caller's z0, N refactorised in each, ending at a "
+              "correction below CONSISTENCY_CONVERGED; STATUS_INCONSISTENT unless the last correction is below "
+              "CONSISTENCY_TOL.");
   out.line("static int " + ctx_.name("consistent_z") + "(" + ctx_.name("memory") + "* mem, " + r + " t, const " + r +
            "* u, const " + r + "* p)");
   out.open("");
@@ -176,6 +177,7 @@ void AlgebraicSystem::emit_functions(CodeWriter& out) const {
   out.open("for (i = 0; i < " + std::to_string(ctx_.options.alg_init) + "; ++i)");
   matrix_call(out, "t");
   out.line("correction = " + ctx_.name("alg_newton") + "(mem, t, u, p);");
+  out.line("if (correction <= " + ctx_.macro("CONSISTENCY_CONVERGED") + ") break;");
   out.close();
   out.line("mem->alg_correction[0] = correction;");
   emit_finite_check(ctx_, "mem->z", ctx_.nz(), out);

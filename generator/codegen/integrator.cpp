@@ -132,6 +132,9 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
                 "must not exceed this (the square root of the real type's epsilon).");
     out.line("#define " + ctx.macro("CONSISTENCY_TOL") + " " +
              ctx.lit(ctx.sqrt_epsilon()));
+    out.comment("A correction this small (100 epsilon) ends the consistency iterations early: Newton's next one "
+                "would be rounding. A z0 consistent already (the previous call's z_end) costs one iteration.");
+    out.line("#define " + ctx.macro("CONSISTENCY_CONVERGED") + " " + ctx.lit(100 * ctx.epsilon()));
   }
   emit_newton_macros(ctx, out);
   if (ctx.options.sens == Sensitivities::Fd) {

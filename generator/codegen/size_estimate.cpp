@@ -1,6 +1,7 @@
 #include "codegen/size_estimate.h"
 
 #include <algorithm>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -137,6 +138,27 @@ long algebraic_lu_flops(const EmitContext& ctx) {
     for (int c = 0; c < nz; ++c) n[q][c] = f.entry(f.nx + q, f.z_column(c)) != nullptr;
   const LuPlan plan = plan_lu(n);
   return plan.flops + filled(plan.fill);
+}
+
+// Whether no entry of dg/dz depends on z: one Newton iteration solves g = 0.
+bool linear_in_z(const EmitContext& ctx) {
+  const graph::Graph& g = ctx.model.graph;
+  std::vector<int> state(g.size(), 0);  // 0 unknown, 1 no z, 2 reaches z
+  std::function<bool(graph::NodeId)> reaches_z = [&](graph::NodeId id) {
+    if (id < 0) return false;
+    int& s = state[static_cast<std::size_t>(id)];
+    if (s == 0) {
+      const graph::Node& n = g.node(id);
+      const bool z = n.op == graph::Op::Input ? n.input_kind == graph::InputKind::Algebraic : reaches_z(n.a) || reaches_z(n.b);
+      state[static_cast<std::size_t>(id)] = z ? 2 : 1;
+      return z;
+    }
+    return s == 2;
+  };
+  const ModelFunctions& f = ctx.fns;
+  for (const ModelFunctions::Entry& e : f.jac)
+    if (e.row >= f.nx && e.col >= f.z_column(0) && !e.constant && reaches_z(e.node)) return false;
+  return true;
 }
 
 Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
@@ -305,7 +327,10 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
     if (nz > 0) {  // Newton iterations on g(z) = 0 with N = dg/dz, then dz/dw once
       const long algebraic_iteration = p.algebraic_jacobian + 2 * algebraic_lu_flops(ctx);
       const long algebraic_sensitivities = per_direction(2 * nz * (nz + nx));
-      first += ctx.options.alg_init * algebraic_iteration + algebraic_sensitivities;
+      // The consistency iterations end once a correction is at rounding level:
+      // the second when g is linear in z, from a guess about the fourth otherwise.
+      const int typical = linear_in_z(ctx) ? 2 : 4;
+      first += std::min(ctx.options.alg_init, typical) * algebraic_iteration + algebraic_sensitivities;
       if (!ctx.tableau.stiffly_accurate())
         step += ctx.options.alg_newton * algebraic_iteration + algebraic_sensitivities;
     }
