@@ -98,6 +98,7 @@ def native_table(args, irkgen, work):
           "native µs per step (-O2, fastest of {} interleaved runs), --structure none → eliminate.\n".format(args.runs))
     print("| model | method | LU sizes | source KB | flops/step | µs/step | speed-up |")
     print("| --- | --- | --- | --- | --- | --- | --- |")
+    refused = []
     for name, consts in args.models:
         inputs = " ".join(repr(v) for v in scenario(name, consts))
         for method in args.methods:
@@ -121,6 +122,9 @@ def native_table(args, irkgen, work):
                     r = row[structure]
                     if "exe" in r:
                         r["us"] = min(r["us"], bench(r["exe"], inputs, r["count"]))
+            if all("error" in row[s] for s in STRUCTURES):  # the limit is on the unknowns, before any structure
+                refused.append("{} {}: {}".format(name, method, row["none"]["error"].replace("irkgen: error: ", "")))
+                continue
             def cell(key, fmt):
                 return " → ".join(fmt(row[s][key]) if key in row[s] else "refused" for s in STRUCTURES)
             speed = (" {:.1f}x".format(row["none"]["us"] / row["eliminate"]["us"])
@@ -128,9 +132,10 @@ def native_table(args, irkgen, work):
             print("| {} | {} | {} | {} | {} | {} |{}|".format(
                 name, method, cell("lu", str), cell("kb", lambda v: "{:.0f}".format(v)),
                 cell("flops", str), cell("us", lambda v: "{:.2f}".format(v)), speed), flush=True)
-            for s in STRUCTURES:
-                if "error" in row[s]:
-                    print("\n{} {} --structure {}: {}\n".format(name, method, s, row[s]["error"]), flush=True)
+    if refused:
+        print("\nRefused by either structure (--max-unknowns counts every stage unknown):\n")
+        for line in refused:
+            print("- " + line.split(":")[0] + ": " + line.split(": ", 1)[1].split(":")[0])
 
 
 FIRMWARE = """#include "counter.h"
