@@ -4,18 +4,24 @@
 
 namespace irkgen::codegen {
 
+Pattern algebraic_pattern(const ModelFunctions& f) {
+  Pattern p(static_cast<std::size_t>(f.nz), std::vector<bool>(static_cast<std::size_t>(f.nz), false));
+  for (int q = 0; q < f.nz; ++q)
+    for (int c = 0; c < f.nz; ++c) p[q][c] = f.entry(f.nx + q, f.z_column(c)) != nullptr;
+  return p;
+}
+
 AlgebraicSystem::AlgebraicSystem(const EmitContext& ctx) : ctx_(ctx) {
   const ModelFunctions& f = ctx.fns;
   const int nz = f.nz;
   varying_ = f.varying - f.algebraic_slots_begin;
-  Pattern p(static_cast<std::size_t>(nz), std::vector<bool>(static_cast<std::size_t>(nz), false));
+  const Pattern p = algebraic_pattern(f);
   std::vector<std::vector<long double>> a(static_cast<std::size_t>(nz), std::vector<long double>(static_cast<std::size_t>(nz), 0));
   constant_ = true;
   for (int q = 0; q < nz; ++q) {
     labels_.push_back(q);
     for (int c = 0; c < nz; ++c)
       if (const ModelFunctions::Entry* e = f.entry(f.nx + q, f.z_column(c))) {
-        p[q][c] = true;
         constant_ = constant_ && e->constant;
         a[q][c] = e->value;
       }

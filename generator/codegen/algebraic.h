@@ -12,6 +12,9 @@
 
 namespace irkgen::codegen {
 
+// The structural nonzeros of N = dg/dz.
+Pattern algebraic_pattern(const ModelFunctions& f);
+
 class AlgebraicSystem {
  public:
   // Throws std::invalid_argument if N is constant and singular.

@@ -110,8 +110,9 @@ bool is_identity(const Matrix& a) {
 
 // Eliminates the rows of the run-time block whose entries in its unknowns
 // are all constant, when M_EE is regular and the reduced factorisation
-// costs fewer multiply-adds than the whole one.
-void eliminate_constant_rows(const EmitContext& ctx, const Pattern& whole, NewtonBlock& b) {
+// costs fewer multiply-adds than the whole one. Returns the block's pattern
+// (`whole` when nothing is eliminated).
+Pattern eliminate_constant_rows(const EmitContext& ctx, const Pattern& whole, NewtonBlock& b) {
   const int s = ctx.stages();
   Elimination el;
   std::vector<int> reduced;
@@ -125,13 +126,13 @@ void eliminate_constant_rows(const EmitContext& ctx, const Pattern& whole, Newto
           });
     (constant ? el.members : reduced).push_back(q);
   }
-  if (el.members.empty() || reduced.empty()) return;
+  if (el.members.empty() || reduced.empty()) return whole;
   el.unknowns = stage_unknowns(ctx, el.members);
   const Matrix m_ee = constant_part(ctx, el.members, el.members);
   el.recovery = constant_part(ctx, el.members, reduced);
   el.identity = is_identity(m_ee);
   if (!el.identity) {
-    if (!el.lu.factorise(m_ee)) return;
+    if (!el.lu.factorise(m_ee)) return whole;
     const std::size_t rows = el.recovery.size(), cols = el.recovery.front().size();
     for (std::size_t col = 0; col < cols; ++col) {
       std::vector<long double> column(rows);
@@ -144,7 +145,10 @@ void eliminate_constant_rows(const EmitContext& ctx, const Pattern& whole, Newto
   candidate.reduced = reduced;
   candidate.unknowns = stage_unknowns(ctx, reduced);
   candidate.eliminated = el;
-  if (plan_lu(reduced_pattern(ctx, candidate)).flops < plan_lu(whole).flops) b = candidate;
+  const Pattern p = reduced_pattern(ctx, candidate);
+  if (plan_lu(p).flops >= plan_lu(whole).flops) return whole;
+  b = candidate;
+  return p;
 }
 
 // Greedy minimum degree on the symmetric pattern P + P^T (its elimination
@@ -180,14 +184,14 @@ std::vector<int> minimum_degree(const Pattern& p) {
 
 // Reorders the run-time block's unknowns by minimum degree when that gives a
 // factorisation of fewer multiply-adds (pivoting included: the plan is a
-// superset of every pivot sequence's pattern).
-void order_for_sparsity(const EmitContext& ctx, NewtonBlock& b) {
-  const Pattern p = reduced_pattern(ctx, b);
+// superset of every pivot sequence's pattern). Returns the block's pattern
+// in its order; p is the pattern before.
+Pattern order_for_sparsity(const Pattern& p, NewtonBlock& b) {
   const std::vector<int> order = minimum_degree(p);
   Pattern permuted(p.size(), std::vector<bool>(p.size(), false));
   for (std::size_t r = 0; r < p.size(); ++r)
     for (std::size_t c = 0; c < p.size(); ++c) permuted[r][c] = p[static_cast<std::size_t>(order[r])][static_cast<std::size_t>(order[c])];
-  if (plan_lu(permuted).flops >= plan_lu(p).flops) return;
+  if (plan_lu(permuted).flops >= plan_lu(p).flops) return p;
   std::vector<int> unknowns;
   for (int k : order) unknowns.push_back(b.unknowns[static_cast<std::size_t>(k)]);
   b.unknowns = unknowns;
@@ -196,6 +200,7 @@ void order_for_sparsity(const EmitContext& ctx, NewtonBlock& b) {
     for (int k : order) columns.push_back(row[static_cast<std::size_t>(k)]);
     row = columns;
   }
+  return permuted;
 }
 
 }  // namespace
@@ -226,11 +231,8 @@ NewtonStructure analyse_newton(const EmitContext& ctx) {
         throw std::invalid_argument("the Newton matrix block of " + block_name(ctx.model, b) +
                                     " is singular at this step size; change --steps or --horizon");
     } else if (!b.identity) {
-      if (ctx.options.structure == Structure::Eliminate) {
-        eliminate_constant_rows(ctx, reduced_pattern(ctx, b), b);
-        order_for_sparsity(ctx, b);
-      }
-      const Pattern p = reduced_pattern(ctx, b);
+      Pattern p = reduced_pattern(ctx, b);
+      if (ctx.options.structure == Structure::Eliminate) p = order_for_sparsity(eliminate_constant_rows(ctx, p, b), b);
       const int m = static_cast<int>(b.unknowns.size());
       b.householder = ctx.options.linear_solver == LinearSolver::Qr;
       if (b.householder)

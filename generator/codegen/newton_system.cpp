@@ -46,15 +46,17 @@ void NewtonSystem::emit_factorizations(CodeWriter& out) {
   }
 }
 
+namespace {
+constexpr std::size_t kSolveFunctionUnknowns = 8;
+}  // namespace
+
 bool has_solve_function(const NewtonBlock& block) {
-  constexpr int kSolveFunctionUnknowns = 8;
   return block.runtime() && !block.householder &&
          block.unknowns.size() + block.eliminated.unknowns.size() >= kSolveFunctionUnknowns;
 }
 
 bool has_lu_solve_function(const NewtonBlock& block) {
-  constexpr int kSolveFunctionUnknowns = 8;
-  return has_solve_function(block) && !block.eliminated.empty() && block.size() >= kSolveFunctionUnknowns;
+  return has_solve_function(block) && !block.eliminated.empty() && block.unknowns.size() >= kSolveFunctionUnknowns;
 }
 
 void NewtonSystem::emit_block_solves(CodeWriter& out) const {
@@ -185,37 +187,6 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
   out.line("");
 }
 
-namespace {
-
-bool member(const std::vector<int>& members, int c) {
-  return std::find(members.begin(), members.end(), c) != members.end();
-}
-
-}  // namespace
-
-// b_row -= the products of `rows`' entries with the unknowns c that
-// `coupled(c)` selects (solved already: in b), for every stage.
-template <class Coupled>
-static void emit_couplings(const EmitContext& ctx, const std::vector<int>& rows, Coupled coupled,
-                           NewtonSystem::SolveUses& uses, CodeWriter& out) {
-  const int s = ctx.stages(), ny = ctx.ny();
-  for (int i = 0; i < s; ++i)
-    for (int row : rows) {
-      LinearCombination v(ctx);
-      bool any = false;
-      for (int j = 0; j < s; ++j)
-        for (int c = 0; c < ny; ++c) {
-          if (!coupled(c)) continue;
-          newton_terms(ctx, i, j, row, c, [&](long double coefficient, const ModelFunctions::Entry* e) {
-            any = true;
-            uses.jac = uses.jac || !e->constant;
-            v.add_jacobian(-coefficient, i * ctx.varying(), e->row, e->col, element("b", j * ny + c));
-          });
-        }
-      if (any) out.line(element("b", i * ny + row) + " += " + v.str() + ";");
-    }
-}
-
 // b_R -= M_RE b_E. Through x, M_RE's entries are h a_ij df_r/dx_e at stage
 // i: the stage combinations d_ie = sum_j h a_ij b_je are formed once, so a
 // Jacobian entry takes one multiply-add per stage instead of one per pair.
@@ -306,12 +277,28 @@ void NewtonSystem::emit_block_core(std::size_t b, bool in_function, SolveUses& u
 }
 
 NewtonSystem::SolveUses NewtonSystem::emit_solve(const std::vector<bool>& active, CodeWriter& out) const {
+  const int s = ctx_.stages(), ny = ctx_.ny();
   SolveUses uses;
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
     const NewtonBlock& block = newton_.blocks[b];
     if (!active[static_cast<std::size_t>(block.members.front())]) continue;
-    emit_couplings(ctx_, block.members,
-                   [&](int c) { return active[static_cast<std::size_t>(c)] && !member(block.members, c); }, uses, out);
+    for (int i = 0; i < s; ++i)
+      for (int row : block.members) {
+        LinearCombination v(ctx_);
+        bool coupled = false;
+        for (int j = 0; j < s; ++j)
+          for (int c = 0; c < ny; ++c) {
+            if (!active[static_cast<std::size_t>(c)] ||
+                std::find(block.members.begin(), block.members.end(), c) != block.members.end())
+              continue;
+            newton_terms(ctx_, i, j, row, c, [&](long double coefficient, const ModelFunctions::Entry* e) {
+              coupled = true;
+              uses.jac = uses.jac || !e->constant;
+              v.add_jacobian(-coefficient, i * ctx_.varying(), e->row, e->col, element("b", j * ny + c));
+            });
+          }
+        if (coupled) out.line(element("b", i * ny + row) + " += " + v.str() + ";");
+      }
     emit_block_core(b, false, uses, out);
   }
   return uses;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "codegen/algebraic.h"
 #include "codegen/irk_sensitivities.h"
 
 namespace irkgen::codegen {
@@ -131,12 +132,7 @@ long elimination_terms(const EmitContext& ctx, const NewtonBlock& block) {
 // Multiply-adds of a factorisation of N = dg/dz and a solve with it, by its
 // pattern (codegen/algebraic.h), at most nz^3/3 + nz^2.
 long algebraic_lu_flops(const EmitContext& ctx) {
-  const ModelFunctions& f = ctx.fns;
-  const int nz = ctx.nz();
-  Pattern n(static_cast<std::size_t>(nz), std::vector<bool>(static_cast<std::size_t>(nz), false));
-  for (int q = 0; q < nz; ++q)
-    for (int c = 0; c < nz; ++c) n[q][c] = f.entry(f.nx + q, f.z_column(c)) != nullptr;
-  const LuPlan plan = plan_lu(n);
+  const LuPlan plan = plan_lu(algebraic_pattern(ctx.fns));
   return plan.flops + filled(plan.fill);
 }
 
