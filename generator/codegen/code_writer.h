@@ -27,5 +27,9 @@ class CodeWriter {
 
 // "array[i]"
 inline std::string element(const std::string& array, int i) { return array + "[" + std::to_string(i) + "]"; }
+// "array[index + offset]" for a C index expression ("array[index]" when offset is 0).
+inline std::string element(const std::string& array, const std::string& index, int offset) {
+  return array + "[" + index + (offset != 0 ? " + " + std::to_string(offset) : "") + "]";
+}
 
 }  // namespace irkgen::codegen

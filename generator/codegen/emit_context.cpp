@@ -72,6 +72,18 @@ void emit_finite_check(const EmitContext& ctx, const std::vector<std::string>& v
 }
 
 void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out) {
+  if (count > EmitContext::kUnrolledEntries) {  // the same test as a loop: the sum first, each entry when it fails
+    const std::string test = ctx.name("nonfinite"), each = "for (i = 0; i < " + std::to_string(count) + "; ++i)";
+    out.open("");
+    out.line("int i;");
+    out.line(ctx.pr.real() + " sum = " + ctx.lit(0) + ";");
+    out.line(each + " sum += " + array + "[i];");
+    out.open("if (" + test + "(sum))");
+    out.line(each + " if (" + test + "(" + array + "[i])) return " + ctx.macro("STATUS_NONFINITE") + ";");
+    out.close();
+    out.close();
+    return;
+  }
   std::vector<std::string> values;
   for (int i = 0; i < count; ++i) values.push_back(element(array, i));
   emit_finite_check(ctx, values, "STATUS_NONFINITE", out);

@@ -33,6 +33,14 @@ struct EmitContext {
   int nk() const { return stages() * ny(); }
   int varying() const { return fns.varying; }  // computed df/dw entries per stage
   bool sensitivities() const { return options.sens != Sensitivities::None; }
+  // Above kUnrolledEntries entries in dx/dw (NX x NW), the sensitivity arrays
+  // are started, advanced, checked and stored by loops, and directions that
+  // share their statements are solved in one loop (irk_sensitivities.h,
+  // direction_groups): unrolled, they are most of a large model's code
+  // (chain of 5 masses: 24 directions, 190 of 345 KB). Below, the unrolled
+  // statements are as short as the loops and skip their counters.
+  static constexpr int kUnrolledEntries = 100;
+  bool loops_over_directions() const { return nx() * nw() > kUnrolledEntries; }
   // Implicit methods with two or more Newton iterations check them for divergence.
   bool newton_check() const { return !tableau.is_explicit() && options.newton > 1; }
   // The real type's machine epsilon, and its square root: the tolerance of
@@ -100,7 +108,8 @@ void emit_stage_state(const EmitContext& ctx, int stage, const std::string& x, c
                       CodeWriter& out);
 
 // A line returning STATUS_NONFINITE unless every array[i] is finite
-// (CPrinter::nonfinite_condition: safe under fast-math flags).
+// (CPrinter::nonfinite_condition: safe under fast-math flags); a loop
+// above kUnrolledEntries.
 void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out);
 // The same over C expressions, returning STATUS_<status>.
 void emit_finite_check(const EmitContext& ctx, const std::vector<std::string>& values, const std::string& status,

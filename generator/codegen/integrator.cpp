@@ -191,12 +191,23 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
   const std::string r = ctx.pr.real();
   if (ctx.sensitivities()) {  // NX x NW assignments each: functions of their own, in parts when long
     std::vector<std::string> start, store;
-    for (int i = 0; i < nx; ++i)
-      for (int w = 0; w < nw; ++w)
-        start.push_back(element("mem->sens", i * nw + w) + " = " + ctx.lit(i == w ? 1 : 0) + ";\n");
-    for (int i = 0; i < nz * nw; ++i) start.push_back(element("mem->sens_z", i) + " = " + ctx.lit(0) + ";\n");
-    for (int i = 0; i < nx * nw; ++i) store.push_back(element("dx_end", i) + " = " + element("mem->sens", i) + ";\n");
-    for (int i = 0; i < nz * nw; ++i) store.push_back(element("dz_end", i) + " = " + element("mem->sens_z", i) + ";\n");
+    if (ctx.loops_over_directions()) {
+      const auto loop = [](int count, const std::string& statement) {
+        return "for (i = 0; i < " + std::to_string(count) + "; ++i) " + statement + "\n";
+      };
+      start.push_back("int i;\n" + loop(nx * nw, "mem->sens[i] = " + ctx.lit(0) + ";") +
+                      loop(nx, "mem->sens[i * " + std::to_string(nw + 1) + "] = " + ctx.lit(1) + ";") +
+                      (nz > 0 ? loop(nz * nw, "mem->sens_z[i] = " + ctx.lit(0) + ";") : ""));
+      store.push_back("int i;\n" + loop(nx * nw, "dx_end[i] = mem->sens[i];") +
+                      (nz > 0 ? loop(nz * nw, "dz_end[i] = mem->sens_z[i];") : ""));
+    } else {
+      for (int i = 0; i < nx; ++i)
+        for (int w = 0; w < nw; ++w)
+          start.push_back(element("mem->sens", i * nw + w) + " = " + ctx.lit(i == w ? 1 : 0) + ";\n");
+      for (int i = 0; i < nz * nw; ++i) start.push_back(element("mem->sens_z", i) + " = " + ctx.lit(0) + ";\n");
+      for (int i = 0; i < nx * nw; ++i) store.push_back(element("dx_end", i) + " = " + element("mem->sens", i) + ";\n");
+      for (int i = 0; i < nz * nw; ++i) store.push_back(element("dz_end", i) + " = " + element("mem->sens_z", i) + ";\n");
+    }
     const int lines = ctx.options.max_function_lines;
     emit_statement_function(nz > 0 ? "dx_0/dw = [I 0 0]; dz/dw is written by every step." : "dx_0/dw = [I 0 0].",
                             ctx.name("start_sensitivities"), "(" + ctx.name("memory") + "* mem)", "(mem)", start,

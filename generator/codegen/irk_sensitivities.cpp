@@ -3,6 +3,8 @@
 
 #include "codegen/function_split.h"
 
+#include <functional>
+
 namespace irkgen::codegen {
 
 void SensitivitySchemes::emit_functions(CodeWriter& out) const {
@@ -46,45 +48,57 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     open_sensitivity_function(doc, "sensitivities", params, out);
     return;
   }
-  // Per used direction: its right-hand side and its solve, specialised to the
-  // unknowns the direction reaches. Each right-hand side is followed by its
+  // Per group of directions: its right-hand side and its solve, specialised to
+  // the unknowns the directions reach. Each right-hand side is followed by its
   // solve: printed one after the other, the right-hand sides of several
   // directions share Jacobian entries the compilers keep in registers across
   // them (arm-none-eabi-gcc took 2.8 times as long on a part of two of the
   // dense model's directions).
   std::vector<std::string> directions_code;
-  for (int w = 0; w < nw; ++w) {
-    if (!ctx_.fns.direction_used(w)) continue;
+  for (const auto& [first, last] : direction_groups(ctx_)) {
+    const bool loop = last - first > 1;  // then the statements index with w
+    const std::string w_nk = loop ? "w * " + std::to_string(nk) : "";
+    auto at = [&](const std::string& array, int offset, const std::string& w_term) {
+      return w_term.empty() ? element(array, offset) : element(array, w_term, offset);
+    };
+    const int w0 = loop ? 0 : first;  // the offsets' constant part
     CodeWriter right;
     for (int i = 0; i < s; ++i)
       for (int q = 0; q < ny; ++q) {
-        if (!f.sens[q][w]) continue;  // structurally zero, and never read
+        if (!f.sens[q][first]) continue;  // structurally zero, and never read
         LinearCombination v(ctx_);
         for (int c = 0; c < nx; ++c)
-          if (f.sens[c][w]) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, c, element("sens", c * nw + w));
-        if (w >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, w);
-        right.line(element("dk", w * nk + i * ny + q) + " = " + v.str() + ";");
+          if (f.sens[c][first])
+            v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, c, at("sens", c * nw + w0, loop ? "w" : ""));
+        if (first >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, first);
+        right.line(at("dk", w0 * nk + i * ny + q, w_nk) + " = " + v.str() + ";");
       }
-    const std::string b = w == 0 ? "dk" : "dk + " + std::to_string(w * nk);
+    const std::string b = loop ? "dk + " + w_nk : first == 0 ? "dk" : "dk + " + std::to_string(first * nk);
+    const std::string which = loop ? "directions w = " + std::to_string(first) + ".." + std::to_string(last - 1)
+                                   : "direction w = " + std::to_string(first);
     CodeWriter block;
-    if (shares_newton_solve(ctx_, w)) {
-      block.line(ctx_.name("newton_solve") + "(mem, " + b + ");  /* direction w = " + std::to_string(w) + " */");
+    if (loop) block.open("for (w = " + std::to_string(first) + "; w < " + std::to_string(last) + "; ++w)");
+    block.block(right.str());
+    if (shares_newton_solve(ctx_, first)) {
+      block.line(ctx_.name("newton_solve") + "(mem, " + b + ");  /* " + which + " */");
     } else {
       CodeWriter solve;
-      NewtonSystem::SolveUses uses = system_.emit_solve(reached(w), solve);
+      NewtonSystem::SolveUses uses = system_.emit_solve(reached(first), solve);
       uses.jac = false;  // declared for the whole function
       block.open("");
-      block.comment("direction w = " + std::to_string(w));
+      block.comment(which);
       block.line(r + "* const b = " + b + ";");
       system_.declare_factors(uses, block);
       profiled(ctx_, Phase::Solve, block, [&] { block.block(solve.str()); });
       block.close();
     }
-    directions_code.push_back(right.str() + block.str());
+    if (loop) block.close();
+    directions_code.push_back(block.str());
   }
   // The pointers a function of some directions reads.
   auto declarations = [&](const std::string& code) {
     CodeWriter d;
+    if (code.find("for (w = ") != std::string::npos) d.line("int w;");
     if (code.find("sens[") != std::string::npos) d.line("const " + r + "* const sens = mem->sens;");
     d.line(r + "* const dk = mem->dk;");
     // jac[...] in the right-hand sides, or the argument of a block solve
@@ -126,6 +140,38 @@ bool shares_newton_solve(const EmitContext& ctx, int w) {
   for (int q = 0; q < ctx.ny(); ++q)
     if (!ctx.fns.sens[q][w]) return false;
   return true;
+}
+
+std::vector<std::pair<int, int>> direction_groups(const EmitContext& ctx) {
+  const ModelFunctions& f = ctx.fns;
+  auto same_pattern = [&](int v, int w) {
+    for (int q = 0; q < ctx.ny(); ++q)
+      if (f.sens[q][v] != f.sens[q][w]) return false;
+    return true;
+  };
+  std::vector<std::pair<int, int>> groups;
+  for (int w = 0; w < ctx.nw(); ++w) {
+    if (!f.direction_used(w)) continue;
+    if (ctx.loops_over_directions() && w < ctx.nx() && !groups.empty() && groups.back().second == w &&
+        same_pattern(groups.back().first, w))
+      groups.back().second = w + 1;
+    else
+      groups.emplace_back(w, w + 1);
+  }
+  return groups;
+}
+
+std::vector<std::pair<int, int>> sensitivity_row_runs(const EmitContext& ctx, int r) {
+  const ModelFunctions& f = ctx.fns;
+  std::vector<std::pair<int, int>> runs;
+  for (int w = 0; w < ctx.nw(); ++w) {
+    if (!f.sens[r][w] || !f.direction_used(w)) continue;
+    if (ctx.loops_over_directions() && !runs.empty() && runs.back().second == w)
+      runs.back().second = w + 1;
+    else
+      runs.emplace_back(w, w + 1);
+  }
+  return runs;
 }
 
 // Per used direction w, the stage unknowns it can reach.
@@ -276,24 +322,38 @@ void SensitivitySchemes::emit_update(CodeWriter& out) const {
   const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
   const ModelFunctions& f = ctx_.fns;
   std::vector<std::string> statements;
+  // Row r of dx/dw (or dz/dw), over the directions that reach it: one
+  // statement per direction, or with loops_over_directions() one loop per run
+  // of consecutive ones.
+  auto row = [&](int r, const std::string& target, const std::string& op,
+                 const std::function<std::string(int, bool)>& value) {
+    const int row_start = (r < nx ? r : r - nx) * nw;
+    for (const auto& [first, last] : sensitivity_row_runs(ctx_, r))
+      statements.push_back(last - first == 1 ? element(target, row_start + first) + op + value(first, false) + ";\n"
+                                             : "for (w = " + std::to_string(first) + "; w < " + std::to_string(last) +
+                                                   "; ++w) " + element(target, "w", row_start) + op +
+                                                   value(0, true) + ";\n");
+  };
+  // mem->dk at entry k of direction w, or of the loop's w
+  auto dk = [&](int w, bool loop, int k) {
+    return loop ? element("mem->dk", "w * " + std::to_string(nk), k) : element("mem->dk", w * nk + k);
+  };
   for (int rr = 0; rr < nx; ++rr)
-    for (int w = 0; w < nw; ++w) {
-      if (!f.sens[rr][w] || !ctx_.fns.direction_used(w)) continue;
+    row(rr, "mem->sens", " += ", [&](int w, bool loop) {
       LinearCombination v(ctx_);
-      for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), element("mem->dk", w * nk + i * ny + rr));
-      statements.push_back(element("mem->sens", rr * nw + w) + " += " + v.str() + ";\n");
-    }
+      for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), dk(w, loop, i * ny + rr));
+      return v.str();
+    });
   if (ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate())
     for (int c = 0; c < ctx_.nz(); ++c)
-      for (int w = 0; w < nw; ++w)
-        if (f.sens[nx + c][w] && ctx_.fns.direction_used(w))
-          statements.push_back(element("mem->sens_z", c * nw + w) + " = " +
-                               element("mem->dk", w * nk + (s - 1) * ny + nx + c) + ";\n");
+      row(nx + c, "mem->sens_z", " = ", [&](int w, bool loop) { return dk(w, loop, (s - 1) * ny + nx + c); });
   if (statements.empty()) statements.push_back("(void)mem;  /* no direction reaches the stages */\n");
   emit_statement_function(std::string("dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw") +
                               (ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate() ? ", dz_{n+1}/dw = dZ_s/dw." : "."),
                           ctx_.name("advance_sensitivities"), "(" + ctx_.name("memory") + "* mem)", "(mem)",
-                          statements, ctx_.options.max_function_lines, ctx_.pr, out);
+                          statements, ctx_.options.max_function_lines, ctx_.pr, out, [](const std::string& code) {
+                            return code.find("for (w = ") != std::string::npos ? std::string("int w;\n") : std::string();
+                          });
 }
 
 }  // namespace irkgen::codegen

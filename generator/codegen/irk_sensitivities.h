@@ -5,6 +5,7 @@
 // iterations' M, and IND by finite differences (3.2.1, eq. 3.8).
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "codegen/code_writer.h"
@@ -19,6 +20,18 @@ namespace irkgen::codegen {
 // there are enough of them for a call to be shorter. codegen/size_estimate.cpp
 // counts the same.
 bool shares_newton_solve(const EmitContext& ctx, int w);
+
+// The used directions as runs [first, last) that share one printed right-hand
+// side and solve: with EmitContext::loops_over_directions(), consecutive
+// state directions whose dx/dw columns have the same pattern (the same
+// statements but for w, in a loop over w); every other direction alone.
+// codegen/size_estimate.cpp counts the same.
+std::vector<std::pair<int, int>> direction_groups(const EmitContext& ctx);
+// Row r of dx/dw (r < NX) or of dz/dw (NX + c) as runs [first, last) of the
+// used directions that reach it, each advanced by one statement: a loop
+// over w with EmitContext::loops_over_directions(), else one direction per
+// run. codegen/size_estimate.cpp counts the same.
+std::vector<std::pair<int, int>> sensitivity_row_runs(const EmitContext& ctx, int r);
 
 class SensitivitySchemes {
  public:

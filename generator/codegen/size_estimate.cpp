@@ -101,6 +101,9 @@ struct Pieces {
   long runtime_blocks = 0;
   long sens_entries = 0;          // structurally nonzero dx/dw and dz/dw
   long specialised_solves = 0;    // used directions that do not reach every unknown: their own solve
+  long direction_groups = 0;      // IFT, IFT-R: the right-hand sides printed (direction_groups)
+  long group_solves = 0;          // ... and their own solves
+  long advanced_rows = 0;         // statements advancing dx/dw (sensitivity_row_runs)
 };
 
 // The multiply-adds a solve spends on a block's eliminated rows: M_EE^-1 b_E,
@@ -171,6 +174,11 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
     for (int q = 0; q < ctx.ny(); ++q) p.sens_entries += f.sens[q][w];
     p.specialised_solves += !shares_newton_solve(ctx, w);
   }
+  for (const auto& group : direction_groups(ctx)) {
+    ++p.direction_groups;
+    p.group_solves += !shares_newton_solve(ctx, group.first);
+  }
+  for (int r = 0; r < nx; ++r) p.advanced_rows += static_cast<long>(sensitivity_row_runs(ctx, r).size());
   if (!newton) return p;
   std::vector<int> block_of(static_cast<std::size_t>(ctx.ny()));
   for (std::size_t b = 0; b < newton->blocks.size(); ++b) {
@@ -243,12 +251,16 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
   // Per stage unknown: its residual, its Newton update, its start value and
   // its extrapolation from every stage; M's assembly and factorisation; FD's
   // perturbed iterations call the nominal solve, the other schemes print a
-  // solve per direction that does not reach every unknown (IND-AD in a
-  // function called per iteration); the others call the nominal one. The
+  // solve per direction (IFT, IFT-R: per direction group) that does not
+  // reach every unknown (IND-AD in a function called per iteration); the
+  // others call the nominal one. The
   // blocks with a solve function are printed once.
   long newton_terms = 0, flop_terms = 0;
   if (newton) {
-    const long solves = 1 + (ctx.sensitivities() && ctx.options.sens != Sensitivities::Fd ? p.specialised_solves : 0);
+    const Sensitivities scheme = ctx.options.sens;
+    const long solves = 1 + (scheme == Sensitivities::IndAd                                 ? p.specialised_solves
+                             : scheme == Sensitivities::Ift || scheme == Sensitivities::IftR ? p.group_solves
+                                                                                             : 0);
     newton_terms = nk * (s + 3) + p.fill * s + p.schur_terms + solves * (p.solve_terms - p.shared_solve_terms) + p.shared_solve_terms;
     flop_terms = p.lu_flops;
   }
@@ -257,7 +269,7 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
     for (int w = 0; w < nw; ++w) bytes += ctx.fns.direction_used(w) ? kDirectionBlockBytes : 0;
   switch (ctx.options.sens) {
     case Sensitivities::IftR:
-    case Sensitivities::Ift: sensitivity_terms = nw * s * (p.state_entries + ctx.ny()); break;
+    case Sensitivities::Ift: sensitivity_terms = p.direction_groups * s * (p.state_entries + ctx.ny()); break;
     case Sensitivities::IndAd:  // the residual with dX_i and dF/dK dK, the update, the extrapolation of dK
       sensitivity_terms = nw * (s * (p.state_entries + ctx.ny()) + s * nx * (s + 1) + 2 * nk + s * nk);
       break;
@@ -267,6 +279,7 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
       break;
     case Sensitivities::None: break;
   }
+  if (newton && ctx.sensitivities()) sensitivity_terms += p.advanced_rows * s;  // dx/dw += h sum_i b_i dk_i/dw
   long output_terms = 0, table_entries = 0, output_flops = 0;
   for (const OutputGroupPlan& g : plans) {
     const long points = static_cast<long>(g.points.size());
