@@ -351,6 +351,20 @@ target_include_directories(test_methods PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_methods PRIVATE IRKGEN_MODELS="${IRKGEN_MODELS}"
                                                IRKGEN_TEST_MODELS="${IRKGEN_TEST_MODELS}")
 
+# The generated LU's pivoting against dense partial pivoting: factorisations
+# of Newton-matrix patterns written by tests/support/emit_lu_cases.cpp.
+add_executable(emit_lu_cases support/emit_lu_cases.cpp)
+target_link_libraries(emit_lu_cases PRIVATE irkgen_core)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/lu_cases/lu_cases.c ${CMAKE_CURRENT_BINARY_DIR}/lu_cases/lu_cases.h
+                   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/lu_cases
+                   COMMAND emit_lu_cases ${CMAKE_CURRENT_BINARY_DIR}/lu_cases
+                   DEPENDS emit_lu_cases VERBATIM)
+add_library(irkgen_lu_cases STATIC ${CMAKE_CURRENT_BINARY_DIR}/lu_cases/lu_cases.c)
+target_include_directories(irkgen_lu_cases PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/lu_cases)
+target_compile_options(irkgen_lu_cases PRIVATE -std=c89 -pedantic -Wall -Wextra -Werror -O1)
+irkgen_gtest(test_lu_growth unit/test_lu_growth.cpp)
+target_link_libraries(test_lu_growth PRIVATE irkgen_lu_cases irkgen_core)
+
 irkgen_gtest(test_accuracy accuracy/test_orders.cpp accuracy/test_thesis_tables.cpp
              accuracy/test_sensitivities.cpp accuracy/test_models.cpp accuracy/test_newton.cpp accuracy/test_dae.cpp
              accuracy/test_continuous_output.cpp accuracy/test_linear_solvers.cpp accuracy/test_structure.cpp)

@@ -31,6 +31,11 @@ struct LuPlan {
 // (the matrix is structurally singular).
 LuPlan plan_lu(const Pattern& matrix);
 
+// Greedy minimum degree on the symmetric pattern P + P^T (its elimination
+// graph; ties to the lowest index): order[k] is the row and column of P that
+// goes k-th, an order whose factors fill less.
+std::vector<int> minimum_degree(const Pattern& p);
+
 // static int NAME(real* a, int* perm, real* dinv): a is m x m row-major,
 // overwritten by L (unit, below the diagonal) and U; perm holds a label per
 // row (set by the caller, e.g. the row's position in the right-hand side) and

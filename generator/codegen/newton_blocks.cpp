@@ -151,37 +151,6 @@ Pattern eliminate_constant_rows(const EmitContext& ctx, const Pattern& whole, Ne
   return p;
 }
 
-// Greedy minimum degree on the symmetric pattern P + P^T (its elimination
-// graph; ties to the lowest index): an order of the block's unknowns whose
-// factors fill less.
-std::vector<int> minimum_degree(const Pattern& p) {
-  const std::size_t n = p.size();
-  std::vector<std::vector<bool>> adjacent(n, std::vector<bool>(n, false));
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j)
-      if (i != j && (p[i][j] || p[j][i])) adjacent[i][j] = true;
-  std::vector<bool> done(n, false);
-  std::vector<int> order;
-  for (std::size_t step = 0; step < n; ++step) {
-    std::size_t best = n, best_degree = n + 1;
-    for (std::size_t v = 0; v < n; ++v) {
-      if (done[v]) continue;
-      const std::size_t degree = static_cast<std::size_t>(std::count(adjacent[v].begin(), adjacent[v].end(), true));
-      if (degree < best_degree) best = v, best_degree = degree;
-    }
-    done[best] = true;
-    order.push_back(static_cast<int>(best));
-    for (std::size_t a = 0; a < n; ++a) {
-      if (!adjacent[best][a]) continue;
-      adjacent[a][best] = false;
-      for (std::size_t b = 0; b < n; ++b)
-        if (b != a && adjacent[best][b]) adjacent[a][b] = true;
-    }
-    std::fill(adjacent[best].begin(), adjacent[best].end(), false);
-  }
-  return order;
-}
-
 // Reorders the run-time block's unknowns by minimum degree when that gives a
 // factorisation of fewer multiply-adds (pivoting included: the plan is a
 // superset of every pivot sequence's pattern). Returns the block's pattern
