@@ -216,6 +216,8 @@ LuFactors constant_factors(const ConstantLu& c, const std::vector<int>& labels, 
   f.entry = [&c, &pr](int i, int j) { return pr.operand(c.lu[i][j]); };
   f.reciprocal = [&c, &pr](int i) { return pr.operand(1 / c.lu[i][i]); };
   f.source = [&c, &labels](int i) { return std::to_string(labels[static_cast<std::size_t>(c.perm[i])]); };
+  f.value = [&c](int i, int j) { return c.lu[i][j]; };
+  f.reciprocal_value = [&c](int i) { return 1 / c.lu[i][i]; };
   return f;
 }
 
@@ -239,10 +241,20 @@ std::vector<SolveStep> solve_steps(const LuFactors& f, const std::vector<int>& l
   CodeWriter load;
   for (int i = 0; i < m; ++i) load.line((in_array ? "" : pr.real() + " ") + y(i) + " = b[" + f.source(i) + "];");
   steps.push_back({load.str(), true, true, false, false});
+  // " - F(i, j) * y_j" as a term of a sum; for constant factors " + c * y_j"
+  // when F(i, j) = -c < 0, and without the factor when it is 1 or -1.
+  auto minus_term = [&](int i, int j) {
+    if (!f.value) return " - " + f.entry(i, j) + " * " + y(j);
+    const long double v = f.value(i, j), magnitude = v < 0 ? -v : v;
+    return std::string(v < 0 ? " + " : " - ") + (magnitude == 1 ? y(j) : pr.literal(magnitude) + " * " + y(j));
+  };
   for (int k = 0; k < m; ++k) {
     CodeWriter column;
     for (int i = k + 1; i < m; ++i)
-      if (f.nonzero(i, k)) column.line(y(i) + " -= " + f.entry(i, k) + " * " + y(k) + ";");
+      if (f.nonzero(i, k)) {
+        const std::string term = minus_term(i, k);  // " - t" or " + t": y_i -= t or y_i += t
+        column.line(y(i) + " " + term[1] + "= " + term.substr(3) + ";");
+      }
     if (!column.str().empty()) steps.push_back({column.str(), false, false, true, false});
   }
   for (int i = m - 1; i >= 0; --i) {
@@ -250,11 +262,19 @@ std::vector<SolveStep> solve_steps(const LuFactors& f, const std::vector<int>& l
     bool any = false;
     for (int j = i + 1; j < m; ++j)
       if (f.nonzero(i, j)) {
-        sum += " - " + f.entry(i, j) + " * " + y(j);
+        sum += minus_term(i, j);
         any = true;
       }
-    steps.push_back({y(i) + " = " + (any ? "(" + sum + ")" : sum) + " * " + f.reciprocal(i) + ";\n", false, false, any,
-                     true});
+    const std::string value = any ? "(" + sum + ")" : sum;
+    const long double reciprocal = f.reciprocal_value ? f.reciprocal_value(i) : 0;
+    std::string code;
+    if (reciprocal == 1)
+      code = any ? y(i) + " = " + sum + ";\n" : "";
+    else if (reciprocal == -1)
+      code = y(i) + " = -" + value + ";\n";
+    else
+      code = y(i) + " = " + value + " * " + f.reciprocal(i) + ";\n";
+    if (!code.empty()) steps.push_back({code, false, false, any, true});
   }
   CodeWriter store;
   for (int i = 0; i < m; ++i) store.line("b[" + std::to_string(labels[i]) + "] = " + y(i) + ";");

@@ -64,6 +64,12 @@ struct LuFactors {
   std::function<std::string(int, int)> entry;   // C text of that entry
   std::function<std::string(int)> reciprocal;   // C text of 1 / U(i, i)
   std::function<std::string(int)> source;       // C text of the b index row i reads (its permutation)
+  // Constant factors only (empty for run-time ones): the values of entry (i, j)
+  // and of 1 / U(i, i), so that a solve folds a constant's sign into its
+  // operator and drops unit factors instead of printing "- (-c) * y" or "* 1.0"
+  // (the same results: negation and multiplication by 1 are exact).
+  std::function<long double(int, int)> value;
+  std::function<long double(int)> reciprocal_value;
 };
 
 // The factors of a run-time factorisation: lu[lu_offset...], perm[row_offset...]
