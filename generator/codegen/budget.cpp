@@ -13,9 +13,9 @@ long real_size(Precision precision) { return precision == Precision::Single ? 4 
 // arm-none-eabi-gcc 12.2 -O2 on the calibration configurations of
 // tests/contract/budget.py (which prints the fit with --calibrate; the
 // deviation was at most 1.33x before the eliminated rows of issue 14, up to
-// 1.6x low since on the crane's radau5 and the chain's gl2; a refit traded
-// those for 2x high on the checked implicit models), checked by it on other
-// ones. Without a
+// 1.6x low since on the crane's radau5 (and the chain's gl2 until its
+// sensitivity directions went into loops); a refit traded that for 2x high
+// on the checked implicit models), checked by it on other ones. Without a
 // matching FPU every operation is a call to a libgcc helper.
 struct TextCost {
   double per_term, per_pivoting, fixed;

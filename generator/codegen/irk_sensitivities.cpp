@@ -320,7 +320,6 @@ void SensitivitySchemes::finite_differences(CodeWriter& out) const {
 // dz_{n+1}/dw = dZ_s/dw (thesis eq. 4.4).
 void SensitivitySchemes::emit_update(CodeWriter& out) const {
   const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
-  const ModelFunctions& f = ctx_.fns;
   std::vector<std::string> statements;
   // Row r of dx/dw (or dz/dw), over the directions that reach it: one
   // statement per direction, or with loops_over_directions() one loop per run

@@ -380,4 +380,11 @@ std::vector<int> minimum_degree(const Pattern& p) {
   return order;
 }
 
+Pattern reordered(const Pattern& p, const std::vector<int>& order) {
+  Pattern out(p.size(), std::vector<bool>(p.size(), false));
+  for (std::size_t r = 0; r < p.size(); ++r)
+    for (std::size_t c = 0; c < p.size(); ++c) out[r][c] = p[static_cast<std::size_t>(order[r])][static_cast<std::size_t>(order[c])];
+  return out;
+}
+
 }  // namespace irkgen::codegen

@@ -35,6 +35,9 @@ LuPlan plan_lu(const Pattern& matrix);
 // graph; ties to the lowest index): order[k] is the row and column of P that
 // goes k-th, an order whose factors fill less.
 std::vector<int> minimum_degree(const Pattern& p);
+// P with its rows and columns in `order` (order[k]: the row and column that
+// goes k-th), e.g. minimum_degree's.
+Pattern reordered(const Pattern& p, const std::vector<int>& order);
 
 // static int NAME(real* a, int* perm, real* dinv): a is m x m row-major,
 // overwritten by L (unit, below the diagonal) and U; perm holds a label per

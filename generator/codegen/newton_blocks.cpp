@@ -157,9 +157,7 @@ Pattern eliminate_constant_rows(const EmitContext& ctx, const Pattern& whole, Ne
 // in its order; p is the pattern before.
 Pattern order_for_sparsity(const Pattern& p, NewtonBlock& b) {
   const std::vector<int> order = minimum_degree(p);
-  Pattern permuted(p.size(), std::vector<bool>(p.size(), false));
-  for (std::size_t r = 0; r < p.size(); ++r)
-    for (std::size_t c = 0; c < p.size(); ++c) permuted[r][c] = p[static_cast<std::size_t>(order[r])][static_cast<std::size_t>(order[c])];
+  const Pattern permuted = reordered(p, order);
   if (plan_lu(permuted).flops >= plan_lu(p).flops) return p;
   std::vector<int> unknowns;
   for (int k : order) unknowns.push_back(b.unknowns[static_cast<std::size_t>(k)]);

@@ -77,7 +77,9 @@ TEST(Chain, ConvergesToCvodesAtFourthOrder) {
     const RunResult r = run(integrator("chain_gl4_n" + std::to_string(n) + "_newton6"));
     error = 0;
     for (std::size_t i = 0; i < r.x.size(); ++i) error = std::fmax(error, std::fabs(r.x[i] - ref.x[i]) / scale);
-    if (n > 4) EXPECT_GT(previous / error, 8.0) << "halving h gains less than 2^3 at n = " << n;
+    if (n > 4) {
+      EXPECT_GT(previous / error, 8.0) << "halving h gains less than 2^3 at n = " << n;
+    }
     previous = error;
   }
   EXPECT_LT(error, 1e-7);
@@ -91,9 +93,10 @@ int run_expecting_unchanged_on_failure(const GeneratedIntegrator& g, double t0, 
   std::vector<double> z(static_cast<std::size_t>(g.nz + 1), 7.0), dz(static_cast<std::size_t>(g.nz * g.nw() + 1), 7.0);
   const int status =
       g.integrate_dae(t0, s.x0.data(), s.z0.data(), s.u.data(), s.p.data(), x.data(), dx.data(), z.data(), dz.data());
-  if (status != 0)
+  if (status != 0) {
     for (const std::vector<double>* out : {&x, &dx, &z, &dz})
       for (double v : *out) EXPECT_EQ(v, 7.0) << g.name << ": outputs must be left unchanged on failure";
+  }
   return status;
 }
 

@@ -1,7 +1,8 @@
 // Writes lu_cases.h and lu_cases.c: the generator's unrolled LU factorisation
-// (codegen/lu.h) of each Newton-matrix pattern below, in the minimum-degree
-// order the generator gives a run-time block, for tests/unit/test_lu_growth.cpp
-// to run on random and stiff values against dense partial pivoting.
+// (codegen/lu.h) of each Newton-matrix pattern below, in minimum-degree order
+// (as the generator orders a run-time block when that fills less), for
+// tests/unit/test_lu_growth.cpp to run on random and stiff values against
+// dense partial pivoting.
 //
 //   emit_lu_cases OUTDIR
 //
@@ -117,12 +118,8 @@ int main(int argc, char** argv) {
     const Case& cs = cases[k];
     const Pattern p = newton_pattern(cs);
     const std::vector<int> order = minimum_degree(p);
-    Pattern permuted(p.size(), std::vector<bool>(p.size(), false));
-    for (std::size_t r = 0; r < p.size(); ++r)
-      for (std::size_t q = 0; q < p.size(); ++q)
-        permuted[r][q] = p[static_cast<std::size_t>(order[r])][static_cast<std::size_t>(order[q])];
     const std::string fn = "lucase_factorize_" + std::to_string(k);
-    emit_lu_factorize(plan_lu(permuted), pr, fn, cs.name, 400, c);
+    emit_lu_factorize(plan_lu(reordered(p, order)), pr, fn, cs.name, 400, c);
     std::vector<int> pattern;
     for (const auto& row : cs.jacobian)
       for (bool b : row) pattern.push_back(b);

@@ -33,9 +33,9 @@ inline Scenario scenario(const std::string& model) {
     return {{43.30127018922193, 0.0, 25.0, 0.0, 10.0, 0.0, 50.0, 0.0, 0.0, 0.8, 0.0}, {0.0, 0.0, 0.8}, {}, {0.4}};
   if (model == "rober") return {{1.0, 0.0, 0.0}, {}, {}};
   if (model == "no_consistent_z") return {{1.0}, {}, {}, {0.7}};
-  // N = 4: the free masses on the line to the end at (1, 0, 0), at rest; u moves the end.
   if (model == "quadrotor")
     return {{0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.1, -0.05, 0.02}, {1.3, 1.2, 1.25, 1.22}, {}};
+  // N = 4: the free masses on the line to the end at (1, 0, 0), at rest; u moves the end.
   if (model == "chain" || model == "chain4_scalar")
     return {{1.0 / 3, 2.0 / 3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0}, {0.1, -0.1, 0.2}, {}};
   throw std::invalid_argument("no scenario for model " + model);

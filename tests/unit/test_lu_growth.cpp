@@ -54,8 +54,8 @@ struct Figures {
 };
 
 // Factorises M (in the case's order) with the generated code; checks P M = L U
-// and the growth against dense partial pivoting. Returns the growth.
-double check_instance(int k, const Dense& model_order, Figures& figures, const std::string& what) {
+// and the growth against dense partial pivoting, and records it in figures.
+void check_instance(int k, const Dense& model_order, Figures& figures, const std::string& what) {
   const int m = static_cast<int>(model_order.size());
   const int* order = lucase_order[k];
   Dense reordered(model_order.size(), std::vector<double>(model_order.size()));
@@ -86,7 +86,6 @@ double check_instance(int k, const Dense& model_order, Figures& figures, const s
   }
   figures.growth = std::max(figures.growth, growth);
   figures.worst_ratio = std::max(figures.worst_ratio, growth / dense_growth(model_order));
-  return growth;
 }
 
 TEST(LuGrowth, PivotsAreDensePartialPivotingsOnRandomAndStiffMatrices) {
