@@ -50,14 +50,19 @@ X0 = [0.5, 0.1, 0.7, -0.1, 0.5, -0.07, 0.2, -0.3]
 U = [0.1, -0.2]
 
 
+# The controller integrator's options besides method and steps
+# (examples/nmpc_crane/CMakeLists.txt).
+CONTROLLER_OPTIONS = ("--newton-init", "0")
+
+
 def run(cmd, **kw):
     return subprocess.run(cmd, check=True, capture_output=True, text=True, **kw).stdout
 
 
-def driver(irkgen, work, method, steps):
+def driver(irkgen, work, method, steps, options=()):
     out = os.path.join(work, "accuracy", "{}_{}".format(method, steps))
     run([irkgen, os.path.join(ROOT, "models", "crane.irk"), "-o", out, "--method", method, "--steps", str(steps),
-         "--horizon", "0.1", "--sens", "none", "--emit-driver", "--prefix", "crane_"])
+         "--horizon", "0.1", "--sens", "none", "--emit-driver", "--prefix", "crane_"] + list(options))
     exe = os.path.join(out, "driver")
     run(["cc", "-O1", "-o", exe, os.path.join(out, "crane_driver.c"), os.path.join(out, "crane_integrator.c"), "-lm"])
     return exe
@@ -81,7 +86,7 @@ def step_sizes(irkgen, work):
     rows, chosen = [], {}
     for method in METHODS:
         for steps in CANDIDATE_STEPS:
-            points = trajectory(driver(irkgen, work, method, steps))
+            points = trajectory(driver(irkgen, work, method, steps, CONTROLLER_OPTIONS))
             error = math.inf if points is None else max(
                 abs(a - b) / max(1.0, abs(b)) for p, r in zip(points, reference) for a, b in zip(p, r))
             if not math.isfinite(error):

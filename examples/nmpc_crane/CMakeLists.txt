@@ -36,9 +36,13 @@ else()
   target_compile_definitions(closed_loop PRIVATE IRKGEN_HOSTED TIMING_REPEATS=5)
   target_link_libraries(closed_loop PRIVATE m)
 endif()
-# The controller's integrator: one sample per call, with sensitivities.
+# The controller's integrator: one sample per call, with sensitivities. A
+# call's first step starts its Newton iterations from K = 0 without the extra
+# iteration of the default (NEWTON_INIT 0): the ten calls of an RTI save one
+# iteration each, and in the example's closed loop as many calls need a
+# recovery (newton_recovered) as with the extra iteration.
 irkgen_add_integrator(closed_loop MODEL ${NMPC_MODEL} METHOD ${NMPC_METHOD} STEPS ${NMPC_STEPS} HORIZON 0.1
-                      PRECISION ${NMPC_PRECISION} PREFIX crane_)
+                      NEWTON_INIT 0 PRECISION ${NMPC_PRECISION} PREFIX crane_)
 # The plant: Radau IIA order 5, 100 steps per sample in ten calls, no sensitivities.
 irkgen_add_integrator(closed_loop MODEL ${NMPC_MODEL} METHOD radau5 STEPS 10 HORIZON 0.01 SENS none
                       PRECISION ${NMPC_PRECISION} PREFIX plant_)

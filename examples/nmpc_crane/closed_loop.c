@@ -78,7 +78,10 @@ static int run_closed_loop(int print)
     nmpc_real x[NMPC_NX], xref[NMPC_NX];
     int sample, failures = 0, i;
     for (i = 0; i < NMPC_NX; ++i) x[i] = xref[i] = start[i];
-    nmpc_init(&controller);
+    if (nmpc_init(&controller) != NMPC_STATUS_OK) {
+        semihost_write("the model's sensitivity pattern is not nmpc_config.h's\n");
+        semihost_exit(2);
+    }
     plant_init(&plant);
     timing_start();
     for (sample = 0; sample < CLOSED_LOOP_SAMPLES; ++sample) {

@@ -14,8 +14,9 @@
 #define NU NMPC_NU
 #define NW CRANE_NW
 #define N NMPC_N
+#define NB NMPC_REACHED
 #if NMPC_NU != 2
-#error "the Hessian's cross terms are written for the crane's two controls"
+#error "the shared rows are those of the crane's two controls"
 #endif
 
 /* Tracking weights of eq. 6.11 (diagonal): the trolley and cable positions
@@ -38,12 +39,13 @@ static int is_finite(nmpc_real v)
    graph of f (df_r/dx_l != 0), from a state that f makes depend on u[i]
    directly. The Jacobian is evaluated at two generic points; a structural
    nonzero that vanished at both would need an exact cancellation at both. A
-   non-finite entry counts as a nonzero. */
-static void sensitivity_pattern(nmpc* c)
+   non-finite entry counts as a nonzero. Returns 0 when the pattern does not
+   have nmpc_config.h's sizes. */
+static int sensitivity_pattern(nmpc* c)
 {
     unsigned char depends[NX][NW];
     nmpc_real jac[NX * NW], x[NX], u[NU];
-    int point, r, l, k, i, b;
+    int point, r, l, k, i, b, shared = 0;
     for (r = 0; r < NX; ++r)
         for (l = 0; l < NW; ++l) depends[r][l] = (unsigned char)(l == r);
     for (point = 0; point < 2; ++point) {
@@ -60,28 +62,38 @@ static void sensitivity_pattern(nmpc* c)
             if (depends[r][k])
                 for (l = 0; l < NW; ++l)
                     if (depends[k][l]) depends[r][l] = 1;
-    for (i = 0; i < NU; ++i) {
-        c->b_count[i] = 0;
-        for (r = 0; r < NX; ++r)
-            if (depends[r][NX + i]) c->b_row[i][c->b_count[i]++] = r;
-    }
-    c->common_count = 0;
+    /* Each control's reached rows, the shared ones first. */
     for (r = 0; r < NX; ++r)
         if (depends[r][NX] && depends[r][NX + 1]) {
-            for (i = 0; i < NU; ++i)
-                for (k = 0; k < c->b_count[i]; ++k)
-                    if (c->b_row[i][k] == r) c->common_position[i][c->common_count] = k;
-            ++c->common_count;
+            if (shared == NMPC_SHARED) return 0;
+            for (i = 0; i < NU; ++i) c->reached[i][shared] = r;
+            ++shared;
         }
+    if (shared != NMPC_SHARED) return 0;
+    for (i = 0; i < NU; ++i) {
+        int count = shared;
+        for (r = 0; r < NX; ++r)
+            if (depends[r][NX + i] && !depends[r][NX + 1 - i]) {
+                if (count == NB) return 0;
+                c->reached[i][count++] = r;
+            }
+        if (count != NB) return 0;
+    }
     for (b = 0; b < NMPC_NBX; ++b)
         for (i = 0; i < NU; ++i) {
             c->bound_position[b][i] = -1;
-            for (k = 0; k < c->b_count[i]; ++k)
-                if (c->b_row[i][k] == bounded_state[b]) c->bound_position[b][i] = k;
+            for (k = 0; k < NB; ++k)
+                if (c->reached[i][k] == bounded_state[b]) c->bound_position[b][i] = k;
         }
+    for (i = 0; i < NU; ++i)
+        for (k = 0; k < NB; ++k) {
+            c->weight[0][i][k] = nmpc_weight_Q[c->reached[i][k]];
+            c->weight[1][i][k] = nmpc_weight_P[c->reached[i][k]];
+        }
+    return 1;
 }
 
-void nmpc_init(nmpc* c)
+int nmpc_init(nmpc* c)
 {
     int i;
     for (i = 0; i < NMPC_NV; ++i) c->w[i] = 0;
@@ -91,7 +103,7 @@ void nmpc_init(nmpc* c)
     c->integrator_status = 0;
     c->qp_status = 0;
     crane_init(&c->integrator);
-    sensitivity_pattern(c);
+    return sensitivity_pattern(c) ? NMPC_STATUS_OK : NMPC_STATUS_PATTERN;
 }
 
 int nmpc_simulate(nmpc* c, const nmpc_real* x0)
@@ -111,78 +123,92 @@ int nmpc_simulate(nmpc* c, const nmpc_real* x0)
 }
 
 /* Column i of interval j's controls at node m+1, compressed (nmpc.h). */
-static nmpc_real* stacked(nmpc_real* base, const nmpc* c, int i, int j, int m)
+static nmpc_real* stacked(nmpc_real* base, int i, int j, int m)
 {
-    return base + (i * N + j) * N * NX + (m - j) * c->b_count[i];
+    return base + ((i * N + j) * N + m - j) * NB;
 }
 
-static nmpc_real dot(const nmpc_real* a, const nmpc_real* b, int n)
-{
-    nmpc_real sum = 0;
-    int k;
-    for (k = 0; k < n; ++k) sum += a[k] * b[k];
-    return sum;
-}
+/* The loops over NB, NMPC_SHARED or NX entries have fixed trip counts; fully
+   unrolled (at most 8), their entries stay in registers. */
 
-/* The G columns, forward: G_{j+1,j} = B_j, G_{m+1,j} = A_m G_{m,j} with the
-   gathered A_i; then W G, and the common rows for the cross terms. */
+/* The G columns, forward: G_{j+1,j} = B_j, G_{m+1,j} = A_m G_{m,j} with A_m
+   gathered on the reached rows (the pattern is closed under A_m), and W G. */
 static void condense_states(nmpc* c)
 {
     int m, j, i, r, l, k;
     for (m = 0; m < N; ++m) {
         const nmpc_real* dx = c->dx + m * NX * NW;
         for (i = 0; i < NU; ++i) {
-            const int n = c->b_count[i];
-            const int* rows = c->b_row[i];
-            nmpc_real* B = stacked(c->G, c, i, m, m);
-            for (r = 0; r < n; ++r) {
-                B[r] = dx[rows[r] * NW + NX + i];
-                for (l = 0; l < n; ++l) c->Ai[r * n + l] = dx[rows[r] * NW + rows[l]];
+            const int* rows = c->reached[i];
+            const nmpc_real* W = c->weight[m == N - 1][i];
+            nmpc_real A[NB][NB];
+            nmpc_real* B = stacked(c->G, i, m, m);
+#pragma GCC unroll 8
+            for (r = 0; r < NB; ++r) {
+                const nmpc_real* row = dx + rows[r] * NW;
+                B[r] = row[NX + i];
+#pragma GCC unroll 8
+                for (l = 0; l < NB; ++l) A[r][l] = row[rows[l]];
             }
             for (j = 0; j < m; ++j) {
-                nmpc_real* out = stacked(c->G, c, i, j, m);
-                const nmpc_real* in = out - n;
-                for (r = 0; r < n; ++r) out[r] = dot(c->Ai + r * n, in, n);
+                const nmpc_real* in = stacked(c->G, i, j, m - 1);
+                nmpc_real* out = stacked(c->G, i, j, m);
+#pragma GCC unroll 8
+                for (r = 0; r < NB; ++r) {
+                    nmpc_real sum = A[r][0] * in[0];
+#pragma GCC unroll 8
+                    for (l = 1; l < NB; ++l) sum += A[r][l] * in[l];
+                    out[r] = sum;
+                }
+            }
+            for (j = 0; j <= m; ++j) {
+                const nmpc_real* G = stacked(c->G, i, j, m);
+                nmpc_real* WG = stacked(c->WG, i, j, m);
+#pragma GCC unroll 8
+                for (k = 0; k < NB; ++k) WG[k] = W[k] * G[k];
             }
         }
     }
-    for (i = 0; i < NU; ++i)
-        for (j = 0; j < N; ++j) {
-            const int n = c->b_count[i];
-            const nmpc_real* G = stacked(c->G, c, i, j, j);
-            nmpc_real* WG = stacked(c->WG, c, i, j, j);
-            nmpc_real* C = c->C + (i * N + j) * N * NX;
-            nmpc_real* WC = c->WC + (i * N + j) * N * NX;
-            for (m = j; m < N; ++m, G += n, WG += n) {
-                const nmpc_real* W = m == N - 1 ? nmpc_weight_P : nmpc_weight_Q;
-                for (k = 0; k < n; ++k) WG[k] = W[c->b_row[i][k]] * G[k];
-                for (k = 0; k < c->common_count; ++k) {
-                    *C++ = G[c->common_position[i][k]];
-                    *WC++ = WG[c->common_position[i][k]];
-                }
-            }
-        }
 }
 
 /* Hessian, lower triangle: H[(i,a), (j,b)] = sum over the nodes m+1 > i >= j
    of G_{m+1,i}[:,a]' W G_{m+1,j}[:,b] (one dot product of stacked columns
-   from node i+1 on), plus R on the diagonal. */
+   from node i+1 on, over the shared rows when b != a), plus R on the
+   diagonal. The column of (i, a) is read once for the four products with
+   the columns of two intervals j, j+1 and both controls (for an odd count,
+   the last interval's twice). */
 static void condense_hessian(nmpc* c)
 {
-    int i, j, a, b;
-    const int cc = c->common_count;
+    int i, j, a, m, k;
     for (i = 0; i < N; ++i)
         for (a = 0; a < NU; ++a) {
+            const int b = 1 - a;
             nmpc_real* H = c->qp.H + (i * NU + a) * NMPC_NV;
-            for (j = 0; j <= i; ++j)
-                for (b = 0; b < NU; ++b) {
-                    if (a == b)
-                        H[j * NU + b] = dot(stacked(c->G, c, a, i, i), stacked(c->WG, c, a, j, i),
-                                            (N - i) * c->b_count[a]);
-                    else
-                        H[j * NU + b] = dot(c->C + (a * N + i) * N * NX, c->WC + (b * N + j) * N * NX + (i - j) * cc,
-                                            (N - i) * cc);
+            for (j = 0; j <= i; j += 2) {
+                const int next = j < i ? j + 1 : j;
+                const nmpc_real* g = stacked(c->G, a, i, i);
+                const nmpc_real* same = stacked(c->WG, a, j, i);
+                const nmpc_real* same_next = stacked(c->WG, a, next, i);
+                const nmpc_real* other = stacked(c->WG, b, j, i);
+                const nmpc_real* other_next = stacked(c->WG, b, next, i);
+                nmpc_real h_same = 0, h_same_next = 0, h_other = 0, h_other_next = 0;
+                for (m = i; m < N; ++m, g += NB, same += NB, same_next += NB, other += NB, other_next += NB) {
+#pragma GCC unroll 8
+                    for (k = 0; k < NB; ++k) {
+                        h_same += g[k] * same[k];
+                        h_same_next += g[k] * same_next[k];
+                    }
+#pragma GCC unroll 8
+                    for (k = 0; k < NMPC_SHARED; ++k) {
+                        h_other += g[k] * other[k];
+                        h_other_next += g[k] * other_next[k];
+                    }
                 }
+                H[j * NU + a] = h_same;
+                H[j * NU + b] = h_other;
+                H[next * NU + a] = h_same_next;
+                H[next * NU + b] = h_other_next;
+            }
             H[i * NU + a] += nmpc_weight_R[a];
         }
 }
@@ -199,15 +225,20 @@ static void condense_gradient(nmpc* c, const nmpc_real* xref)
         const nmpc_real* x = c->x + i * NX;
         nmpc_real* swap;
         for (a = 0; a < NU; ++a) {
-            const nmpc_real* B = stacked(c->G, c, a, i, i);
+            const nmpc_real* B = stacked(c->G, a, i, i);
             nmpc_real sum = nmpc_weight_R[a] * c->w[i * NU + a];
-            for (k = 0; k < c->b_count[a]; ++k) sum += B[k] * next[c->b_row[a][k]];
+#pragma GCC unroll 8
+            for (k = 0; k < NB; ++k) sum += B[k] * next[c->reached[a][k]];
             c->qp.g[i * NU + a] = sum;
         }
         if (i == 0) break;
-        for (l = 0; l < NX; ++l) now[l] = nmpc_weight_Q[l] * (x[l] - xref[l]);
-        for (r = 0; r < NX; ++r)
-            for (l = 0; l < NX; ++l) now[l] += dx[r * NW + l] * next[r];
+#pragma GCC unroll 8
+        for (l = 0; l < NX; ++l) {
+            nmpc_real sum = nmpc_weight_Q[l] * (x[l] - xref[l]);
+#pragma GCC unroll 8
+            for (r = 0; r < NX; ++r) sum += dx[r * NW + l] * next[r];
+            now[l] = sum;
+        }
         swap = next;
         next = now;
         now = swap;
@@ -239,7 +270,7 @@ static void condense_constraints(nmpc* c)
             for (j = 0; j <= m; ++j)
                 for (i = 0; i < NU; ++i) {
                     const int k = c->bound_position[b][i];
-                    A[j * NU + i] = k < 0 ? 0 : stacked(c->G, c, i, j, m)[k];
+                    A[j * NU + i] = k < 0 ? 0 : stacked(c->G, i, j, m)[k];
                 }
             c->qp.lbA[row] = -state_max[b] - value;
             c->qp.ubA[row] = state_max[b] - value;

@@ -20,6 +20,7 @@ enum { NMPC_DUT, NMPC_DUL };
 #define NMPC_STATUS_INTEGRATOR 1 /* an integrator call failed: nmpc.integrator_status; the controls are unchanged */
 #define NMPC_STATUS_QP 2         /* the QP failed: nmpc.qp_status; the controls are unchanged */
 #define NMPC_STATUS_BAD_INPUT 3  /* the measured state or the reference is not finite */
+#define NMPC_STATUS_PATTERN 4    /* nmpc_init: the model's sensitivities do not have the pattern of nmpc_config.h */
 
 /* The OCP's bounds (thesis eq. 6.11), chosen so that they become active in
    the example's reference change. */
@@ -44,27 +45,21 @@ typedef struct nmpc_ {
     nmpc_real x[(NMPC_N + 1) * NMPC_NX];                 /* simulated states at the nodes, x[k*NX + i] */
     nmpc_real dx[NMPC_N * NMPC_NX * CRANE_NW];           /* interval k: d x_{k+1}/d(x_k, w_k), row-major NX x NW */
     /* Condensing works on compressed, stacked columns. Column i of B = dF/du
-       can be nonzero only in the rows b_row[i][0..b_count[i]) (its pattern,
+       can be nonzero only in the NMPC_REACHED rows reached[i] (its pattern,
        from the model's Jacobian in nmpc_init), and so can column i of every
-       G_{m+1,j} = d x_{m+1} / d w_j. The column of control i at interval j
-       over all later nodes, d x_{m+1}[b_row[i][k]] / d w_j[i] for m >= j, is
-       one contiguous vector: G[(i*N + j)*N*NX + (m - j)*b_count[i] + k]. A
-       Hessian entry is then one dot product of two such vectors (weighted by
-       W in WG). Cross terms of controls i != j use only the rows both can be
-       nonzero in: C holds those entries, stacked the same way, WC weighted. */
-    nmpc_real G[NMPC_NU * NMPC_N * NMPC_N * NMPC_NX];
-    nmpc_real WG[NMPC_NU * NMPC_N * NMPC_N * NMPC_NX];
-    nmpc_real C[NMPC_NU * NMPC_N * NMPC_N * NMPC_NX];
-    nmpc_real WC[NMPC_NU * NMPC_N * NMPC_N * NMPC_NX];
-    nmpc_real Ai[NMPC_NX * NMPC_NX];                     /* A[b_row[i], b_row[i]] of one interval */
+       G_{m+1,j} = d x_{m+1} / d w_j. The NMPC_SHARED rows that both controls
+       reach come first, in the same order for both. The column of control i
+       at interval j over all later nodes, d x_{m+1}[reached[i][k]] / d w_j[i]
+       for m >= j, is one contiguous vector:
+       G[((i*N + j)*N + m - j)*NMPC_REACHED + k]. A Hessian entry is then one
+       dot product of two such vectors, one of them weighted by W (WG), over
+       the first NMPC_SHARED entries of every node for two different
+       controls. */
+    nmpc_real G[NMPC_NU * NMPC_N * NMPC_N * NMPC_REACHED];
+    nmpc_real WG[NMPC_NU * NMPC_N * NMPC_N * NMPC_REACHED];
+    nmpc_real weight[2][NMPC_NU][NMPC_REACHED];          /* Q (nodes 1..N-1), P (node N) of the reached rows */
     nmpc_real lambda[2][NMPC_NX];                        /* the gradient's backward recursion */
-    int b_row[NMPC_NU][NMPC_NX];
-    int b_count[NMPC_NU];
-    /* The rows where columns of both controls can be nonzero, as positions
-       in the compressed column of control i (NU = 2: the other control's
-       rows are the same set). */
-    int common_position[NMPC_NU][NMPC_NX];
-    int common_count;
+    int reached[NMPC_NU][NMPC_REACHED];
     /* Position of each bounded state in each compressed column, or -1. */
     int bound_position[NMPC_NBX][NMPC_NU];
     qp_problem qp;
@@ -74,8 +69,10 @@ typedef struct nmpc_ {
     int qp_status;
 } nmpc;
 
-/* Zero controls over the horizon; the sensitivities' pattern. */
-void nmpc_init(nmpc* c);
+/* Zero controls over the horizon; the sensitivities' pattern. Returns
+   NMPC_STATUS_OK, or NMPC_STATUS_PATTERN when the model's is not the one
+   nmpc_config.h was sized for (then the controller must not be used). */
+int nmpc_init(nmpc* c);
 /* Phase 1: integrates the horizon from x0 with the current controls, with the
    sensitivities of every interval. */
 int nmpc_simulate(nmpc* c, const nmpc_real* x0);

@@ -19,6 +19,13 @@ float sqrtf(float); /* C99's; <math.h> hides it in C89 mode */
 #define NMPC_NU CRANE_NU
 #define NMPC_NV (NMPC_N * NMPC_NU)  /* QP unknowns: the control increments */
 #define NMPC_NBX 2                  /* bounded states at every node: uT and phi */
+/* The sensitivities' pattern (nmpc_init checks it against the model): each
+   control's column of d x_end / d u can be nonzero in NMPC_REACHED states
+   (duT: xT vT phi omega uT; duL: xL vL phi omega uL), NMPC_SHARED of them
+   reached by both (phi, omega). Condensing works on these rows only, in
+   loops of fixed length. */
+#define NMPC_REACHED 5
+#define NMPC_SHARED 2
 #define NMPC_NA (NMPC_N * NMPC_NBX) /* general QP rows: the state bounds of nodes 1..N */
 #define NMPC_SAMPLE_TIME CRANE_HORIZON
 

@@ -24,16 +24,6 @@ static int is_finite(QP_REAL x)
     return x == x && x - x == x - x;
 }
 
-/* Constraint c = 2*row + side: row < NV is the bound of v[row], otherwise the
-   general row row - NV; side 0 is the lower bound (n = +e or +a), side 1 the
-   upper one (n = -e or -a, b = -ub). */
-static QP_REAL bound_of(const qp_problem* p, int c)
-{
-    const int row = c / 2;
-    if (row < NV) return c % 2 ? -p->ub[row] : p->lb[row];
-    return c % 2 ? -p->ubA[row - NV] : p->lbA[row - NV];
-}
-
 /* n'v - b at the current v (b from qp_solver.b: an absent bound's +-1e30 or
    beyond keeps its slack huge and positive, so it is never violated). */
 static QP_REAL slack(const qp_solver* s, int c)
@@ -52,15 +42,22 @@ static QP_REAL dot(const QP_REAL* a, const QP_REAL* b, int n)
 }
 
 /* Finiteness is checked on sums (a NaN or an infinity makes the sum
-   non-finite), which costs one addition per entry; the nonzero range of
-   every row of A is found on the way, and every constraint's right-hand
-   side and tolerance are set. */
+   non-finite), which costs one addition per entry read (H's lower triangle,
+   g, A); the nonzero range of every row of A is found on the way. Every
+   constraint's right-hand side and tolerance are set: constraint c = 2*row +
+   side, row < NV the bound of v[row], otherwise the general row row - NV;
+   side 0 the lower bound (n = +e or +a, b = lb), side 1 the upper one (n = -e
+   or -a, b = -ub). A NaN bound is bad input, also when another pair of
+   bounds contradicts. */
 static int check_input(qp_solver* s, const qp_problem* p)
 {
     QP_REAL sum = 0;
-    int i, j;
-    for (i = 0; i < NV * NV; ++i) sum += p->H[i];
-    for (i = 0; i < NV; ++i) sum += p->g[i];
+    int i, j, nan_bound = 0, contradicting = -1;
+    for (i = 0; i < NV; ++i) {
+        const QP_REAL* h = p->H + i * NV;
+        for (j = 0; j <= i; ++j) sum += h[j];
+        sum += p->g[i];
+    }
     for (i = 0; i < QP_NA; ++i) {
         const QP_REAL* a = p->A + i * NV;
         int begin = NV, end = 0;
@@ -75,20 +72,21 @@ static int check_input(qp_solver* s, const qp_problem* p)
         s->row_end[i] = end;
     }
     if (!is_finite(sum)) return QP_STATUS_BAD_INPUT;
-    for (i = 0; i < NV; ++i)
-        if (is_nan(p->lb[i]) || is_nan(p->ub[i])) return QP_STATUS_BAD_INPUT;
-    for (i = 0; i < QP_NA; ++i)
-        if (is_nan(p->lbA[i]) || is_nan(p->ubA[i])) return QP_STATUS_BAD_INPUT;
-    for (i = 0; i < QP_NC; ++i) {
-        const QP_REAL b = bound_of(p, i);
-        s->b[i] = b;
-        s->tolerance[i] = QP_FEASIBILITY * (1 + (b < 0 ? -b : b));
+    for (i = 0; i < NV + QP_NA; ++i) {
+        const QP_REAL lower = i < NV ? p->lb[i] : p->lbA[i - NV];
+        const QP_REAL upper = i < NV ? p->ub[i] : p->ubA[i - NV];
+        nan_bound |= is_nan(lower) | is_nan(upper);
+        if (lower > upper && contradicting < 0) contradicting = 2 * i;
+        s->b[2 * i] = lower;
+        s->b[2 * i + 1] = -upper;
+        s->tolerance[2 * i] = QP_FEASIBILITY * (1 + (lower < 0 ? -lower : lower));
+        s->tolerance[2 * i + 1] = QP_FEASIBILITY * (1 + (upper < 0 ? -upper : upper));
     }
-    for (i = 0; i < NV + QP_NA; ++i)
-        if (s->b[2 * i] > -s->b[2 * i + 1]) {
-            s->blocking = 2 * i;
-            return QP_STATUS_INFEASIBLE;
-        }
+    if (nan_bound) return QP_STATUS_BAD_INPUT;
+    if (contradicting >= 0) {
+        s->blocking = contradicting;
+        return QP_STATUS_INFEASIBLE;
+    }
     return QP_STATUS_OK;
 }
 
@@ -177,32 +175,52 @@ static int most_violated(const qp_solver* s, const qp_problem* p)
     return worst;
 }
 
+/* The loops over the QP_NV entries of a row of J have a fixed trip count;
+   fully unrolled, the vector they combine the rows with stays in registers.
+   They run over whole rows, with zeros in the entries before the active
+   count q, which costs fewer cycles on a small core than loops from q. */
+
 /* d = J'n for constraint c: a row of J for a bound, else the rows of J
    combined over the nonzeros of the row of A. */
 static void project_normal(qp_solver* s, const qp_problem* p, int c)
 {
     const int row = c / 2;
     const QP_REAL sign = c % 2 ? -1 : 1;
+    QP_REAL d[NV];
     int i, k;
     if (row < NV) {
         for (k = 0; k < NV; ++k) s->d[k] = sign * s->J[row * NV + k];
         return;
     }
-    for (k = 0; k < NV; ++k) s->d[k] = 0;
+#pragma GCC unroll 32
+    for (k = 0; k < NV; ++k) d[k] = 0;
     for (i = s->row_begin[row - NV]; i < s->row_end[row - NV]; ++i) {
         const QP_REAL a = sign * p->A[(row - NV) * NV + i];
         const QP_REAL* Ji = s->J + i * NV;
-        for (k = 0; k < NV; ++k) s->d[k] += a * Ji[k];
+#pragma GCC unroll 32
+        for (k = 0; k < NV; ++k) d[k] += a * Ji[k];
     }
+#pragma GCC unroll 32
+    for (k = 0; k < NV; ++k) s->d[k] = d[k];
 }
 
 /* z = J2 d2 with q active constraints; returns |d2|^2 (= z'n). */
 static QP_REAL primal_direction(qp_solver* s, int q)
 {
-    QP_REAL norm2 = 0;
+    QP_REAL d2[NV], norm2 = 0;
     int i, k;
-    for (k = q; k < NV; ++k) norm2 += s->d[k] * s->d[k];
-    for (i = 0; i < NV; ++i) s->z[i] = dot(s->J + i * NV + q, s->d + q, NV - q);
+#pragma GCC unroll 32
+    for (k = 0; k < NV; ++k) {
+        d2[k] = k < q ? 0 : s->d[k];
+        norm2 += d2[k] * d2[k];
+    }
+    for (i = 0; i < NV; ++i) {
+        const QP_REAL* Ji = s->J + i * NV;
+        QP_REAL sum = 0;
+#pragma GCC unroll 32
+        for (k = 0; k < NV; ++k) sum += Ji[k] * d2[k];
+        s->z[i] = sum;
+    }
     return norm2;
 }
 
@@ -229,6 +247,7 @@ static void givens(QP_REAL a, QP_REAL b, QP_REAL* c, QP_REAL* s)
 static void rotate_J(qp_solver* s, int j, QP_REAL c, QP_REAL sn)
 {
     int i;
+#pragma GCC unroll 32
     for (i = 0; i < NV; ++i) {
         const QP_REAL a = s->J[i * NV + j], b = s->J[i * NV + j + 1];
         s->J[i * NV + j] = c * a + sn * b;
@@ -243,16 +262,18 @@ static void rotate_J(qp_solver* s, int j, QP_REAL c, QP_REAL sn)
    sigma J[i][q] with the primal step z = J2 d2 of this same J. */
 static void add_constraint(qp_solver* s, int q, int c, QP_REAL d2_norm2)
 {
-    QP_REAL* w = s->d;
-    QP_REAL sigma = QP_SQRT(d2_norm2), beta;
+    QP_REAL w[NV], sigma = QP_SQRT(d2_norm2), beta;
     int i, k;
-    if (w[q] < 0) sigma = -sigma;
+    if (s->d[q] < 0) sigma = -sigma;
+#pragma GCC unroll 32
+    for (k = 0; k < NV; ++k) w[k] = k < q ? 0 : s->d[k];
     w[q] += sigma;
     beta = 1 / (sigma * w[q]);
     for (i = 0; i < NV; ++i) {
         QP_REAL* Ji = s->J + i * NV;
         const QP_REAL scale = beta * (s->z[i] + sigma * Ji[q]);
-        for (k = q; k < NV; ++k) Ji[k] -= scale * w[k];
+#pragma GCC unroll 32
+        for (k = 0; k < NV; ++k) Ji[k] -= scale * w[k];
     }
     for (i = 0; i < q; ++i) s->R[i * NV + q] = s->d[i];
     s->R[q * NV + q] = -sigma;

@@ -110,7 +110,7 @@ int main(void)
     nmpc_real u[NMPC_NU], planned[NMPC_NU];
     int status, i;
 
-    nmpc_init(&controller);
+    expect(nmpc_init(&controller) == NMPC_STATUS_OK, "the crane's sensitivities have nmpc_config.h's pattern");
     status = nmpc_rti(&controller, x, xref, u);
     expect(status == NMPC_STATUS_OK, "an RTI from rest succeeds");
     planned[0] = controller.w[0];
@@ -141,7 +141,7 @@ int main(void)
     expect(finite_controls(u), "... with a finite control");
 
     x[NMPC_XL] = 0.7;
-    nmpc_init(&controller);
+    (void)nmpc_init(&controller);
     for (i = 0; i < NMPC_NV; ++i) controller.w[i] = (nmpc_real)(0.3 * sin(1.7 * i));
     if (sizeof(nmpc_real) == sizeof(double)) check_condensing(x, xref);
     return failures ? 1 : 0;    return failures ? 1 : 0;

@@ -262,6 +262,12 @@ static void bad_input(void)
     problem.H[1] = problem.H[NV] = 0;
     expect_status("indefinite H", QP_STATUS_NOT_CONVEX);
     random_problem(1, 0, 1);
+    problem.H[5 * NV + 2] = zero / zero;
+    expect_status("NaN in H's lower triangle", QP_STATUS_BAD_INPUT);
+    random_problem(1, 0, 1);
+    problem.H[2 * NV + 5] = zero / zero;
+    expect_status("NaN in H's upper triangle, which is not read", QP_STATUS_OK);
+    random_problem(1, 0, 1);
     problem.g[7] = zero / zero;
     expect_status("NaN in g", QP_STATUS_BAD_INPUT);
     random_problem(1, 0, 1);
@@ -270,6 +276,9 @@ static void bad_input(void)
     random_problem(1, 0, 1);
     problem.ubA[2] = zero / zero;
     expect_status("NaN bound", QP_STATUS_BAD_INPUT);
+    problem.lb[0] = 1;
+    problem.ub[0] = -1;
+    expect_status("NaN bound beside contradicting bounds", QP_STATUS_BAD_INPUT);
 }
 
 int main(void)
