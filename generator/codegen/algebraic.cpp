@@ -15,6 +15,7 @@ AlgebraicSystem::AlgebraicSystem(const EmitContext& ctx) : ctx_(ctx) {
   const ModelFunctions& f = ctx.fns;
   const int nz = f.nz;
   varying_ = f.varying - f.algebraic_slots_begin;
+  n_varying_ = static_cast<int>(varying_algebraic_entries(f, true).size());
   const Pattern p = algebraic_pattern(f);
   std::vector<std::vector<long double>> a(static_cast<std::size_t>(nz), std::vector<long double>(static_cast<std::size_t>(nz), 0));
   constant_ = true;
@@ -43,14 +44,19 @@ void AlgebraicSystem::add_memory(std::vector<MemoryMember>& memory) const {
     memory.push_back({"real", "alg_dinv", nz, "reciprocals of the diagonal of N's U"});
   }
   if (varying_ > 0)
-    memory.push_back({"real", "alg_jac", varying_, "varying entries of dg/d(x, u, p, z) where N was evaluated"});
+    memory.push_back({"real", "alg_jac", varying_,
+                      chooses_entries() ? "varying entries of dg/d(x, u, p, z): N's where N was last evaluated, "
+                                          "the others where the sensitivities last needed them"
+                                        : "varying entries of dg/d(x, u, p, z) where N was evaluated"});
   memory.push_back({"real", "alg_correction", 1,
                     "size of the last consistency correction of z0, max |dz_i| / (1 + |z_i|)"});
 }
 
-void AlgebraicSystem::matrix_call(CodeWriter& out, const std::string& t) const {
-  if (varying_ == 0) return;  // N and dg/dw are constants
-  out.line("status = " + ctx_.name("alg_matrix") + "(mem, " + t + ", u, p);");
+void AlgebraicSystem::matrix_call(CodeWriter& out, const std::string& t, bool full) const {
+  if (varying_ == 0) return;            // N and dg/dw are constants
+  if (!full && n_varying_ == 0) return;  // N is
+  const std::string entries = !chooses_entries() ? "" : full ? ", 1" : ", 0";
+  out.line("status = " + ctx_.name("alg_matrix") + "(mem, " + t + ", u, p" + entries + ");");
   out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
 }
 
@@ -58,14 +64,28 @@ void AlgebraicSystem::emit_matrix(CodeWriter& out) const {
   if (varying_ == 0) return;
   const int nz = ctx_.nz(), nx = ctx_.nx();
   const std::string r = ctx_.pr.real();
-  out.comment(std::string("Evaluates dg/d(x, u, p, z) at (t, x, z)") +
-              (constant_ ? " (N itself is constant)." : " and factorises N = dg/dz."));
+  const std::string evaluated = chooses_entries() ? "Evaluates N = dg/dz, with `full` all of dg/d(x, u, p, z), at "
+                                                    "(t, x, z)"
+                                                  : "Evaluates dg/d(x, u, p, z) at (t, x, z)";
+  out.comment(evaluated + (constant_ ? " (N itself is constant)." : " and factorises N."));
   out.line("static int " + ctx_.name("alg_matrix") + "(" + ctx_.name("memory") + "* mem, " + r + " t, const " + r +
-           "* u, const " + r + "* p)");
+           "* u, const " + r + "* p" + (chooses_entries() ? ", int full" : "") + ")");
   out.open("");
   out.line(r + "* const jac = mem->alg_jac;");
   if (!constant_ && ctx_.options.profile) out.line("int status;");
-  profiled(ctx_, Phase::Jacobian, out, [&] { out.line(ctx_.name("alg_jac") + "(t, mem->x, mem->z, u, p, jac);"); });
+  profiled(ctx_, Phase::Jacobian, out, [&] {
+    const std::string arguments = "(t, mem->x, mem->z, u, p, jac);";
+    if (!chooses_entries()) {
+      out.line(ctx_.name("alg_jac") + arguments);
+      return;
+    }
+    out.open("if (full)");
+    out.line(ctx_.name("alg_jac") + arguments);
+    out.close();
+    out.open("else");
+    out.line(ctx_.name("alg_jac_z") + arguments);
+    out.close();
+  });
   if (!constant_) {
     for (int q = 0; q < nz; ++q)
       for (int c = 0; c < nz; ++c)
@@ -179,9 +199,9 @@ void AlgebraicSystem::emit_functions(CodeWriter& out) const {
   out.open("");
   out.line(r + " correction = " + ctx_.lit(0) + ";");
   out.line("int i;");
-  if (varying_ > 0) out.line("int status;");
+  if (n_varying_ > 0) out.line("int status;");
   out.open("for (i = 0; i < " + std::to_string(ctx_.options.alg_init) + "; ++i)");
-  matrix_call(out, "t");
+  matrix_call(out, "t", false);
   out.line("correction = " + ctx_.name("alg_newton") + "(mem, t, u, p);");
   out.line("if (correction <= " + ctx_.macro("CONSISTENCY_CONVERGED") + ") break;");
   out.close();
@@ -200,7 +220,7 @@ void AlgebraicSystem::emit_consistency(CodeWriter& out) const {
   if (!ctx_.z0_sensitivities) return;
   out.comment("dz_0/dw of the consistent z0 (thesis eq. 4.17 at t0): the first step's continuous output of z "
               "interpolates from it.");
-  matrix_call(out, "t0");
+  matrix_call(out, "t0", true);
   out.line(ctx_.name("alg_sensitivities") + "(mem);");
 }
 
@@ -212,11 +232,11 @@ void AlgebraicSystem::emit_end_point(CodeWriter& out) const {
               "the prediction (thesis eq. 4.3d, Alg. 4.1 lines 12-16), N factorised at the prediction: the "
               "previous step's N would converge only linearly." +
               (ctx_.sensitivities() ? " N at the corrected point then gives dz/dw (lines 17-19)." : ""));
-  if (iterations > 0) matrix_call(out, t_end);
+  if (iterations > 0) matrix_call(out, t_end, false);
   for (int i = 0; i < iterations; ++i) out.line("(void)" + ctx_.name("alg_newton") + "(mem, " + t_end + ", u, p);");
   emit_finite_check(ctx_, "mem->z", ctx_.nz(), out);
   if (ctx_.sensitivities()) {
-    matrix_call(out, t_end);
+    matrix_call(out, t_end, true);
     out.line(ctx_.name("alg_sensitivities") + "(mem);");
   }
 }

@@ -37,10 +37,15 @@ class AlgebraicSystem {
   void emit_newton(CodeWriter& out) const;
   void emit_sensitivities(CodeWriter& out) const;
   void emit_solve(CodeWriter& out) const;  // N b = b in place
-  void matrix_call(CodeWriter& out, const std::string& t) const;
+  // With `full`, dg/d(x, u, p) too (what the sensitivities read), else N's
+  // entries only (a Newton iteration's): nothing when N is constant.
+  void matrix_call(CodeWriter& out, const std::string& t, bool full) const;
+  // Whether P_alg_matrix chooses between the two (P_alg_jac_z exists).
+  bool chooses_entries() const { return n_varying_ > 0 && n_varying_ < varying_; }
 
   const EmitContext& ctx_;
   int varying_ = 0;     // varying Jacobian entries of the algebraic rows
+  int n_varying_ = 0;   // ... of them in N = dg/dz
   bool constant_ = false;  // N known at generation time
   ConstantLu constant_lu_;
   LuPlan plan_;

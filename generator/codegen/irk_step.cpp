@@ -55,7 +55,7 @@ class IrkEmitter {
         code.before_loop.line(element("mem->k", i * ctx_.ny() + q) + " = " +
                               (q < ctx_.nx() ? ctx_.lit(0) : element("mem->z", q - ctx_.nx())) + ";");
     for (int i = 0; i < std::max(ctx_.options.newton_init, 1); ++i) {
-      system_.matrix_call(code.before_loop, "t0");
+      system_.matrix_call(code.before_loop, "t0", i == 0);
       if (i < ctx_.options.newton_init)
         code.before_loop.line(std::string(ctx_.newton_check() ? "(void)" : "") + ctx_.name("newton_iteration") +
                               "(mem, t0, u, p);");
@@ -70,7 +70,7 @@ class IrkEmitter {
     CodeWriter& body = code.solve;
     if (scheme() != Sensitivities::IftR) {
       body.comment("Modified Newton (thesis Alg. 2.4): M at the initial guess of this step.");
-      system_.matrix_call(body, "t");
+      system_.matrix_call(body, "t", false);
     }
     if (scheme() == Sensitivities::Fd)
       for (int i = 0; i < nk; ++i) body.line(element("mem->k_guess", i) + " = " + element("mem->k", i) + ";");
@@ -83,7 +83,7 @@ class IrkEmitter {
                            "serves the next step's Newton iterations."
                          : "IFT (thesis 3.1, eq. 3.7): M evaluated and factorised again at the converged stages "
                            "for this step's sensitivities.");
-        system_.matrix_call(body, "t");
+        system_.matrix_call(body, "t", false);
         body.line(ctx_.name("sensitivities") + "(mem);");
         break;
       case Sensitivities::IndAd:

@@ -221,6 +221,27 @@ void emit_public_dae(const model::Model& m, const ModelFunctions& fns, const CPr
 
 }  // namespace
 
+std::vector<ModelFunctions::Entry> varying_algebraic_entries(const ModelFunctions& fns, bool n_only) {
+  std::vector<ModelFunctions::Entry> entries;
+  for (const auto& e : fns.jac)
+    if (!e.constant && e.row >= fns.nx && (!n_only || e.col >= fns.z_column(0))) entries.push_back(e);
+  return entries;
+}
+
+bool jacobian_reads_time(const graph::Graph& g, const ModelFunctions& fns) {
+  std::vector<bool> used(g.size());
+  for (const auto& e : fns.jac)
+    if (!e.constant) used[static_cast<std::size_t>(e.node)] = true;
+  for (std::size_t id = g.size(); id-- > 0;) {  // operands have smaller ids
+    if (!used[id]) continue;
+    const graph::Node& n = g.node(static_cast<graph::NodeId>(id));
+    if (n.op == graph::Op::Input && n.input_kind == graph::InputKind::Time) return true;
+    if (n.a >= 0) used[static_cast<std::size_t>(n.a)] = true;
+    if (n.b >= 0) used[static_cast<std::size_t>(n.b)] = true;
+  }
+  return false;
+}
+
 std::string values_function(const ModelFunctions& fns, const CPrinter& pr) {
   return pr.name(fns.ode_form ? "ode" : "dae");
 }
@@ -271,11 +292,13 @@ void emit_model_functions(const model::Model& m, const ModelFunctions& fns, bool
 
   if (algebraic) {
     const auto alg_in = inputs(fns, true);
-    std::vector<Assignment> g, g_jac;
+    std::vector<Assignment> g, g_jac, n_jac;
     for (int q = fns.nx; q < ny; ++q)
       g.push_back({element("g", q - fns.nx), fns.values[static_cast<std::size_t>(q)]});
-    for (const auto& e : fns.jac)
-      if (!e.constant && e.row >= fns.nx) g_jac.push_back({element("jac", e.slot - fns.algebraic_slots_begin), e.node});
+    for (const auto& e : varying_algebraic_entries(fns, false))
+      g_jac.push_back({element("jac", e.slot - fns.algebraic_slots_begin), e.node});
+    for (const auto& e : varying_algebraic_entries(fns, true))
+      n_jac.push_back({element("jac", e.slot - fns.algebraic_slots_begin), e.node});
     out.comment("The algebraic rows alone, g = rows " + std::to_string(fns.nx) + ".." + std::to_string(ny - 1) +
                 " of " + values_function(fns, pr) + ", for the end-point consistency (thesis eq. 4.3d).");
     emit_function(m, pr, alg_in, "static void " + function_signature(pr, alg_in, pr.name("alg"), r + "* g"), g, out);
@@ -283,6 +306,10 @@ void emit_model_functions(const model::Model& m, const ModelFunctions& fns, bool
       out.comment("Their varying Jacobian entries, slot:(row,column) as in " + jacobian_function(fns, pr) + ":" +
                   entry_layout(fns, fns.nx, fns.algebraic_slots_begin) + ".");
       emit_function(m, pr, alg_in, "static void " + function_signature(pr, alg_in, pr.name("alg_jac"), r + "* jac"), g_jac, out);
+    }
+    if (!n_jac.empty() && n_jac.size() < g_jac.size()) {
+      out.comment("Only the entries of N = dg/dz among them, in the same slots, for the Newton iterations on z.");
+      emit_function(m, pr, alg_in, "static void " + function_signature(pr, alg_in, pr.name("alg_jac_z"), r + "* jac"), n_jac, out);
     }
   }
 

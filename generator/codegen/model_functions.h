@@ -98,10 +98,19 @@ void emit_function(const model::Model& m, const CPrinter& printer, const std::ve
 //   static void P_ode_jac(..., [real* f,] real* jac)   varying entries only,
 //                                                       f too when jac_with_f
 // (P_ode_jac only if some entry varies); with `algebraic` also P_alg(t, x, z,
-// u, p, g) and P_alg_jac for the algebraic rows alone; and the public
+// u, p, g) and P_alg_jac for the algebraic rows alone, and P_alg_jac_z for
+// the entries of N = dg/dz alone when they are not all; and the public
 // functions declare_public_model_functions documents.
 void emit_model_functions(const model::Model& m, const ModelFunctions& fns, bool jac_with_f, bool algebraic,
                           const CPrinter& printer, CodeWriter& out);
+
+// The varying entries of the algebraic rows' Jacobian dg/d(x, u, p, z), or
+// with `n_only` those of N = dg/dz alone, which is all the Newton iterations
+// on z read (P_alg_jac_z evaluates them when they are fewer).
+std::vector<ModelFunctions::Entry> varying_algebraic_entries(const ModelFunctions& fns, bool n_only);
+
+// Whether a varying Jacobian entry depends on t.
+bool jacobian_reads_time(const graph::Graph& g, const ModelFunctions& fns);
 
 // Prototype lines of the public functions, for the header.
 void declare_public_model_functions(const ModelFunctions& fns, const CPrinter& printer, CodeWriter& out);

@@ -87,7 +87,7 @@ void NewtonConvergence::emit_functions(CodeWriter& out) const {
   out.line("if (" + ctx_.pr.nonfinite_condition({"q_last"}) + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
   for (int recovery = 1; recovery <= ctx_.options.newton_recover; ++recovery) {
     out.comment("Recovery " + std::to_string(recovery) + " of " + std::to_string(ctx_.options.newton_recover) + ".");
-    system_.matrix_call(out, "t");
+    system_.matrix_call(out, "t", false);
     out.line("q = " + ctx_.name("newton_iteration") + "(mem, t, u, p);");
     out.line("++mem->newton_iterations;");
     out.open("if (" + ctx_.name("newton_converged") + "(mem, q_last, q))");

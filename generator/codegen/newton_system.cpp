@@ -96,8 +96,13 @@ std::string NewtonSystem::factorize_name(std::size_t f) const {
   return ctx_.name((qr() ? "qr_factorize_" : "lu_factorize_") + std::to_string(f));
 }
 
-void NewtonSystem::matrix_call(CodeWriter& out, const std::string& t) const {
-  out.line("status = " + ctx_.name("newton_matrix") + "(mem, " + t + ", u, p);");
+bool start_shares_jacobian(const EmitContext& ctx) {
+  return ctx.stages() > 1 && ctx.varying() > 0 && !jacobian_reads_time(ctx.model.graph, ctx.fns);
+}
+
+void NewtonSystem::matrix_call(CodeWriter& out, const std::string& t, bool at_start) const {
+  const std::string start = !start_shares_jacobian(ctx_) ? "" : at_start ? ", 1" : ", 0";
+  out.line("status = " + ctx_.name("newton_matrix") + "(mem, " + t + ", u, p" + start + ");");
   out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
 }
 
@@ -155,17 +160,51 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
       assembly[b].push_back(part + "(mem);\n");
     }
   }
+  const bool shares = start_shares_jacobian(ctx_);
   out.comment(std::string("Evaluates the Jacobian at the stages X_i = x_n + h sum_j a_ij k_j, assembles the "
                           "diagonal blocks of ") +
               (ctx_.fns.ode_form ? "M = I - h A (x) df/dx (thesis eq. 2.48)" : "M = dF/dK (thesis eq. 4.5)") +
-              " and factorises them.");
-  out.line("static int " + ctx_.name("newton_matrix") + params());
+              " and factorises them." +
+              (shares ? std::string(" at_start: K is a call's initial guess (") +
+                            (ctx_.nz() > 0 ? "k_i = 0, Z_i = z0" : "K = 0") +
+                            "), which puts every stage at X_i = x_n; the model does not read t, so one "
+                            "stage's Jacobian is every stage's."
+                      : ""));
+  std::string head = params();
+  if (shares) head.insert(head.size() - 1, ", int at_start");
+  out.line("static int " + ctx_.name("newton_matrix") + head);
   out.open("");
   out.line(r + " X[" + std::to_string(ctx_.nx()) + "];");
   if (newton_.rows > 0) out.line(r + "* const lu = mem->lu;");
   if (ctx_.varying() > 0) out.line(r + "* const jac = mem->jac;");
   if (newton_.rows > 0) out.line("int status;");
-  if (ctx_.varying() > 0) stage_jacobian_calls("jac", out);
+  if (shares) {
+    const std::string v = std::to_string(ctx_.varying());
+    const bool loop = (ctx_.stages() - 1) * ctx_.varying() > EmitContext::kUnrolledEntries;
+    out.open("if (at_start)");
+    if (loop) out.line("int i;");
+    profiled(ctx_, Phase::Jacobian, out, [&] {
+      out.line(jacobian_function(ctx_.fns, ctx_.pr) + "(" +
+               model_arguments(ctx_.fns, stage_time(ctx_, 0), "mem->k", "mem->x", "mem->k + " + std::to_string(ctx_.nx())) +
+               ", jac);");
+    });
+    if (loop) out.open("for (i = 0; i < " + v + "; ++i)");
+    for (int i = 1; i < ctx_.stages(); ++i) {
+      const std::string stage = std::to_string(i * ctx_.varying());
+      if (loop) {
+        out.line("jac[" + stage + " + i] = jac[i];");
+        continue;
+      }
+      for (int e = 0; e < ctx_.varying(); ++e) out.line(element("jac", i * ctx_.varying() + e) + " = " + element("jac", e) + ";");
+    }
+    if (loop) out.close();
+    out.close();
+    out.open("else");
+    stage_jacobian_calls("jac", out);
+    out.close();
+  } else if (ctx_.varying() > 0) {
+    stage_jacobian_calls("jac", out);
+  }
   if (ctx_.varying() == 0) out.line("(void)X; (void)t; (void)u; (void)p;");
   if (ctx_.varying() == 0 && newton_.rows == 0) out.line("(void)mem;  /* M is constant: factorised at generation time */");
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {

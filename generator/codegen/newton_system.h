@@ -23,6 +23,12 @@ bool has_solve_function(const NewtonBlock& block);
 // its own too (P_block_solve_<b>_lu): 8 reduced unknowns or more.
 bool has_lu_solve_function(const NewtonBlock& block);
 
+// Whether P_newton_matrix evaluates the Jacobian once at a call's start: the
+// initial guess (k_i = 0, Z_i = z0) puts every stage at the same point, so
+// the stages' Jacobians are equal unless the model reads t (more than one
+// stage, some entry varying).
+bool start_shares_jacobian(const EmitContext& ctx);
+
 class NewtonSystem {
  public:
   NewtonSystem(const EmitContext& ctx, const NewtonStructure& newton) : ctx_(ctx), newton_(newton) {}
@@ -34,8 +40,9 @@ class NewtonSystem {
   // P_perturbed_iteration: the iteration on a given x_n and K (--sens fd).
   void perturbed_iteration(CodeWriter& out) const;
 
-  // "status = P_newton_matrix(mem, t, u, p);" and its status check.
-  void matrix_call(CodeWriter& out, const std::string& t) const;
+  // "status = P_newton_matrix(mem, t, u, p);" and its status check;
+  // `at_start`: K is the call's initial guess (start_shares_jacobian).
+  void matrix_call(CodeWriter& out, const std::string& t, bool at_start) const;
   // The parameter list "(P_memory* mem, real t, const real* u, const real* p)".
   std::string params() const;
   // The model function's arguments at stage i of the unknowns in array k.

@@ -7,6 +7,7 @@
 
 #include "codegen/algebraic.h"
 #include "codegen/irk_sensitivities.h"
+#include "codegen/newton_system.h"
 
 namespace irkgen::codegen {
 namespace {
@@ -29,6 +30,7 @@ constexpr long kRuntimeBlockBytes = 1500;  // per run-time block: its factorisat
 constexpr long kConvergenceBytes = 2200;  // --newton 2 or more: the convergence test and its header text
 constexpr long kRecoveryBytes = 480;      // per --newton-recover: one unrolled recovery
 constexpr long kAlgebraicBytes = 6000;   // DAEs: the algebraic system's functions
+constexpr long kStartJacobianBytes = 400; // start_shares_jacobian: P_newton_matrix's branch for a call's start
 constexpr long kOutputGroupBytes = 6000; // per output group: its functions inside and at the end of steps
 constexpr long kDirectionBlockBytes = 250;  // IND-AD and FD: a direction's block, its comment and declarations
 
@@ -48,14 +50,25 @@ long program_operations(const graph::Graph& g, std::vector<bool> used) {
   return ops;
 }
 
-// ... of the model's values of rows first_row.. and, with `jacobian`, their
-// varying Jacobian entries.
-long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool jacobian, int first_row = 0) {
+// ... of the model's values and, with `jacobian`, their varying Jacobian
+// entries.
+long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool jacobian) {
   std::vector<bool> used(g.size());
-  for (std::size_t row = static_cast<std::size_t>(first_row); row < fns.values.size(); ++row)
-    used[static_cast<std::size_t>(fns.values[row])] = true;
+  for (graph::NodeId v : fns.values) used[static_cast<std::size_t>(v)] = true;
   for (const ModelFunctions::Entry& e : fns.jac)
-    if (jacobian && !e.constant && e.row >= first_row) used[static_cast<std::size_t>(e.node)] = true;
+    if (jacobian && !e.constant) used[static_cast<std::size_t>(e.node)] = true;
+  return program_operations(g, used);
+}
+
+// ... of the algebraic rows: with `values`, g and N = dg/dz's varying
+// entries (what a Newton iteration on z evaluates), else all their varying
+// Jacobian entries (the evaluation dz/dw reads).
+long algebraic_operations(const graph::Graph& g, const ModelFunctions& fns, bool values) {
+  std::vector<bool> used(g.size());
+  if (values)
+    for (std::size_t row = static_cast<std::size_t>(fns.nx); row < fns.values.size(); ++row)
+      used[static_cast<std::size_t>(fns.values[row])] = true;
+  for (const ModelFunctions::Entry& e : varying_algebraic_entries(fns, values)) used[static_cast<std::size_t>(e.node)] = true;
   return program_operations(g, used);
 }
 
@@ -88,7 +101,8 @@ long stage_state_terms(const EmitContext& ctx) {
 struct Pieces {
   long values = 0, jacobian = 0;  // operations of the model's values, and with its varying Jacobian entries
   long printed_jacobian = 0;      // the Jacobian's program and a line per entry
-  long algebraic_jacobian = 0;    // operations of g's values and Jacobian entries
+  long algebraic_iteration = 0;   // operations of g's values and N's varying entries
+  long algebraic_jacobian = 0;    // ... of all of g's varying Jacobian entries
   long state_entries = 0;         // Jacobian entries by a state
   long fill = 0;                  // entries of M's run-time blocks
   long schur_terms = 0;           // the terms an elimination adds to their assembly (-M_RE C)
@@ -167,7 +181,10 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
   p.values = program_operations(ctx.model.graph, f, false);
   p.jacobian = program_operations(ctx.model.graph, f, true);
   p.printed_jacobian = p.jacobian + static_cast<long>(f.jac.size());
-  if (ctx.nz() > 0) p.algebraic_jacobian = program_operations(ctx.model.graph, f, true, ctx.nx());
+  if (ctx.nz() > 0) {
+    p.algebraic_iteration = algebraic_operations(ctx.model.graph, f, true);
+    p.algebraic_jacobian = algebraic_operations(ctx.model.graph, f, false);
+  }
   for (const ModelFunctions::Entry& e : f.jac) p.state_entries += e.col < nx;
   for (int w = 0; w < ctx.nw(); ++w) {
     if (!f.direction_used(w)) continue;
@@ -262,6 +279,10 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
                              : scheme == Sensitivities::Ift || scheme == Sensitivities::IftR ? p.group_solves
                                                                                              : 0);
     newton_terms = nk * (s + 3) + p.fill * s + p.schur_terms + solves * (p.solve_terms - p.shared_solve_terms) + p.shared_solve_terms;
+    if (start_shares_jacobian(ctx)) {  // the start's copies of one stage's Jacobian (a loop above kUnrolledEntries)
+      newton_terms += std::min<long>((s - 1) * ctx.varying(), EmitContext::kUnrolledEntries);
+      bytes += kStartJacobianBytes;
+    }
     flop_terms = p.lu_flops;
   }
   long sensitivity_terms = 0;
@@ -333,15 +354,18 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
       case Sensitivities::None: break;
     }
     first = std::max(ctx.options.newton_init, 1) * matrix + ctx.options.newton_init * iteration;
+    if (start_shares_jacobian(ctx)) first -= (s - 1) * p.jacobian;  // one stage's Jacobian at the start
     if (nz > 0) {  // Newton iterations on g(z) = 0 with N = dg/dz, then dz/dw once
-      const long algebraic_iteration = p.algebraic_jacobian + 2 * algebraic_lu_flops(ctx);
+      const long algebraic_iteration = p.algebraic_iteration + 2 * algebraic_lu_flops(ctx);
       const long algebraic_sensitivities = per_direction(2 * nz * (nz + nx));
       // The consistency iterations end once a correction is at rounding level:
       // the second when g is linear in z, from a guess about the fourth otherwise.
       const int typical = linear_in_z(ctx) ? 2 : 4;
       first += std::min(ctx.options.alg_init, typical) * algebraic_iteration + algebraic_sensitivities;
+      // The end point's dz/dw reads all of dg, evaluated at the corrected point.
       if (!ctx.tableau.stiffly_accurate())
-        step += ctx.options.alg_newton * algebraic_iteration + algebraic_sensitivities;
+        step += ctx.options.alg_newton * algebraic_iteration + algebraic_sensitivities +
+                (ctx.sensitivities() ? p.algebraic_jacobian + 2 * algebraic_lu_flops(ctx) : 0);
     }
   }
   e.flops_per_call = inputs + first + ctx.options.steps * step + output_flops;
