@@ -280,17 +280,29 @@ def write_doc(args, accuracy_rows, chosen, native, boards, runs, board_runs):
     total = sum(t[ph]["mean_us"] for ph in closed_loop.PHASES)
     m4 = boards[("mps2-an386", "gl4")]
     w("## What dominates\n")
+    budget = 168e3  # 1 ms at 168 MHz
+    gap = m4["rti"]["mean_cycles"] - budget
+    phases = [("integration", m4["integration"]["mean_cycles"]), ("condensing", m4["condensing"]["mean_cycles"]),
+              ("QP", m4["qp"]["mean_cycles"])]
+    if gap <= 0:
+        verdict = "The mean RTI fits within 1 ms at 168 MHz (168000 cycles)."
+    else:
+        smaller = [name for name, cycles in phases if cycles < gap]
+        verdict = ("Within 1 ms at 168 MHz (168000 cycles) the mean RTI would need {:.0f} fewer cycles ({:.0f}% of "
+                   "it){}.".format(gap, 100 * gap / m4["rti"]["mean_cycles"],
+                                   ": more than the {} take{} alone".format(" or the ".join(smaller),
+                                                                           "s" if len(smaller) == 1 else "")
+                                   if smaller else ""))
     w("Natively, one gl4 RTI takes {:.1f} µs, {:.1f} times less than the thesis's 320 µs: {:.0f}% integration "
       "(the ten integrator calls with their sensitivities, {:.2f} µs per call), {:.0f}% condensing, {:.0f}% QP. On "
-      "the Cortex-M4F the mean gl4 RTI is {:.0f} estimated cycles, {:.2f} ms at 168 MHz, and the largest {:.2f} ms; "
-      "the integration alone takes {:.0f} cycles ({:.2f} ms, {:.0f} per call), so a 1 kHz RTI needs a faster "
-      "integrator before the condensing ({:.0f} cycles) and the QP ({:.0f} on average, {:.0f} in the samples with "
-      "the most active constraints) matter.\n".format(
+      "the Cortex-M4F the mean gl4 RTI is {:.0f} estimated cycles, {:.2f} ms at 168 MHz, and the largest {:.2f} ms: "
+      "the integration takes {:.0f} cycles ({:.2f} ms, {:.0f} per call), the condensing {:.0f} and the QP {:.0f} on "
+      "average ({:.0f} in the samples with the most active constraints). {}\n".format(
           total, 320 / total, 100 * t["integration"]["mean_us"] / total, t["integration"]["mean_us"] / 10,
           100 * t["condensing"]["mean_us"] / total, 100 * t["qp"]["mean_us"] / total, m4["rti"]["mean_cycles"],
           m4["rti"]["mean_cycles"] / 168e3, m4["rti"]["max_cycles"] / 168e3, m4["integration"]["mean_cycles"],
           m4["integration"]["mean_cycles"] / 168e3, m4["integration"]["mean_cycles"] / 10,
-          m4["condensing"]["mean_cycles"], m4["qp"]["mean_cycles"], m4["qp"]["max_cycles"]))
+          m4["condensing"]["mean_cycles"], m4["qp"]["mean_cycles"], m4["qp"]["max_cycles"], verdict))
     w("## Closed loop\n")
     w("Closed-loop cost (the sum over the 80 samples of |x - xref|^2_Q + |u|^2_R with the OCP's weights), the "
       "largest violation of a bound by the plant (at its 10 checks per sample; 0: never exceeded), the load's final "
