@@ -2,7 +2,7 @@
 #                 [PRECISION double|single] [PREFIX p] [SENS ift-r|none]
 #                 [LINEAR_SOLVER lu|qr] [STRUCTURE eliminate|none]
 #                 [NEWTON L] [NEWTON_INIT L0] [NEWTON_RECOVER R] [NEWTON_TOL TOL]
-#                 [ALG_NEWTON L] [ALG_INIT L0] [INIT extrapolate|warm]
+#                 [ALG_NEWTON L] [ALG_INIT L0] [INIT extrapolate|warm] [FIRST_GUESS zero|rhs]
 #                 [ERROR_ESTIMATE] [ATOL a] [RTOL r]
 #                 [OUTPUT NAME:GRID ...] [CONST NAME=VALUE ...] [DRIVER])
 #
@@ -12,7 +12,7 @@
 # generator change.
 function(irkgen_generate name)
   set(options METHOD STEPS HORIZON PRECISION SENS LINEAR_SOLVER STRUCTURE NEWTON NEWTON_INIT NEWTON_RECOVER NEWTON_TOL
-      ALG_NEWTON ALG_INIT INIT ATOL RTOL)
+      ALG_NEWTON ALG_INIT INIT FIRST_GUESS ATOL RTOL)
   cmake_parse_arguments(G "DRIVER;ERROR_ESTIMATE" "MODEL;PREFIX;${options}" "OUTPUT;CONST" ${ARGN})
   if(NOT G_MODEL)
     message(FATAL_ERROR "irkgen_generate(${name}): MODEL is required")

@@ -111,6 +111,16 @@ foreach(spec crane:erk4:5:0.1 crane:gl4:5:0.1 crane:radau5:5:0.1 vanderpol:radau
 endforeach()
 irkgen_test_integrator(smooth_gl6_n6_warm_newton6 MODEL ${IRKGEN_TEST_MODELS}/smooth.irk METHOD gl6 STEPS 6
                        HORIZON 1 INIT warm NEWTON 6)
+# The first step from the explicit rows' right-hand side (--first-guess rhs),
+# with the configurations of crane_gl4_n5_newton6 and kite_dae_gl4_n20_newton6,
+# and the kite's one-step call at the default iterations, from each first guess.
+irkgen_test_integrator(crane_gl4_n5_rhs_newton6 MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 5 HORIZON 0.1
+                       NEWTON 6 FIRST_GUESS rhs)
+irkgen_test_integrator(kite_dae_gl4_n20_rhs_newton6 MODEL ${IRKGEN_MODELS}/kite_dae.irk METHOD gl4 STEPS 20 HORIZON 1
+                       NEWTON 6 NEWTON_INIT 3 FIRST_GUESS rhs)
+irkgen_test_integrator(kite_dae_gl4_n1 MODEL ${IRKGEN_MODELS}/kite_dae.irk METHOD gl4 STEPS 1 HORIZON 0.1)
+irkgen_test_integrator(kite_dae_gl4_n1_rhs MODEL ${IRKGEN_MODELS}/kite_dae.irk METHOD gl4 STEPS 1 HORIZON 0.1
+                       FIRST_GUESS rhs)
 # The other sensitivity schemes (thesis chapter 3) on an ODE and a DAE, with
 # the configurations above; and IFT and IND-AD with the default iterations,
 # where IND-AD has not converged to IFT yet.

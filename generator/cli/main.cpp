@@ -44,6 +44,8 @@ const char* const kUsage =
     "                    Radau IIA takes z_n+1 = Z_s instead)\n"
     "  --alg-init L      DAEs: Newton iterations making z0 consistent before the first step (default 5)\n"
     "  --init extrapolate|warm   initial guess of a step's stages (default extrapolate)\n"
+    "  --first-guess zero|rhs    the first step's guess of the stage derivatives: 0 (default), or\n"
+    "                            f(t0, x0, u) of the explicit rows (an explicit Euler predictor)\n"
     "  --sens SCHEME              sensitivities d x(T) / d (x0, u, p) of implicit methods: ift-r (IFT\n"
     "                             reusing the Newton matrix, default), ift, ind-ad, fd, or none\n"
     "  --linear-solver lu|qr      factorisation of the Newton matrix: LU with partial pivoting\n"
@@ -136,6 +138,11 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
       if (v == "extrapolate") inv.options.init = irkgen::codegen::Init::Extrapolate;
       else if (v == "warm") inv.options.init = irkgen::codegen::Init::Warm;
       else throw UsageError{"--init expects extrapolate or warm, got '" + v + "'"};
+    } else if (a == "--first-guess") {
+      const std::string& v = value();
+      if (v == "zero") inv.options.first_guess = irkgen::codegen::FirstGuess::Zero;
+      else if (v == "rhs") inv.options.first_guess = irkgen::codegen::FirstGuess::Rhs;
+      else throw UsageError{"--first-guess expects zero or rhs, got '" + v + "'"};
     } else if (a == "--sens") {
       const std::string& v = value();
       const auto& names = irkgen::codegen::sensitivity_names();

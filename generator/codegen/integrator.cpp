@@ -319,6 +319,9 @@ void validate(const Options& o, const methods::Tableau& t) {
       throw std::invalid_argument("--newton-tol must be between 0 and 1");
     if (o.alg_newton < 0 || o.alg_newton > 100) throw std::invalid_argument("--alg-newton must be between 0 and 100");
     if (o.alg_init < 1 || o.alg_init > 100) throw std::invalid_argument("--alg-init must be between 1 and 100");
+    if (o.first_guess == FirstGuess::Rhs && o.sens == Sensitivities::IndAd)
+      throw std::invalid_argument("--first-guess rhs depends on w, and --sens ind-ad differentiates the iterations "
+                                  "from a first guess that does not: use --sens ift-r, ift or fd with it");
   }
   if (t.is_explicit() && o.sens != Sensitivities::IftR && o.sens != Sensitivities::None)
     throw std::invalid_argument(std::string("--sens ") + to_string(o.sens) + " chooses how an implicit method " +

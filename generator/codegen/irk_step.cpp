@@ -46,14 +46,28 @@ class IrkEmitter {
       algebraic_->emit_consistency(code.before_loop);
     }
 
-    code.before_loop.comment(
-        std::string("First step only (thesis Alg. 4.1, lines 2-6): ") +
-        (ctx_.nz() > 0 ? "k_i = 0, Z_i = z0" : "K = 0") + ", then " + std::to_string(ctx_.options.newton_init) +
-        " extra Newton iteration(s), each with M factorised at the current K.");
+    const bool rhs_guess = ctx_.options.first_guess == FirstGuess::Rhs;
+    const std::string guess = rhs_guess ? std::string("k_i = f(t0, x0") + (ctx_.nz() > 0 ? ", z0" : "") +
+                                              ", u) of the explicit rows (an explicit Euler predictor, thesis 2.5.1)"
+                                        : "k_i = 0";
+    code.before_loop.comment(std::string("First step only (thesis Alg. 4.1, lines 2-6): ") + guess +
+                             (ctx_.nz() > 0 ? ", Z_i = z0" : "") + ", then " + std::to_string(ctx_.options.newton_init) +
+                             " extra Newton iteration(s), each with M factorised at the current K.");
     for (int i = 0; i < ctx_.stages(); ++i)
       for (int q = 0; q < ctx_.ny(); ++q)
         code.before_loop.line(element("mem->k", i * ctx_.ny() + q) + " = " +
                               (q < ctx_.nx() ? ctx_.lit(0) : element("mem->z", q - ctx_.nx())) + ";");
+    if (rhs_guess) {  // with mem->k (zero) as der(x), which the explicit rows' values do not read
+      code.before_loop.open("");
+      code.before_loop.line(ctx_.pr.real() + " f[" + std::to_string(ctx_.ny()) + "];");
+      code.before_loop.line(values_function(ctx_.fns, ctx_.pr) + "(" +
+                            model_arguments(ctx_.fns, "t0", "mem->k", "mem->x", "mem->z") + ", f);");
+      for (int i = 0; i < ctx_.stages(); ++i)
+        for (int q = 0; q < ctx_.nx(); ++q)
+          if (ctx_.fns.explicit_row[static_cast<std::size_t>(q)])
+            code.before_loop.line(element("mem->k", i * ctx_.ny() + q) + " = " + element("f", q) + ";");
+      code.before_loop.close();
+    }
     for (int i = 0; i < std::max(ctx_.options.newton_init, 1); ++i) {
       system_.matrix_call(code.before_loop, "t0", i == 0);
       if (i < ctx_.options.newton_init)

@@ -97,7 +97,8 @@ std::string NewtonSystem::factorize_name(std::size_t f) const {
 }
 
 bool start_shares_jacobian(const EmitContext& ctx) {
-  return ctx.stages() > 1 && ctx.varying() > 0 && !jacobian_reads_time(ctx.model.graph, ctx.fns);
+  return ctx.options.first_guess == FirstGuess::Zero && ctx.stages() > 1 && ctx.varying() > 0 &&
+         !jacobian_reads_time(ctx.model.graph, ctx.fns);
 }
 
 void NewtonSystem::matrix_call(CodeWriter& out, const std::string& t, bool at_start) const {

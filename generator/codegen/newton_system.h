@@ -24,7 +24,7 @@ bool has_solve_function(const NewtonBlock& block);
 bool has_lu_solve_function(const NewtonBlock& block);
 
 // Whether P_newton_matrix evaluates the Jacobian once at a call's start: the
-// initial guess (k_i = 0, Z_i = z0) puts every stage at the same point, so
+// zero first guess (k_i = 0, Z_i = z0) puts every stage at the same point, so
 // the stages' Jacobians are equal unless the model reads t (more than one
 // stage, some entry varying).
 bool start_shares_jacobian(const EmitContext& ctx);

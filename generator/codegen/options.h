@@ -10,6 +10,10 @@
 namespace irkgen::codegen {
 
 enum class Init { Extrapolate, Warm };
+// The first step's guess of the stage derivatives: zero (thesis 2.5.1), or
+// the right-hand side at the start, k_i = f(t0, x0[, z0], u) for the
+// explicit rows (an explicit Euler predictor; the implicit rows start at 0).
+enum class FirstGuess { Zero, Rhs };
 // How the Newton matrix is factorised: LU with partial pivoting (thesis Alg.
 // 2.2) or Householder QR (thesis 2.4.2, C.2).
 enum class LinearSolver { Lu, Qr };
@@ -61,6 +65,7 @@ struct Options {
   int alg_newton = 1;   // DAEs: Newton iterations on g(t_{n+1}, x_{n+1}, z) = 0 per step (thesis eq. 4.3d)
   int alg_init = 5;     // DAEs: Newton iterations making z0 consistent before the first step
   Init init = Init::Extrapolate;
+  FirstGuess first_guess = FirstGuess::Zero;
   Sensitivities sens = Sensitivities::IftR;
   LinearSolver linear_solver = LinearSolver::Lu;
   Structure structure = Structure::Eliminate;

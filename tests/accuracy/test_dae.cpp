@@ -116,6 +116,7 @@ INSTANTIATE_TEST_SUITE_P(Integrators, DaeFiniteDifferences,
                                            "pendulum_radau5_n5_newton6", "mass_matrix_gl4_n5_newton6",
                                            "mass_matrix_radau3_n5_newton6", "fully_implicit_gl4_n5_newton6",
                                            "fully_implicit_radau5_n5_newton6", "kite_dae_gl4_n20_newton6",
+                                           "kite_dae_gl4_n20_rhs_newton6",
                                            "kite_dae_radau5_n20_newton6"),
                          [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 

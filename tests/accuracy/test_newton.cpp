@@ -69,6 +69,21 @@ double scaled_error(const std::vector<double>& x, const std::vector<double>& ref
   return e;
 }
 
+// The rhs first guess reaches the zero guess's solution: to rounding where
+// both iterate to convergence, within the Newton tolerance at the default
+// iterations, where the kite's one-step call from k_i = 0 needs a recovery
+// and from f(x0, z0) converges in its iterations.
+TEST(FirstGuess, RhsReachesTheSameSolution) {
+  const RunResult zero = run(integrator("crane_gl4_n5_newton6")), rhs = run(integrator("crane_gl4_n5_rhs_newton6"));
+  for (std::size_t i = 0; i < zero.x.size(); ++i) EXPECT_NEAR(rhs.x[i], zero.x[i], 1e-12 * std::fmax(1, std::fabs(zero.x[i])));
+  const RunResult kite_zero = run(integrator("kite_dae_gl4_n1"));
+  const GeneratedIntegrator& g = integrator("kite_dae_gl4_n1_rhs");
+  const RunResult kite_rhs = run(g);
+  EXPECT_EQ(g.diagnostics().recovered, 0);
+  for (std::size_t i = 0; i < kite_zero.x.size(); ++i)
+    EXPECT_NEAR(kite_rhs.x[i], kite_zero.x[i], 1e-6 * std::fmax(1, std::fabs(kite_zero.x[i])));
+}
+
 TEST(ErrorEstimate, RichardsonIsWithinAFactorOfTenOfTheTrueError) {
   for (const char* name : {"crane_gl4_n16_h1_estimate", "crane_gl4_n32_h1_estimate", "crane_erk4_n64_h1_estimate"}) {
     const GeneratedIntegrator& g = integrator(name);
