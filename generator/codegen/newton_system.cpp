@@ -122,6 +122,33 @@ void NewtonSystem::stage_jacobian_calls(const std::string& jac, CodeWriter& out)
   }
 }
 
+// At a call's start (start_shares_jacobian) one stage's Jacobian, at X = x_n,
+// copied to the others (unrolled up to kUnrolledEntries); else every stage's.
+void NewtonSystem::start_or_stage_jacobians(CodeWriter& out) const {
+  const int v = ctx_.varying();
+  const bool loop = (ctx_.stages() - 1) * v > EmitContext::kUnrolledEntries;
+  out.open("if (at_start)");
+  if (loop) out.line("int i;");
+  profiled(ctx_, Phase::Jacobian, out, [&] {
+    out.line(jacobian_function(ctx_.fns, ctx_.pr) + "(" +
+             model_arguments(ctx_.fns, stage_time(ctx_, 0), "mem->k", "mem->x", "mem->k + " + std::to_string(ctx_.nx())) +
+             ", jac);");
+  });
+  if (loop) out.open("for (i = 0; i < " + std::to_string(v) + "; ++i)");
+  for (int i = 1; i < ctx_.stages(); ++i) {
+    if (loop) {
+      out.line("jac[" + std::to_string(i * v) + " + i] = jac[i];");
+      continue;
+    }
+    for (int e = 0; e < v; ++e) out.line(element("jac", i * v + e) + " = " + element("jac", e) + ";");
+  }
+  if (loop) out.close();
+  out.close();
+  out.open("else");
+  stage_jacobian_calls("jac", out);
+  out.close();
+}
+
 void NewtonSystem::newton_matrix(CodeWriter& out) const {
   const std::string r = ctx_.pr.real();
   // The assembly of each run-time block, one chunk per row; a long one goes
@@ -179,33 +206,10 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
   if (newton_.rows > 0) out.line(r + "* const lu = mem->lu;");
   if (ctx_.varying() > 0) out.line(r + "* const jac = mem->jac;");
   if (newton_.rows > 0) out.line("int status;");
-  if (shares) {
-    const std::string v = std::to_string(ctx_.varying());
-    const bool loop = (ctx_.stages() - 1) * ctx_.varying() > EmitContext::kUnrolledEntries;
-    out.open("if (at_start)");
-    if (loop) out.line("int i;");
-    profiled(ctx_, Phase::Jacobian, out, [&] {
-      out.line(jacobian_function(ctx_.fns, ctx_.pr) + "(" +
-               model_arguments(ctx_.fns, stage_time(ctx_, 0), "mem->k", "mem->x", "mem->k + " + std::to_string(ctx_.nx())) +
-               ", jac);");
-    });
-    if (loop) out.open("for (i = 0; i < " + v + "; ++i)");
-    for (int i = 1; i < ctx_.stages(); ++i) {
-      const std::string stage = std::to_string(i * ctx_.varying());
-      if (loop) {
-        out.line("jac[" + stage + " + i] = jac[i];");
-        continue;
-      }
-      for (int e = 0; e < ctx_.varying(); ++e) out.line(element("jac", i * ctx_.varying() + e) + " = " + element("jac", e) + ";");
-    }
-    if (loop) out.close();
-    out.close();
-    out.open("else");
+  if (shares)
+    start_or_stage_jacobians(out);
+  else if (ctx_.varying() > 0)
     stage_jacobian_calls("jac", out);
-    out.close();
-  } else if (ctx_.varying() > 0) {
-    stage_jacobian_calls("jac", out);
-  }
   if (ctx_.varying() == 0) out.line("(void)X; (void)t; (void)u; (void)p;");
   if (ctx_.varying() == 0 && newton_.rows == 0) out.line("(void)mem;  /* M is constant: factorised at generation time */");
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {

@@ -75,6 +75,7 @@ class NewtonSystem {
   // `in_function`.
   void emit_block_core(std::size_t b, bool in_function, SolveUses& uses, CodeWriter& out) const;
   void emit_eliminated_couplings(const NewtonBlock& block, SolveUses& uses, CodeWriter& out) const;
+  void start_or_stage_jacobians(CodeWriter& out) const;
   void newton_matrix(CodeWriter& out) const;
   void newton_solve(CodeWriter& out) const;
   void newton_iteration(CodeWriter& out) const;
