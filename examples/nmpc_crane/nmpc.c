@@ -183,10 +183,11 @@ static void condense_hessian(nmpc* c)
     for (i = 0; i < N; ++i)
         for (a = 0; a < NU; ++a) {
             const int b = 1 - a;
+            const nmpc_real* column = stacked(c->G, a, i, i);
             nmpc_real* H = c->qp.H + (i * NU + a) * NMPC_NV;
             for (j = 0; j <= i; j += 2) {
                 const int next = j < i ? j + 1 : j;
-                const nmpc_real* g = stacked(c->G, a, i, i);
+                const nmpc_real* g = column;
                 const nmpc_real* same = stacked(c->WG, a, j, i);
                 const nmpc_real* same_next = stacked(c->WG, a, next, i);
                 const nmpc_real* other = stacked(c->WG, b, j, i);

@@ -46,13 +46,19 @@ class IrkEmitter {
       algebraic_->emit_consistency(code.before_loop);
     }
 
-    const bool rhs_guess = ctx_.options.first_guess == FirstGuess::Rhs;
+    // (A model without explicit state rows has no right-hand side to start from.)
+    const bool rhs_guess = ctx_.options.first_guess == FirstGuess::Rhs &&
+                           std::find(ctx_.fns.explicit_row.begin(), ctx_.fns.explicit_row.begin() + ctx_.nx(), true) !=
+                               ctx_.fns.explicit_row.begin() + ctx_.nx();
     const std::string guess = rhs_guess ? std::string("k_i = f(t0, x0") + (ctx_.nz() > 0 ? ", z0" : "") +
                                               ", u) of the explicit rows (an explicit Euler predictor, thesis 2.5.1)"
                                         : "k_i = 0";
+    const int extra = ctx_.options.newton_init;
     code.before_loop.comment(std::string("First step only (thesis Alg. 4.1, lines 2-6): ") + guess +
-                             (ctx_.nz() > 0 ? ", Z_i = z0" : "") + ", then " + std::to_string(ctx_.options.newton_init) +
-                             " extra Newton iteration(s), each with M factorised at the current K.");
+                             (ctx_.nz() > 0 ? ", Z_i = z0" : "") +
+                             (extra > 0 ? ", then " + std::to_string(extra) +
+                                              " extra Newton iteration(s), each with M factorised at the current K."
+                                        : ", and M factorised there (no extra Newton iteration)."));
     for (int i = 0; i < ctx_.stages(); ++i)
       for (int q = 0; q < ctx_.ny(); ++q)
         code.before_loop.line(element("mem->k", i * ctx_.ny() + q) + " = " +

@@ -229,17 +229,10 @@ std::vector<ModelFunctions::Entry> varying_algebraic_entries(const ModelFunction
 }
 
 bool jacobian_reads_time(const graph::Graph& g, const ModelFunctions& fns) {
-  std::vector<bool> used(g.size());
+  std::vector<graph::NodeId> roots;
   for (const auto& e : fns.jac)
-    if (!e.constant) used[static_cast<std::size_t>(e.node)] = true;
-  for (std::size_t id = g.size(); id-- > 0;) {  // operands have smaller ids
-    if (!used[id]) continue;
-    const graph::Node& n = g.node(static_cast<graph::NodeId>(id));
-    if (n.op == graph::Op::Input && n.input_kind == graph::InputKind::Time) return true;
-    if (n.a >= 0) used[static_cast<std::size_t>(n.a)] = true;
-    if (n.b >= 0) used[static_cast<std::size_t>(n.b)] = true;
-  }
-  return false;
+    if (!e.constant) roots.push_back(e.node);
+  return reads_input(g, roots, graph::InputKind::Time);
 }
 
 std::string values_function(const ModelFunctions& fns, const CPrinter& pr) {

@@ -50,6 +50,14 @@ std::vector<Op> ops_used(const graph::Graph& g, const std::vector<NodeId>& roots
   return ops;
 }
 
+bool reads_input(const graph::Graph& g, const std::vector<NodeId>& roots, graph::InputKind kind) {
+  for (NodeId id : schedule(g, roots)) {
+    const Node& n = g.node(id);
+    if (n.op == Op::Input && n.input_kind == kind) return true;
+  }
+  return false;
+}
+
 StraightLine lower(const graph::Graph& g, const std::vector<Assignment>& outputs,
                    const InputSpelling& spell, const CPrinter& printer) {
   StraightLine out;

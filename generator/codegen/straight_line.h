@@ -25,6 +25,8 @@ using InputSpelling = std::function<std::string(const graph::Node&)>;
 
 // The ops a set of outputs uses (for the math preamble).
 std::vector<graph::Op> ops_used(const graph::Graph& g, const std::vector<graph::NodeId>& roots);
+// Whether a set of outputs reads an input of the given kind.
+bool reads_input(const graph::Graph& g, const std::vector<graph::NodeId>& roots, graph::InputKind kind);
 
 // The lowered program: declarations of the temporaries (which must open a
 // C89 block) and the assignments of the targets, and which input kinds it reads.
