@@ -41,6 +41,19 @@ static QP_REAL dot(const QP_REAL* a, const QP_REAL* b, int n)
     return sum;
 }
 
+/* a.c and b.c over n entries, sharing the loads of c. */
+static void dot2(const QP_REAL* a, const QP_REAL* b, const QP_REAL* c, int n, QP_REAL* ac, QP_REAL* bc)
+{
+    QP_REAL sum_a = 0, sum_b = 0;
+    int k;
+    for (k = 0; k < n; ++k) {
+        sum_a += a[k] * c[k];
+        sum_b += b[k] * c[k];
+    }
+    *ac = sum_a;
+    *bc = sum_b;
+}
+
 /* Finiteness is checked on sums (a NaN or an infinity makes the sum
    non-finite), which costs one addition per entry read (H's lower triangle,
    g, A); the nonzero range of every row of A is found on the way. Every
@@ -60,14 +73,13 @@ static int check_input(qp_solver* s, const qp_problem* p)
     }
     for (i = 0; i < QP_NA; ++i) {
         const QP_REAL* a = p->A + i * NV;
-        int begin = NV, end = 0;
+        int begin = 0, end = 0;
+#pragma GCC unroll 32
         for (j = 0; j < NV; ++j) {
             sum += a[j];
-            if (a[j] != 0) {
-                if (begin == NV) begin = j;
-                end = j + 1;
-            }
+            if (a[j] != 0) end = j + 1;
         }
+        while (begin < end && a[begin] == 0) ++begin;
         s->row_begin[i] = begin;
         s->row_end[i] = end;
     }
@@ -102,23 +114,44 @@ static int factorise(qp_solver* s, const qp_problem* p)
         if (!(pivot > 0)) return 0;
         L[j * NV + j] = QP_SQRT(pivot);
         s->diagonal_inverse[j] = 1 / L[j * NV + j];
-        for (i = j + 1; i < NV; ++i)
-            L[i * NV + j] = (p->H[i * NV + j] - dot(L + i * NV, Lj, j)) * s->diagonal_inverse[j];
+        for (i = j + 1; i + 1 < NV; i += 2) {
+            QP_REAL first, second;
+            dot2(L + i * NV, L + (i + 1) * NV, Lj, j, &first, &second);
+            L[i * NV + j] = (p->H[i * NV + j] - first) * s->diagonal_inverse[j];
+            L[(i + 1) * NV + j] = (p->H[(i + 1) * NV + j] - second) * s->diagonal_inverse[j];
+        }
+        if (i < NV) L[i * NV + j] = (p->H[i * NV + j] - dot(L + i * NV, Lj, j)) * s->diagonal_inverse[j];
     }
     return 1;
 }
 
 /* J = L^-T, row k of J = column k of L^-1 by forward substitution of e_k;
-   only needed once a constraint is to be added. R is free afterwards. */
+   only needed once a constraint is to be added. R is free afterwards. Rows
+   k and k+1 are substituted together over the entries from k (row k+1 has a
+   zero there), sharing the loads of L. */
 static void invert_factor(qp_solver* s)
 {
     const QP_REAL* L = s->R;
+    const QP_REAL* inverse = s->diagonal_inverse;
     int i, k;
-    for (k = 0; k < NV; ++k) {
+    for (k = 0; k + 1 < NV; k += 2) {
         QP_REAL* Jk = s->J + k * NV;
-        for (i = 0; i < k; ++i) Jk[i] = 0;
-        Jk[k] = s->diagonal_inverse[k];
-        for (i = k + 1; i < NV; ++i) Jk[i] = -dot(L + i * NV + k, Jk + k, i - k) * s->diagonal_inverse[i];
+        QP_REAL* Jnext = Jk + NV;
+        for (i = 0; i < k; ++i) Jk[i] = Jnext[i] = 0;
+        Jk[k] = inverse[k];
+        Jk[k + 1] = -L[(k + 1) * NV + k] * Jk[k] * inverse[k + 1];
+        Jnext[k] = 0;
+        Jnext[k + 1] = inverse[k + 1];
+        for (i = k + 2; i < NV; ++i) {
+            QP_REAL first, second;
+            dot2(Jk + k, Jnext + k, L + i * NV + k, i - k, &first, &second);
+            Jk[i] = -first * inverse[i];
+            Jnext[i] = -second * inverse[i];
+        }
+    }
+    if (k < NV) {
+        for (i = 0; i < k; ++i) s->J[k * NV + i] = 0;
+        s->J[k * NV + k] = inverse[k];
     }
 }
 
@@ -148,29 +181,38 @@ static void unconstrained_minimum(qp_solver* s, const qp_problem* p)
     update_Av(s, p, s->v, 1);
 }
 
+/* Makes constraint c (slack value, violated beyond its tolerance) the
+   candidate of most_violated when it is inactive and comes first: preferred
+   ones before the others, then the most negative slack. */
+static void compare_violated(const qp_solver* s, const qp_problem* p, int c, QP_REAL value,
+                             int* worst, QP_REAL* worst_value, int* worst_preferred)
+{
+    const int preferred = p->preferred[c] != 0;
+    if (!s->is_active[c] &&
+        (preferred > *worst_preferred || (preferred == *worst_preferred && value < *worst_value))) {
+        *worst = c;
+        *worst_value = value;
+        *worst_preferred = preferred;
+    }
+}
+
 /* The inactive constraint with the most negative slack among those violated
-   beyond their tolerance, preferred ones (qp_problem.preferred) first, or -1:
-   both sides of every row at once. */
+   beyond their tolerance, preferred ones (qp_problem.preferred) first, or -1.
+   Both sides of a row violated would need lb > ub, which check_input
+   returned as QP_STATUS_INFEASIBLE: the upper side is tested only when the
+   lower one holds. */
 static int most_violated(const qp_solver* s, const qp_problem* p)
 {
-    int c, worst = -1, worst_preferred = 0;
+    int row, worst = -1, worst_preferred = 0;
     QP_REAL worst_value = 0;
-    for (c = 0; c < QP_NC; c += 2) {
-        const int row = c / 2;
+    for (row = 0; row < NV + QP_NA; ++row) {
+        const int c = 2 * row;
         const QP_REAL value = row < NV ? s->v[row] : s->Av[row - NV];
-        QP_REAL slack_of[2];
-        int side;
-        slack_of[0] = value - s->b[c];
-        slack_of[1] = -value - s->b[c + 1];
-        for (side = 0; side < 2; ++side) {
-            const int k = c + side, preferred = p->preferred[k] != 0;
-            if (slack_of[side] < -s->tolerance[k] && !s->is_active[k] &&
-                (preferred > worst_preferred || (preferred == worst_preferred && slack_of[side] < worst_value))) {
-                worst_value = slack_of[side];
-                worst = k;
-                worst_preferred = preferred;
-            }
-        }
+        const QP_REAL lower = value - s->b[c], upper = -value - s->b[c + 1];
+        if (lower < -s->tolerance[c])
+            compare_violated(s, p, c, lower, &worst, &worst_value, &worst_preferred);
+        else if (upper < -s->tolerance[c + 1])
+            compare_violated(s, p, c + 1, upper, &worst, &worst_value, &worst_preferred);
     }
     return worst;
 }
