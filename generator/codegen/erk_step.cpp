@@ -54,7 +54,7 @@ StepCode emit_erk(const EmitContext& ctx) {
       profiled(ctx, Phase::Jacobian, out,
                [&] { out.line(ctx.name("ode_jac") + "(" + stage_time(ctx, i) + ", X, u, p, " + k_i + ", jac);"); });
     else
-      out.line(ctx.name("ode") + "(" + stage_time(ctx, i) + ", X, u, p, " + k_i + ");");
+      emit_values_at(ctx.model, ctx.fns, ctx.pr, {stage_time(ctx, i), "t", "X", "", 0}, "k", i * nx, out);
     if (!sens) continue;
     for (int c = 0; c < nx; ++c)
       for (int w = 0; w < nw; ++w) {

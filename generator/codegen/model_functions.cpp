@@ -235,6 +235,93 @@ bool jacobian_reads_time(const graph::Graph& g, const ModelFunctions& fns) {
   return reads_input(g, roots, graph::InputKind::Time);
 }
 
+long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool jacobian) {
+  std::vector<bool> used(g.size());
+  for (NodeId v : fns.values) used[static_cast<std::size_t>(v)] = true;
+  for (const ModelFunctions::Entry& e : fns.jac)
+    if (jacobian && !e.constant) used[static_cast<std::size_t>(e.node)] = true;
+  return operations(g, used);
+}
+
+long jacobian_operations(const graph::Graph& g, const ModelFunctions& fns) {
+  std::vector<bool> used(g.size());
+  for (const ModelFunctions::Entry& e : fns.jac)
+    if (!e.constant) used[static_cast<std::size_t>(e.node)] = true;
+  return operations(g, used);
+}
+
+bool values_in_place(const graph::Graph& g, const ModelFunctions& fns) {
+  return program_operations(g, fns, false) <= kInPlaceOperations;
+}
+
+bool jacobian_in_place(const graph::Graph& g, const ModelFunctions& fns) {
+  return jacobian_operations(g, fns) <= kInPlaceOperations;
+}
+
+namespace {
+
+std::string pointer(const std::string& array, int offset) {
+  return offset == 0 ? array : array + " + " + std::to_string(offset);
+}
+
+// The call's arguments spelled into the statements: X[i] for x[i], k[...]
+// for xdot and z, the time parenthesised when it is more than its variable.
+std::string spelling_at(const StageArguments& args, int nx, const graph::Node& n) {
+  switch (n.input_kind) {
+    case InputKind::Time: return args.t == args.time ? args.t : "(" + args.t + ")";
+    case InputKind::State: return element(args.x, n.input_index);
+    case InputKind::StateDerivative: return element(args.k, args.k_offset + n.input_index);
+    case InputKind::Algebraic: return element(args.k, args.k_offset + nx + n.input_index);
+    default: return input_spelling(n);
+  }
+}
+
+std::string call_arguments(const ModelFunctions& fns, const StageArguments& args) {
+  return model_arguments(fns, args.t, pointer(args.k, args.k_offset), args.x, pointer(args.k, args.k_offset + fns.nx));
+}
+
+// A call of `function` writing through `output`, or with `in_place` the
+// statements of `outputs` in a block, the arguments spelled in.
+void emit_stage_evaluation(const model::Model& m, const ModelFunctions& fns, const CPrinter& pr,
+                           const StageArguments& args, bool in_place, const std::string& function,
+                           const std::string& output, const std::vector<Assignment>& outputs, CodeWriter& out) {
+  if (!in_place) {
+    out.line(function + "(" + call_arguments(fns, args) + ", " + output + ");");
+    return;
+  }
+  const StraightLine body =
+      lower(m.graph, outputs, [&](const graph::Node& n) { return spelling_at(args, m.nx(), n); }, pr);
+  out.open("");
+  out.comment(function + "'s statements in place of its call");
+  out.block(body.declarations.str());
+  const std::pair<InputKind, std::string> variables[] = {
+      {InputKind::Time, args.time}, {InputKind::State, args.x}, {InputKind::Control, "u"}, {InputKind::Parameter, "p"}};
+  for (const auto& [kind, name] : variables)
+    if (!body.reads[static_cast<int>(kind)]) out.line("(void)" + name + ";");
+  out.block(body.assignments.str());
+  out.close();
+}
+
+}  // namespace
+
+void emit_values_at(const model::Model& m, const ModelFunctions& fns, const CPrinter& pr, const StageArguments& args,
+                    const std::string& f, int offset, CodeWriter& out) {
+  std::vector<Assignment> outputs;
+  for (int q = 0; q < fns.ny(); ++q)
+    outputs.push_back({element(f, offset + q), fns.values[static_cast<std::size_t>(q)]});
+  emit_stage_evaluation(m, fns, pr, args, values_in_place(m.graph, fns), values_function(fns, pr), pointer(f, offset),
+                        outputs, out);
+}
+
+void emit_jacobian_at(const model::Model& m, const ModelFunctions& fns, const CPrinter& pr, const StageArguments& args,
+                      const std::string& jac, int offset, CodeWriter& out) {
+  std::vector<Assignment> outputs;
+  for (const auto& e : fns.jac)
+    if (!e.constant) outputs.push_back({element(jac, offset + e.slot), e.node});
+  emit_stage_evaluation(m, fns, pr, args, jacobian_in_place(m.graph, fns), jacobian_function(fns, pr),
+                        pointer(jac, offset), outputs, out);
+}
+
 std::string values_function(const ModelFunctions& fns, const CPrinter& pr) {
   return pr.name(fns.ode_form ? "ode" : "dae");
 }

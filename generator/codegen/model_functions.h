@@ -122,4 +122,35 @@ std::string jacobian_function(const ModelFunctions& fns, const CPrinter& printer
 std::string model_arguments(const ModelFunctions& fns, const std::string& t, const std::string& xdot,
                             const std::string& x, const std::string& z);
 
+// Operations of the values function and, with `jacobian`, of its varying
+// Jacobian entries too; of the varying entries alone (P_ode_jac, P_dae_jac).
+long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool jacobian);
+long jacobian_operations(const graph::Graph& g, const ModelFunctions& fns);
+
+// A stage's evaluation of the model (the Newton iteration's values, the
+// Newton matrix's Jacobians) prints the function's statements in place of
+// the call when they are at most this many operations. GCC -O2 does not
+// inline functions of this size, and the call passes X through memory and
+// reads f back (crane NMPC on the Cortex-M4F: 10% of the integration).
+constexpr long kInPlaceOperations = 64;
+bool values_in_place(const graph::Graph& g, const ModelFunctions& fns);
+bool jacobian_in_place(const graph::Graph& g, const ModelFunctions& fns);
+
+// Where a stage evaluation reads its inputs: the time (a C expression of
+// the variable `time`), the state array, and for DAEs der(x) and z in array
+// k from k_offset and k_offset + NX; u and p are the arrays of those names.
+// Statements in place cast the variables (time, x, u, p) they do not read
+// to void.
+struct StageArguments {
+  std::string t, time, x, k;
+  int k_offset = 0;
+};
+// The model's values at `args` into f[offset + q], or the varying Jacobian
+// entries into jac[offset + slot]: a call, or the statements in place
+// (values_in_place, jacobian_in_place) in a block of their own.
+void emit_values_at(const model::Model& m, const ModelFunctions& fns, const CPrinter& printer,
+                    const StageArguments& args, const std::string& f, int offset, CodeWriter& out);
+void emit_jacobian_at(const model::Model& m, const ModelFunctions& fns, const CPrinter& printer,
+                      const StageArguments& args, const std::string& jac, int offset, CodeWriter& out);
+
 }  // namespace irkgen::codegen

@@ -116,8 +116,7 @@ void NewtonSystem::stage_jacobian_calls(const std::string& jac, CodeWriter& out)
   for (int i = 0; i < ctx_.stages(); ++i) {
     emit_stage_state(ctx_, i, "mem->x", "mem->k", out);
     profiled(ctx_, Phase::Jacobian, out, [&] {
-      out.line(jacobian_function(ctx_.fns, ctx_.pr) + "(" + stage_arguments(i, "mem->k") + ", " + jac + " + " +
-               std::to_string(i * ctx_.varying()) + ");");
+      emit_jacobian_at(ctx_.model, ctx_.fns, ctx_.pr, stage_arguments(i, "mem->k"), jac, i * ctx_.varying(), out);
     });
   }
 }
@@ -130,9 +129,7 @@ void NewtonSystem::start_or_stage_jacobians(CodeWriter& out) const {
   out.open("if (at_start)");
   if (loop) out.line("int i;");
   profiled(ctx_, Phase::Jacobian, out, [&] {
-    out.line(jacobian_function(ctx_.fns, ctx_.pr) + "(" +
-             model_arguments(ctx_.fns, stage_time(ctx_, 0), "mem->k", "mem->x", "mem->k + " + std::to_string(ctx_.nx())) +
-             ", jac);");
+    emit_jacobian_at(ctx_.model, ctx_.fns, ctx_.pr, {stage_time(ctx_, 0), "t", "mem->x", "mem->k", 0}, "jac", 0, out);
   });
   if (loop) out.open("for (i = 0; i < " + std::to_string(v) + "; ++i)");
   for (int i = 1; i < ctx_.stages(); ++i) {
@@ -374,10 +371,8 @@ void NewtonSystem::newton_solve(CodeWriter& out) const {
   out.line("");
 }
 
-std::string NewtonSystem::stage_arguments(int i, const std::string& k) const {
-  const int ny = ctx_.ny();
-  return model_arguments(ctx_.fns, stage_time(ctx_, i), k + " + " + std::to_string(i * ny), "X",
-                         k + " + " + std::to_string(i * ny + ctx_.nx()));
+StageArguments NewtonSystem::stage_arguments(int i, const std::string& k) const {
+  return {stage_time(ctx_, i), "t", "X", k, i * ctx_.ny()};
 }
 
 void NewtonSystem::newton_iteration(CodeWriter& out) const {
@@ -423,7 +418,7 @@ void NewtonSystem::newton_iteration(const std::string& doc, const std::string& h
   if (nominal) out.line(r + "* const k = mem->k;");
   for (int i = 0; i < s; ++i) {
     emit_stage_state(ctx_, i, x, "k", out);
-    out.line(values_function(ctx_.fns, ctx_.pr) + "(" + stage_arguments(i, "k") + ", f);");
+    emit_values_at(ctx_.model, ctx_.fns, ctx_.pr, stage_arguments(i, "k"), "f", 0, out);
     for (int q = 0; q < ny; ++q)
       out.line(element("delta", i * ny + q) + " = " +
                (ctx_.fns.explicit_row[static_cast<std::size_t>(q)] ? element("k", i * ny + q) + " - " : "") +

@@ -45,8 +45,8 @@ class NewtonSystem {
   void matrix_call(CodeWriter& out, const std::string& t, bool at_start) const;
   // The parameter list "(P_memory* mem, real t, const real* u, const real* p)".
   std::string params() const;
-  // The model function's arguments at stage i of the unknowns in array k.
-  std::string stage_arguments(int i, const std::string& k) const;
+  // The model's inputs at stage i: X, and the unknowns in array k.
+  StageArguments stage_arguments(int i, const std::string& k) const;
   // The varying Jacobian entries at every stage X_i of mem->k, into `jac`.
   void stage_jacobian_calls(const std::string& jac, CodeWriter& out) const;
 

@@ -34,33 +34,7 @@ constexpr long kStartJacobianBytes = 400; // start_shares_jacobian: P_newton_mat
 constexpr long kOutputGroupBytes = 6000; // per output group: its functions inside and at the end of steps
 constexpr long kDirectionBlockBytes = 250;  // IND-AD and FD: a direction's block, its comment and declarations
 
-// Operations of a straight-line program computing the nodes `used` marks:
-// the nodes they reach. Node ids are topologically ordered (children
-// first), so one backward sweep marks them.
-long program_operations(const graph::Graph& g, std::vector<bool> used) {
-  long ops = 0;
-  for (std::size_t id = g.size(); id-- > 0;) {
-    if (!used[id]) continue;
-    const graph::Node& n = g.node(static_cast<graph::NodeId>(id));
-    if (n.op == graph::Op::Const || n.op == graph::Op::Input) continue;
-    ++ops;
-    if (n.a >= 0) used[static_cast<std::size_t>(n.a)] = true;
-    if (n.b >= 0) used[static_cast<std::size_t>(n.b)] = true;
-  }
-  return ops;
-}
-
-// ... of the model's values and, with `jacobian`, their varying Jacobian
-// entries.
-long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool jacobian) {
-  std::vector<bool> used(g.size());
-  for (graph::NodeId v : fns.values) used[static_cast<std::size_t>(v)] = true;
-  for (const ModelFunctions::Entry& e : fns.jac)
-    if (jacobian && !e.constant) used[static_cast<std::size_t>(e.node)] = true;
-  return program_operations(g, used);
-}
-
-// ... of the algebraic rows: with `values`, g and N = dg/dz's varying
+// Operations of the algebraic rows: with `values`, g and N = dg/dz's varying
 // entries (what a Newton iteration on z evaluates), else all their varying
 // Jacobian entries (the evaluation dz/dw reads).
 long algebraic_operations(const graph::Graph& g, const ModelFunctions& fns, bool values) {
@@ -69,7 +43,7 @@ long algebraic_operations(const graph::Graph& g, const ModelFunctions& fns, bool
     for (std::size_t row = static_cast<std::size_t>(fns.nx); row < fns.values.size(); ++row)
       used[static_cast<std::size_t>(fns.values[row])] = true;
   for (const ModelFunctions::Entry& e : varying_algebraic_entries(fns, values)) used[static_cast<std::size_t>(e.node)] = true;
-  return program_operations(g, used);
+  return operations(g, used);
 }
 
 // ... of an output group's values and varying Jacobian entries.
@@ -78,7 +52,7 @@ long program_operations(const graph::Graph& g, const OutputGroupPlan& plan) {
   for (graph::NodeId v : plan.group->values) used[static_cast<std::size_t>(v)] = true;
   for (const ModelFunctions::Entry& e : plan.jac)
     if (!e.constant) used[static_cast<std::size_t>(e.node)] = true;
-  return program_operations(g, used);
+  return operations(g, used);
 }
 
 long filled(const Pattern& fill) {
@@ -248,6 +222,22 @@ void check_unknowns(const model::Model& model, const methods::Tableau& tableau, 
       "--max-unknowns " + std::to_string(unknowns));
 }
 
+// The stage evaluations printed in place of their calls (values_in_place,
+// jacobian_in_place): the Newton iteration's values, FD's perturbed one's,
+// the Newton matrix's stage Jacobians and the start's; an ERK step's values
+// without sensitivities.
+long in_place_terms(const EmitContext& ctx, bool implicit) {
+  const graph::Graph& g = ctx.model.graph;
+  const long s = ctx.stages();
+  if (!implicit) return ctx.sensitivities() || !values_in_place(g, ctx.fns) ? 0 : s * program_operations(g, ctx.fns, false);
+  long terms = 0;
+  if (values_in_place(g, ctx.fns))
+    terms += s * (ctx.options.sens == Sensitivities::Fd ? 2 : 1) * program_operations(g, ctx.fns, false);
+  if (ctx.varying() > 0 && jacobian_in_place(g, ctx.fns))
+    terms += (s + (start_shares_jacobian(ctx) ? 1 : 0)) * jacobian_operations(g, ctx.fns);
+  return terms;
+}
+
 CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton,
                            const std::vector<OutputGroupPlan>& plans) {
   const long s = ctx.stages(), nw = ctx.nw(), nx = ctx.nx(), nz = ctx.nz(), nk = ctx.nk();
@@ -256,7 +246,7 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
   // Printed: the model functions (values and Jacobian; the public functions
   // wrap them), for implicit DAEs once more for the algebraic rows.
   const long copies = newton && nz > 0 ? 2 : 1;
-  long terms = copies * (p.values + p.printed_jacobian);
+  long terms = copies * (p.values + p.printed_jacobian) + in_place_terms(ctx, newton != nullptr);
   long bytes = kFixedBytes + (newton ? kFixedImplicitBytes : 0) + p.runtime_blocks * kRuntimeBlockBytes +
                terms * kBytesPerOperation;
   if (ctx.newton_check()) bytes += kConvergenceBytes + kRecoveryBytes * ctx.options.newton_recover;

@@ -120,7 +120,7 @@ TEST(SizeLimits, UnknownsAtTheLimitPassAndTheCodeSizeLimitDecides) {
 // The refusal names the first of fewer stages, --sens none, or both, that
 // fits, and what it names does fit.
 TEST(SizeLimits, TheRefusalNamesAChangeThatFits) {
-  model::Model m = load("dense 8");  // gl6 about 280 KB, gl4 130, gl2 50; --sens none: 240, 100, 36
+  model::Model m = load("dense 8");  // gl6 about 320 KB, gl4 150, gl2 65; --sens none: 270, 115, 48
   Options o;
   o.method = "gl6";
   o.max_code_kb = 200;
@@ -132,7 +132,7 @@ TEST(SizeLimits, TheRefusalNamesAChangeThatFits) {
   EXPECT_EQ(change, "--method gl4") << message;  // the same family, one stage less
   o.method = "gl4";
   EXPECT_EQ(refusal(m, o), "generated");
-  o.max_code_kb = 45;  // neither gl2 nor gl4 --sens none fit; gl2 --sens none does
+  o.max_code_kb = 55;  // neither gl2 nor gl4 --sens none fit; gl2 --sens none does
   const std::string smaller = refusal(m, o);
   EXPECT_NE(smaller.find(lead + "--method gl2 --sens none (about "), std::string::npos) << smaller;
   o.method = "gl2";
