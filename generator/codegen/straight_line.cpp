@@ -109,12 +109,36 @@ StraightLine lower(const graph::Graph& g, const std::vector<Assignment>& outputs
     }
   };
 
-  for (NodeId id : schedule(g, roots)) {
+  // A divisor of two or more divisions is inverted once and the divisions
+  // become multiplications (a division costs 14 cycles on a Cortex-M4F, a
+  // multiplication one); 1/b, when the program has it, is that reciprocal.
+  const std::vector<NodeId> order = schedule(g, roots);
+  std::unordered_map<NodeId, int> divisions;
+  std::unordered_map<NodeId, NodeId> one_over;  // divisor -> its node 1/b
+  for (NodeId id : order) {
+    const Node& n = g.node(id);
+    if (n.op != Op::Div) continue;
+    ++divisions[n.b];
+    if (g.is_constant(n.a, 1)) one_over.emplace(n.b, id);
+  }
+  std::unordered_map<NodeId, std::string> reciprocal;  // divisor -> the temporary holding 1/b
+  int temporaries = 0;
+  auto declare = [&](const std::string& value) {
+    const std::string name = "a" + std::to_string(temporaries++);
+    out.declarations.line("const " + printer.real() + " " + name + " = " + value + ";");
+    return name;
+  };
+  for (NodeId id : order) {
     const Node& n = g.node(id);
     if (is_leaf(n)) continue;
-    const std::string name = "a" + std::to_string(names.size());
-    out.declarations.line("const " + printer.real() + " " + name + " = " + expression(n) + ";");
-    names.emplace(id, name);
+    if (n.op != Op::Div || divisions.at(n.b) < 2) {
+      names.emplace(id, declare(expression(n)));
+      continue;
+    }
+    if (!reciprocal.count(n.b)) reciprocal.emplace(n.b, declare(printer.literal(1) + " / " + ref(n.b)));
+    const auto it = one_over.find(n.b);
+    names.emplace(id, it != one_over.end() && it->second == id ? reciprocal.at(n.b)
+                                                               : declare(ref(n.a) + " * " + reciprocal.at(n.b)));
   }
   for (const Assignment& a : outputs) out.assignments.line(a.target + " = " + ref(a.value) + ";");
   return out;

@@ -30,6 +30,9 @@ class Differentiator {
     const NodeId da = (*this)(a);
     if (is_unary(n.op)) {
       if (g_.is_zero(da)) return g_.constant(0);
+      // sqrt(a)' = (0.5 da) / sqrt(a): for a norm, da = 2 x folds to x, and
+      // x / |x| is a node the values already have.
+      if (n.op == Op::Sqrt) return g_.div(g_.mul(g_.constant(0.5L), da), id);
       return g_.mul(unary_factor(n.op, a, id), da);
     }
     const NodeId db = (*this)(b);
@@ -78,7 +81,6 @@ class Differentiator {
       case Op::Tanh: return g_.sub(one, g_.mul(self, self));
       case Op::Exp: return self;
       case Op::Log: return g_.div(one, a);
-      case Op::Sqrt: return g_.div(g_.constant(0.5L), self);
       case Op::Abs: return g_.unary(Op::Sign, a);
       case Op::Sign: return g_.constant(0);
       default: break;

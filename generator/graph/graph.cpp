@@ -140,6 +140,7 @@ NodeId Graph::simplify_binary(Op op, NodeId a, NodeId b) {
       if (is_zero(b)) return a;
       if (nb.op == Op::Neg) return sub(a, nb.a);
       if (na.op == Op::Neg) return sub(b, na.a);
+      if (a == b) return mul(constant(2), a);  // the derivative of x*x: 2x, which constants fold into
       break;
     case Op::Sub:
       if (is_zero(b)) return a;
