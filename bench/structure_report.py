@@ -16,6 +16,7 @@ KB, and the instructions per step under QEMU mps2-an386 with the project's plugi
 
   python3 bench/structure_report.py --build build [--runs 3] [--models crane,chain4]
       [--methods gl4] [--target-models crane,chain5] [--no-native] [--no-target]
+      [--baseline OLD_BUILD/generator/irkgen]
 
 Needs the build's irkgen and, for table 2, its tests/qemu/insn_count.so.
 """
@@ -72,8 +73,10 @@ def lu_sizes(header):
 
 
 def generate(irkgen, name, consts, method, structure, out, precision="double", steps=STEPS, driver=True):
+    """structure None: a generator from before --structure (--baseline)."""
     args = [irkgen, model_file(name), "-o", out, "--prefix", "m_", "--method", method, "--steps", str(steps),
-            "--structure", structure, "--precision", precision] + consts + (["--emit-driver"] if driver else [])
+            "--precision", precision] + (["--structure", structure] if structure else []) + consts + \
+        (["--emit-driver"] if driver else [])
     r = subprocess.run(args, capture_output=True, text=True)
     if r.returncode != 0:
         return r.stderr.strip().splitlines()[-1]
@@ -81,8 +84,8 @@ def generate(irkgen, name, consts, method, structure, out, precision="double", s
 
 
 def flops_per_step(irkgen, name, consts, method, structure):
-    out = subprocess.run([irkgen, model_file(name), "--report", "--method", method, "--steps", str(STEPS),
-                          "--structure", structure] + consts, capture_output=True, text=True).stdout
+    out = subprocess.run([irkgen, model_file(name), "--report", "--method", method, "--steps", str(STEPS)] +
+                         (["--structure", structure] if structure else []) + consts, capture_output=True, text=True).stdout
     m = re.search(r"floating point\s+\d+ operations per call, (\d+) per step", out)
     return int(m.group(1)) if m else None
 
@@ -93,45 +96,53 @@ def bench(exe, inputs, count):
 
 
 def native_table(args, irkgen, work):
+    # (label, generator, --structure): with --baseline, the issue's code first
+    variants = ([("issue", args.baseline, None)] if args.baseline else []) + [(s, irkgen, s) for s in STRUCTURES]
+    labels = [v[0] for v in variants]
     print("## Per model and method: double precision, {} steps over 0.1 s, IFT-R\n".format(STEPS))
     print("Run-time LU sizes (one per block), source KB, estimated flops per step (irkgen --report) and "
-          "native µs per step (-O2, fastest of {} interleaved runs), --structure none → eliminate.\n".format(args.runs))
-    print("| model | method | LU sizes | source KB | flops/step | µs/step | speed-up |")
-    print("| --- | --- | --- | --- | --- | --- | --- |")
+          "native µs per step (-O2, fastest of {} interleaved runs), {}.\n".format(
+              args.runs, " → ".join(("the generator of --baseline" if l == "issue" else "--structure " + l)
+                                    for l in labels)))
+    print("| model | method | LU sizes | source KB | flops/step | µs/step | speed-up |" +
+          (" against the baseline |" if args.baseline else ""))
+    print("| --- | --- | --- | --- | --- | --- | --- |" + (" --- |" if args.baseline else ""))
     refused = []
     for name, consts in args.models:
         inputs = " ".join(repr(v) for v in scenario(name, consts))
         for method in args.methods:
             row = {}
-            for structure in STRUCTURES:
-                out = os.path.join(work, "{}_{}_{}".format(name, method, structure))
-                error = generate(irkgen, name, consts, method, structure, out)
+            for label, generator, structure in variants:
+                out = os.path.join(work, "{}_{}_{}".format(name, method, label))
+                error = generate(generator, name, consts, method, structure, out)
                 if error:
-                    row[structure] = {"error": error}
+                    row[label] = {"error": error}
                     continue
                 exe = os.path.join(out, "drv")
                 subprocess.run(["gcc", "-O2", "-o", exe, os.path.join(out, "m_integrator.c"),
                                 os.path.join(out, "m_driver.c"), "-lm"], check=True)
                 size = sum(os.path.getsize(os.path.join(out, f)) for f in ("m_integrator.c", "m_integrator.h"))
                 once = bench(exe, inputs, 50)
-                row[structure] = {"exe": exe, "lu": lu_sizes(os.path.join(out, "m_integrator.h")),
-                                  "kb": size / 1024.0, "flops": flops_per_step(irkgen, name, consts, method, structure),
-                                  "count": max(50, int(0.2e6 / (once * STEPS))), "us": float("inf")}
-            for _ in range(args.runs):  # interleaved: both structures see the same machine
-                for structure in STRUCTURES:
-                    r = row[structure]
+                row[label] = {"exe": exe, "lu": lu_sizes(os.path.join(out, "m_integrator.h")),
+                              "kb": size / 1024.0, "flops": flops_per_step(generator, name, consts, method, structure),
+                              "count": max(50, int(0.2e6 / (once * STEPS))), "us": float("inf")}
+            for _ in range(args.runs):  # interleaved: every variant sees the same machine
+                for label in labels:
+                    r = row[label]
                     if "exe" in r:
                         r["us"] = min(r["us"], bench(r["exe"], inputs, r["count"]))
             if all("error" in row[s] for s in STRUCTURES):  # the limit is on the unknowns, before any structure
                 refused.append("{} {}: {}".format(name, method, row["none"]["error"].replace("irkgen: error: ", "")))
                 continue
             def cell(key, fmt):
-                return " → ".join(fmt(row[s][key]) if key in row[s] else "refused" for s in STRUCTURES)
-            speed = (" {:.1f}x".format(row["none"]["us"] / row["eliminate"]["us"])
-                     if "us" in row["none"] and "us" in row["eliminate"] else " -")
+                return " → ".join(fmt(row[l][key]) if key in row[l] else "refused" for l in labels)
+            def speed(base):
+                return (" {:.1f}x".format(row[base]["us"] / row["eliminate"]["us"])
+                        if "us" in row[base] and "us" in row["eliminate"] else " -")
             print("| {} | {} | {} | {} | {} | {} |{}|".format(
                 name, method, cell("lu", str), cell("kb", lambda v: "{:.0f}".format(v)),
-                cell("flops", str), cell("us", lambda v: "{:.2f}".format(v)), speed), flush=True)
+                cell("flops", str), cell("us", lambda v: "{:.2f}".format(v)), speed("none")) +
+                  ("{}|".format(speed("issue")) if args.baseline else ""), flush=True)
     if refused:
         print("\nRefused by either structure (--max-unknowns counts every stage unknown):\n")
         for line in refused:
@@ -235,6 +246,8 @@ def main():
     ap.add_argument("--methods", default=",".join(METHODS))
     ap.add_argument("--no-target", action="store_true", help="skip table 2")
     ap.add_argument("--no-native", action="store_true", help="skip table 1")
+    ap.add_argument("--baseline", help="table 1 also times the code of this irkgen binary (e.g. the one the "
+                    "issue measured, before --structure existed), as a first variant")
     args = ap.parse_args()
     known = dict(MODELS)
     args.models = [(n, known[n]) for n in args.models.split(",")]
