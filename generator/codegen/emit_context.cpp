@@ -4,13 +4,15 @@ namespace irkgen::codegen {
 
 LinearCombination& LinearCombination::add(long double coefficient, const std::string& term) {
   if (coefficient == 0) return *this;
-  const bool negative = coefficient < 0;
-  const long double magnitude = negative ? -coefficient : coefficient;
-  const std::string product = magnitude == 1 ? term : ctx_.lit(magnitude) + " * " + term;
-  if (text_.empty())
-    text_ = negative ? "-" + product : product;
-  else
-    text_ += (negative ? " - " : " + ") + product;
+  // Grouped by the printed coefficient: the weights of a symmetric method,
+  // computed, can differ below the printed digits.
+  if (coefficient != 1 && coefficient != -1)
+    for (Group& g : groups_)
+      if ((g.coefficient < 0) == (coefficient < 0) && ctx_.lit(g.coefficient) == ctx_.lit(coefficient)) {
+        g.terms.push_back(term);
+        return *this;
+      }
+  groups_.push_back({coefficient, {term}});
   return *this;
 }
 
@@ -27,9 +29,19 @@ LinearCombination& LinearCombination::add_jacobian(long double coefficient, int 
 }
 
 std::string LinearCombination::str() const {
-  if (constant_ == 0) return text_.empty() ? ctx_.lit(0) : text_;
-  if (text_.empty()) return ctx_.lit(constant_);
-  return text_ + (constant_ < 0 ? " - " + ctx_.lit(-constant_) : " + " + ctx_.lit(constant_));
+  std::string text;
+  for (const Group& g : groups_) {
+    const bool negative = g.coefficient < 0;
+    const long double magnitude = negative ? -g.coefficient : g.coefficient;
+    std::string sum = g.terms.front();
+    for (std::size_t i = 1; i < g.terms.size(); ++i) sum += " + " + g.terms[i];
+    const std::string product =
+        magnitude == 1 ? sum : ctx_.lit(magnitude) + " * " + (g.terms.size() > 1 ? "(" + sum + ")" : sum);
+    text += text.empty() ? (negative ? "-" : "") + product : (negative ? " - " : " + ") + product;
+  }
+  if (constant_ == 0) return text.empty() ? ctx_.lit(0) : text;
+  if (text.empty()) return ctx_.lit(constant_);
+  return text + (constant_ < 0 ? " - " + ctx_.lit(-constant_) : " + " + ctx_.lit(constant_));
 }
 
 const char* phase_macro(Phase phase) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "codegen/c_printer.h"
 #include "codegen/model_functions.h"
@@ -72,7 +73,9 @@ void profiled(const EmitContext& ctx, Phase phase, CodeWriter& out, Emit&& emit)
 }
 
 // A linear combination "c1*v1 + c2*v2 + ... + c0" of C terms with constant
-// coefficients; zero coefficients are dropped, unit ones printed bare.
+// coefficients; zero coefficients are dropped, unit ones printed bare, and
+// terms of one coefficient share its multiplication: c*(v1 + v2) (the
+// Gauss weights b_i, and h a_ij times the Jacobian entries of a row).
 class LinearCombination {
  public:
   // Computed Jacobian entries are read from the array named `jac`.
@@ -92,7 +95,11 @@ class LinearCombination {
  private:
   const EmitContext& ctx_;
   std::string jac_;
-  std::string text_;
+  struct Group {
+    long double coefficient;
+    std::vector<std::string> terms;
+  };
+  std::vector<Group> groups_;  // in the order of their first term
   long double constant_ = 0;
 };
 
