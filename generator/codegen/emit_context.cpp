@@ -4,15 +4,18 @@ namespace irkgen::codegen {
 
 LinearCombination& LinearCombination::add(long double coefficient, const std::string& term) {
   if (coefficient == 0) return *this;
+  const bool negative = coefficient < 0;
+  const long double magnitude = negative ? -coefficient : coefficient;
   // Grouped by the printed coefficient: the weights of a symmetric method,
   // computed, can differ below the printed digits.
-  if (coefficient != 1 && coefficient != -1)
+  const std::string factor = magnitude == 1 ? "" : ctx_.lit(magnitude);
+  if (!factor.empty())
     for (Group& g : groups_)
-      if ((g.coefficient < 0) == (coefficient < 0) && ctx_.lit(g.coefficient) == ctx_.lit(coefficient)) {
+      if (g.negative == negative && g.factor == factor) {
         g.terms.push_back(term);
         return *this;
       }
-  groups_.push_back({coefficient, {term}});
+  groups_.push_back({negative, factor, {term}});
   return *this;
 }
 
@@ -31,13 +34,10 @@ LinearCombination& LinearCombination::add_jacobian(long double coefficient, int 
 std::string LinearCombination::str() const {
   std::string text;
   for (const Group& g : groups_) {
-    const bool negative = g.coefficient < 0;
-    const long double magnitude = negative ? -g.coefficient : g.coefficient;
     std::string sum = g.terms.front();
     for (std::size_t i = 1; i < g.terms.size(); ++i) sum += " + " + g.terms[i];
-    const std::string product =
-        magnitude == 1 ? sum : ctx_.lit(magnitude) + " * " + (g.terms.size() > 1 ? "(" + sum + ")" : sum);
-    text += text.empty() ? (negative ? "-" : "") + product : (negative ? " - " : " + ") + product;
+    const std::string product = g.factor.empty() ? sum : g.factor + " * " + (g.terms.size() > 1 ? "(" + sum + ")" : sum);
+    text += text.empty() ? (g.negative ? "-" : "") + product : (g.negative ? " - " : " + ") + product;
   }
   if (constant_ == 0) return text.empty() ? ctx_.lit(0) : text;
   if (text.empty()) return ctx_.lit(constant_);

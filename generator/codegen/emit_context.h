@@ -96,7 +96,8 @@ class LinearCombination {
   const EmitContext& ctx_;
   std::string jac_;
   struct Group {
-    long double coefficient;
+    bool negative;
+    std::string factor;  // the printed magnitude, "" for 1 (a unit coefficient is never grouped)
     std::vector<std::string> terms;
   };
   std::vector<Group> groups_;  // in the order of their first term

@@ -235,27 +235,21 @@ bool jacobian_reads_time(const graph::Graph& g, const ModelFunctions& fns) {
   return reads_input(g, roots, graph::InputKind::Time);
 }
 
-long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool jacobian) {
+long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool values, bool jacobian) {
   std::vector<bool> used(g.size());
-  for (NodeId v : fns.values) used[static_cast<std::size_t>(v)] = true;
+  for (NodeId v : fns.values)
+    if (values) used[static_cast<std::size_t>(v)] = true;
   for (const ModelFunctions::Entry& e : fns.jac)
     if (jacobian && !e.constant) used[static_cast<std::size_t>(e.node)] = true;
   return operations(g, used);
 }
 
-long jacobian_operations(const graph::Graph& g, const ModelFunctions& fns) {
-  std::vector<bool> used(g.size());
-  for (const ModelFunctions::Entry& e : fns.jac)
-    if (!e.constant) used[static_cast<std::size_t>(e.node)] = true;
-  return operations(g, used);
-}
-
 bool values_in_place(const graph::Graph& g, const ModelFunctions& fns) {
-  return program_operations(g, fns, false) <= kInPlaceOperations;
+  return program_operations(g, fns, true, false) <= kInPlaceOperations;
 }
 
 bool jacobian_in_place(const graph::Graph& g, const ModelFunctions& fns) {
-  return jacobian_operations(g, fns) <= kInPlaceOperations;
+  return program_operations(g, fns, false, true) <= kInPlaceOperations;
 }
 
 namespace {

@@ -122,10 +122,9 @@ std::string jacobian_function(const ModelFunctions& fns, const CPrinter& printer
 std::string model_arguments(const ModelFunctions& fns, const std::string& t, const std::string& xdot,
                             const std::string& x, const std::string& z);
 
-// Operations of the values function and, with `jacobian`, of its varying
-// Jacobian entries too; of the varying entries alone (P_ode_jac, P_dae_jac).
-long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool jacobian);
-long jacobian_operations(const graph::Graph& g, const ModelFunctions& fns);
+// Operations of a program computing the model's values and/or its varying
+// Jacobian entries (P_ode: values; P_ode_jac: jacobian; both for ERK's).
+long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool values, bool jacobian);
 
 // A stage's evaluation of the model (the Newton iteration's values, the
 // Newton matrix's Jacobians) prints the function's statements in place of

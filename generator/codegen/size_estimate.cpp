@@ -152,8 +152,8 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
   const ModelFunctions& f = ctx.fns;
   const long s = ctx.stages(), nx = ctx.nx();
   Pieces p;
-  p.values = program_operations(ctx.model.graph, f, false);
-  p.jacobian = program_operations(ctx.model.graph, f, true);
+  p.values = program_operations(ctx.model.graph, f, true, false);
+  p.jacobian = program_operations(ctx.model.graph, f, true, true);
   p.printed_jacobian = p.jacobian + static_cast<long>(f.jac.size());
   if (ctx.nz() > 0) {
     p.algebraic_iteration = algebraic_operations(ctx.model.graph, f, true);
@@ -225,16 +225,15 @@ void check_unknowns(const model::Model& model, const methods::Tableau& tableau, 
 // The stage evaluations printed in place of their calls (values_in_place,
 // jacobian_in_place): the Newton iteration's values, FD's perturbed one's,
 // the Newton matrix's stage Jacobians and the start's; an ERK step's values
-// without sensitivities.
+// unless it evaluates P_ode_jac there (sensitivities of a varying Jacobian).
 long in_place_terms(const EmitContext& ctx, bool implicit) {
   const graph::Graph& g = ctx.model.graph;
   const long s = ctx.stages();
-  if (!implicit) return ctx.sensitivities() || !values_in_place(g, ctx.fns) ? 0 : s * program_operations(g, ctx.fns, false);
-  long terms = 0;
-  if (values_in_place(g, ctx.fns))
-    terms += s * (ctx.options.sens == Sensitivities::Fd ? 2 : 1) * program_operations(g, ctx.fns, false);
+  const long values = values_in_place(g, ctx.fns) ? program_operations(g, ctx.fns, true, false) : 0;
+  if (!implicit) return ctx.sensitivities() && ctx.varying() > 0 ? 0 : s * values;
+  long terms = s * (ctx.options.sens == Sensitivities::Fd ? 2 : 1) * values;
   if (ctx.varying() > 0 && jacobian_in_place(g, ctx.fns))
-    terms += (s + (start_shares_jacobian(ctx) ? 1 : 0)) * jacobian_operations(g, ctx.fns);
+    terms += (s + (start_shares_jacobian(ctx) ? 1 : 0)) * program_operations(g, ctx.fns, false, true);
   return terms;
 }
 

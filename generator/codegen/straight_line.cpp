@@ -114,13 +114,8 @@ StraightLine lower(const graph::Graph& g, const std::vector<Assignment>& outputs
   // multiplication one); 1/b, when the program has it, is that reciprocal.
   const std::vector<NodeId> order = schedule(g, roots);
   std::unordered_map<NodeId, int> divisions;
-  std::unordered_map<NodeId, NodeId> one_over;  // divisor -> its node 1/b
-  for (NodeId id : order) {
-    const Node& n = g.node(id);
-    if (n.op != Op::Div) continue;
-    ++divisions[n.b];
-    if (g.is_constant(n.a, 1)) one_over.emplace(n.b, id);
-  }
+  for (NodeId id : order)
+    if (g.node(id).op == Op::Div) ++divisions[g.node(id).b];
   std::unordered_map<NodeId, std::string> reciprocal;  // divisor -> the temporary holding 1/b
   int temporaries = 0;
   auto declare = [&](const std::string& value) {
@@ -136,9 +131,7 @@ StraightLine lower(const graph::Graph& g, const std::vector<Assignment>& outputs
       continue;
     }
     if (!reciprocal.count(n.b)) reciprocal.emplace(n.b, declare(printer.literal(1) + " / " + ref(n.b)));
-    const auto it = one_over.find(n.b);
-    names.emplace(id, it != one_over.end() && it->second == id ? reciprocal.at(n.b)
-                                                               : declare(ref(n.a) + " * " + reciprocal.at(n.b)));
+    names.emplace(id, g.is_constant(n.a, 1) ? reciprocal.at(n.b) : declare(ref(n.a) + " * " + reciprocal.at(n.b)));
   }
   for (const Assignment& a : outputs) out.assignments.line(a.target + " = " + ref(a.value) + ";");
   return out;
