@@ -1,8 +1,11 @@
-/* Goldfarb-Idnani dual active-set QP solver (qp.h). Notation of the paper:
-   n the normal and b the right-hand side of a constraint n'v >= b, J = L^-T Q
-   and R with J'N = [R; 0] for the active normals N, d = J'n, the primal step
-   z = J2 d2 (the columns of J past the active ones) and the dual step
-   r = R^-1 d1. */
+/* Goldfarb-Idnani dual active-set QP solver (qp.h), in range-space form.
+   Notation of the paper: n the normal and b the right-hand side of a
+   constraint n'v >= b, N the active normals, the primal step z and the dual
+   step r. With H = L L', the paper's J = L^-T Q and R (J'N = [R; 0]) give
+   V = L^-1 N = Q [R; 0]: this solver keeps V and R (R'R = V'V) instead of
+   J, so that J never has to be formed (n^3/6 multiply-adds) nor rotated;
+   the paper's d = J'n and z = J2 d2 come from y = L^-1 n as d1 = R^-T V'y
+   and z = L^-T (y - V R^-1 d1). */
 #include <math.h>
 
 #include "qp.h"
@@ -41,23 +44,29 @@ static QP_REAL dot(const QP_REAL* a, const QP_REAL* b, int n)
     return sum;
 }
 
-/* a.c and b.c over n entries, sharing the loads of c. */
-static void dot2(const QP_REAL* a, const QP_REAL* b, const QP_REAL* c, int n, QP_REAL* ac, QP_REAL* bc)
+/* The dot products of c with four rows a, a + NV, a + 2 NV, a + 3 NV over n
+   entries, sharing the loads of c. */
+static void dot4(const QP_REAL* a, const QP_REAL* c, int n, QP_REAL* out)
 {
-    QP_REAL sum_a = 0, sum_b = 0;
+    QP_REAL s0 = 0, s1 = 0, s2 = 0, s3 = 0;
     int k;
     for (k = 0; k < n; ++k) {
-        sum_a += a[k] * c[k];
-        sum_b += b[k] * c[k];
+        const QP_REAL x = c[k];
+        s0 += a[k] * x;
+        s1 += a[NV + k] * x;
+        s2 += a[2 * NV + k] * x;
+        s3 += a[3 * NV + k] * x;
     }
-    *ac = sum_a;
-    *bc = sum_b;
+    out[0] = s0;
+    out[1] = s1;
+    out[2] = s2;
+    out[3] = s3;
 }
 
 /* Finiteness is checked on sums (a NaN or an infinity makes the sum
    non-finite), which costs one addition per entry read (H's lower triangle,
-   g, A); the nonzero range of every row of A is found on the way. Every
-   constraint's right-hand side and tolerance are set: constraint c = 2*row +
+   g, A). Every constraint's right-hand side and the thresholds of its
+   violation are set: constraint c = 2*row +
    side, row < NV the bound of v[row], otherwise the general row row - NV;
    side 0 the lower bound (n = +e or +a, b = lb), side 1 the upper one (n = -e
    or -a, b = -ub). A NaN bound is bad input, also when another pair of
@@ -68,21 +77,12 @@ static int check_input(qp_solver* s, const qp_problem* p)
     int i, j, nan_bound = 0, contradicting = -1;
     for (i = 0; i < NV; ++i) {
         const QP_REAL* h = p->H + i * NV;
+#pragma GCC unroll 4
         for (j = 0; j <= i; ++j) sum += h[j];
         sum += p->g[i];
     }
-    for (i = 0; i < QP_NA; ++i) {
-        const QP_REAL* a = p->A + i * NV;
-        int begin = 0, end = 0;
-#pragma GCC unroll 32
-        for (j = 0; j < NV; ++j) {
-            sum += a[j];
-            if (a[j] != 0) end = j + 1;
-        }
-        while (begin < end && a[begin] == 0) ++begin;
-        s->row_begin[i] = begin;
-        s->row_end[i] = end;
-    }
+#pragma GCC unroll 8
+    for (i = 0; i < QP_NA * NV; ++i) sum += p->A[i];
     if (!is_finite(sum)) return QP_STATUS_BAD_INPUT;
     for (i = 0; i < NV + QP_NA; ++i) {
         const QP_REAL lower = i < NV ? p->lb[i] : p->lbA[i - NV];
@@ -91,8 +91,8 @@ static int check_input(qp_solver* s, const qp_problem* p)
         if (lower > upper && contradicting < 0) contradicting = 2 * i;
         s->b[2 * i] = lower;
         s->b[2 * i + 1] = -upper;
-        s->tolerance[2 * i] = QP_FEASIBILITY * (1 + (lower < 0 ? -lower : lower));
-        s->tolerance[2 * i + 1] = QP_FEASIBILITY * (1 + (upper < 0 ? -upper : upper));
+        s->lowest[i] = lower - QP_FEASIBILITY * (1 + (lower < 0 ? -lower : lower));
+        s->highest[i] = upper + QP_FEASIBILITY * (1 + (upper < 0 ? -upper : upper));
     }
     if (nan_bound) return QP_STATUS_BAD_INPUT;
     if (contradicting >= 0) {
@@ -102,11 +102,10 @@ static int check_input(qp_solver* s, const qp_problem* p)
     return QP_STATUS_OK;
 }
 
-/* The Cholesky factor L of H, in R (until invert_factor). Returns 0 when a
-   pivot is not positive. */
+/* The Cholesky factor L of H. Returns 0 when a pivot is not positive. */
 static int factorise(qp_solver* s, const qp_problem* p)
 {
-    QP_REAL* L = s->R;
+    QP_REAL* L = s->L;
     int i, j;
     for (j = 0; j < NV; ++j) {
         const QP_REAL* Lj = L + j * NV;
@@ -114,69 +113,71 @@ static int factorise(qp_solver* s, const qp_problem* p)
         if (!(pivot > 0)) return 0;
         L[j * NV + j] = QP_SQRT(pivot);
         s->diagonal_inverse[j] = 1 / L[j * NV + j];
-        for (i = j + 1; i + 1 < NV; i += 2) {
-            QP_REAL first, second;
-            dot2(L + i * NV, L + (i + 1) * NV, Lj, j, &first, &second);
-            L[i * NV + j] = (p->H[i * NV + j] - first) * s->diagonal_inverse[j];
-            L[(i + 1) * NV + j] = (p->H[(i + 1) * NV + j] - second) * s->diagonal_inverse[j];
+        for (i = j + 1; i + 3 < NV; i += 4) {
+            QP_REAL sums[4];
+            int r;
+            dot4(L + i * NV, Lj, j, sums);
+#pragma GCC unroll 4
+            for (r = 0; r < 4; ++r) L[(i + r) * NV + j] = (p->H[(i + r) * NV + j] - sums[r]) * s->diagonal_inverse[j];
         }
-        if (i < NV) L[i * NV + j] = (p->H[i * NV + j] - dot(L + i * NV, Lj, j)) * s->diagonal_inverse[j];
+        for (; i < NV; ++i) L[i * NV + j] = (p->H[i * NV + j] - dot(L + i * NV, Lj, j)) * s->diagonal_inverse[j];
     }
     return 1;
 }
 
-/* J = L^-T, row k of J = column k of L^-1 by forward substitution of e_k;
-   only needed once a constraint is to be added. R is free afterwards. Rows
-   k and k+1 are substituted together over the entries from k (row k+1 has a
-   zero there), sharing the loads of L. */
-static void invert_factor(qp_solver* s)
+/* Av += t * A step, a column of A at a time (the sums of all rows stay in
+   registers). */
+static void update_Av(qp_solver* s, const qp_problem* p, const QP_REAL* step, QP_REAL t)
 {
-    const QP_REAL* L = s->R;
-    const QP_REAL* inverse = s->diagonal_inverse;
-    int i, k;
-    for (k = 0; k + 1 < NV; k += 2) {
-        QP_REAL* Jk = s->J + k * NV;
-        QP_REAL* Jnext = Jk + NV;
-        for (i = 0; i < k; ++i) Jk[i] = Jnext[i] = 0;
-        Jk[k] = inverse[k];
-        Jk[k + 1] = -L[(k + 1) * NV + k] * Jk[k] * inverse[k + 1];
-        Jnext[k] = 0;
-        Jnext[k + 1] = inverse[k + 1];
-        for (i = k + 2; i < NV; ++i) {
-            QP_REAL first, second;
-            dot2(Jk + k, Jnext + k, L + i * NV + k, i - k, &first, &second);
-            Jk[i] = -first * inverse[i];
-            Jnext[i] = -second * inverse[i];
-        }
+    QP_REAL sum[QP_NA];
+    int i, j;
+#pragma GCC unroll 32
+    for (i = 0; i < QP_NA; ++i) sum[i] = 0;
+    for (j = 0; j < NV; ++j) {
+        const QP_REAL* a = p->A + j;
+        const QP_REAL x = step[j];
+#pragma GCC unroll 32
+        for (i = 0; i < QP_NA; ++i) sum[i] += a[i * NV] * x;
     }
-    if (k < NV) {
-        for (i = 0; i < k; ++i) s->J[k * NV + i] = 0;
-        s->J[k * NV + k] = inverse[k];
+#pragma GCC unroll 32
+    for (i = 0; i < QP_NA; ++i) s->Av[i] += t * sum[i];
+}
+
+/* x = L^-1 x in place, by forward substitution. */
+static void forward_substitute(const qp_solver* s, QP_REAL* x)
+{
+    const QP_REAL* L = s->L;
+    int i, k;
+#pragma GCC unroll 32
+    for (i = 0; i < NV; ++i) {
+        QP_REAL sum = x[i];
+#pragma GCC unroll 32
+        for (k = 0; k < i; ++k) sum -= L[i * NV + k] * x[k];
+        x[i] = sum * s->diagonal_inverse[i];
     }
 }
 
-/* Av += t * A step, over each row's nonzero range. */
-static void update_Av(qp_solver* s, const qp_problem* p, const QP_REAL* step, QP_REAL t)
+/* x = L^-T x in place, by back substitution. */
+static void back_substitute(const qp_solver* s, QP_REAL* x)
 {
-    int i;
-    for (i = 0; i < QP_NA; ++i) {
-        const int begin = s->row_begin[i];
-        if (s->row_end[i] > begin)
-            s->Av[i] += t * dot(p->A + i * NV + begin, step + begin, s->row_end[i] - begin);
+    const QP_REAL* L = s->L;
+    int i, k;
+#pragma GCC unroll 32
+    for (i = NV - 1; i >= 0; --i) {
+        QP_REAL sum = x[i];
+#pragma GCC unroll 32
+        for (k = i + 1; k < NV; ++k) sum -= L[k * NV + i] * x[k];
+        x[i] = sum * s->diagonal_inverse[i];
     }
 }
 
 /* v = -H^-1 g, the unconstrained minimum: L y = -g, then L' v = y. */
 static void unconstrained_minimum(qp_solver* s, const qp_problem* p)
 {
-    const QP_REAL* L = s->R;
-    int i, k;
-    for (i = 0; i < NV; ++i) s->d[i] = (-p->g[i] - dot(L + i * NV, s->d, i)) * s->diagonal_inverse[i];
-    for (i = NV - 1; i >= 0; --i) {
-        QP_REAL sum = s->d[i];
-        for (k = i + 1; k < NV; ++k) sum -= L[k * NV + i] * s->v[k];
-        s->v[i] = sum * s->diagonal_inverse[i];
-    }
+    int i;
+    for (i = 0; i < NV; ++i) s->v[i] = -p->g[i];
+    forward_substitute(s, s->v);
+    back_substitute(s, s->v);
     for (i = 0; i < QP_NA; ++i) s->Av[i] = 0;
     update_Av(s, p, s->v, 1);
 }
@@ -206,75 +207,98 @@ static int most_violated(const qp_solver* s, const qp_problem* p)
     int row, worst = -1, worst_preferred = 0;
     QP_REAL worst_value = 0;
     for (row = 0; row < NV + QP_NA; ++row) {
-        const int c = 2 * row;
         const QP_REAL value = row < NV ? s->v[row] : s->Av[row - NV];
-        const QP_REAL lower = value - s->b[c], upper = -value - s->b[c + 1];
-        if (lower < -s->tolerance[c])
-            compare_violated(s, p, c, lower, &worst, &worst_value, &worst_preferred);
-        else if (upper < -s->tolerance[c + 1])
-            compare_violated(s, p, c + 1, upper, &worst, &worst_value, &worst_preferred);
+        if (value < s->lowest[row])
+            compare_violated(s, p, 2 * row, value - s->b[2 * row], &worst, &worst_value, &worst_preferred);
+        else if (value > s->highest[row])
+            compare_violated(s, p, 2 * row + 1, -value - s->b[2 * row + 1], &worst, &worst_value, &worst_preferred);
     }
     return worst;
 }
 
-/* The loops over the QP_NV entries of a row of J have a fixed trip count;
-   fully unrolled, the vector they combine the rows with stays in registers.
-   They run over whole rows, with zeros in the entries before the active
-   count q, which costs fewer cycles on a small core than loops from q. */
+/* The loops over the QP_NV entries of a column of V have a fixed trip count;
+   fully unrolled, the vector they combine the columns with stays in
+   registers. */
 
-/* d = J'n for constraint c: a row of J for a bound, else the rows of J
-   combined over the nonzeros of the row of A. */
-static void project_normal(qp_solver* s, const qp_problem* p, int c)
+/* y = L^-1 n for constraint c; returns |y|^2. */
+static QP_REAL map_normal(qp_solver* s, const qp_problem* p, int c)
 {
     const int row = c / 2;
     const QP_REAL sign = c % 2 ? -1 : 1;
-    QP_REAL d[NV];
-    int i, k;
-    if (row < NV) {
-        for (k = 0; k < NV; ++k) s->d[k] = sign * s->J[row * NV + k];
-        return;
-    }
+    QP_REAL* y = s->y;
+    QP_REAL norm2 = 0;
+    int i;
 #pragma GCC unroll 32
-    for (k = 0; k < NV; ++k) d[k] = 0;
-    for (i = s->row_begin[row - NV]; i < s->row_end[row - NV]; ++i) {
-        const QP_REAL a = sign * p->A[(row - NV) * NV + i];
-        const QP_REAL* Ji = s->J + i * NV;
+    for (i = 0; i < NV; ++i) y[i] = row < NV ? (QP_REAL)(i == row) * sign : sign * p->A[(row - NV) * NV + i];
+    forward_substitute(s, y);
 #pragma GCC unroll 32
-        for (k = 0; k < NV; ++k) d[k] += a * Ji[k];
-    }
-#pragma GCC unroll 32
-    for (k = 0; k < NV; ++k) s->d[k] = d[k];
-}
-
-/* z = J2 d2 with q active constraints; returns |d2|^2 (= z'n). */
-static QP_REAL primal_direction(qp_solver* s, int q)
-{
-    QP_REAL d2[NV], norm2 = 0;
-    int i, k;
-#pragma GCC unroll 32
-    for (k = 0; k < NV; ++k) {
-        d2[k] = k < q ? 0 : s->d[k];
-        norm2 += d2[k] * d2[k];
-    }
-    for (i = 0; i < NV; ++i) {
-        const QP_REAL* Ji = s->J + i * NV;
-        QP_REAL sum = 0;
-#pragma GCC unroll 32
-        for (k = 0; k < NV; ++k) sum += Ji[k] * d2[k];
-        s->z[i] = sum;
-    }
+    for (i = 0; i < NV; ++i) norm2 += y[i] * y[i];
     return norm2;
 }
 
-/* r = R^-1 d1 by back substitution. */
-static void dual_direction(qp_solver* s, int q)
+/* With q active constraints, splits x = V w + e with e orthogonal to the
+   columns of V: w = R^-1 R^-T V'x (R'R = V'V), e = x - V w. Accumulates w
+   into r and R^-T V'x into d. Returns |e|^2. */
+static QP_REAL split(qp_solver* s, int q, QP_REAL* x)
 {
+    QP_REAL t[NV + 1], norm2 = 0;
     int i, k;
-    for (k = q - 1; k >= 0; --k) {
-        QP_REAL sum = s->d[k];
-        for (i = k + 1; i < q; ++i) sum -= s->R[k * NV + i] * s->r[i];
-        s->r[k] = sum / s->R[k * NV + k];
+    for (k = 0; k < q; ++k) {
+        const QP_REAL* Vk = s->V + k * NV;
+        QP_REAL sum = 0;
+#pragma GCC unroll 32
+        for (i = 0; i < NV; ++i) sum += Vk[i] * x[i];
+        for (i = 0; i < k; ++i) sum -= s->R[i * NV + k] * t[i];
+        t[k] = sum / s->R[k * NV + k];
+        s->d[k] += t[k];
     }
+    for (k = q - 1; k >= 0; --k) {
+        QP_REAL sum = t[k];
+        for (i = k + 1; i < q; ++i) sum -= s->R[k * NV + i] * t[i];
+        t[k] = sum / s->R[k * NV + k];
+        s->r[k] += t[k];
+    }
+    for (k = 0; k < q; ++k) {
+        const QP_REAL* Vk = s->V + k * NV;
+        const QP_REAL w = t[k];
+#pragma GCC unroll 32
+        for (i = 0; i < NV; ++i) x[i] -= w * Vk[i];
+    }
+#pragma GCC unroll 32
+    for (i = 0; i < NV; ++i) norm2 += x[i] * x[i];
+    return norm2;
+}
+
+/* The step directions for the candidate with y = L^-1 n: the dual one r =
+   R^-1 d1 with d1 = R^-T V'y (GI's d = J'n, first q entries) and the primal
+   one z = L^-T e = H^-1 (n - N r), e = y - V r; returns |e|^2 (GI's |d2|^2
+   = z'n). e is orthogonalised against V twice when the first pass cancels
+   more than half of |y|^2 (Kahan's "twice is enough"). */
+static QP_REAL directions(qp_solver* s, int q, QP_REAL y_norm2)
+{
+    QP_REAL norm2;
+    int i;
+    for (i = 0; i < q; ++i) s->d[i] = s->r[i] = 0;
+#pragma GCC unroll 32
+    for (i = 0; i < NV; ++i) s->z[i] = s->y[i];
+    norm2 = split(s, q, s->z);
+    if (q > 0 && norm2 < (QP_REAL)0.5 * y_norm2) norm2 = split(s, q, s->z);
+    s->e_norm = QP_SQRT(norm2);
+    back_substitute(s, s->z);
+    return norm2;
+}
+
+/* Adds constraint c as the q-th active one: y becomes column q of V, and
+   column q of R is (d1, |e|), so that R'R = V'V still holds. */
+static void add_constraint(qp_solver* s, int q, int c)
+{
+    int i;
+#pragma GCC unroll 32
+    for (i = 0; i < NV; ++i) s->V[q * NV + i] = s->y[i];
+    for (i = 0; i < q; ++i) s->R[i * NV + q] = s->d[i];
+    s->R[q * NV + q] = s->e_norm;
+    s->active[q] = c;
+    s->is_active[c] = 1;
 }
 
 /* A Givens rotation (c, s) with c a + s b = h, -s a + c b = 0. */
@@ -285,53 +309,18 @@ static void givens(QP_REAL a, QP_REAL b, QP_REAL* c, QP_REAL* s)
     *s = b / h;
 }
 
-/* Columns j and j+1 of J rotated by (c, s). */
-static void rotate_J(qp_solver* s, int j, QP_REAL c, QP_REAL sn)
-{
-    int i;
-#pragma GCC unroll 32
-    for (i = 0; i < NV; ++i) {
-        const QP_REAL a = s->J[i * NV + j], b = s->J[i * NV + j + 1];
-        s->J[i * NV + j] = c * a + sn * b;
-        s->J[i * NV + j + 1] = -sn * a + c * b;
-    }
-}
-
-/* Adds constraint c as the q-th active one: a Householder reflection P of
-   the columns q.. of J maps d[q..NV) to (-sigma, 0, ...), |sigma| = |d2|,
-   and d[0..q] becomes column q of R. P = I - beta w w' with w = d2 +
-   sigma e_q, beta = 1 / (sigma w_q); row i of J needs J2[i] w = z[i] +
-   sigma J[i][q] with the primal step z = J2 d2 of this same J. */
-static void add_constraint(qp_solver* s, int q, int c, QP_REAL d2_norm2)
-{
-    QP_REAL w[NV], sigma = QP_SQRT(d2_norm2), beta;
-    int i, k;
-    if (s->d[q] < 0) sigma = -sigma;
-#pragma GCC unroll 32
-    for (k = 0; k < NV; ++k) w[k] = k < q ? 0 : s->d[k];
-    w[q] += sigma;
-    beta = 1 / (sigma * w[q]);
-    for (i = 0; i < NV; ++i) {
-        QP_REAL* Ji = s->J + i * NV;
-        const QP_REAL scale = beta * (s->z[i] + sigma * Ji[q]);
-#pragma GCC unroll 32
-        for (k = 0; k < NV; ++k) Ji[k] -= scale * w[k];
-    }
-    for (i = 0; i < q; ++i) s->R[i * NV + q] = s->d[i];
-    s->R[q * NV + q] = -sigma;
-    s->active[q] = c;
-    s->is_active[c] = 1;
-}
-
 /* Drops active constraint l of q (the candidate's multiplier at u[q] moves
-   down with the others) and restores R to triangular form with rotations of
-   rows l..q-2, applied to the same columns of J. */
+   down with the others): removes column l of V and of R, and restores R to
+   triangular form with rotations of rows l..q-2 (V needs none: only R'R =
+   V'V is kept). */
 static void drop_constraint(qp_solver* s, int q, int l)
 {
     int i, j, k;
     s->is_active[s->active[l]] = 0;
     for (k = l; k < q - 1; ++k) {
         for (i = 0; i <= k + 1; ++i) s->R[i * NV + k] = s->R[i * NV + k + 1];
+#pragma GCC unroll 32
+        for (i = 0; i < NV; ++i) s->V[k * NV + i] = s->V[(k + 1) * NV + i];
         s->active[k] = s->active[k + 1];
         s->u[k] = s->u[k + 1];
     }
@@ -346,7 +335,6 @@ static void drop_constraint(qp_solver* s, int q, int l)
             s->R[j * NV + k] = cs * a + sn * b;
             s->R[(j + 1) * NV + k] = -sn * a + cs * b;
         }
-        rotate_J(s, j, cs, sn);
     }
 }
 
@@ -373,22 +361,19 @@ int qp_solve(qp_solver* s, const qp_problem* p)
     unconstrained_minimum(s, p);
     for (c = 0; c < QP_NC; ++c) s->is_active[c] = 0;
     while ((c = most_violated(s, p)) >= 0) {
-        if (q == 0 && s->iterations == 0) invert_factor(s);
+        const QP_REAL y_norm2 = map_normal(s, p, c);
         s->u[q] = 0;
         for (;;) {
-            QP_REAL d_norm2 = 0, z_norm2, partial = QP_INFINITY, full = QP_INFINITY, t;
+            QP_REAL e_norm2, partial = QP_INFINITY, full = QP_INFINITY, t;
             int drop = -1;
             if (++s->iterations > QP_MAX_ITERATIONS) return QP_STATUS_MAX_ITERATIONS;
-            project_normal(s, p, c);
-            for (k = 0; k < NV; ++k) d_norm2 += s->d[k] * s->d[k];
-            z_norm2 = primal_direction(s, q);
-            dual_direction(s, q);
+            e_norm2 = directions(s, q, y_norm2);
             for (k = 0; k < q; ++k)
                 if (s->r[k] > 0 && s->u[k] / s->r[k] < partial) {
                     partial = s->u[k] / s->r[k];
                     drop = k;
                 }
-            if (z_norm2 > QP_DEPENDENT * d_norm2) full = -slack(s, c) / z_norm2;
+            if (e_norm2 > QP_DEPENDENT * y_norm2) full = -slack(s, c) / e_norm2;
             if (drop < 0 && full >= QP_INFINITY) {
                 s->blocking = c;
                 write_multipliers(s, q);
@@ -402,7 +387,7 @@ int qp_solve(qp_solver* s, const qp_problem* p)
             for (k = 0; k < q; ++k) s->u[k] -= t * s->r[k];
             s->u[q] += t;
             if (full <= partial) {
-                add_constraint(s, q, c, z_norm2);
+                add_constraint(s, q, c);
                 ++q;
                 break;
             }

@@ -8,12 +8,13 @@
    The method is the dual active-set method of Goldfarb and Idnani (Math.
    Programming 27, 1983): start at the unconstrained minimum -H^-1 g, add the
    most violated constraint (the preferred ones first: a warm start), drop
-   constraints whose multiplier would turn negative. It keeps the factors
-   J = L^-T Q and R of the active normals (Cholesky H = L L'; a Householder
-   reflection per added constraint, Givens rotations per dropped one), so
-   every step is O(QP_NV^2) after the Cholesky; J = L^-T itself is formed
-   only when a constraint is violated at the unconstrained minimum. A bound at
-   or beyond +-QP_INFINITY is absent.
+   constraints whose multiplier would turn negative. It works in the range
+   space of the active normals N: with the Cholesky factor H = L L', it keeps
+   V = L^-1 N and the triangular R with R'R = V'V (a column appended per
+   added constraint, Givens rotations of R per dropped one), so that every
+   step is two triangular solves with L and O(q QP_NV) more for q active
+   constraints, after the one Cholesky. A bound at or beyond +-QP_INFINITY is
+   absent.
 
    The including project supplies qp_config.h with QP_REAL (float or double),
    QP_NV, QP_NA and QP_SQRT (sqrt or sqrtf). */
@@ -63,19 +64,21 @@ typedef struct qp_solver_ {
     int active_count;               /* constraints active at the solution */
     int blocking;                   /* QP_STATUS_INFEASIBLE: the constraint that could not be added (2*row + side) */
     /* Workspace. */
-    QP_REAL J[QP_NV * QP_NV];       /* L^-T Q, row-major */
-    QP_REAL R[QP_NV * QP_NV];       /* upper triangular, column k for active constraint k: R[i*QP_NV + k] */
+    QP_REAL L[QP_NV * QP_NV];       /* Cholesky factor of H, lower triangular, row-major */
+    QP_REAL V[QP_NV * QP_NV];       /* column k = L^-1 n_k for active constraint k: V[k*QP_NV + i] */
+    QP_REAL R[QP_NV * QP_NV];       /* upper triangular, R'R = V'V, column k for active constraint k: R[i*QP_NV + k] */
     QP_REAL Av[QP_NA];              /* A v at the current v */
     QP_REAL diagonal_inverse[QP_NV]; /* 1 / L[i][i] */
-    int row_begin[QP_NA];           /* the nonzeros of row i of A are in columns [row_begin, row_end) */
-    int row_end[QP_NA];
-    QP_REAL d[QP_NV];               /* J' n of the constraint being added */
+    QP_REAL y[QP_NV];               /* L^-1 n of the constraint being added */
+    QP_REAL d[QP_NV];               /* R^-T V'y: the new column of R above its diagonal */
+    QP_REAL e_norm;                 /* |y - V R^-1 d|: the new column's diagonal */
     QP_REAL z[QP_NV];               /* primal step direction */
     QP_REAL r[QP_NV + 1];           /* dual step direction of the active multipliers */
     QP_REAL u[QP_NV + 1];           /* active multipliers, the candidate's last */
     int active[QP_NV + 1];          /* constraint index (2*row + side) of each active constraint */
     QP_REAL b[QP_NC];               /* right-hand side of each constraint n'v >= b */
-    QP_REAL tolerance[QP_NC];       /* violation allowed: QP_FEASIBILITY (1 + |b|) */
+    QP_REAL lowest[QP_NV + QP_NA];  /* row i's lower side is violated below lowest[i] = lb - QP_FEASIBILITY (1 + |lb|) */
+    QP_REAL highest[QP_NV + QP_NA]; /* and its upper side above highest[i] = ub + QP_FEASIBILITY (1 + |ub|) */
     unsigned char is_active[QP_NC];
 } qp_solver;
 
