@@ -132,40 +132,39 @@ static nmpc_real* stacked(nmpc_real* base, int i, int j, int m)
    unrolled (at most 8), their entries stay in registers. */
 
 /* The G columns, forward: G_{j+1,j} = B_j, G_{m+1,j} = A_m G_{m,j} with A_m
-   gathered on the reached rows (the pattern is closed under A_m), and W G. */
+   gathered on the reached rows (the pattern is closed under A_m), and W G
+   from the same registers. */
 static void condense_states(nmpc* c)
 {
-    int m, j, i, r, l, k;
+    int m, j, i, r, l;
     for (m = 0; m < N; ++m) {
         const nmpc_real* dx = c->dx + m * NX * NW;
         for (i = 0; i < NU; ++i) {
             const int* rows = c->reached[i];
-            const nmpc_real* W = c->weight[m == N - 1][i];
-            nmpc_real A[NB][NB];
+            nmpc_real A[NB][NB], W[NB];
             nmpc_real* B = stacked(c->G, i, m, m);
+            nmpc_real* WB = stacked(c->WG, i, m, m);
 #pragma GCC unroll 8
             for (r = 0; r < NB; ++r) {
                 const nmpc_real* row = dx + rows[r] * NW;
+                W[r] = c->weight[m == N - 1][i][r];
                 B[r] = row[NX + i];
+                WB[r] = W[r] * B[r];
 #pragma GCC unroll 8
                 for (l = 0; l < NB; ++l) A[r][l] = row[rows[l]];
             }
             for (j = 0; j < m; ++j) {
                 const nmpc_real* in = stacked(c->G, i, j, m - 1);
                 nmpc_real* out = stacked(c->G, i, j, m);
+                nmpc_real* WG = stacked(c->WG, i, j, m);
 #pragma GCC unroll 8
                 for (r = 0; r < NB; ++r) {
                     nmpc_real sum = A[r][0] * in[0];
 #pragma GCC unroll 8
                     for (l = 1; l < NB; ++l) sum += A[r][l] * in[l];
                     out[r] = sum;
+                    WG[r] = W[r] * sum;
                 }
-            }
-            for (j = 0; j <= m; ++j) {
-                const nmpc_real* G = stacked(c->G, i, j, m);
-                nmpc_real* WG = stacked(c->WG, i, j, m);
-#pragma GCC unroll 8
-                for (k = 0; k < NB; ++k) WG[k] = W[k] * G[k];
             }
         }
     }
@@ -174,62 +173,71 @@ static void condense_states(nmpc* c)
 /* Hessian, lower triangle: H[(i,a), (j,b)] = sum over the nodes m+1 > i >= j
    of G_{m+1,i}[:,a]' W G_{m+1,j}[:,b] (one dot product of stacked columns
    from node i+1 on, over the shared rows when b != a), plus R on the
-   diagonal. The column of (i, a) is read once for the four products with
-   the columns of two intervals j, j+1 and both controls (for an odd count,
-   the last interval's twice). */
+   diagonal. The columns of interval i's two controls are read once for the
+   eight products with the columns of two intervals j, j+1 (for an odd
+   count, the last interval's twice). */
 static void condense_hessian(nmpc* c)
 {
-    int i, j, a, m, k;
-    for (i = 0; i < N; ++i)
-        for (a = 0; a < NU; ++a) {
-            const int b = 1 - a;
-            const nmpc_real* column = stacked(c->G, a, i, i);
-            nmpc_real* H = c->qp.H + (i * NU + a) * NMPC_NV;
-            for (j = 0; j <= i; j += 2) {
-                const int next = j < i ? j + 1 : j;
-                const nmpc_real* g = column;
-                const nmpc_real* same = stacked(c->WG, a, j, i);
-                const nmpc_real* same_next = stacked(c->WG, a, next, i);
-                const nmpc_real* other = stacked(c->WG, b, j, i);
-                const nmpc_real* other_next = stacked(c->WG, b, next, i);
-                nmpc_real h_same = 0, h_same_next = 0, h_other = 0, h_other_next = 0;
-                for (m = i; m < N; ++m, g += NB, same += NB, same_next += NB, other += NB, other_next += NB) {
+    int i, j, m, k;
+    for (i = 0; i < N; ++i) {
+        nmpc_real* H0 = c->qp.H + i * NU * NMPC_NV;
+        nmpc_real* H1 = H0 + NMPC_NV;
+        for (j = 0; j <= i; j += 2) {
+            const int next = j < i ? j + 1 : j;
+            const nmpc_real* g0 = stacked(c->G, 0, i, i);
+            const nmpc_real* g1 = stacked(c->G, 1, i, i);
+            const nmpc_real* w0 = stacked(c->WG, 0, j, i);
+            const nmpc_real* w1 = stacked(c->WG, 1, j, i);
+            const nmpc_real* w0_next = stacked(c->WG, 0, next, i);
+            const nmpc_real* w1_next = stacked(c->WG, 1, next, i);
+            nmpc_real h00 = 0, h01 = 0, h10 = 0, h11 = 0, h00_next = 0, h01_next = 0, h10_next = 0, h11_next = 0;
+            for (m = i; m < N; ++m, g0 += NB, g1 += NB, w0 += NB, w1 += NB, w0_next += NB, w1_next += NB) {
 #pragma GCC unroll 8
-                    for (k = 0; k < NB; ++k) {
-                        h_same += g[k] * same[k];
-                        h_same_next += g[k] * same_next[k];
-                    }
-#pragma GCC unroll 8
-                    for (k = 0; k < NMPC_SHARED; ++k) {
-                        h_other += g[k] * other[k];
-                        h_other_next += g[k] * other_next[k];
-                    }
+                for (k = 0; k < NB; ++k) {
+                    h00 += g0[k] * w0[k];
+                    h00_next += g0[k] * w0_next[k];
+                    h11 += g1[k] * w1[k];
+                    h11_next += g1[k] * w1_next[k];
                 }
-                H[j * NU + a] = h_same;
-                H[j * NU + b] = h_other;
-                H[next * NU + a] = h_same_next;
-                H[next * NU + b] = h_other_next;
+#pragma GCC unroll 8
+                for (k = 0; k < NMPC_SHARED; ++k) {
+                    h01 += g0[k] * w1[k];
+                    h01_next += g0[k] * w1_next[k];
+                    h10 += g1[k] * w0[k];
+                    h10_next += g1[k] * w0_next[k];
+                }
             }
-            H[i * NU + a] += nmpc_weight_R[a];
+            H0[j * NU] = h00;
+            H0[j * NU + 1] = h01;
+            H1[j * NU] = h10;
+            H1[j * NU + 1] = h11;
+            H0[next * NU] = h00_next;
+            H0[next * NU + 1] = h01_next;
+            H1[next * NU] = h10_next;
+            H1[next * NU + 1] = h11_next;
         }
+        H0[i * NU] += nmpc_weight_R[0];
+        H1[i * NU + 1] += nmpc_weight_R[1];
+    }
 }
 
-/* Gradient: lambda_n = W_n (xbar_n - xref) + A_n' lambda_{n+1}, g_i = B_i' lambda_{i+1} + R w_i. */
+/* Gradient: lambda_n = W_n (xbar_n - xref) + A_n' lambda_{n+1}, g_i = B_i' lambda_{i+1} + R w_i
+   (lambda in registers). */
 static void condense_gradient(nmpc* c, const nmpc_real* xref)
 {
-    nmpc_real* next = c->lambda[0];
-    nmpc_real* now = c->lambda[1];
+    nmpc_real lambda[NX];
     int i, r, l, a, k;
-    for (r = 0; r < NX; ++r) next[r] = nmpc_weight_P[r] * (c->x[N * NX + r] - xref[r]);
+#pragma GCC unroll 8
+    for (r = 0; r < NX; ++r) lambda[r] = nmpc_weight_P[r] * (c->x[N * NX + r] - xref[r]);
     for (i = N - 1; i >= 0; --i) {
         const nmpc_real* dx = c->dx + i * NX * NW;
         const nmpc_real* x = c->x + i * NX;
-        nmpc_real* swap;
+        nmpc_real now[NX];
         for (a = 0; a < NU; ++a) {
             const nmpc_real* B = stacked(c->G, a, i, i);
             nmpc_real sum = nmpc_weight_R[a] * c->w[i * NU + a];
 #pragma GCC unroll 8
-            for (k = 0; k < NB; ++k) sum += B[k] * next[c->reached[a][k]];
+            for (k = 0; k < NB; ++k) sum += B[k] * lambda[c->reached[a][k]];
             c->qp.g[i * NU + a] = sum;
         }
         if (i == 0) break;
@@ -237,12 +245,11 @@ static void condense_gradient(nmpc* c, const nmpc_real* xref)
         for (l = 0; l < NX; ++l) {
             nmpc_real sum = nmpc_weight_Q[l] * (x[l] - xref[l]);
 #pragma GCC unroll 8
-            for (r = 0; r < NX; ++r) sum += dx[r * NW + l] * next[r];
+            for (r = 0; r < NX; ++r) sum += dx[r * NW + l] * lambda[r];
             now[l] = sum;
         }
-        swap = next;
-        next = now;
-        now = swap;
+#pragma GCC unroll 8
+        for (l = 0; l < NX; ++l) lambda[l] = now[l];
     }
 }
 

@@ -58,7 +58,6 @@ typedef struct nmpc_ {
     nmpc_real G[NMPC_NU * NMPC_N * NMPC_N * NMPC_REACHED];
     nmpc_real WG[NMPC_NU * NMPC_N * NMPC_N * NMPC_REACHED];
     nmpc_real weight[2][NMPC_NU][NMPC_REACHED];          /* Q (nodes 1..N-1), P (node N) of the reached rows */
-    nmpc_real lambda[2][NMPC_NX];                        /* the gradient's backward recursion */
     int reached[NMPC_NU][NMPC_REACHED];
     /* Position of each bounded state in each compressed column, or -1. */
     int bound_position[NMPC_NBX][NMPC_NU];
