@@ -254,18 +254,18 @@ static void condense_gradient(nmpc* c, const nmpc_real* xref)
 }
 
 /* Bounds on w + dw, and the rows of G for the bounded states at every node
-   (the entries past node m stay zero from nmpc_init). The previous QP's
+   (the entries past node m, and those of a control that does not reach the
+   state, stay zero from nmpc_init). The previous QP's
    active set, shifted by one interval like the controls, is the QP's
    preferred set (its last interval keeps its own). */
 static void condense_constraints(nmpc* c)
 {
+    const int bounds = 2 * NMPC_NV, rows = 2 * NMPC_NA; /* constraints of each kind */
+    const unsigned char* active = c->solver.is_active;
     int m, j, b, i, k;
-    for (k = 0; k < QP_NC; ++k) {
-        const int row = k / 2, per_interval = row < NMPC_NV ? NU : NMPC_NBX;
-        const int base = row < NMPC_NV ? 0 : NMPC_NV;
-        const int next = (row - base) / per_interval < N - 1 ? k + 2 * per_interval : k;
-        c->qp.preferred[k] = c->solver.is_active[next];
-    }
+    for (k = 0; k < bounds; ++k) c->qp.preferred[k] = active[k + 2 * NU < bounds ? k + 2 * NU : k];
+    for (k = 0; k < rows; ++k)
+        c->qp.preferred[bounds + k] = active[bounds + (k + 2 * NMPC_NBX < rows ? k + 2 * NMPC_NBX : k)];
     for (i = 0; i < NMPC_NV; ++i) {
         c->qp.lb[i] = -(nmpc_real)NMPC_DU_MAX - c->w[i];
         c->qp.ub[i] = (nmpc_real)NMPC_DU_MAX - c->w[i];
@@ -275,11 +275,16 @@ static void condense_constraints(nmpc* c)
             const int row = m * NMPC_NBX + b;
             const nmpc_real value = c->x[(m + 1) * NX + bounded_state[b]];
             nmpc_real* A = c->qp.A + row * NMPC_NV;
-            for (j = 0; j <= m; ++j)
-                for (i = 0; i < NU; ++i) {
-                    const int k = c->bound_position[b][i];
-                    A[j * NU + i] = k < 0 ? 0 : stacked(c->G, i, j, m)[k];
-                }
+            for (i = 0; i < NU; ++i) {
+                /* G_{m+1,j} of control i (consecutive j are (N - 1) NB apart);
+                   a control that does not reach the state keeps the zeros of
+                   nmpc_init */
+                const int position = c->bound_position[b][i];
+                const nmpc_real* G;
+                if (position < 0) continue;
+                G = stacked(c->G, i, 0, m) + position;
+                for (j = 0; j <= m; ++j, G += (N - 1) * NB) A[j * NU + i] = *G;
+            }
             c->qp.lbA[row] = -state_max[b] - value;
             c->qp.ubA[row] = state_max[b] - value;
         }
