@@ -7,11 +7,22 @@
 #include "crane_integrator.h"
 
 typedef crane_real nmpc_real;
+/* GCC's builtins print the FPU's square root in place (newlib's sqrtf is a
+   call through an errno wrapper: about 36 cycles on the Cortex-M4F against
+   the instruction's 14). */
 #ifdef NMPC_SINGLE
+#ifdef __GNUC__
+#define NMPC_SQRT __builtin_sqrtf
+#else
 #define NMPC_SQRT sqrtf
 float sqrtf(float); /* C99's; <math.h> hides it in C89 mode */
+#endif
+#else
+#ifdef __GNUC__
+#define NMPC_SQRT __builtin_sqrt
 #else
 #define NMPC_SQRT sqrt
+#endif
 #endif
 
 #define NMPC_N 10                   /* shooting intervals: a 1 s horizon of 0.1 s samples (thesis 6.8) */

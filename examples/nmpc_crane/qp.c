@@ -65,7 +65,7 @@ static void dot4(const QP_REAL* a, const QP_REAL* c, int n, QP_REAL* out)
 
 /* Finiteness is checked on sums (a NaN or an infinity makes the sum
    non-finite), which costs one addition per entry read (H's lower triangle,
-   g, A). Every constraint's right-hand side and the thresholds of its
+   g; A's entries are checked through A v, unconstrained_minimum). Every constraint's right-hand side and the thresholds of its
    violation are set: constraint c = 2*row +
    side, row < NV the bound of v[row], otherwise the general row row - NV;
    side 0 the lower bound (n = +e or +a, b = lb), side 1 the upper one (n = -e
@@ -81,8 +81,6 @@ static int check_input(qp_solver* s, const qp_problem* p)
         for (j = 0; j <= i; ++j) sum += h[j];
         sum += p->g[i];
     }
-#pragma GCC unroll 8
-    for (i = 0; i < QP_NA * NV; ++i) sum += p->A[i];
     if (!is_finite(sum)) return QP_STATUS_BAD_INPUT;
     for (i = 0; i < NV + QP_NA; ++i) {
         const QP_REAL lower = i < NV ? p->lb[i] : p->lbA[i - NV];
@@ -351,6 +349,7 @@ static void write_multipliers(qp_solver* s, int q)
 
 int qp_solve(qp_solver* s, const qp_problem* p)
 {
+    QP_REAL sum = 0;
     int q = 0, c, k;
     const int status = check_input(s, p);
     s->iterations = 0;
@@ -359,6 +358,9 @@ int qp_solve(qp_solver* s, const qp_problem* p)
     if (status != QP_STATUS_OK) return status;
     if (!factorise(s, p)) return QP_STATUS_NOT_CONVEX;
     unconstrained_minimum(s, p);
+    /* A non-finite entry of A makes its row's A v non-finite (0 * inf is NaN). */
+    for (k = 0; k < QP_NA; ++k) sum += s->Av[k];
+    if (!is_finite(sum)) return QP_STATUS_BAD_INPUT;
     for (c = 0; c < QP_NC; ++c) s->is_active[c] = 0;
     while ((c = most_violated(s, p)) >= 0) {
         const QP_REAL y_norm2 = map_normal(s, p, c);

@@ -38,7 +38,7 @@
 #define QP_STATUS_INFEASIBLE 1     /* the constraints admit no point: the violated one is in qp_solver.blocking */
 #define QP_STATUS_MAX_ITERATIONS 2 /* QP_MAX_ITERATIONS active-set changes without optimality */
 #define QP_STATUS_NOT_CONVEX 3     /* H is not numerically positive definite (a Cholesky pivot <= 0) */
-#define QP_STATUS_BAD_INPUT 4      /* a NaN in H, g or a bound, or an infinite value in H, g or A (or values whose sum overflows) */
+#define QP_STATUS_BAD_INPUT 4      /* a NaN in H, g or a bound, or an infinite value in H, g or A (or values whose sum overflows); A is checked after H's factorisation */
 
 typedef struct qp_problem_ {
     QP_REAL H[QP_NV * QP_NV]; /* symmetric, row-major; only the lower triangle is read */
