@@ -201,11 +201,17 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
       store.push_back("int i;\n" + loop(nx * nw, "dx_end[i] = mem->sens[i];") +
                       (nz > 0 ? loop(nz * nw, "dz_end[i] = mem->sens_z[i];") : ""));
     } else {
+      // Only the entries in the pattern of dx/dw are read (and written) by the
+      // steps; P_store_sensitivities prints the others' values of [I 0 0].
       for (int i = 0; i < nx; ++i)
         for (int w = 0; w < nw; ++w)
-          start.push_back(element("mem->sens", i * nw + w) + " = " + ctx.lit(i == w ? 1 : 0) + ";\n");
+          if (ctx.fns.sens[i][w])
+            start.push_back(element("mem->sens", i * nw + w) + " = " + ctx.lit(i == w ? 1 : 0) + ";\n");
       for (int i = 0; i < nz * nw; ++i) start.push_back(element("mem->sens_z", i) + " = " + ctx.lit(0) + ";\n");
-      for (int i = 0; i < nx * nw; ++i) store.push_back(element("dx_end", i) + " = " + element("mem->sens", i) + ";\n");
+      for (int i = 0; i < nx; ++i)
+        for (int w = 0; w < nw; ++w)
+          store.push_back(element("dx_end", i * nw + w) + " = " +
+                          (ctx.fns.sens[i][w] ? element("mem->sens", i * nw + w) : ctx.lit(i == w ? 1 : 0)) + ";\n");
       for (int i = 0; i < nz * nw; ++i) store.push_back(element("dz_end", i) + " = " + element("mem->sens_z", i) + ";\n");
     }
     const int lines = ctx.options.max_function_lines;
@@ -256,7 +262,16 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
   out.block(step.next.str());
   out.close();
   emit_error_estimate_finish(ctx, out);
-  if (ctx.sensitivities()) emit_finite_check(ctx, "mem->sens", nx * nw, out);
+  if (ctx.sensitivities()) {  // the entries in the pattern of dx/dw: the others keep [I 0 0]
+    std::vector<std::string> varying;
+    for (int i = 0; i < nx; ++i)
+      for (int w = 0; w < nw; ++w)
+        if (ctx.fns.sens[i][w]) varying.push_back(element("mem->sens", i * nw + w));
+    if (ctx.loops_over_directions())
+      emit_finite_check(ctx, "mem->sens", nx * nw, out);
+    else if (!varying.empty())
+      emit_finite_check(ctx, varying, "STATUS_NONFINITE", out);
+  }
   if (ctx.sensitivities() && nz > 0) emit_finite_check(ctx, "mem->sens_z", nz * nw, out);
   for (int i = 0; i < nx; ++i) out.line(element("x_end", i) + " = " + element("mem->x", i) + ";");
   for (int i = 0; i < nz; ++i) out.line(element("z_end", i) + " = " + element("mem->z", i) + ";");

@@ -346,7 +346,12 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
     if (start_shares_jacobian(ctx)) first -= (s - 1) * p.jacobian;  // one stage's Jacobian at the start
     if (nz > 0) {  // Newton iterations on g(z) = 0 with N = dg/dz, then dz/dw once
       const long algebraic_iteration = p.algebraic_iteration + 2 * algebraic_lu_flops(ctx);
-      const long algebraic_sensitivities = per_direction(2 * nz * (nz + nx));
+      // dz/dw per direction: dg/dx dx/dw over dg's state entries, then a
+      // solve with N's factors (about one multiply-add per factor entry).
+      long algebraic_state_entries = 0;
+      for (const ModelFunctions::Entry& e : ctx.fns.jac) algebraic_state_entries += e.row >= nx && e.col < nx;
+      const long algebraic_sensitivities =
+          per_direction(2 * (algebraic_state_entries + filled(plan_lu(algebraic_pattern(ctx.fns)).fill)));
       // The consistency iterations end once a correction is at rounding level:
       // the second when g is linear in z, from a guess about the fourth otherwise.
       const int typical = linear_in_z(ctx) ? 2 : 4;
