@@ -42,6 +42,12 @@ struct EmitContext {
   // statements are as short as the loops and skip their counters.
   static constexpr int kUnrolledEntries = 100;
   bool loops_over_directions() const { return nx() * nw() > kUnrolledEntries; }
+  // IFT and IFT-R advance dx/dw right after each direction's solve, which
+  // leaves dK/dw in registers, instead of in advance(); the continuous
+  // output reads dx_n/dw between the two, so with outputs advance() does it.
+  bool advances_sensitivities_in_solve() const {
+    return (options.sens == Sensitivities::Ift || options.sens == Sensitivities::IftR) && options.outputs.empty();
+  }
   // Implicit methods with two or more Newton iterations check them for divergence.
   bool newton_check() const { return !tableau.is_explicit() && options.newton > 1; }
   // The real type's machine epsilon, and its square root: the tolerance of

@@ -41,8 +41,11 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
   const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
   const ModelFunctions& f = ctx_.fns;
   const std::string r = ctx_.pr.real();
-  const std::string doc = "IFT sensitivities of the stages (thesis eq. 3.7, 4.17): solve M dK/dw = -dF/dx_n dx_n/dw - "
-                          "dF/d(u, p); advance() takes them to the step's end.";
+  const std::string doc = std::string("IFT sensitivities of the stages (thesis eq. 3.7, 4.17): solve M dK/dw = "
+                                      "-dF/dx_n dx_n/dw - dF/d(u, p); ") +
+                          (ctx_.advances_sensitivities_in_solve()
+                               ? "each direction's solve is followed by dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw."
+                               : "advance() takes them to the step's end.");
   const std::string params = "(" + ctx_.name("memory") + "* mem)";
   if (!any_direction()) {
     open_sensitivity_function(doc, "sensitivities", params, out);
@@ -92,6 +95,13 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
       profiled(ctx_, Phase::Solve, block, [&] { block.block(solve.str()); });
       block.close();
     }
+    if (ctx_.advances_sensitivities_in_solve())  // dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw
+      for (int c = 0; c < nx; ++c) {
+        if (!f.sens[c][first]) continue;
+        LinearCombination v(ctx_);
+        for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), at("dk", w0 * nk + i * ny + c, w_nk));
+        block.line(at("sens", c * nw + w0, loop ? "w" : "") + " += " + v.str() + ";");
+      }
     if (loop) block.close();
     directions_code.push_back(block.str());
   }
@@ -99,7 +109,8 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
   auto declarations = [&](const std::string& code) {
     CodeWriter d;
     if (code.find("for (w = ") != std::string::npos) d.line("int w;");
-    if (code.find("sens[") != std::string::npos) d.line("const " + r + "* const sens = mem->sens;");
+    if (code.find("sens[") != std::string::npos)
+      d.line(std::string(ctx_.advances_sensitivities_in_solve() ? "" : "const ") + r + "* const sens = mem->sens;");
     d.line(r + "* const dk = mem->dk;");
     // jac[...] in the right-hand sides, or the argument of a block solve
     if (code.find("jac[") != std::string::npos || code.find(", jac, b)") != std::string::npos)
@@ -316,8 +327,12 @@ void SensitivitySchemes::finite_differences(CodeWriter& out) const {
                           ctx_.options.max_function_lines, ctx_.pr, out);
 }
 
-// dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw and, for Radau IIA DAEs,
-// dz_{n+1}/dw = dZ_s/dw (thesis eq. 4.4).
+bool SensitivitySchemes::updates_in_advance() const {
+  return !ctx_.advances_sensitivities_in_solve() || (ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate());
+}
+
+// dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw (unless P_sensitivities does
+// it) and, for Radau IIA DAEs, dz_{n+1}/dw = dZ_s/dw (thesis eq. 4.4).
 void SensitivitySchemes::emit_update(CodeWriter& out) const {
   const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
   std::vector<std::string> statements;
@@ -337,7 +352,7 @@ void SensitivitySchemes::emit_update(CodeWriter& out) const {
   auto dk = [&](int w, bool loop, int k) {
     return loop ? element("mem->dk", "w * " + std::to_string(nk), k) : element("mem->dk", w * nk + k);
   };
-  for (int rr = 0; rr < nx; ++rr)
+  for (int rr = 0; rr < nx && !ctx_.advances_sensitivities_in_solve(); ++rr)
     row(rr, "mem->sens", " += ", [&](int w, bool loop) {
       LinearCombination v(ctx_);
       for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), dk(w, loop, i * ny + rr));
@@ -347,8 +362,12 @@ void SensitivitySchemes::emit_update(CodeWriter& out) const {
     for (int c = 0; c < ctx_.nz(); ++c)
       row(nx + c, "mem->sens_z", " = ", [&](int w, bool loop) { return dk(w, loop, (s - 1) * ny + nx + c); });
   if (statements.empty()) statements.push_back("(void)mem;  /* no direction reaches the stages */\n");
-  emit_statement_function(std::string("dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw") +
-                              (ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate() ? ", dz_{n+1}/dw = dZ_s/dw." : "."),
+  const bool z_rows = ctx_.nz() > 0 && ctx_.tableau.stiffly_accurate();
+  const std::string doc = ctx_.advances_sensitivities_in_solve()
+                              ? "dz_{n+1}/dw = dZ_s/dw (dx/dw is advanced by P_sensitivities)."
+                              : std::string("dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw") +
+                                    (z_rows ? ", dz_{n+1}/dw = dZ_s/dw." : ".");
+  emit_statement_function(doc,
                           ctx_.name("advance_sensitivities"), "(" + ctx_.name("memory") + "* mem)", "(mem)",
                           statements, ctx_.options.max_function_lines, ctx_.pr, out, [](const std::string& code) {
                             return code.find("for (w = ") != std::string::npos ? std::string("int w;\n") : std::string();

@@ -45,6 +45,9 @@ class SensitivitySchemes {
   // dx_{n+1}/dw and, for Radau IIA DAEs, dz_{n+1}/dw (NX x NW statements, in
   // parts when long).
   void emit_update(CodeWriter& out) const;
+  // Whether advance() calls P_advance_sensitivities: not when P_sensitivities
+  // advances dx/dw and there is no dz/dw to take from the stages.
+  bool updates_in_advance() const;
 
  private:
   void sensitivities(CodeWriter& out) const;

@@ -77,8 +77,8 @@ class IrkEmitter {
     for (int i = 0; i < std::max(ctx_.options.newton_init, 1); ++i) {
       system_.matrix_call(code.before_loop, "t0", i == 0);
       if (i < ctx_.options.newton_init)
-        code.before_loop.line(std::string(ctx_.newton_check() ? "(void)" : "") + ctx_.name("newton_iteration") +
-                              "(mem, t0, u, p);");
+        code.before_loop.line(std::string(ctx_.newton_check() ? "(void)" : "") +
+                              system_.iteration_call("t0", i == 0 ? "1" : "0") + ";");
     }
     convergence_.emit_first_step_count(code.before_loop);
 
@@ -135,20 +135,21 @@ class IrkEmitter {
     const int nx = ctx_.nx(), s = ctx_.stages(), ny = ctx_.ny(), nz = ctx_.nz();
     const std::string r = ctx_.pr.real();
     std::string doc = "x_{n+1} = x_n + h sum_i b_i k_i (thesis eq. 2.15)";
-    if (ctx_.sensitivities()) doc += " and dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw";
+    const bool update = ctx_.sensitivities() && sensitivity_schemes_.updates_in_advance();
+    if (update && !ctx_.advances_sensitivities_in_solve()) doc += " and dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw";
     if (nz > 0)
       doc += ctx_.tableau.stiffly_accurate()
                  ? "; z_{n+1} = Z_s (stiffly accurate, thesis eq. 4.4)"
                  : "; z_{n+1} predicted by the polynomial through (t_n, z_n), (t_n + c_i h, Z_i) at t_{n+1} (thesis "
                    "eq. 4.10)";
-    if (ctx_.sensitivities()) sensitivity_schemes_.emit_update(out);
+    if (update) sensitivity_schemes_.emit_update(out);
     out.comment(doc + ".");
     out.line("static int " + ctx_.name("advance") + "(" + ctx_.name("memory") + "* mem)");
     out.open("");
     out.line(r + "* const x = mem->x;");
     out.line("const " + r + "* const k = mem->k;");
     emit_state_update(ctx_, "x", "k", out);
-    if (ctx_.sensitivities()) out.line(ctx_.name("advance_sensitivities") + "(mem);");
+    if (update) out.line(ctx_.name("advance_sensitivities") + "(mem);");
     if (nz > 0) {
       const methods::Vector weights = methods::interpolation_weights(ctx_.tableau.c, 1);
       for (int c = 0; c < nz; ++c) {

@@ -235,6 +235,10 @@ bool jacobian_reads_time(const graph::Graph& g, const ModelFunctions& fns) {
   return reads_input(g, roots, graph::InputKind::Time);
 }
 
+bool values_read_time(const graph::Graph& g, const ModelFunctions& fns) {
+  return reads_input(g, fns.values, graph::InputKind::Time);
+}
+
 long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool values, bool jacobian) {
   std::vector<bool> used(g.size());
   for (NodeId v : fns.values)

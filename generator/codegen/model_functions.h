@@ -109,8 +109,9 @@ void emit_model_functions(const model::Model& m, const ModelFunctions& fns, bool
 // on z read (P_alg_jac_z evaluates them when they are fewer).
 std::vector<ModelFunctions::Entry> varying_algebraic_entries(const ModelFunctions& fns, bool n_only);
 
-// Whether a varying Jacobian entry depends on t.
+// Whether a varying Jacobian entry, or a value of the model, depends on t.
 bool jacobian_reads_time(const graph::Graph& g, const ModelFunctions& fns);
+bool values_read_time(const graph::Graph& g, const ModelFunctions& fns);
 
 // Prototype lines of the public functions, for the header.
 void declare_public_model_functions(const ModelFunctions& fns, const CPrinter& printer, CodeWriter& out);

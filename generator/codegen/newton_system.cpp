@@ -101,6 +101,16 @@ bool start_shares_jacobian(const EmitContext& ctx) {
          !jacobian_reads_time(ctx.model.graph, ctx.fns);
 }
 
+bool start_shares_values(const EmitContext& ctx) {
+  return ctx.options.first_guess == FirstGuess::Zero && ctx.stages() > 1 &&
+         !values_read_time(ctx.model.graph, ctx.fns);
+}
+
+std::string NewtonSystem::iteration_call(const std::string& t, const std::string& at_start) const {
+  return ctx_.name("newton_iteration") + "(mem, " + t + ", u, p" + (start_shares_values(ctx_) ? ", " + at_start : "") +
+         ")";
+}
+
 void NewtonSystem::matrix_call(CodeWriter& out, const std::string& t, bool at_start) const {
   const std::string start = !start_shares_jacobian(ctx_) ? "" : at_start ? ", 1" : ", 0";
   out.line("status = " + ctx_.name("newton_matrix") + "(mem, " + t + ", u, p" + start + ");");
@@ -378,14 +388,22 @@ StageArguments NewtonSystem::stage_arguments(int i, const std::string& k) const 
 void NewtonSystem::newton_iteration(CodeWriter& out) const {
   const bool checked = ctx_.newton_check();
   const std::string r = ctx_.pr.real();
+  std::string head = params();
+  if (start_shares_values(ctx_)) head.insert(head.size() - 1, ", int at_start");
   newton_iteration(std::string(ctx_.fns.ode_form
                               ? "One modified Newton iteration on F(K) = 0, F_i = k_i - f(t_n + c_i h, X_i) (thesis "
                                 "eq. 2.46 and Alg. 2.4), with the factors of M already in memory."
                               : "One modified Newton iteration on F(K) = 0, rows F_i = (f(t_n + c_i h, k_i, X_i, Z_i), "
                                 "g(t_n + c_i h, X_i, Z_i)) (thesis eq. 4.3a-b and Alg. 2.4; explicit rows as k_i - f), "
                                 "with the factors of M already in memory.") +
-                  (checked ? " Returns the correction's squared size q = |delta|^2 / (1 + |K|^2)." : ""),
-              "static " + (checked ? r : std::string("void")) + " " + ctx_.name("newton_iteration") + params(),
+                  (checked ? " Returns the correction's squared size q = |delta|^2 / (1 + |K|^2)." : "") +
+                  (start_shares_values(ctx_)
+                       ? std::string(" at_start: K is a call's initial guess (") +
+                             (ctx_.nz() > 0 ? "k_i = 0, Z_i = z0" : "K = 0") +
+                             "), which puts every stage at X_i = x_n; the model does not read t, so one evaluation "
+                             "of F_i is every stage's."
+                       : ""),
+              "static " + (checked ? r : std::string("void")) + " " + ctx_.name("newton_iteration") + head,
               true, checked, out);
 }
 
@@ -416,14 +434,27 @@ void NewtonSystem::newton_iteration(const std::string& doc, const std::string& h
   out.line(r + " delta[" + std::to_string(nk) + "];");
   if (checked) out.line(r + " correction = " + ctx_.lit(0) + ", size = " + ctx_.lit(0) + ";");
   if (nominal) out.line(r + "* const k = mem->k;");
-  for (int i = 0; i < s; ++i) {
-    emit_stage_state(ctx_, i, x, "k", out);
-    emit_values_at(ctx_.model, ctx_.fns, ctx_.pr, stage_arguments(i, "k"), "f", 0, out);
+  auto residual = [&](int i) {
     for (int q = 0; q < ny; ++q)
       out.line(element("delta", i * ny + q) + " = " +
                (ctx_.fns.explicit_row[static_cast<std::size_t>(q)] ? element("k", i * ny + q) + " - " : "") +
                element("f", q) + ";");
+  };
+  const bool shares = nominal && start_shares_values(ctx_);
+  if (shares) {
+    out.open("if (at_start)");
+    emit_values_at(ctx_.model, ctx_.fns, ctx_.pr, {stage_time(ctx_, 0), "t", x, "k", 0}, "f", 0, out);
+    residual(0);
+    for (int i = ny; i < nk; ++i) out.line(element("delta", i) + " = " + element("delta", i % ny) + ";");
+    out.close();
+    out.open("else");
   }
+  for (int i = 0; i < s; ++i) {
+    emit_stage_state(ctx_, i, x, "k", out);
+    emit_values_at(ctx_.model, ctx_.fns, ctx_.pr, stage_arguments(i, "k"), "f", 0, out);
+    residual(i);
+  }
+  if (shares) out.close();
   out.line(ctx_.name("newton_solve") + "(mem, delta);");
   // Sums of squares: two multiply-adds per unknown, no branch, no libm.
   for (int i = 0; i < nk; ++i) {

@@ -28,6 +28,9 @@ bool has_lu_solve_function(const NewtonBlock& block);
 // the stages' Jacobians are equal unless the model reads t (more than one
 // stage, some entry varying).
 bool start_shares_jacobian(const EmitContext& ctx);
+// Whether P_newton_iteration takes `at_start` and then evaluates the model
+// once for every stage, for the same reason (the values do not read t).
+bool start_shares_values(const EmitContext& ctx);
 
 class NewtonSystem {
  public:
@@ -45,6 +48,10 @@ class NewtonSystem {
   void matrix_call(CodeWriter& out, const std::string& t, bool at_start) const;
   // The parameter list "(P_memory* mem, real t, const real* u, const real* p)".
   std::string params() const;
+  // "P_newton_iteration(mem, t, u, p)" at time `t`, with the C expression
+  // `at_start` when start_shares_values (1 for a call's first iteration,
+  // from K = 0).
+  std::string iteration_call(const std::string& t, const std::string& at_start) const;
   // The model's inputs at stage i: X, and the unknowns in array k.
   StageArguments stage_arguments(int i, const std::string& k) const;
   // The varying Jacobian entries at every stage X_i of mem->k, into `jac`.
