@@ -78,7 +78,7 @@ class IrkEmitter {
       system_.matrix_call(code.before_loop, "t0", i == 0);
       if (i < ctx_.options.newton_init)
         code.before_loop.line(std::string(ctx_.newton_check() ? "(void)" : "") +
-                              system_.iteration_call("t0", i == 0 ? "1" : "0") + ";");
+                              (i == 0 ? system_.iteration_call("t0", "1") : system_.later_iteration_call("t0")) + ";");
     }
     convergence_.emit_first_step_count(code.before_loop);
 

@@ -88,7 +88,7 @@ void NewtonConvergence::emit_functions(CodeWriter& out) const {
   for (int recovery = 1; recovery <= ctx_.options.newton_recover; ++recovery) {
     out.comment("Recovery " + std::to_string(recovery) + " of " + std::to_string(ctx_.options.newton_recover) + ".");
     system_.matrix_call(out, "t", false);
-    out.line("q = " + system_.iteration_call("t", "0") + ";");
+    out.line("q = " + system_.later_iteration_call("t") + ";");
     out.line("++mem->newton_iterations;");
     out.open("if (" + ctx_.name("newton_converged") + "(mem, q_last, q))");
     out.line("++mem->newton_recovered;");
@@ -124,7 +124,9 @@ void NewtonConvergence::emit_iterations(CodeWriter& out) const {
   for (int i = 0; i < n; ++i) {
     // Without extra first-step iterations, the first step's first one starts from K = 0.
     const std::string call =
-        system_.iteration_call("t", i == 0 && ctx_.options.newton_init == 0 ? "step == 0" : "0") + ";";
+        (i == 0 ? system_.iteration_call("t", ctx_.options.newton_init == 0 ? "step == 0" : "0")
+                : system_.later_iteration_call("t")) +
+        ";";
     out.line(!checked() ? call : i == n - 2 ? "newton_previous = " + call : i == n - 1 ? "newton_last = " + call
                                                                                   : "(void)" + call);
   }

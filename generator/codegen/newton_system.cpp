@@ -101,9 +101,44 @@ bool start_shares_jacobian(const EmitContext& ctx) {
          !jacobian_reads_time(ctx.model.graph, ctx.fns);
 }
 
+std::vector<bool> linear_subsystem(const EmitContext& ctx) {
+  const int nx = ctx.nx();
+  std::vector<bool> in(static_cast<std::size_t>(ctx.ny()), false);
+  if (!ctx.fns.ode_form || ctx.nz() > 0 || ctx.options.newton < 2) return in;
+  for (int q = 0; q < nx; ++q) in[static_cast<std::size_t>(q)] = true;
+  for (bool changed = true; changed;) {  // drop rows with a varying entry or one on a dropped state
+    changed = false;
+    for (const ModelFunctions::Entry& e : ctx.fns.jac)
+      if (e.col < nx && in[static_cast<std::size_t>(e.row)] && (!e.constant || !in[static_cast<std::size_t>(e.col)])) {
+        in[static_cast<std::size_t>(e.row)] = false;
+        changed = true;
+      }
+  }
+  return in;
+}
+
+bool has_linear_subsystem(const EmitContext& ctx) {
+  const std::vector<bool> in = linear_subsystem(ctx);
+  return std::find(in.begin(), in.end(), true) != in.end() && std::find(in.begin(), in.end(), false) != in.end();
+}
+
 bool start_shares_values(const EmitContext& ctx) {
   return ctx.options.first_guess == FirstGuess::Zero && ctx.stages() > 1 &&
          !values_read_time(ctx.model.graph, ctx.fns);
+}
+
+bool skips_linear_subsystem(const EmitContext& ctx, const NewtonStructure& newton) {
+  if (!has_linear_subsystem(ctx)) return false;
+  const std::vector<bool> in = linear_subsystem(ctx);
+  for (const NewtonBlock& block : newton.blocks)
+    for (int row : block.members)
+      if (in[static_cast<std::size_t>(row)] != in[static_cast<std::size_t>(block.members.front())]) return false;
+  return true;
+}
+
+std::string NewtonSystem::later_iteration_call(const std::string& t) const {
+  return skips_linear_subsystem(ctx_, newton_) ? ctx_.name("newton_iteration_coupled") + "(mem, " + t + ", u, p)"
+                                    : iteration_call(t, "0");
 }
 
 std::string NewtonSystem::iteration_call(const std::string& t, const std::string& at_start) const {
@@ -404,7 +439,24 @@ void NewtonSystem::newton_iteration(CodeWriter& out) const {
                              "of F_i is every stage's."
                        : ""),
               "static " + (checked ? r : std::string("void")) + " " + ctx_.name("newton_iteration") + head,
-              true, checked, out);
+              true, checked, {}, out);
+  if (!skips_linear_subsystem(ctx_, newton_)) return;
+  newton_iteration("A later Newton iteration of a step: as " + ctx_.name("newton_iteration") +
+                       " on the rows outside the linear subsystem " + describe_rows(linear_subsystem(ctx_)) +
+                       ". Those rows' Jacobian is constant and reads no other state, so their block of M is exact "
+                       "and the step's first iteration solved their stages: their residual and correction are "
+                       "zero to rounding.",
+                   "static " + (checked ? r : std::string("void")) + " " + ctx_.name("newton_iteration_coupled") +
+                       params(),
+                   true, checked, linear_subsystem(ctx_), out);
+}
+
+// "{xT, vT, uT}": the states of the rows marked in `rows`.
+std::string NewtonSystem::describe_rows(const std::vector<bool>& rows) const {
+  std::string text;
+  for (int q = 0; q < ctx_.nx(); ++q)
+    if (rows[static_cast<std::size_t>(q)]) text += (text.empty() ? "" : ", ") + ctx_.model.states[static_cast<std::size_t>(q)].name;
+  return "{" + text + "}";
 }
 
 // The same iteration from x and K given as arguments, with the factors of
@@ -416,14 +468,16 @@ void NewtonSystem::perturbed_iteration(CodeWriter& out) const {
                    "static void " + ctx_.name("perturbed_iteration") + "(const " + ctx_.name("memory") +
                        "* mem, const " + r + "* x, " + r + "* k, " + r + " t, const " + r + "* u, const " + r +
                        "* p)",
-                   false, false, out);
+                   false, false, {}, out);
 }
 
 // A Newton iteration function whose first line is `head`: on mem->x and
 // mem->k when `nominal`, else on the arguments x and k; returning the
-// correction's size when `checked`.
+// correction's size when `checked`; leaving the rows marked `converged`
+// (none when empty) as they are.
 void NewtonSystem::newton_iteration(const std::string& doc, const std::string& head, bool nominal, bool checked,
-                      CodeWriter& out) const {
+                                    const std::vector<bool>& converged, CodeWriter& out) const {
+  auto skipped = [&](int q) { return !converged.empty() && converged[static_cast<std::size_t>(q)]; };
   const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), ny = ctx_.ny();
   const std::string r = ctx_.pr.real(), x = nominal ? "mem->x" : "x";
   out.comment(doc);
@@ -436,11 +490,12 @@ void NewtonSystem::newton_iteration(const std::string& doc, const std::string& h
   if (nominal) out.line(r + "* const k = mem->k;");
   auto residual = [&](int i) {
     for (int q = 0; q < ny; ++q)
-      out.line(element("delta", i * ny + q) + " = " +
+      if (!skipped(q))
+        out.line(element("delta", i * ny + q) + " = " +
                (ctx_.fns.explicit_row[static_cast<std::size_t>(q)] ? element("k", i * ny + q) + " - " : "") +
                element("f", q) + ";");
   };
-  const bool shares = nominal && start_shares_values(ctx_);
+  const bool shares = nominal && converged.empty() && start_shares_values(ctx_);
   if (shares) {
     out.open("if (at_start)");
     emit_values_at(ctx_.model, ctx_.fns, ctx_.pr, {stage_time(ctx_, 0), "t", x, "k", 0}, "f", 0, out);
@@ -455,12 +510,25 @@ void NewtonSystem::newton_iteration(const std::string& doc, const std::string& h
     residual(i);
   }
   if (shares) out.close();
-  out.line(ctx_.name("newton_solve") + "(mem, delta);");
+  if (converged.empty()) {
+    out.line(ctx_.name("newton_solve") + "(mem, delta);");
+  } else {  // the solve specialised to the other rows (their b entries are the only ones set)
+    std::vector<bool> active(converged.size());
+    for (std::size_t q = 0; q < converged.size(); ++q) active[q] = !converged[q];
+    CodeWriter solve;
+    const SolveUses uses = emit_solve(active, solve);
+    out.open("");
+    out.line(r + "* const b = delta;");
+    declare_factors(uses, out);
+    profiled(ctx_, Phase::Solve, out, [&] { out.block(solve.str()); });
+    out.close();
+  }
   // Sums of squares: two multiply-adds per unknown, no branch, no libm.
   for (int i = 0; i < nk; ++i) {
-    out.line(element("k", i) + " -= " + element("delta", i) + ";");
+    const bool moves = !skipped(i % ny);
+    if (moves) out.line(element("k", i) + " -= " + element("delta", i) + ";");
     if (!checked) continue;
-    out.line("correction += " + element("delta", i) + " * " + element("delta", i) + ";");
+    if (moves) out.line("correction += " + element("delta", i) + " * " + element("delta", i) + ";");
     out.line("size += " + element("k", i) + " * " + element("k", i) + ";");
   }
   if (checked) out.line("return correction / (" + ctx_.lit(1) + " + size);");

@@ -31,6 +31,17 @@ bool start_shares_jacobian(const EmitContext& ctx);
 // Whether P_newton_iteration takes `at_start` and then evaluates the model
 // once for every stage, for the same reason (the values do not read t).
 bool start_shares_values(const EmitContext& ctx);
+// The rows of an ODE's linear subsystem: states whose rows of df/dx are
+// constant and read only states of the subsystem (an input or actuator
+// chain, the "linear input subsystem" of ACADO's three-stage models). Their
+// block of M is exact, so a step's first Newton iteration solves their
+// stages to rounding; has_linear_subsystem: some rows are in it and some not,
+// and the later iterations (P_newton_iteration_coupled) skip them.
+std::vector<bool> linear_subsystem(const EmitContext& ctx);
+bool has_linear_subsystem(const EmitContext& ctx);
+// Whether the later iterations skip it: it exists and no block of M mixes
+// its rows with others (the specialised solve takes or skips whole blocks).
+bool skips_linear_subsystem(const EmitContext& ctx, const NewtonStructure& newton);
 
 class NewtonSystem {
  public:
@@ -52,6 +63,9 @@ class NewtonSystem {
   // `at_start` when start_shares_values (1 for a call's first iteration,
   // from K = 0).
   std::string iteration_call(const std::string& t, const std::string& at_start) const;
+  // The call of a step's second and later iterations: P_newton_iteration_coupled
+  // when skips_linear_subsystem, else iteration_call(t, "0").
+  std::string later_iteration_call(const std::string& t) const;
   // The model's inputs at stage i: X, and the unknowns in array k.
   StageArguments stage_arguments(int i, const std::string& k) const;
   // The varying Jacobian entries at every stage X_i of mem->k, into `jac`.
@@ -87,7 +101,8 @@ class NewtonSystem {
   void newton_solve(CodeWriter& out) const;
   void newton_iteration(CodeWriter& out) const;
   void newton_iteration(const std::string& doc, const std::string& head, bool nominal, bool checked,
-                        CodeWriter& out) const;
+                        const std::vector<bool>& converged, CodeWriter& out) const;
+  std::string describe_rows(const std::vector<bool>& rows) const;
 
   const EmitContext& ctx_;
   const NewtonStructure& newton_;

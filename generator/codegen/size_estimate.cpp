@@ -272,6 +272,17 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
       newton_terms += std::min<long>((s - 1) * ctx.varying(), EmitContext::kUnrolledEntries);
       bytes += kStartJacobianBytes;
     }
+    const long values_printed = values_in_place(ctx.model.graph, ctx.fns) ? program_operations(ctx.model.graph, ctx.fns, true, false) : 0;
+    if (start_shares_values(ctx)) {  // P_newton_iteration's branch at the start: one evaluation, the residual copied
+      terms += values_printed;
+      newton_terms += nk;
+      bytes += kStartJacobianBytes;
+    }
+    if (skips_linear_subsystem(ctx, *newton)) {  // P_newton_iteration_coupled: the iteration once more
+      terms += s * values_printed;
+      newton_terms += stage_states + 3 * nk + p.solve_terms - p.shared_solve_terms;
+      bytes += kConvergenceBytes / 2;
+    }
     flop_terms = p.lu_flops;
   }
   long sensitivity_terms = 0;
