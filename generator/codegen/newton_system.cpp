@@ -104,7 +104,9 @@ bool start_shares_jacobian(const EmitContext& ctx) {
 std::vector<bool> linear_subsystem(const EmitContext& ctx) {
   const int nx = ctx.nx();
   std::vector<bool> in(static_cast<std::size_t>(ctx.ny()), false);
-  if (!ctx.fns.ode_form || ctx.nz() > 0 || ctx.options.newton < 2) return in;
+  // --sens fd differences the nominal iterations with perturbed ones that
+  // iterate every row: both must round alike, so FD keeps every row.
+  if (!ctx.fns.ode_form || ctx.nz() > 0 || ctx.options.newton < 2 || ctx.options.sens == Sensitivities::Fd) return in;
   for (int q = 0; q < nx; ++q) in[static_cast<std::size_t>(q)] = true;
   for (bool changed = true; changed;) {  // drop rows with a varying entry or one on a dropped state
     changed = false;

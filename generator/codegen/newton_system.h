@@ -36,7 +36,8 @@ bool start_shares_values(const EmitContext& ctx);
 // chain, the "linear input subsystem" of ACADO's three-stage models). Their
 // block of M is exact, so a step's first Newton iteration solves their
 // stages to rounding; has_linear_subsystem: some rows are in it and some not,
-// and the later iterations (P_newton_iteration_coupled) skip them.
+// and the later iterations (P_newton_iteration_coupled) skip them. Not with
+// --sens fd, whose perturbed iterations take every row.
 std::vector<bool> linear_subsystem(const EmitContext& ctx);
 bool has_linear_subsystem(const EmitContext& ctx);
 // Whether the later iterations skip it: it exists and no block of M mixes
