@@ -222,7 +222,7 @@ static void condense_hessian(nmpc* c)
 }
 
 /* Gradient: lambda_n = W_n (xbar_n - xref) + A_n' lambda_{n+1}, g_i = B_i' lambda_{i+1} + R w_i
-   (lambda in registers). */
+   (lambda in a local array, which no store through c can alias). */
 static void condense_gradient(nmpc* c, const nmpc_real* xref)
 {
     nmpc_real lambda[NX];

@@ -262,15 +262,14 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
   out.block(step.next.str());
   out.close();
   emit_error_estimate_finish(ctx, out);
-  if (ctx.sensitivities()) {  // the entries in the pattern of dx/dw: the others keep [I 0 0]
+  if (ctx.sensitivities() && ctx.loops_over_directions()) {
+    emit_finite_check(ctx, "mem->sens", nx * nw, out);
+  } else if (ctx.sensitivities()) {  // the entries in the pattern of dx/dw: the others keep [I 0 0]
     std::vector<std::string> varying;
     for (int i = 0; i < nx; ++i)
       for (int w = 0; w < nw; ++w)
         if (ctx.fns.sens[i][w]) varying.push_back(element("mem->sens", i * nw + w));
-    if (ctx.loops_over_directions())
-      emit_finite_check(ctx, "mem->sens", nx * nw, out);
-    else if (!varying.empty())
-      emit_finite_check(ctx, varying, "STATUS_NONFINITE", out);
+    if (!varying.empty()) emit_finite_check(ctx, varying, "STATUS_NONFINITE", out);
   }
   if (ctx.sensitivities() && nz > 0) emit_finite_check(ctx, "mem->sens_z", nz * nw, out);
   for (int i = 0; i < nx; ++i) out.line(element("x_end", i) + " = " + element("mem->x", i) + ";");

@@ -119,19 +119,16 @@ std::vector<bool> linear_subsystem(const EmitContext& ctx) {
   return in;
 }
 
-bool has_linear_subsystem(const EmitContext& ctx) {
-  const std::vector<bool> in = linear_subsystem(ctx);
-  return std::find(in.begin(), in.end(), true) != in.end() && std::find(in.begin(), in.end(), false) != in.end();
-}
-
 bool start_shares_values(const EmitContext& ctx) {
   return ctx.options.first_guess == FirstGuess::Zero && ctx.stages() > 1 &&
          !values_read_time(ctx.model.graph, ctx.fns);
 }
 
 bool skips_linear_subsystem(const EmitContext& ctx, const NewtonStructure& newton) {
-  if (!has_linear_subsystem(ctx)) return false;
   const std::vector<bool> in = linear_subsystem(ctx);
+  // Some rows are in it and some not.
+  if (std::find(in.begin(), in.end(), true) == in.end() || std::find(in.begin(), in.end(), false) == in.end())
+    return false;
   for (const NewtonBlock& block : newton.blocks)
     for (int row : block.members)
       if (in[static_cast<std::size_t>(row)] != in[static_cast<std::size_t>(block.members.front())]) return false;
@@ -443,14 +440,15 @@ void NewtonSystem::newton_iteration(CodeWriter& out) const {
               "static " + (checked ? r : std::string("void")) + " " + ctx_.name("newton_iteration") + head,
               true, checked, {}, out);
   if (!skips_linear_subsystem(ctx_, newton_)) return;
+  const std::vector<bool> linear = linear_subsystem(ctx_);
   newton_iteration("A later Newton iteration of a step: as " + ctx_.name("newton_iteration") +
-                       " on the rows outside the linear subsystem " + describe_rows(linear_subsystem(ctx_)) +
+                       " on the rows outside the linear subsystem " + describe_rows(linear) +
                        ". Those rows' Jacobian is constant and reads no other state, so their block of M is exact "
                        "and the step's first iteration solved their stages: their residual and correction are "
                        "zero to rounding.",
                    "static " + (checked ? r : std::string("void")) + " " + ctx_.name("newton_iteration_coupled") +
                        params(),
-                   true, checked, linear_subsystem(ctx_), out);
+                   true, checked, linear, out);
 }
 
 // "{xT, vT, uT}": the states of the rows marked in `rows`.

@@ -35,13 +35,12 @@ bool start_shares_values(const EmitContext& ctx);
 // constant and read only states of the subsystem (an input or actuator
 // chain, the "linear input subsystem" of ACADO's three-stage models). Their
 // block of M is exact, so a step's first Newton iteration solves their
-// stages to rounding; has_linear_subsystem: some rows are in it and some not,
-// and the later iterations (P_newton_iteration_coupled) skip them. Not with
-// --sens fd, whose perturbed iterations take every row.
+// stages to rounding, and the later iterations (P_newton_iteration_coupled)
+// skip them. Not with --sens fd, whose perturbed iterations take every row.
 std::vector<bool> linear_subsystem(const EmitContext& ctx);
-bool has_linear_subsystem(const EmitContext& ctx);
-// Whether the later iterations skip it: it exists and no block of M mixes
-// its rows with others (the specialised solve takes or skips whole blocks).
+// Whether the later iterations skip it: some rows are in it and some not,
+// and no block of M mixes the two (the specialised solve takes or skips
+// whole blocks).
 bool skips_linear_subsystem(const EmitContext& ctx, const NewtonStructure& newton);
 
 class NewtonSystem {

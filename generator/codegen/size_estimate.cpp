@@ -360,7 +360,7 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
       // dz/dw per direction: dg/dx dx/dw over dg's state entries, then a
       // solve with N's factors (about one multiply-add per factor entry).
       long algebraic_state_entries = 0;
-      for (const ModelFunctions::Entry& e : ctx.fns.jac) algebraic_state_entries += e.row >= nx && e.col < nx;
+      for (const ModelFunctions::Entry& entry : ctx.fns.jac) algebraic_state_entries += entry.row >= nx && entry.col < nx;
       const long algebraic_sensitivities =
           per_direction(2 * (algebraic_state_entries + filled(plan_lu(algebraic_pattern(ctx.fns)).fill)));
       // The consistency iterations end once a correction is at rounding level:
