@@ -14,7 +14,7 @@ std::vector<MemoryMember> erk_memory(const EmitContext& ctx) {
       {"real", "k", ctx.nk(), "stage derivatives k_i = f(t_n + c_i h, X_i): k[i*NX + r]"},
   };
   if (ctx.sensitivities()) {
-    memory.push_back({"real", "sens", nx * nw, "dx_n/dw, row-major: sens[r*NW + w]"});
+    memory.push_back(sensitivity_member(ctx));
     if (!ctx.fns.jac.empty()) memory.push_back({"real", "dk", ctx.nk() * nw, "dk_i/dw, row-major: dk[(i*NX + r)*NW + w]"});
   }
   add_error_estimate_memory(ctx, memory);

@@ -252,7 +252,7 @@ std::vector<MemoryMember> irk_memory(const EmitContext& ctx, const NewtonStructu
                       std::string("varying entries of df/d") + (ctx.fns.ode_form ? "(x, u, p)" : "(x, u, p, xdot, z)") +
                           " at each stage: jac[i*" + std::to_string(ctx.varying()) + " + slot]"});
   if (ctx.sensitivities()) {
-    memory.push_back({"real", "sens", ctx.nx() * ctx.nw(), "dx_n/dw, row-major: sens[r*NW + w]"});
+    memory.push_back(sensitivity_member(ctx));
     memory.push_back({"real", "dk", nk * ctx.nw(), "dK/dw, column-major: dk[w*NK + k index]"});
     if (ctx.nz() > 0) memory.push_back({"real", "sens_z", ctx.nz() * ctx.nw(), "dz_n/dw, row-major: sens_z[r*NW + w]"});
   }

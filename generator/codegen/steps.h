@@ -36,6 +36,11 @@ struct StepCode {
   std::vector<graph::Op> math;  // math functions the step's own code calls (QR's sqrt)
 };
 
+// mem->sens, dx_n/dw: every entry with loops over the directions, else only
+// those of its structural pattern (codegen/integrator.cpp starts, checks and
+// stores them; the others keep [I 0 0] and dx_end gets them as constants).
+MemoryMember sensitivity_member(const EmitContext& ctx);
+
 // Explicit Runge-Kutta; sensitivities by the variational equations
 // integrated with the same tableau (thesis 3.3).
 StepCode emit_erk(const EmitContext& ctx);
