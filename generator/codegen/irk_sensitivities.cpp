@@ -3,6 +3,7 @@
 
 #include "codegen/function_split.h"
 
+#include <algorithm>
 #include <functional>
 
 namespace irkgen::codegen {
@@ -58,35 +59,73 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
   // them (arm-none-eabi-gcc took 2.8 times as long on a part of two of the
   // dense model's directions).
   std::vector<std::string> directions_code;
-  for (const auto& [first, last] : direction_groups(ctx_)) {
+  for (const auto& group : direction_groups(ctx_)) {
+    const int first = group.first, last = group.second;  // named, for the lambdas below
     const bool loop = last - first > 1;  // then the statements index with w
     const std::string w_nk = loop ? "w * " + std::to_string(nk) : "";
     auto at = [&](const std::string& array, int offset, const std::string& w_term) {
       return w_term.empty() ? element(array, offset) : element(array, w_term, offset);
     };
     const int w0 = loop ? 0 : first;  // the offsets' constant part
+    const bool shared = shares_newton_solve(ctx_, first);
+    // With a solve of its own, the eliminated rows of folds_eliminated_rows'
+    // blocks go first, then dX_i of their states, which the other rows of
+    // their blocks read for dx_n/dw.
+    std::vector<int> fold_slot(static_cast<std::size_t>(ny), -1);  // per state: its dX slot
+    std::vector<int> folding_block(static_cast<std::size_t>(ny), -1);  // per reduced row: its block
+    int folded = 0;
+    const std::vector<NewtonBlock>& blocks = system_.structure().blocks;
+    for (std::size_t bl = 0; bl < blocks.size() && !shared; ++bl) {
+      if (!folds_eliminated_rows(ctx_, blocks[bl])) continue;
+      for (int e : blocks[bl].eliminated.members)
+        if (f.sens[e][first]) fold_slot[static_cast<std::size_t>(e)] = folded++;
+      for (int q : blocks[bl].reduced) folding_block[static_cast<std::size_t>(q)] = static_cast<int>(bl);
+    }
+    auto eliminated_in = [&](int c, int q) {  // state c is folded into row q's right-hand side
+      const int bl = folding_block[static_cast<std::size_t>(q)];
+      if (bl < 0 || fold_slot[static_cast<std::size_t>(c)] < 0) return false;
+      const std::vector<int>& members = blocks[static_cast<std::size_t>(bl)].eliminated.members;
+      return std::find(members.begin(), members.end(), c) != members.end();
+    };
+    auto dX = [&](int i, int c) { return element("dX", i * folded + fold_slot[static_cast<std::size_t>(c)]); };
     CodeWriter right;
-    for (int i = 0; i < s; ++i)
-      for (int q = 0; q < ny; ++q) {
-        if (!f.sens[q][first]) continue;  // structurally zero, and never read
-        LinearCombination v(ctx_);
-        for (int c = 0; c < nx; ++c)
-          if (f.sens[c][first])
-            v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, c, at("sens", c * nw + w0, loop ? "w" : ""));
-        if (first >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, first);
-        right.line(at("dk", w0 * nk + i * ny + q, w_nk) + " = " + v.str() + ";");
-      }
+    if (folded > 0) right.line(r + " dX[" + std::to_string(s * folded) + "];  /* dX[i*" + std::to_string(folded) +
+                               " + t] = dx_n/dw + h sum_j a_ij dk_j/dw of eliminated state t at stage i */");
+    auto row = [&](int i, int q) {
+      LinearCombination v(ctx_);
+      for (int c = 0; c < nx; ++c)
+        if (f.sens[c][first])
+          v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, c,
+                         eliminated_in(c, q) ? dX(i, c) : at("sens", c * nw + w0, loop ? "w" : ""));
+      if (first >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, first);
+      right.line(at("dk", w0 * nk + i * ny + q, w_nk) + " = " + v.str() + ";");
+    };
+    for (const bool eliminated_rows : {true, false}) {
+      for (int i = 0; i < s; ++i)
+        for (int q = 0; q < ny; ++q)  // structurally zero rows are never read
+          if (f.sens[q][first] && (fold_slot[static_cast<std::size_t>(q)] >= 0) == eliminated_rows) row(i, q);
+      if (!eliminated_rows) continue;
+      for (int i = 0; i < s; ++i)
+        for (int c = 0; c < nx; ++c) {
+          if (fold_slot[static_cast<std::size_t>(c)] < 0) continue;
+          LinearCombination v(ctx_);
+          v.add(at("sens", c * nw + w0, loop ? "w" : ""));
+          for (int j = 0; j < s; ++j) v.add(ctx_.h * ctx_.tableau.a(i, j), at("dk", w0 * nk + j * ny + c, w_nk));
+          right.line(dX(i, c) + " = " + v.str() + ";");
+        }
+    }
     const std::string b = loop ? "dk + " + w_nk : first == 0 ? "dk" : "dk + " + std::to_string(first * nk);
     const std::string which = loop ? "directions w = " + std::to_string(first) + ".." + std::to_string(last - 1)
                                    : "direction w = " + std::to_string(first);
     CodeWriter block;
     if (loop) block.open("for (w = " + std::to_string(first) + "; w < " + std::to_string(last) + "; ++w)");
+    if (!loop && folded > 0) block.open("");  // the block of dX
     block.block(right.str());
-    if (shares_newton_solve(ctx_, first)) {
+    if (shared) {
       block.line(ctx_.name("newton_solve") + "(mem, " + b + ");  /* " + which + " */");
     } else {
       CodeWriter solve;
-      NewtonSystem::SolveUses uses = system_.emit_solve(reached(first), solve);
+      NewtonSystem::SolveUses uses = system_.emit_solve(reached(first), solve, true);
       uses.jac = false;  // declared for the whole function
       block.open("");
       block.comment(which);
@@ -102,7 +141,7 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
         for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), at("dk", w0 * nk + i * ny + c, w_nk));
         block.line(at("sens", c * nw + w0, loop ? "w" : "") + " += " + v.str() + ";");
       }
-    if (loop) block.close();
+    if (loop || folded > 0) block.close();
     directions_code.push_back(block.str());
   }
   // The pointers a function of some directions reads.

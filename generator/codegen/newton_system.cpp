@@ -59,6 +59,25 @@ bool has_lu_solve_function(const NewtonBlock& block) {
   return has_solve_function(block) && !block.eliminated.empty() && block.unknowns.size() >= kSolveFunctionUnknowns;
 }
 
+bool folds_eliminated_rows(const EmitContext& ctx, const NewtonBlock& block) {
+  const Elimination& el = block.eliminated;
+  if (el.empty() || !el.identity) return false;
+  const ModelFunctions& f = ctx.fns;
+  for (int e : el.members) {
+    if (e >= ctx.nx()) return false;
+    for (int r : block.reduced)
+      if (f.entry(r, f.xdot_column(e))) return false;
+    // b_E must be the right-hand side itself: no coupling from an earlier block
+    for (int c = 0; c < ctx.ny(); ++c) {
+      if (std::find(block.members.begin(), block.members.end(), c) != block.members.end()) continue;
+      if (c >= ctx.nx() ? f.entry(e, f.z_column(c - ctx.nx())) != nullptr
+                        : f.entry(e, c) != nullptr || f.entry(e, f.xdot_column(c)) != nullptr)
+        return false;
+    }
+  }
+  return true;
+}
+
 void NewtonSystem::emit_block_solves(CodeWriter& out) const {
   const std::string r = ctx_.pr.real();
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
@@ -77,7 +96,7 @@ void NewtonSystem::emit_block_solves(CodeWriter& out) const {
                              "The LU solve of " + block_solve_name(b) + ".", ctx_.options.max_function_lines, out);
     CodeWriter body;
     SolveUses uses;
-    emit_block_core(b, true, uses, body);
+    emit_block_core(b, true, false, uses, body);
     out.comment(doc + " The eliminated rows are solved and recovered around the LU solve (codegen/newton_blocks.h).");
     out.line("static " + ctx_.pr.separate() + " void " + block_solve_name(b) + "(const " + r + "* lu, const int* perm, const " +
              r + "* dinv, const " + r + "* jac, " + r + "* b)");
@@ -326,16 +345,18 @@ void NewtonSystem::emit_eliminated_couplings(const NewtonBlock& block, SolveUses
   out.close();
 }
 
-void NewtonSystem::emit_block_core(std::size_t b, bool in_function, SolveUses& uses, CodeWriter& out) const {
+void NewtonSystem::emit_block_core(std::size_t b, bool in_function, bool rhs_folded, SolveUses& uses,
+                                   CodeWriter& out) const {
   const NewtonBlock& block = newton_.blocks[b];
   const Elimination& el = block.eliminated;
-  if (has_solve_function(block) && !in_function) {
+  const bool folded = rhs_folded && folds_eliminated_rows(ctx_, block);
+  if (has_solve_function(block) && !in_function && !folded) {
     uses.factors = uses.lu = true;
     uses.jac = uses.jac || !el.empty();
     out.line(block_solve_name(b) + (el.empty() ? "(lu, perm, dinv, b);" : "(lu, perm, dinv, jac, b);"));
     return;
   }
-  if (!el.empty()) {
+  if (!el.empty() && !folded) {
     if (!el.identity) emit_lu_solve(constant_factors(el.lu, el.unknowns, ctx_.pr), el.unknowns, ctx_.pr, out);
     emit_eliminated_couplings(block, uses, out);
   }
@@ -361,7 +382,8 @@ void NewtonSystem::emit_block_core(std::size_t b, bool in_function, SolveUses& u
   }
 }
 
-NewtonSystem::SolveUses NewtonSystem::emit_solve(const std::vector<bool>& active, CodeWriter& out) const {
+NewtonSystem::SolveUses NewtonSystem::emit_solve(const std::vector<bool>& active, CodeWriter& out,
+                                                  bool rhs_folded) const {
   const int s = ctx_.stages(), ny = ctx_.ny();
   SolveUses uses;
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
@@ -384,7 +406,7 @@ NewtonSystem::SolveUses NewtonSystem::emit_solve(const std::vector<bool>& active
           }
         if (coupled) out.line(element("b", i * ny + row) + " += " + v.str() + ";");
       }
-    emit_block_core(b, false, uses, out);
+    emit_block_core(b, false, rhs_folded, uses, out);
   }
   return uses;
 }

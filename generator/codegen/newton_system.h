@@ -23,6 +23,15 @@ bool has_solve_function(const NewtonBlock& block);
 // its own too (P_block_solve_<b>_lu): 8 reduced unknowns or more.
 bool has_lu_solve_function(const NewtonBlock& block);
 
+// Whether a sensitivity direction takes the block's eliminated rows into its
+// right-hand side instead of its solve (NewtonSystem::emit_solve's
+// `rhs_folded`): when M_EE = I (der(q) = v) and M_RE couples through x only,
+// b_R - M_RE b_E is the reduced rows' right-hand side -sign_r df_r/dX_i dX_i
+// along dX_i = dx_n/dw + h sum_j a_ij b_Ej in the eliminated states, so the
+// couplings' multiply-adds merge with the right-hand side's own terms in
+// df_r/dx_e. codegen/size_estimate.cpp counts the same.
+bool folds_eliminated_rows(const EmitContext& ctx, const NewtonBlock& block);
+
 // Whether P_newton_matrix evaluates the Jacobian once at a call's start: the
 // zero first guess (k_i = 0, Z_i = z0) puts every stage at the same point, so
 // the stages' Jacobians are equal unless the model reads t (more than one
@@ -53,6 +62,7 @@ class NewtonSystem {
   void emit_functions(CodeWriter& out);
   // P_perturbed_iteration: the iteration on a given x_n and K (--sens fd).
   void perturbed_iteration(CodeWriter& out) const;
+  const NewtonStructure& structure() const { return newton_; }
 
   // "status = P_newton_matrix(mem, t, u, p);" and its status check;
   // `at_start`: K is the call's initial guess (start_shares_jacobian).
@@ -80,7 +90,9 @@ class NewtonSystem {
     bool factors = false;  // reads perm and dinv
     bool lu = false;       // reads lu (every solve but that of a 1 x 1 LU)
   };
-  SolveUses emit_solve(const std::vector<bool>& active, CodeWriter& out) const;
+  // With rhs_folded, b_R of every block that folds_eliminated_rows already
+  // holds b_R - M_RE b_E: the solve skips those couplings.
+  SolveUses emit_solve(const std::vector<bool>& active, CodeWriter& out, bool rhs_folded = false) const;
   // Pointers to what emit_solve's code reads, declared at the start of a block.
   void declare_factors(const SolveUses& uses, CodeWriter& out) const;
 
@@ -94,7 +106,7 @@ class NewtonSystem {
   // with eliminated rows, b_E := M_EE^-1 b_E, b_R -= M_RE b_E, the LU solve
   // and y_E = b_E - C y_R (newton_blocks.h); inside P_block_solve_<b> when
   // `in_function`.
-  void emit_block_core(std::size_t b, bool in_function, SolveUses& uses, CodeWriter& out) const;
+  void emit_block_core(std::size_t b, bool in_function, bool rhs_folded, SolveUses& uses, CodeWriter& out) const;
   void emit_eliminated_couplings(const NewtonBlock& block, SolveUses& uses, CodeWriter& out) const;
   void start_or_stage_jacobians(CodeWriter& out) const;
   void newton_matrix(CodeWriter& out) const;

@@ -92,6 +92,8 @@ struct Pieces {
   long direction_groups = 0;      // IFT, IFT-R: the right-hand sides printed (direction_groups)
   long group_solves = 0;          // ... and their own solves
   long advanced_rows = 0;         // statements advancing dx/dw (sensitivity_row_runs)
+  long folded_saving = 0;         // multiply-adds a direction's solve saves by folds_eliminated_rows
+  long folded_terms = 0;          // ... and the terms its dX_i and recovery print per direction group
 };
 
 // The multiply-adds a solve spends on a block's eliminated rows: M_EE^-1 b_E,
@@ -182,6 +184,18 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
     const long block_solve = fill + elimination_terms(ctx, block);
     p.solve_terms += block_solve;
     if (has_solve_function(block)) p.shared_solve_terms += block_solve;
+    if (folds_eliminated_rows(ctx, block)) {  // b_R -= M_RE b_E merges into the right-hand side
+      for (int e : block.eliminated.members) {
+        long coupled = -1;  // dX_ie's own addition of dx_n/dw
+        for (int r : block.reduced) coupled += f.entry(r, e) != nullptr;
+        p.folded_saving += s * coupled;
+      }
+      if (has_solve_function(block)) {
+        p.folded_terms += s * (s + 1) * static_cast<long>(block.eliminated.members.size());
+        for (const std::vector<long double>& row : block.eliminated.recovery)
+          p.folded_terms += static_cast<long>(std::count_if(row.begin(), row.end(), [](long double v) { return v != 0; }));
+      }
+    }
     p.rows += block.size();
     ++p.runtime_blocks;
     if (block.householder) {
@@ -290,7 +304,9 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
     for (int w = 0; w < nw; ++w) bytes += ctx.fns.direction_used(w) ? kDirectionBlockBytes : 0;
   switch (ctx.options.sens) {
     case Sensitivities::IftR:
-    case Sensitivities::Ift: sensitivity_terms = p.direction_groups * s * (p.state_entries + ctx.ny()); break;
+    case Sensitivities::Ift:
+      sensitivity_terms = p.direction_groups * s * (p.state_entries + ctx.ny()) + p.group_solves * p.folded_terms;
+      break;
     case Sensitivities::IndAd:  // the residual with dX_i and dF/dK dK, the update, the extrapolation of dK
       sensitivity_terms = nw * (s * (p.state_entries + ctx.ny()) + s * nx * (s + 1) + 2 * nk + s * nk);
       break;
@@ -339,8 +355,8 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
     const long extrapolation = ctx.options.init == Init::Extrapolate && s > 1 ? 2 * nk * s : 0;
     step = L * iteration + matrix + advance + extrapolation;
     switch (ctx.options.sens) {
-      case Sensitivities::IftR: step += per_direction(rhs + solve); break;
-      case Sensitivities::Ift: step += matrix + per_direction(rhs + solve); break;
+      case Sensitivities::IftR: step += per_direction(rhs + solve - 2 * p.folded_saving); break;
+      case Sensitivities::Ift: step += matrix + per_direction(rhs + solve - 2 * p.folded_saving); break;
       case Sensitivities::IndAd:
         step += s * p.jacobian + L * per_direction(rhs + solve + 2 * s * nx * (s + 1) + 2 * nk) +
                 per_direction(extrapolation);
