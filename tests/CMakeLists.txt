@@ -178,6 +178,15 @@ foreach(model crane vanderpol powerkite chain quadrotor pendulum kite_dae)
   endforeach()
 endforeach()
 
+# An odd number of directions in the sensitivities' loop, whose LU solves go
+# in pairs: the last one is solved alone (tests/models/odd_chain.irk).
+foreach(structure eliminate none)
+  irkgen_test_integrator(odd_chain_gl4_n4_${structure} MODEL ${IRKGEN_TEST_MODELS}/odd_chain.irk METHOD gl4 STEPS 4
+                         HORIZON 0.1 STRUCTURE ${structure})
+endforeach()
+irkgen_test_integrator(odd_chain_gl4_n4_newton6 MODEL ${IRKGEN_TEST_MODELS}/odd_chain.irk METHOD gl4 STEPS 4
+                       HORIZON 0.1 NEWTON 6)
+
 # DAEs (thesis chapter 4). Orders on the pendulum, Newton iterated to
 # convergence, at step counts in each method's asymptotic range.
 foreach(spec gl2:8:16:32 gl4:2:4:8 gl6:2:4:8 gl8:2:4:8 radau1:16:32:64 radau3:4:8:16 radau5:2:4:8)

@@ -8,6 +8,10 @@
 
 namespace irkgen::codegen {
 
+namespace {
+constexpr int kMultiSolveDirections = 2;  // 2 x 12 values still fit in an M4F's 32 registers
+}  // namespace
+
 void SensitivitySchemes::emit_functions(CodeWriter& out) const {
   switch (ctx_.options.sens) {
     case Sensitivities::IftR:
@@ -59,6 +63,7 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
   // them (arm-none-eabi-gcc took 2.8 times as long on a part of two of the
   // dense model's directions).
   std::vector<std::string> directions_code;
+  std::vector<std::string> multi_solves(system_.structure().blocks.size());  // per block: its function, if used
   for (const auto& group : direction_groups(ctx_)) {
     const int first = group.first, last = group.second;  // named, for the lambdas below
     const bool loop = last - first > 1;  // then the statements index with w
@@ -67,7 +72,7 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
       return w_term.empty() ? element(array, offset) : element(array, w_term, offset);
     };
     const int w0 = loop ? 0 : first;  // the offsets' constant part
-    const bool shared = shares_newton_solve(ctx_, first);
+    const bool shared = shares_newton_solve(ctx_, first) && !folds_in_direction_solves(ctx_, system_.structure());
     // With a solve of its own, the eliminated rows of folds_eliminated_rows'
     // blocks go first, then dX_i of their states, which the other rows of
     // their blocks read for dx_n/dw.
@@ -117,31 +122,67 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     const std::string b = loop ? "dk + " + w_nk : first == 0 ? "dk" : "dk + " + std::to_string(first * nk);
     const std::string which = loop ? "directions w = " + std::to_string(first) + ".." + std::to_string(last - 1)
                                    : "direction w = " + std::to_string(first);
-    CodeWriter block;
-    if (loop) block.open("for (w = " + std::to_string(first) + "; w < " + std::to_string(last) + "; ++w)");
-    if (!loop && folded > 0) block.open("");  // the block of dX
-    block.block(right.str());
-    if (shared) {
-      block.line(ctx_.name("newton_solve") + "(mem, " + b + ");  /* " + which + " */");
-    } else {
-      CodeWriter solve;
-      NewtonSystem::SolveUses uses = system_.emit_solve(reached(first), solve, true);
-      uses.jac = false;  // declared for the whole function
-      block.open("");
-      block.comment(which);
-      block.line(r + "* const b = " + b + ";");
-      system_.declare_factors(uses, block);
-      profiled(ctx_, Phase::Solve, block, [&] { block.block(solve.str()); });
-      block.close();
-    }
+    CodeWriter advance;
     if (ctx_.advances_sensitivities_in_solve())  // dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw
       for (int c = 0; c < nx; ++c) {
         if (!f.sens[c][first]) continue;
         LinearCombination v(ctx_);
         for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), at("dk", w0 * nk + i * ny + c, w_nk));
-        block.line(at("sens", c * nw + w0, loop ? "w" : "") + " += " + v.str() + ";");
+        advance.line(at("sens", c * nw + w0, loop ? "w" : "") + " += " + v.str() + ";");
       }
-    if (loop || folded > 0) block.close();
+    // Solve code on b, in a block that declares b and the factors it reads.
+    auto solve_block = [&](NewtonSystem::SolveUses uses, const std::string& code, CodeWriter& into) {
+      if (code.empty()) return;
+      uses.jac = false;  // declared for the whole function
+      into.open("");
+      into.comment(which);
+      into.line(r + "* const b = " + b + ";");
+      system_.declare_factors(uses, into);
+      profiled(ctx_, Phase::Solve, into, [&] { into.block(code); });
+      into.close();
+    };
+    const std::size_t multi = loop && !shared ? multi_solve_block(first, multi_solves) : blocks.size();
+    CodeWriter block;
+    if (multi < blocks.size()) {
+      // Three loops: the right-hand sides and the solve up to the block's LU,
+      // the LU solves kMultiSolveDirections directions at a time, the rest of
+      // the solve and the advance.
+      CodeWriter before, after;
+      const auto uses = system_.emit_solve_around(reached(first), multi, before, after);
+      const std::string head = "for (w = " + std::to_string(first) + "; w < " + std::to_string(last) + "; ++w)";
+      const std::string factors = "(mem->lu, mem->lu_perm, mem->lu_dinv, dk + ";
+      block.open(head);
+      block.block(right.str());
+      solve_block(uses.first, before.str(), block);
+      block.close();
+      profiled(ctx_, Phase::Solve, block, [&] {
+        const int whole = last - (last - first) % kMultiSolveDirections;  // the directions of whole groups end here
+        block.open("for (w = " + std::to_string(first) + "; w < " + std::to_string(whole) + "; w += " +
+                   std::to_string(kMultiSolveDirections) + ")");
+        block.line(multi_solve_name(multi) + factors + w_nk + ");");
+        block.close();
+        for (int w = whole; w < last; ++w) block.line(system_.lu_solve_name(multi) + factors + std::to_string(w * nk) + ");");
+      });
+      if (!after.str().empty() || !advance.str().empty()) {
+        block.open(head);
+        solve_block(uses.second, after.str(), block);
+        block.block(advance.str());
+        block.close();
+      }
+    } else {
+      if (loop) block.open("for (w = " + std::to_string(first) + "; w < " + std::to_string(last) + "; ++w)");
+      if (!loop && folded > 0) block.open("");  // the block of dX
+      block.block(right.str());
+      if (shared) {
+        block.line(ctx_.name("newton_solve") + "(mem, " + b + ");  /* " + which + " */");
+      } else {
+        CodeWriter solve;
+        const NewtonSystem::SolveUses uses = system_.emit_solve(reached(first), solve, true);
+        solve_block(uses, solve.str(), block);
+      }
+      block.block(advance.str());
+      if (loop || folded > 0) block.close();
+    }
     directions_code.push_back(block.str());
   }
   // The pointers a function of some directions reads.
@@ -156,8 +197,41 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
       d.line("const " + r + "* const jac = mem->jac;");
     return d.str();
   };
+  for (const std::string& function : multi_solves) out.block(function);
   emit_statement_function(doc, ctx_.name("sensitivities"), params, "(mem)", directions_code,
                           ctx_.options.max_function_lines, ctx_.pr, out, declarations);
+}
+
+std::string SensitivitySchemes::multi_solve_name(std::size_t b) const {
+  return system_.lu_solve_name(b) + std::to_string(kMultiSolveDirections);
+}
+
+// The block whose LU a loop over the directions from `first` solves
+// kMultiSolveDirections directions at a time: the largest one the directions reach that folds its
+// eliminated rows and has an LU solve function, if that solve for two
+// right-hand sides fits in a function (printed into functions[b] on first
+// use); else past the last block.
+std::size_t SensitivitySchemes::multi_solve_block(int first, std::vector<std::string>& functions) const {
+  const std::vector<NewtonBlock>& blocks = system_.structure().blocks;
+  const std::vector<bool> active = reached(first);
+  std::size_t best = blocks.size();
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    if (folds_eliminated_rows(ctx_, blocks[b]) && has_lu_solve_function(blocks[b]) &&
+        active[static_cast<std::size_t>(blocks[b].members.front())] &&
+        (best == blocks.size() || blocks[b].size() > blocks[best].size()))
+      best = b;
+  if (best == blocks.size() || !functions[best].empty()) return best;
+  const NewtonBlock& block = blocks[best];
+  CodeWriter function;
+  if (!emit_lu_multi_solve_function(runtime_factors(block.plan, block.lu_offset, block.row_offset), block.unknowns,
+                                    kMultiSolveDirections, ctx_.nk(), ctx_.pr, multi_solve_name(best),
+                                    "The LU solve of " + system_.lu_solve_name(best) + " for " +
+                                        std::to_string(kMultiSolveDirections) +
+                                        " sensitivity directions at once, at b + j * " + std::to_string(ctx_.nk()) + ".",
+                                    ctx_.options.max_function_lines, function))
+    return blocks.size();
+  functions[best] = function.str();
+  return best;
 }
 
 bool SensitivitySchemes::any_direction() const {
@@ -190,6 +264,11 @@ bool shares_newton_solve(const EmitContext& ctx, int w) {
   for (int q = 0; q < ctx.ny(); ++q)
     if (!ctx.fns.sens[q][w]) return false;
   return true;
+}
+
+bool folds_in_direction_solves(const EmitContext& ctx, const NewtonStructure& newton) {
+  return std::any_of(newton.blocks.begin(), newton.blocks.end(),
+                     [&](const NewtonBlock& block) { return folds_eliminated_rows(ctx, block); });
 }
 
 std::vector<std::pair<int, int>> direction_groups(const EmitContext& ctx) {

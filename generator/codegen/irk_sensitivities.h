@@ -5,6 +5,7 @@
 // iterations' M, and IND by finite differences (3.2.1, eq. 3.8).
 #pragma once
 
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -20,6 +21,10 @@ namespace irkgen::codegen {
 // there are enough of them for a call to be shorter. codegen/size_estimate.cpp
 // counts the same.
 bool shares_newton_solve(const EmitContext& ctx, int w);
+// Whether the IFT and IFT-R directions fold a block's eliminated rows into
+// their right-hand sides (folds_eliminated_rows): then even a direction that
+// reaches every unknown takes a solve of its own, without those couplings.
+bool folds_in_direction_solves(const EmitContext& ctx, const NewtonStructure& newton);
 
 // The used directions as runs [first, last) that share one printed right-hand
 // side and solve: with EmitContext::loops_over_directions(), consecutive
@@ -58,6 +63,8 @@ class SensitivitySchemes {
   bool open_sensitivity_function(const std::string& doc, const std::string& name, const std::string& params,
                                  CodeWriter& out) const;
   std::vector<bool> reached(int w) const;
+  std::size_t multi_solve_block(int first, std::vector<std::string>& functions) const;
+  std::string multi_solve_name(std::size_t b) const;
 
   const EmitContext& ctx_;
   const NewtonSystem& system_;

@@ -232,52 +232,66 @@ struct SolveStep {
 // The steps of the solve (thesis Alg. 2.5), in order: y = P b, the forward
 // substitution of each column of L, the back substitution of each row of U,
 // b = y. The values are scalars y<i> declared by the first step, or, for a
-// solve in parts, entries y[i] of an array the parts share.
+// solve in parts, entries y[i] of an array the parts share. With `rhs`
+// right-hand sides, the j-th at b + j * stride, each statement is printed for
+// each of them in turn (y<i>_<j>): one load of a factor serves them all, and
+// their substitutions are independent.
 std::vector<SolveStep> solve_steps(const LuFactors& f, const std::vector<int>& labels, const CPrinter& pr,
-                                   bool in_array) {
+                                   bool in_array, int rhs = 1, int stride = 0) {
   const int m = f.m;
-  auto y = [in_array](int i) { return in_array ? element("y", i) : "y" + std::to_string(i); };
+  auto y = [in_array, rhs](int i, int j) {
+    return in_array ? element("y", i) : "y" + std::to_string(i) + (rhs > 1 ? "_" + std::to_string(j) : "");
+  };
+  auto b_at = [stride](const std::string& index, int j) {
+    return "b[" + index + (j > 0 ? " + " + std::to_string(j * stride) : "") + "]";
+  };
   std::vector<SolveStep> steps;
   CodeWriter load;
-  for (int i = 0; i < m; ++i) load.line((in_array ? "" : pr.real() + " ") + y(i) + " = b[" + f.source(i) + "];");
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < rhs; ++j) load.line((in_array ? "" : pr.real() + " ") + y(i, j) + " = " + b_at(f.source(i), j) + ";");
   steps.push_back({load.str(), true, true, false, false});
-  // " - F(i, j) * y_j" as a term of a sum; for constant factors " + c * y_j"
-  // when F(i, j) = -c < 0, and without the factor when it is 1 or -1.
-  auto minus_term = [&](int i, int j) {
-    if (!f.value) return " - " + f.entry(i, j) + " * " + y(j);
-    const long double v = f.value(i, j), magnitude = v < 0 ? -v : v;
-    return std::string(v < 0 ? " + " : " - ") + (magnitude == 1 ? y(j) : pr.literal(magnitude) + " * " + y(j));
+  // " - F(i, k) * y_k" as a term of a sum; for constant factors " + c * y_k"
+  // when F(i, k) = -c < 0, and without the factor when it is 1 or -1.
+  auto minus_term = [&](int i, int k, int j) {
+    if (!f.value) return " - " + f.entry(i, k) + " * " + y(k, j);
+    const long double v = f.value(i, k), magnitude = v < 0 ? -v : v;
+    return std::string(v < 0 ? " + " : " - ") + (magnitude == 1 ? y(k, j) : pr.literal(magnitude) + " * " + y(k, j));
   };
   for (int k = 0; k < m; ++k) {
     CodeWriter column;
     for (int i = k + 1; i < m; ++i)
-      if (f.nonzero(i, k)) {
-        const std::string term = minus_term(i, k);  // " - t" or " + t": y_i -= t or y_i += t
-        column.line(y(i) + " " + term[1] + "= " + term.substr(3) + ";");
-      }
+      if (f.nonzero(i, k))
+        for (int j = 0; j < rhs; ++j) {
+          const std::string term = minus_term(i, k, j);  // " - t" or " + t": y_i -= t or y_i += t
+          column.line(y(i, j) + " " + term[1] + "= " + term.substr(3) + ";");
+        }
     if (!column.str().empty()) steps.push_back({column.str(), false, false, true, false});
   }
   for (int i = m - 1; i >= 0; --i) {
-    std::string sum = y(i);
-    bool any = false;
-    for (int j = i + 1; j < m; ++j)
-      if (f.nonzero(i, j)) {
-        sum += minus_term(i, j);
-        any = true;
-      }
-    const std::string value = any ? "(" + sum + ")" : sum;
-    const long double reciprocal = f.reciprocal_value ? f.reciprocal_value(i) : 0;
     std::string code;
-    if (reciprocal == 1)
-      code = any ? y(i) + " = " + sum + ";\n" : "";
-    else if (reciprocal == -1)
-      code = y(i) + " = -" + value + ";\n";
-    else
-      code = y(i) + " = " + value + " * " + f.reciprocal(i) + ";\n";
+    bool any = false;
+    for (int j = 0; j < rhs; ++j) {
+      std::string sum = y(i, j);
+      any = false;
+      for (int k = i + 1; k < m; ++k)
+        if (f.nonzero(i, k)) {
+          sum += minus_term(i, k, j);
+          any = true;
+        }
+      const std::string value = any ? "(" + sum + ")" : sum;
+      const long double reciprocal = f.reciprocal_value ? f.reciprocal_value(i) : 0;
+      if (reciprocal == 1)
+        code += any ? y(i, j) + " = " + sum + ";\n" : "";
+      else if (reciprocal == -1)
+        code += y(i, j) + " = -" + value + ";\n";
+      else
+        code += y(i, j) + " = " + value + " * " + f.reciprocal(i) + ";\n";
+    }
     if (!code.empty()) steps.push_back({code, false, false, any, true});
   }
   CodeWriter store;
-  for (int i = 0; i < m; ++i) store.line("b[" + std::to_string(labels[i]) + "] = " + y(i) + ";");
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < rhs; ++j) store.line(element("b", labels[i] + j * stride) + " = " + y(i, j) + ";");
   steps.push_back({store.str(), true, false, false, false});
   return steps;
 }
@@ -350,6 +364,28 @@ void emit_lu_solve_function(const LuFactors& f, const std::vector<int>& labels, 
   for (std::size_t j = 0; j < runs.size(); ++j) out.line(part_name(name, j) + "(lu, perm, dinv, b, y);");
   out.close();
   out.line("");
+}
+
+bool emit_lu_multi_solve_function(const LuFactors& f, const std::vector<int>& labels, int rhs, int stride,
+                                  const CPrinter& pr, const std::string& name, const std::string& doc, int max_lines,
+                                  CodeWriter& out) {
+  const std::vector<SolveStep> steps = solve_steps(f, labels, pr, false, rhs, stride);
+  int lines = 0;
+  for (const SolveStep& step : steps) lines += line_count(step.code);
+  if (lines > max_lines) return false;
+  const std::string r = pr.real();
+  out.comment(doc);
+  out.line("static " + pr.separate() + " void " + name + "(const " + r + "* lu, const int* perm, const " + r +
+           "* dinv, " + r + "* b)");
+  out.open("");
+  const std::string unused = unused_arguments(steps, 0, steps.size());
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    out.block(steps[i].code);
+    if (i == 0 && !unused.empty()) out.line(unused);
+  }
+  out.close();
+  out.line("");
+  return true;
 }
 
 std::vector<int> minimum_degree(const Pattern& p) {

@@ -91,6 +91,14 @@ void emit_lu_solve(const LuFactors& factors, const std::vector<int>& labels, con
 void emit_lu_solve_function(const LuFactors& factors, const std::vector<int>& labels, const CPrinter& pr,
                             const std::string& name, const std::string& doc, int max_lines, CodeWriter& out);
 
+// The same solve for `rhs` right-hand sides at once, the j-th at b + j * stride
+// (static void NAME(lu, perm, dinv, b)): one load of each factor entry serves
+// them all, and their independent substitutions interleave. Prints nothing
+// and returns false when it would be longer than max_lines.
+bool emit_lu_multi_solve_function(const LuFactors& factors, const std::vector<int>& labels, int rhs, int stride,
+                                  const CPrinter& pr, const std::string& name, const std::string& doc, int max_lines,
+                                  CodeWriter& out);
+
 // LU with partial pivoting of a constant matrix at generation time. Returns
 // false if a pivot column is zero.
 struct ConstantLu {

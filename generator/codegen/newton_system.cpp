@@ -346,7 +346,7 @@ void NewtonSystem::emit_eliminated_couplings(const NewtonBlock& block, SolveUses
 }
 
 void NewtonSystem::emit_block_core(std::size_t b, bool in_function, bool rhs_folded, SolveUses& uses,
-                                   CodeWriter& out) const {
+                                   CodeWriter& out, CodeWriter* after) const {
   const NewtonBlock& block = newton_.blocks[b];
   const Elimination& el = block.eliminated;
   const bool folded = rhs_folded && folds_eliminated_rows(ctx_, block);
@@ -361,7 +361,7 @@ void NewtonSystem::emit_block_core(std::size_t b, bool in_function, bool rhs_fol
     emit_eliminated_couplings(block, uses, out);
   }
   if (block.constant) emit_lu_solve(constant_factors(block.constant_lu, block.unknowns, ctx_.pr), block.unknowns, ctx_.pr, out);
-  if (block.runtime()) {
+  if (block.runtime() && !after) {  // with `after`, the caller's
     uses.factors = true;
     uses.lu = uses.lu || qr() || block.size() > 1;
     if (has_lu_solve_function(block))
@@ -378,14 +378,30 @@ void NewtonSystem::emit_block_core(std::size_t b, bool in_function, bool rhs_fol
       any = any || el.recovery[k][c] != 0;
       v.add(-el.recovery[k][c], element("b", block.unknowns[c]));
     }
-    if (any) out.line(element("b", el.unknowns[k]) + " += " + v.str() + ";");
+    if (any) (after ? *after : out).line(element("b", el.unknowns[k]) + " += " + v.str() + ";");
   }
 }
 
 NewtonSystem::SolveUses NewtonSystem::emit_solve(const std::vector<bool>& active, CodeWriter& out,
                                                   bool rhs_folded) const {
+  SolveUses uses, none_uses;
+  CodeWriter none;
+  emit_solve_parts(active, rhs_folded, newton_.blocks.size(), uses, out, none_uses, none);
+  return uses;
+}
+
+std::pair<NewtonSystem::SolveUses, NewtonSystem::SolveUses> NewtonSystem::emit_solve_around(
+    const std::vector<bool>& active, std::size_t b, CodeWriter& before, CodeWriter& after) const {
+  std::pair<SolveUses, SolveUses> uses;
+  emit_solve_parts(active, true, b, uses.first, before, uses.second, after);
+  return uses;
+}
+
+void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_folded, std::size_t cut,
+                                    SolveUses& uses, CodeWriter& out, SolveUses& after_uses, CodeWriter& after) const {
   const int s = ctx_.stages(), ny = ctx_.ny();
-  SolveUses uses;
+  SolveUses* now_uses = &uses;
+  CodeWriter* now = &out;
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
     const NewtonBlock& block = newton_.blocks[b];
     if (!active[static_cast<std::size_t>(block.members.front())]) continue;
@@ -400,15 +416,20 @@ NewtonSystem::SolveUses NewtonSystem::emit_solve(const std::vector<bool>& active
               continue;
             newton_terms(ctx_, i, j, row, c, [&](long double coefficient, const ModelFunctions::Entry* e) {
               coupled = true;
-              uses.jac = uses.jac || !e->constant;
+              now_uses->jac = now_uses->jac || !e->constant;
               v.add_jacobian(-coefficient, i * ctx_.varying(), e->row, e->col, element("b", j * ny + c));
             });
           }
-        if (coupled) out.line(element("b", i * ny + row) + " += " + v.str() + ";");
+        if (coupled) now->line(element("b", i * ny + row) + " += " + v.str() + ";");
       }
-    emit_block_core(b, false, rhs_folded, uses, out);
+    if (b != cut) {
+      emit_block_core(b, false, rhs_folded, *now_uses, *now);
+      continue;
+    }
+    emit_block_core(b, false, rhs_folded, *now_uses, *now, &after);
+    now_uses = &after_uses;
+    now = &after;
   }
-  return uses;
 }
 
 void NewtonSystem::declare_factors(const SolveUses& uses, CodeWriter& out) const {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "codegen/code_writer.h"
@@ -93,6 +94,14 @@ class NewtonSystem {
   // With rhs_folded, b_R of every block that folds_eliminated_rows already
   // holds b_R - M_RE b_E: the solve skips those couplings.
   SolveUses emit_solve(const std::vector<bool>& active, CodeWriter& out, bool rhs_folded = false) const;
+  // The rhs_folded solve around block b's LU solve, which the caller makes
+  // (for several right-hand sides at once): `before` solves up to it, `after`
+  // recovers the eliminated rows and solves the later blocks. Block b must
+  // fold its eliminated rows and have an LU solve function.
+  std::pair<SolveUses, SolveUses> emit_solve_around(const std::vector<bool>& active, std::size_t b, CodeWriter& before,
+                                                    CodeWriter& after) const;
+  // P_block_solve_<b>_lu, the LU solve function of block b (has_lu_solve_function).
+  std::string lu_solve_name(std::size_t b) const { return block_solve_name(b) + "_lu"; }
   // Pointers to what emit_solve's code reads, declared at the start of a block.
   void declare_factors(const SolveUses& uses, CodeWriter& out) const;
 
@@ -106,7 +115,13 @@ class NewtonSystem {
   // with eliminated rows, b_E := M_EE^-1 b_E, b_R -= M_RE b_E, the LU solve
   // and y_E = b_E - C y_R (newton_blocks.h); inside P_block_solve_<b> when
   // `in_function`.
-  void emit_block_core(std::size_t b, bool in_function, bool rhs_folded, SolveUses& uses, CodeWriter& out) const;
+  // With `after`, the LU solve is left to the caller and what follows it goes there.
+  void emit_block_core(std::size_t b, bool in_function, bool rhs_folded, SolveUses& uses, CodeWriter& out,
+                       CodeWriter* after = nullptr) const;
+  // emit_solve, its code after block `cut`'s LU solve in `after` (cut past the
+  // last block: none).
+  void emit_solve_parts(const std::vector<bool>& active, bool rhs_folded, std::size_t cut, SolveUses& uses,
+                        CodeWriter& out, SolveUses& after_uses, CodeWriter& after) const;
   void emit_eliminated_couplings(const NewtonBlock& block, SolveUses& uses, CodeWriter& out) const;
   void start_or_stage_jacobians(CodeWriter& out) const;
   void newton_matrix(CodeWriter& out) const;

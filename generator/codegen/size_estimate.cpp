@@ -94,6 +94,7 @@ struct Pieces {
   long advanced_rows = 0;         // statements advancing dx/dw (sensitivity_row_runs)
   long folded_saving = 0;         // multiply-adds a direction's solve saves by folds_eliminated_rows
   long folded_terms = 0;          // ... and the terms its dX_i and recovery print per direction group
+  long paired_solve_terms = 0;    // P_block_solve_<b>_lu2 of such blocks, printed once
 };
 
 // The multiply-adds a solve spends on a block's eliminated rows: M_EE^-1 b_E,
@@ -167,9 +168,10 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
     for (int q = 0; q < ctx.ny(); ++q) p.sens_entries += f.sens[q][w];
     p.specialised_solves += !shares_newton_solve(ctx, w);
   }
+  const bool folds = newton && folds_in_direction_solves(ctx, *newton);
   for (const auto& group : direction_groups(ctx)) {
     ++p.direction_groups;
-    p.group_solves += !shares_newton_solve(ctx, group.first);
+    p.group_solves += folds || !shares_newton_solve(ctx, group.first);
   }
   for (int r = 0; r < nx; ++r) p.advanced_rows += static_cast<long>(sensitivity_row_runs(ctx, r).size());
   if (!newton) return p;
@@ -190,6 +192,7 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
         for (int r : block.reduced) coupled += f.entry(r, e) != nullptr;
         p.folded_saving += s * coupled;
       }
+      if (has_lu_solve_function(block) && ctx.loops_over_directions()) p.paired_solve_terms += 2 * fill;
       if (has_solve_function(block)) {
         p.folded_terms += s * (s + 1) * static_cast<long>(block.eliminated.members.size());
         for (const std::vector<long double>& row : block.eliminated.recovery)
@@ -282,6 +285,7 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
                              : scheme == Sensitivities::Ift || scheme == Sensitivities::IftR ? p.group_solves
                                                                                              : 0);
     newton_terms = nk * (s + 3) + p.fill * s + p.schur_terms + solves * (p.solve_terms - p.shared_solve_terms) + p.shared_solve_terms;
+    if (scheme == Sensitivities::Ift || scheme == Sensitivities::IftR) newton_terms += p.paired_solve_terms;
     if (start_shares_jacobian(ctx)) {  // the start's copies of one stage's Jacobian (a loop above kUnrolledEntries)
       newton_terms += std::min<long>((s - 1) * ctx.varying(), EmitContext::kUnrolledEntries);
       bytes += kStartJacobianBytes;

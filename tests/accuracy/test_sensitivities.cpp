@@ -60,7 +60,8 @@ INSTANTIATE_TEST_SUITE_P(Schemes, SensitivityScheme,
                                            SchemeCase{"crane_gl4_n5_newton6_fd", 1e-4},
                                            SchemeCase{"pendulum_radau5_n5_newton6_ift", 1e-6},
                                            SchemeCase{"pendulum_radau5_n5_newton6_ind_ad", 1e-6},
-                                           SchemeCase{"pendulum_radau5_n5_newton6_fd", 1e-4}),
+                                           SchemeCase{"pendulum_radau5_n5_newton6_fd", 1e-4},
+                                           SchemeCase{"odd_chain_gl4_n4_newton6", 1e-6}),
                          [](const ::testing::TestParamInfo<SchemeCase>& i) { return std::string(i.param.integrator); });
 
 // Max relative difference of two dx, entries below 1e-3 of their row's

@@ -33,6 +33,7 @@ std::vector<std::string> configurations() {
   for (const char* model : {"crane", "vanderpol", "powerkite", "chain", "quadrotor", "pendulum", "kite_dae"})
     for (const char* method : {"gl2", "gl4", "gl6", "radau5"})
       names.push_back(std::string(model) + "_" + method + "_n4");
+  names.push_back("odd_chain_gl4_n4");  // an odd number of directions in a loop of paired solves
   return names;
 }
 

@@ -35,6 +35,7 @@ inline Scenario scenario(const std::string& model) {
   if (model == "no_consistent_z") return {{1.0}, {}, {}, {0.7}};
   if (model == "quadrotor")
     return {{0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.1, -0.05, 0.02}, {1.3, 1.2, 1.25, 1.22}, {}};
+  if (model == "odd_chain") return {{0.1, 0.05, -0.05, 0.02, -0.1, 0.0, 0.3, 0.0, -0.2, 0.1, 0.05}, {0.5}, {}};
   // N = 4: the free masses on the line to the end at (1, 0, 0), at rest; u moves the end.
   if (model == "chain" || model == "chain4_scalar")
     return {{1.0 / 3, 2.0 / 3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0}, {0.1, -0.1, 0.2}, {}};
