@@ -42,8 +42,87 @@ void SensitivitySchemes::stage_jacobians(CodeWriter& out) const {
   out.line("");
 }
 
+namespace {
+
+// How the statements of a group of directions [first, last) index dk and
+// sens: with the w of a loop over them, or with the one direction's constants.
+struct GroupIndex {
+  int first, last, nk;
+  bool loop() const { return last - first > 1; }
+  std::string dk(int k) const {
+    return loop() ? element("dk", "w * " + std::to_string(nk), k) : element("dk", first * nk + k);
+  }
+  std::string sens(int row_start) const { return loop() ? element("sens", "w", row_start) : element("sens", row_start + first); }
+  std::string b() const {
+    return loop() ? "dk + w * " + std::to_string(nk) : first == 0 ? "dk" : "dk + " + std::to_string(first * nk);
+  }
+  std::string head() const { return "for (w = " + std::to_string(first) + "; w < " + std::to_string(last) + "; ++w)"; }
+  std::string which() const {
+    return loop() ? "directions w = " + std::to_string(first) + ".." + std::to_string(last - 1)
+                  : "direction w = " + std::to_string(first);
+  }
+};
+
+}  // namespace
+
+// The right-hand sides -dF/dx_n dx_n/dw - dF/d(u, p) of a group of
+// directions. Unless `shared`, the eliminated rows of folds_eliminated_rows'
+// blocks go first, then dX_i of their states, which the other rows of their
+// blocks read for dx_n/dw (emit_solve's rhs_folded); `folded` tells whether
+// there are such states, and so a dX array whose block the caller opens.
+std::string SensitivitySchemes::right_hand_sides(int first, int last, bool shared, bool& folded) const {
+  const int nx = ctx_.nx(), s = ctx_.stages(), nw = ctx_.nw(), ny = ctx_.ny();
+  const ModelFunctions& f = ctx_.fns;
+  const GroupIndex at{first, last, ctx_.nk()};
+  const std::vector<NewtonBlock>& blocks = system_.structure().blocks;
+  std::vector<int> fold_slot(static_cast<std::size_t>(ny), -1);      // per state: its dX slot
+  std::vector<int> folding_block(static_cast<std::size_t>(ny), -1);  // per reduced row: its block
+  int slots = 0;
+  for (std::size_t bl = 0; bl < blocks.size() && !shared; ++bl) {
+    if (!folds_eliminated_rows(ctx_, blocks[bl])) continue;
+    for (int e : blocks[bl].eliminated.members)
+      if (f.sens[e][first]) fold_slot[static_cast<std::size_t>(e)] = slots++;
+    for (int q : blocks[bl].reduced) folding_block[static_cast<std::size_t>(q)] = static_cast<int>(bl);
+  }
+  auto eliminated_in = [&](int c, int q) {  // state c is folded into row q's right-hand side
+    const int bl = folding_block[static_cast<std::size_t>(q)];
+    if (bl < 0 || fold_slot[static_cast<std::size_t>(c)] < 0) return false;
+    const std::vector<int>& members = blocks[static_cast<std::size_t>(bl)].eliminated.members;
+    return std::find(members.begin(), members.end(), c) != members.end();
+  };
+  auto dX = [&](int i, int c) { return element("dX", i * slots + fold_slot[static_cast<std::size_t>(c)]); };
+  CodeWriter right;
+  if (slots > 0)
+    right.line(ctx_.pr.real() + " dX[" + std::to_string(s * slots) + "];  /* dX[i*" + std::to_string(slots) +
+               " + t] = dx_n/dw + h sum_j a_ij dk_j/dw of eliminated state t at stage i */");
+  auto row = [&](int i, int q) {
+    LinearCombination v(ctx_);
+    for (int c = 0; c < nx; ++c)
+      if (f.sens[c][first])
+        v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, c, eliminated_in(c, q) ? dX(i, c) : at.sens(c * nw));
+    if (first >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, first);
+    right.line(at.dk(i * ny + q) + " = " + v.str() + ";");
+  };
+  for (const bool eliminated_rows : {true, false}) {
+    for (int i = 0; i < s; ++i)
+      for (int q = 0; q < ny; ++q)  // structurally zero rows are never read
+        if (f.sens[q][first] && (fold_slot[static_cast<std::size_t>(q)] >= 0) == eliminated_rows) row(i, q);
+    if (!eliminated_rows) continue;
+    for (int i = 0; i < s; ++i)
+      for (int c = 0; c < nx; ++c) {
+        if (fold_slot[static_cast<std::size_t>(c)] < 0) continue;
+        LinearCombination v(ctx_);
+        v.add(at.sens(c * nw));
+        for (int j = 0; j < s; ++j) v.add(ctx_.h * ctx_.tableau.a(i, j), at.dk(j * ny + c));
+        right.line(dX(i, c) + " = " + v.str() + ";");
+      }
+  }
+  folded = slots > 0;
+  return right.str();
+}
+
 void SensitivitySchemes::sensitivities(CodeWriter& out) const {
-  const int nx = ctx_.nx(), s = ctx_.stages(), nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
+  const int nx = ctx_.nx(), s = ctx_.stages(), nw = ctx_.nw(), ny = ctx_.ny();
   const ModelFunctions& f = ctx_.fns;
   const std::string r = ctx_.pr.real();
   const std::string doc = std::string("IFT sensitivities of the stages (thesis eq. 3.7, 4.17): solve M dK/dw = "
@@ -57,86 +136,37 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     return;
   }
   // Per group of directions: its right-hand side and its solve, specialised to
-  // the unknowns the directions reach. Each right-hand side is followed by its
-  // solve: printed one after the other, the right-hand sides of several
-  // directions share Jacobian entries the compilers keep in registers across
-  // them (arm-none-eabi-gcc took 2.8 times as long on a part of two of the
-  // dense model's directions).
+  // the unknowns the directions reach. Each unrolled right-hand side is
+  // followed by its solve: printed one after the other, the right-hand sides
+  // of several directions share Jacobian entries the compilers keep in
+  // registers across them (arm-none-eabi-gcc took 2.8 times as long on a part
+  // of two of the dense model's directions; and natively, the kite DAE's
+  // directions with their LU solves paired across groups took 13% longer).
   std::vector<std::string> directions_code;
   std::vector<std::string> multi_solves(system_.structure().blocks.size());  // per block: its function, if used
+  const std::vector<NewtonBlock>& blocks = system_.structure().blocks;
   for (const auto& group : direction_groups(ctx_)) {
-    const int first = group.first, last = group.second;  // named, for the lambdas below
-    const bool loop = last - first > 1;  // then the statements index with w
-    const std::string w_nk = loop ? "w * " + std::to_string(nk) : "";
-    auto at = [&](const std::string& array, int offset, const std::string& w_term) {
-      return w_term.empty() ? element(array, offset) : element(array, w_term, offset);
-    };
-    const int w0 = loop ? 0 : first;  // the offsets' constant part
+    const GroupIndex at{group.first, group.second, ctx_.nk()};
+    const int first = at.first;
+    const bool loop = at.loop();  // then the statements index with w
     const bool shared = shares_newton_solve(ctx_, first) && !folds_in_direction_solves(ctx_, system_.structure());
-    // With a solve of its own, the eliminated rows of folds_eliminated_rows'
-    // blocks go first, then dX_i of their states, which the other rows of
-    // their blocks read for dx_n/dw.
-    std::vector<int> fold_slot(static_cast<std::size_t>(ny), -1);  // per state: its dX slot
-    std::vector<int> folding_block(static_cast<std::size_t>(ny), -1);  // per reduced row: its block
-    int folded = 0;
-    const std::vector<NewtonBlock>& blocks = system_.structure().blocks;
-    for (std::size_t bl = 0; bl < blocks.size() && !shared; ++bl) {
-      if (!folds_eliminated_rows(ctx_, blocks[bl])) continue;
-      for (int e : blocks[bl].eliminated.members)
-        if (f.sens[e][first]) fold_slot[static_cast<std::size_t>(e)] = folded++;
-      for (int q : blocks[bl].reduced) folding_block[static_cast<std::size_t>(q)] = static_cast<int>(bl);
-    }
-    auto eliminated_in = [&](int c, int q) {  // state c is folded into row q's right-hand side
-      const int bl = folding_block[static_cast<std::size_t>(q)];
-      if (bl < 0 || fold_slot[static_cast<std::size_t>(c)] < 0) return false;
-      const std::vector<int>& members = blocks[static_cast<std::size_t>(bl)].eliminated.members;
-      return std::find(members.begin(), members.end(), c) != members.end();
-    };
-    auto dX = [&](int i, int c) { return element("dX", i * folded + fold_slot[static_cast<std::size_t>(c)]); };
-    CodeWriter right;
-    if (folded > 0) right.line(r + " dX[" + std::to_string(s * folded) + "];  /* dX[i*" + std::to_string(folded) +
-                               " + t] = dx_n/dw + h sum_j a_ij dk_j/dw of eliminated state t at stage i */");
-    auto row = [&](int i, int q) {
-      LinearCombination v(ctx_);
-      for (int c = 0; c < nx; ++c)
-        if (f.sens[c][first])
-          v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, c,
-                         eliminated_in(c, q) ? dX(i, c) : at("sens", c * nw + w0, loop ? "w" : ""));
-      if (first >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, first);
-      right.line(at("dk", w0 * nk + i * ny + q, w_nk) + " = " + v.str() + ";");
-    };
-    for (const bool eliminated_rows : {true, false}) {
-      for (int i = 0; i < s; ++i)
-        for (int q = 0; q < ny; ++q)  // structurally zero rows are never read
-          if (f.sens[q][first] && (fold_slot[static_cast<std::size_t>(q)] >= 0) == eliminated_rows) row(i, q);
-      if (!eliminated_rows) continue;
-      for (int i = 0; i < s; ++i)
-        for (int c = 0; c < nx; ++c) {
-          if (fold_slot[static_cast<std::size_t>(c)] < 0) continue;
-          LinearCombination v(ctx_);
-          v.add(at("sens", c * nw + w0, loop ? "w" : ""));
-          for (int j = 0; j < s; ++j) v.add(ctx_.h * ctx_.tableau.a(i, j), at("dk", w0 * nk + j * ny + c, w_nk));
-          right.line(dX(i, c) + " = " + v.str() + ";");
-        }
-    }
-    const std::string b = loop ? "dk + " + w_nk : first == 0 ? "dk" : "dk + " + std::to_string(first * nk);
-    const std::string which = loop ? "directions w = " + std::to_string(first) + ".." + std::to_string(last - 1)
-                                   : "direction w = " + std::to_string(first);
+    bool folded = false;
+    const std::string right = right_hand_sides(first, at.last, shared, folded);
     CodeWriter advance;
     if (ctx_.advances_sensitivities_in_solve())  // dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw
       for (int c = 0; c < nx; ++c) {
         if (!f.sens[c][first]) continue;
         LinearCombination v(ctx_);
-        for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), at("dk", w0 * nk + i * ny + c, w_nk));
-        advance.line(at("sens", c * nw + w0, loop ? "w" : "") + " += " + v.str() + ";");
+        for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), at.dk(i * ny + c));
+        advance.line(at.sens(c * nw) + " += " + v.str() + ";");
       }
     // Solve code on b, in a block that declares b and the factors it reads.
     auto solve_block = [&](NewtonSystem::SolveUses uses, const std::string& code, CodeWriter& into) {
       if (code.empty()) return;
       uses.jac = false;  // declared for the whole function
       into.open("");
-      into.comment(which);
-      into.line(r + "* const b = " + b + ";");
+      into.comment(at.which());
+      into.line(r + "* const b = " + at.b() + ";");
       system_.declare_factors(uses, into);
       profiled(ctx_, Phase::Solve, into, [&] { into.block(code); });
       into.close();
@@ -149,39 +179,29 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
       // the solve and the advance.
       CodeWriter before, after;
       const auto uses = system_.emit_solve_around(reached(first), multi, before, after);
-      const std::string head = "for (w = " + std::to_string(first) + "; w < " + std::to_string(last) + "; ++w)";
-      const std::string factors = "(mem->lu, mem->lu_perm, mem->lu_dinv, dk + ";
-      block.open(head);
-      block.block(right.str());
+      block.open(at.head());
+      block.block(right);
       solve_block(uses.first, before.str(), block);
       block.close();
-      profiled(ctx_, Phase::Solve, block, [&] {
-        const int whole = last - (last - first) % kMultiSolveDirections;  // the directions of whole groups end here
-        block.open("for (w = " + std::to_string(first) + "; w < " + std::to_string(whole) + "; w += " +
-                   std::to_string(kMultiSolveDirections) + ")");
-        block.line(multi_solve_name(multi) + factors + w_nk + ");");
-        block.close();
-        for (int w = whole; w < last; ++w) block.line(system_.lu_solve_name(multi) + factors + std::to_string(w * nk) + ");");
-      });
+      profiled(ctx_, Phase::Solve, block, [&] { paired_solves(multi, first, at.last, block); });
       if (!after.str().empty() || !advance.str().empty()) {
-        block.open(head);
+        block.open(at.head());
         solve_block(uses.second, after.str(), block);
         block.block(advance.str());
         block.close();
       }
     } else {
-      if (loop) block.open("for (w = " + std::to_string(first) + "; w < " + std::to_string(last) + "; ++w)");
-      if (!loop && folded > 0) block.open("");  // the block of dX
-      block.block(right.str());
+      if (loop || folded) block.open(loop ? at.head() : "");  // the loop's body, or the block of dX
+      block.block(right);
       if (shared) {
-        block.line(ctx_.name("newton_solve") + "(mem, " + b + ");  /* " + which + " */");
+        block.line(ctx_.name("newton_solve") + "(mem, " + at.b() + ");  /* " + at.which() + " */");
       } else {
         CodeWriter solve;
         const NewtonSystem::SolveUses uses = system_.emit_solve(reached(first), solve, true);
         solve_block(uses, solve.str(), block);
       }
       block.block(advance.str());
-      if (loop || folded > 0) block.close();
+      if (loop || folded) block.close();
     }
     directions_code.push_back(block.str());
   }
@@ -232,6 +252,19 @@ std::size_t SensitivitySchemes::multi_solve_block(int first, std::vector<std::st
     return blocks.size();
   functions[best] = function.str();
   return best;
+}
+
+// Block b's LU solves of the directions [first, last) of a loop,
+// kMultiSolveDirections at a time, the last ones alone.
+void SensitivitySchemes::paired_solves(std::size_t b, int first, int last, CodeWriter& out) const {
+  const int nk = ctx_.nk();
+  const std::string factors = "(mem->lu, mem->lu_perm, mem->lu_dinv, dk + ";
+  const int whole = last - (last - first) % kMultiSolveDirections;  // the directions of whole groups end here
+  out.open("for (w = " + std::to_string(first) + "; w < " + std::to_string(whole) + "; w += " +
+           std::to_string(kMultiSolveDirections) + ")");
+  out.line(multi_solve_name(b) + factors + "w * " + std::to_string(nk) + ");");
+  out.close();
+  for (int w = whole; w < last; ++w) out.line(system_.lu_solve_name(b) + factors + std::to_string(w * nk) + ");");
 }
 
 bool SensitivitySchemes::any_direction() const {

@@ -63,7 +63,9 @@ class SensitivitySchemes {
   bool open_sensitivity_function(const std::string& doc, const std::string& name, const std::string& params,
                                  CodeWriter& out) const;
   std::vector<bool> reached(int w) const;
+  std::string right_hand_sides(int first, int last, bool shared, bool& folded) const;
   std::size_t multi_solve_block(int first, std::vector<std::string>& functions) const;
+  void paired_solves(std::size_t b, int first, int last, CodeWriter& out) const;
   std::string multi_solve_name(std::size_t b) const;
 
   const EmitContext& ctx_;
