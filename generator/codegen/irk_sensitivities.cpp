@@ -137,16 +137,22 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
   }
   // Per group of directions: its right-hand side and its solve, specialised to
   // the unknowns the directions reach. Each unrolled right-hand side is
-  // followed by its solve: printed one after the other, the right-hand sides
-  // of several directions share Jacobian entries the compilers keep in
-  // registers across them (arm-none-eabi-gcc took 2.8 times as long on a part
-  // of two of the dense model's directions; and natively, the kite DAE's
-  // directions with their LU solves paired across groups took 13% longer).
+  // followed by its solve, or two by their paired solve: printed one after the
+  // other, the right-hand sides of several directions share Jacobian entries
+  // the compilers keep in registers across them (arm-none-eabi-gcc took 2.8
+  // times as long on a part of two of the dense model's directions; and
+  // natively, the kite DAE with every right-hand side before all the paired
+  // LU solves took 13% longer than with the pairs of neighbours, which save
+  // it 2.5%).
   std::vector<std::string> directions_code;
   std::vector<std::string> multi_solves(system_.structure().blocks.size());  // per block: its function, if used
   const std::vector<NewtonBlock>& blocks = system_.structure().blocks;
-  for (const auto& group : direction_groups(ctx_)) {
-    const GroupIndex at{group.first, group.second, ctx_.nk()};
+  const std::vector<std::pair<int, int>> groups = direction_groups(ctx_);
+  // The first of two unrolled directions whose LU solves are paired: its
+  // right-hand side and solve up to the LU, and the rest of its solve.
+  std::string pending_before, pending_after;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const GroupIndex at{groups[g].first, groups[g].second, ctx_.nk()};
     const int first = at.first;
     const bool loop = at.loop();  // then the statements index with w
     const bool shared = shares_newton_solve(ctx_, first) && !folds_in_direction_solves(ctx_, system_.structure());
@@ -171,25 +177,49 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
       profiled(ctx_, Phase::Solve, into, [&] { into.block(code); });
       into.close();
     };
-    const std::size_t multi = loop && !shared ? multi_solve_block(first, multi_solves) : blocks.size();
+    // A loop pairs its own directions' LU solves; an unrolled direction pairs
+    // with the next one when that is unrolled too and solves the same block.
+    std::vector<std::string> functions = multi_solves;
+    const std::size_t multi = shared ? blocks.size() : multi_solve_block(first, functions);
+    auto pairs_with_next = [&] {
+      return g + 1 < groups.size() && groups[g + 1].first == first + 1 && groups[g + 1].second == first + 2 &&
+             multi_solve_block(first + 1, functions) == multi;
+    };
     CodeWriter block;
-    if (multi < blocks.size()) {
-      // Three loops: the right-hand sides and the solve up to the block's LU,
-      // the LU solves kMultiSolveDirections directions at a time, the rest of
-      // the solve and the advance.
-      CodeWriter before, after;
+    if (multi < blocks.size() && (loop || !pending_before.empty() || pairs_with_next())) {
+      // Up to the block's LU, the LU solves kMultiSolveDirections directions
+      // at a time, the rest of the solve and the advance: for a loop, three
+      // loops.
+      multi_solves = functions;
+      CodeWriter before, after, upto, rest;
       const auto uses = system_.emit_solve_around(reached(first), multi, before, after);
-      block.open(at.head());
-      block.block(right);
-      solve_block(uses.first, before.str(), block);
-      block.close();
-      profiled(ctx_, Phase::Solve, block, [&] { paired_solves(multi, first, at.last, block); });
-      if (!after.str().empty() || !advance.str().empty()) {
-        block.open(at.head());
-        solve_block(uses.second, after.str(), block);
-        block.block(advance.str());
-        block.close();
+      if (loop || folded) upto.open(loop ? at.head() : "");  // the loop's body, or the block of dX
+      upto.block(right);
+      solve_block(uses.first, before.str(), upto);
+      if (loop || folded) upto.close();
+      const bool looped_rest = loop && (!after.str().empty() || !advance.str().empty());
+      if (looped_rest) rest.open(at.head());
+      solve_block(uses.second, after.str(), rest);
+      rest.block(advance.str());
+      if (looped_rest) rest.close();
+      if (!loop && pending_before.empty()) {  // the first of an unrolled pair
+        pending_before = upto.str();
+        pending_after = rest.str();
+        continue;
       }
+      block.block(pending_before);
+      block.block(upto.str());
+      profiled(ctx_, Phase::Solve, block, [&] {
+        if (loop)
+          paired_solves(multi, first, at.last, block);
+        else
+          block.line(multi_solve_name(multi) + "(mem->lu, mem->lu_perm, mem->lu_dinv, dk + " +
+                     std::to_string((first - 1) * ctx_.nk()) + ");");
+      });
+      block.block(pending_after);
+      block.block(rest.str());
+      pending_before.clear();
+      pending_after.clear();
     } else {
       if (loop || folded) block.open(loop ? at.head() : "");  // the loop's body, or the block of dX
       block.block(right);
