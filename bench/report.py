@@ -154,8 +154,11 @@ class Report:
 
     # --- helpers -------------------------------------------------------
     def build_all(self, builds):
+        # One compile per directory: two configurations that map to the same build (the same step
+        # count for two accuracies) would race on its driver.tmp.
+        distinct = list({b.dir: b for b in builds}.values())
         with concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:
-            list(pool.map(Build.compile, builds))
+            list(pool.map(Build.compile, distinct))
         return builds
 
     def sweep(self, model, accuracies=()):
