@@ -145,8 +145,10 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
   // LU solves took 13% longer than with the pairs of neighbours, which save
   // it 2.5%).
   std::vector<std::string> directions_code;
-  std::vector<std::string> multi_solves(system_.structure().blocks.size());  // per block: its function, if used
   const std::vector<NewtonBlock>& blocks = system_.structure().blocks;
+  const std::vector<std::string> multi_solves = multi_solve_functions();
+  std::vector<bool> multi_used(blocks.size(), false);
+  const bool folds = folds_in_direction_solves(ctx_, system_.structure());
   const std::vector<std::pair<int, int>> groups = direction_groups(ctx_);
   // The first of two unrolled directions whose LU solves are paired: its
   // right-hand side and solve up to the LU, and the rest of its solve.
@@ -155,7 +157,7 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     const GroupIndex at{groups[g].first, groups[g].second, ctx_.nk()};
     const int first = at.first;
     const bool loop = at.loop();  // then the statements index with w
-    const bool shared = shares_newton_solve(ctx_, first) && !folds_in_direction_solves(ctx_, system_.structure());
+    const bool shared = shares_newton_solve(ctx_, first) && !folds;
     bool folded = false;
     const std::string right = right_hand_sides(first, at.last, shared, folded);
     CodeWriter advance;
@@ -166,31 +168,32 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
         for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), at.dk(i * ny + c));
         advance.line(at.sens(c * nw) + " += " + v.str() + ";");
       }
-    // Solve code on b, in a block that declares b and the factors it reads.
-    auto solve_block = [&](NewtonSystem::SolveUses uses, const std::string& code, CodeWriter& into) {
+    // Solve code on b, with the declarations of b and the factors it reads:
+    // in a block of its own unless `into` has just opened one.
+    auto solve_block = [&](NewtonSystem::SolveUses uses, const std::string& code, CodeWriter& into,
+                           bool own_block = true) {
       if (code.empty()) return;
       uses.jac = false;  // declared for the whole function
-      into.open("");
+      if (own_block) into.open("");
       into.comment(at.which());
       into.line(r + "* const b = " + at.b() + ";");
       system_.declare_factors(uses, into);
       profiled(ctx_, Phase::Solve, into, [&] { into.block(code); });
-      into.close();
+      if (own_block) into.close();
     };
     // A loop pairs its own directions' LU solves; an unrolled direction pairs
     // with the next one when that is unrolled too and solves the same block.
-    std::vector<std::string> functions = multi_solves;
-    const std::size_t multi = shared ? blocks.size() : multi_solve_block(first, functions);
+    const std::size_t multi = shared ? blocks.size() : multi_solve_block(first, multi_solves);
     auto pairs_with_next = [&] {
       return g + 1 < groups.size() && groups[g + 1].first == first + 1 && groups[g + 1].second == first + 2 &&
-             multi_solve_block(first + 1, functions) == multi;
+             multi_solve_block(first + 1, multi_solves) == multi;
     };
     CodeWriter block;
     if (multi < blocks.size() && (loop || !pending_before.empty() || pairs_with_next())) {
       // Up to the block's LU, the LU solves kMultiSolveDirections directions
       // at a time, the rest of the solve and the advance: for a loop, three
       // loops.
-      multi_solves = functions;
+      multi_used[multi] = true;
       CodeWriter before, after, upto, rest;
       const auto uses = system_.emit_solve_around(reached(first), multi, before, after);
       if (loop || folded) upto.open(loop ? at.head() : "");  // the loop's body, or the block of dX
@@ -199,7 +202,7 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
       if (loop || folded) upto.close();
       const bool looped_rest = loop && (!after.str().empty() || !advance.str().empty());
       if (looped_rest) rest.open(at.head());
-      solve_block(uses.second, after.str(), rest);
+      solve_block(uses.second, after.str(), rest, !looped_rest);
       rest.block(advance.str());
       if (looped_rest) rest.close();
       if (!loop && pending_before.empty()) {  // the first of an unrolled pair
@@ -209,13 +212,7 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
       }
       block.block(pending_before);
       block.block(upto.str());
-      profiled(ctx_, Phase::Solve, block, [&] {
-        if (loop)
-          paired_solves(multi, first, at.last, block);
-        else
-          block.line(multi_solve_name(multi) + "(mem->lu, mem->lu_perm, mem->lu_dinv, dk + " +
-                     std::to_string((first - 1) * ctx_.nk()) + ");");
-      });
+      profiled(ctx_, Phase::Solve, block, [&] { paired_solves(multi, loop ? first : first - 1, at.last, block); });
       block.block(pending_after);
       block.block(rest.str());
       pending_before.clear();
@@ -247,7 +244,8 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
       d.line("const " + r + "* const jac = mem->jac;");
     return d.str();
   };
-  for (const std::string& function : multi_solves) out.block(function);
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    if (multi_used[b]) out.block(multi_solves[b]);
   emit_statement_function(doc, ctx_.name("sensitivities"), params, "(mem)", directions_code,
                           ctx_.options.max_function_lines, ctx_.pr, out, declarations);
 }
@@ -256,45 +254,65 @@ std::string SensitivitySchemes::multi_solve_name(std::size_t b) const {
   return system_.lu_solve_name(b) + std::to_string(kMultiSolveDirections);
 }
 
-// The block whose LU a loop over the directions from `first` solves
-// kMultiSolveDirections directions at a time: the largest one the directions reach that folds its
-// eliminated rows and has an LU solve function, if that solve for two
-// right-hand sides fits in a function (printed into functions[b] on first
-// use); else past the last block.
-std::size_t SensitivitySchemes::multi_solve_block(int first, std::vector<std::string>& functions) const {
+// Per block whose LU the IFT and IFT-R directions may solve
+// kMultiSolveDirections at a time (one that folds its eliminated rows and has
+// an LU solve function): that solve's function, unless it would be longer
+// than a function may be; empty for the others.
+std::vector<std::string> SensitivitySchemes::multi_solve_functions() const {
   const std::vector<NewtonBlock>& blocks = system_.structure().blocks;
-  const std::vector<bool> active = reached(first);
+  std::vector<std::string> functions(blocks.size());
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const NewtonBlock& block = blocks[b];
+    if (!folds_eliminated_rows(ctx_, block) || !has_lu_solve_function(block)) continue;
+    CodeWriter function;
+    if (emit_lu_multi_solve_function(runtime_factors(block.plan, block.lu_offset, block.row_offset), block.unknowns,
+                                     kMultiSolveDirections, ctx_.nk(), ctx_.pr, multi_solve_name(b),
+                                     "The solve of " + system_.lu_solve_name(b) + " for " +
+                                         std::to_string(kMultiSolveDirections) +
+                                         " sensitivity directions at once, the j-th at b + j * " +
+                                         std::to_string(ctx_.nk()) + ".",
+                                     ctx_.options.max_function_lines, function))
+      functions[b] = function.str();
+  }
+  return functions;
+}
+
+// The block whose LU direction w solves with others: the largest one it
+// reaches that folds its eliminated rows and has an LU solve function, if
+// that block has a multi_solve_functions function; else past the last block.
+std::size_t SensitivitySchemes::multi_solve_block(int w, const std::vector<std::string>& functions) const {
+  const std::vector<NewtonBlock>& blocks = system_.structure().blocks;
+  const std::vector<bool> active = reached(w);
   std::size_t best = blocks.size();
   for (std::size_t b = 0; b < blocks.size(); ++b)
     if (folds_eliminated_rows(ctx_, blocks[b]) && has_lu_solve_function(blocks[b]) &&
         active[static_cast<std::size_t>(blocks[b].members.front())] &&
         (best == blocks.size() || blocks[b].size() > blocks[best].size()))
       best = b;
-  if (best == blocks.size() || !functions[best].empty()) return best;
-  const NewtonBlock& block = blocks[best];
-  CodeWriter function;
-  if (!emit_lu_multi_solve_function(runtime_factors(block.plan, block.lu_offset, block.row_offset), block.unknowns,
-                                    kMultiSolveDirections, ctx_.nk(), ctx_.pr, multi_solve_name(best),
-                                    "The LU solve of " + system_.lu_solve_name(best) + " for " +
-                                        std::to_string(kMultiSolveDirections) +
-                                        " sensitivity directions at once, at b + j * " + std::to_string(ctx_.nk()) + ".",
-                                    ctx_.options.max_function_lines, function))
-    return blocks.size();
-  functions[best] = function.str();
-  return best;
+  return best < blocks.size() && !functions[best].empty() ? best : blocks.size();
 }
 
-// Block b's LU solves of the directions [first, last) of a loop,
-// kMultiSolveDirections at a time, the last ones alone.
+// Block b's LU solves of the directions [first, last), consecutive ones:
+// kMultiSolveDirections at a time (in a loop when more than once), the last
+// ones alone.
 void SensitivitySchemes::paired_solves(std::size_t b, int first, int last, CodeWriter& out) const {
-  const int nk = ctx_.nk();
-  const std::string factors = "(mem->lu, mem->lu_perm, mem->lu_dinv, dk + ";
-  const int whole = last - (last - first) % kMultiSolveDirections;  // the directions of whole groups end here
-  out.open("for (w = " + std::to_string(first) + "; w < " + std::to_string(whole) + "; w += " +
-           std::to_string(kMultiSolveDirections) + ")");
-  out.line(multi_solve_name(b) + factors + "w * " + std::to_string(nk) + ");");
-  out.close();
-  for (int w = whole; w < last; ++w) out.line(system_.lu_solve_name(b) + factors + std::to_string(w * nk) + ");");
+  const int nk = ctx_.nk(), group = kMultiSolveDirections;
+  auto call = [&](const std::string& function, const std::string& b_expression, const std::string& which) {
+    out.line(function + "(mem->lu, mem->lu_perm, mem->lu_dinv, " + b_expression + ");" + which);
+  };
+  auto at = [&](int w) { return w == 0 ? std::string("dk") : "dk + " + std::to_string(w * nk); };
+  auto range = [](int from, int to) { return std::to_string(from) + ".." + std::to_string(to - 1); };
+  const int whole = last - (last - first) % group;  // the directions of whole groups end here
+  if (whole - first == group) {
+    call(multi_solve_name(b), at(first), "  /* directions w = " + range(first, whole) + " */");
+  } else if (whole > first) {
+    out.open("for (w = " + std::to_string(first) + "; w < " + std::to_string(whole) + "; w += " +
+             std::to_string(group) + ")");
+    call(multi_solve_name(b), "dk + w * " + std::to_string(nk), "");
+    out.close();
+  }
+  for (int w = whole; w < last; ++w)
+    call(system_.lu_solve_name(b), at(w), "  /* direction w = " + std::to_string(w) + " */");
 }
 
 bool SensitivitySchemes::any_direction() const {

@@ -314,6 +314,29 @@ std::string unused_arguments(const std::vector<SolveStep>& steps, std::size_t fi
   return text;
 }
 
+// "(const real* lu, const int* perm, const real* dinv, real* b": the
+// arguments of a solve function, open for a part's y.
+std::string solve_arguments(const CPrinter& pr) {
+  const std::string r = pr.real();
+  return "(const " + r + "* lu, const int* perm, const " + r + "* dinv, " + r + "* b";
+}
+
+// The function `head` of the solve steps [first, last); the unused
+// arguments are named after the first step, which may hold the declarations
+// of y<i>.
+void emit_steps_function(const std::string& head, const std::vector<SolveStep>& steps, std::size_t first,
+                         std::size_t last, CodeWriter& out) {
+  out.line(head);
+  out.open("");
+  const std::string unused = unused_arguments(steps, first, last);
+  for (std::size_t i = first; i < last; ++i) {
+    out.block(steps[i].code);
+    if (i == first && !unused.empty()) out.line(unused);
+  }
+  out.close();
+  out.line("");
+}
+
 }  // namespace
 
 void emit_lu_solve(const LuFactors& f, const std::vector<int>& labels, const CPrinter& pr, CodeWriter& out) {
@@ -325,40 +348,24 @@ void emit_lu_solve(const LuFactors& f, const std::vector<int>& labels, const CPr
 void emit_lu_solve_function(const LuFactors& f, const std::vector<int>& labels, const CPrinter& pr,
                             const std::string& name, const std::string& doc, int max_lines, CodeWriter& out) {
   const std::string r = pr.real();
-  const std::string signature = "(const " + r + "* lu, const int* perm, const " + r + "* dinv, " + r + "* b";
+  const std::string head = "static " + pr.separate() + " void ";
   std::vector<int> lines;
   for (const SolveStep& step : solve_steps(f, labels, pr, false)) lines.push_back(line_count(step.code));
   const auto runs = split_runs(lines, max_lines);
   const std::vector<SolveStep> steps = solve_steps(f, labels, pr, runs.size() > 1);
-  // Steps [first, last); the unused arguments are named after the first
-  // step, which may hold the declarations of y<i>.
-  auto body = [&](std::size_t first, std::size_t last) {
-    const std::string unused = unused_arguments(steps, first, last);
-    for (std::size_t i = first; i < last; ++i) {
-      out.block(steps[i].code);
-      if (i == first && !unused.empty()) out.line(unused);
-    }
-  };
   if (runs.size() == 1) {
     out.comment(doc);
-    out.line("static " + pr.separate() + " void " + name + signature + ")");
-    out.open("");
-    body(0, steps.size());
-    out.close();
-    out.line("");
+    emit_steps_function(head + name + solve_arguments(pr) + ")", steps, 0, steps.size(), out);
     return;
   }
   for (std::size_t j = 0; j < runs.size(); ++j) {
     out.comment("Part " + std::to_string(j + 1) + " of " + name + ", in the order of its substitutions, on y[] (" +
                 split_note(max_lines) + ").");
-    out.line("static " + pr.separate() + " void " + part_name(name, j) + signature + ", " + r + "* y)");
-    out.open("");
-    body(runs[j].first, runs[j].second);
-    out.close();
-    out.line("");
+    emit_steps_function(head + part_name(name, j) + solve_arguments(pr) + ", " + r + "* y)", steps, runs[j].first,
+                        runs[j].second, out);
   }
   out.comment(doc + " In " + std::to_string(runs.size()) + " parts.");
-  out.line("static " + pr.separate() + " void " + name + signature + ")");
+  out.line(head + name + solve_arguments(pr) + ")");
   out.open("");
   out.line(r + " y[" + std::to_string(f.m) + "];");
   for (std::size_t j = 0; j < runs.size(); ++j) out.line(part_name(name, j) + "(lu, perm, dinv, b, y);");
@@ -373,18 +380,9 @@ bool emit_lu_multi_solve_function(const LuFactors& f, const std::vector<int>& la
   int lines = 0;
   for (const SolveStep& step : steps) lines += line_count(step.code);
   if (lines > max_lines) return false;
-  const std::string r = pr.real();
   out.comment(doc);
-  out.line("static " + pr.separate() + " void " + name + "(const " + r + "* lu, const int* perm, const " + r +
-           "* dinv, " + r + "* b)");
-  out.open("");
-  const std::string unused = unused_arguments(steps, 0, steps.size());
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    out.block(steps[i].code);
-    if (i == 0 && !unused.empty()) out.line(unused);
-  }
-  out.close();
-  out.line("");
+  emit_steps_function("static " + pr.separate() + " void " + name + solve_arguments(pr) + ")", steps, 0, steps.size(),
+                      out);
   return true;
 }
 

@@ -192,7 +192,7 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
         for (int r : block.reduced) coupled += f.entry(r, e) != nullptr;
         p.folded_saving += s * coupled;
       }
-      if (has_lu_solve_function(block) && ctx.loops_over_directions()) p.paired_solve_terms += 2 * fill;
+      if (has_lu_solve_function(block)) p.paired_solve_terms += 2 * fill;  // loops and unrolled neighbours pair
       if (has_solve_function(block)) {
         p.folded_terms += s * (s + 1) * static_cast<long>(block.eliminated.members.size());
         for (const std::vector<long double>& row : block.eliminated.recovery)
