@@ -234,6 +234,7 @@ irkgen_test_integrator(rober_radau5_n512_single MODEL ${IRKGEN_STIFF_MODELS}/rob
 irkgen_test_integrator(crane_gl4_n4_h1 MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 HORIZON 1)
 irkgen_test_integrator(crane_gl4_n4_h1_tight MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 HORIZON 1
                        NEWTON 8 NEWTON_TOL 1e-13)
+irkgen_test_integrator(kite_dae_gl6_n4_h1 MODEL ${IRKGEN_MODELS}/kite_dae.irk METHOD gl6 STEPS 4 HORIZON 1)
 foreach(n 4 16 32)
   irkgen_test_integrator(crane_gl4_n${n}_h1_estimate MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS ${n} HORIZON 1
                          ERROR_ESTIMATE)

@@ -42,12 +42,18 @@ void emit_newton_macros(const EmitContext& ctx, CodeWriter& out) {
   // A step's own factorisations: IFT-R's one at the converged stages (which
   // the next step's iterations reuse), IFT's at the initial guess and at the
   // converged stages, the other schemes' at the initial guess.
-  const int factorisations = ctx.options.sens == Sensitivities::Ift ? 2 : 1;
+  // IFT-R's step after a recovered one also factorises at its initial guess.
+  const int factorisations = ctx.options.sens == Sensitivities::Ift || ctx.options.sens == Sensitivities::IftR ? 2 : 1;
   out.comment("A step that has not converged refactorises M at its current iterate and iterates again, at most "
               "NEWTON_RECOVER times (--newton-recover); then STATUS_NEWTON. Worst case per step: NEWTON + "
               "NEWTON_RECOVER iterations and " + std::to_string(factorisations) +
               " + NEWTON_RECOVER factorisations of M.");
   out.line("#define " + ctx.macro("NEWTON_RECOVER") + " " + std::to_string(ctx.options.newton_recover));
+  out.comment("After its first full Newton iteration, a recovery keeps the factors of M and only iterates while "
+              "the last iteration contracted by theta^2 at most NEWTON_REUSE (theta <= 0.1): a modified iteration "
+              "then cuts the error at least about tenfold for the price of an iteration instead of a "
+              "factorisation and an iteration (Hairer and Wanner IV.8 keep the Jacobian while theta is small).");
+  out.line("#define " + ctx.macro("NEWTON_REUSE") + " " + ctx.lit(0.01L));
 }
 
 void NewtonConvergence::emit_functions(CodeWriter& out) const {
@@ -77,17 +83,20 @@ void NewtonConvergence::emit_functions(CodeWriter& out) const {
   if (!recovers()) return;
   out.comment("Bounded recovery of a step whose iterations have not converged: at most NEWTON_RECOVER times, M "
               "evaluated and factorised at the current iterate, then one iteration (full Newton: quadratic "
-              "convergence near the solution), until " + ctx_.name("newton_converged") + ". Unrolled: the step "
-              "loop stays the only loop. A non-finite correction is not recovered.");
+              "convergence near the solution), until " + ctx_.name("newton_converged") + "; after the first, the "
+              "factors are kept while the last full Newton iteration contracted by theta^2 <= NEWTON_REUSE. "
+              "Unrolled: the step loop stays the only loop. A non-finite correction is not recovered.");
   out.line("static int " + ctx_.name("newton_recover") + "(" + mem + "* mem, " + r + " t, const " + r +
            "* u, const " + r + "* p, " + r + " q_last)");
   out.open("");
   out.line("int status;");
-  out.line(r + " q;");
+  out.line(r + (ctx_.options.newton_recover > 1 ? " q, q_previous;" : " q;"));
   out.line("if (" + ctx_.pr.nonfinite_condition({"q_last"}) + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
   for (int recovery = 1; recovery <= ctx_.options.newton_recover; ++recovery) {
     out.comment("Recovery " + std::to_string(recovery) + " of " + std::to_string(ctx_.options.newton_recover) + ".");
+    if (recovery > 1) out.open("if (!(q_last <= " + ctx_.macro("NEWTON_REUSE") + " * q_previous))");
     system_.matrix_call(out, "t", false);
+    if (recovery > 1) out.close();
     out.line("q = " + system_.later_iteration_call("t") + ";");
     out.line("++mem->newton_iterations;");
     out.open("if (" + ctx_.name("newton_converged") + "(mem, q_last, q))");
@@ -96,6 +105,7 @@ void NewtonConvergence::emit_functions(CodeWriter& out) const {
     out.close();
     if (recovery == ctx_.options.newton_recover) break;
     out.line("if (" + ctx_.pr.nonfinite_condition({"q"}) + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
+    out.line("q_previous = q_last;");
     out.line("q_last = q;");
   }
   out.line("return " + ctx_.macro("STATUS_NEWTON") + ";");
@@ -106,6 +116,7 @@ void NewtonConvergence::emit_functions(CodeWriter& out) const {
 void NewtonConvergence::emit_declarations(CodeWriter& out) const {
   if (checked())
     out.line(ctx_.pr.real() + " newton_previous, newton_last;  /* the step's last two squared Newton corrections */");
+  if (refactorises_after_recovery()) out.line("int recovered = 0;  /* whether the last step needed a recovery */");
 }
 
 void NewtonConvergence::emit_reset(CodeWriter& out) const {
@@ -121,6 +132,15 @@ void NewtonConvergence::emit_first_step_count(CodeWriter& out) const {
 
 void NewtonConvergence::emit_iterations(CodeWriter& out) const {
   const int n = ctx_.options.newton;
+  if (refactorises_after_recovery()) {
+    out.comment("The last step needed a recovery: its M, from its converged stages, is too far from this step's "
+                "for the modified Newton iterations to contract (Hairer and Wanner IV.8: a new Jacobian after slow "
+                "convergence), so M is factorised at this step's initial guess, as the other schemes do every step.");
+    out.open("if (recovered)");
+    out.line("recovered = 0;");
+    system_.matrix_call(out, "t", false);
+    out.close();
+  }
   for (int i = 0; i < n; ++i) {
     // Without extra first-step iterations, the first step's first one starts from K = 0.
     const std::string call =
@@ -138,6 +158,7 @@ void NewtonConvergence::emit_iterations(CodeWriter& out) const {
     return;
   }
   out.open("if (!" + converged + ")");
+  if (refactorises_after_recovery()) out.line("recovered = 1;");
   out.line("status = " + ctx_.name("newton_recover") + "(mem, t, u, p, newton_last);");
   out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
   out.close();

@@ -41,6 +41,10 @@ class NewtonConvergence {
  private:
   bool checked() const { return ctx_.newton_check(); }
   bool recovers() const { return checked() && ctx_.options.newton_recover > 0; }
+  // IFT-R's steps iterate with the last step's M (the others factorise M at
+  // their initial guess): after a step that needed a recovery, the next one
+  // factorises M at its initial guess first.
+  bool refactorises_after_recovery() const { return recovers() && ctx_.options.sens == Sensitivities::IftR; }
 
   const EmitContext& ctx_;
   const NewtonSystem& system_;

@@ -61,6 +61,18 @@ TEST(NewtonRecovery, SensitivitiesOfRecoveredStepsAreThoseOfTheConvergedStages) 
   expect_close(r.dx, central_differences(tight, s).dx, g.nx, g.nw(), 1e-5, g.name);
 }
 
+TEST(NewtonRecovery, AStepAfterARecoveryIteratesWithAMatrixAtItsOwnGuess) {
+  // 4 gl6 steps of the kite DAE over 1 s: the two iterations from the
+  // extrapolated stages fall short in every step. IFT-R's step after a
+  // recovered one factorises M at its initial guess, and its corrections
+  // contract; with the last step's M they grew (theta^2 = 1 recorded).
+  const GeneratedIntegrator& g = integrator("kite_dae_gl6_n4_h1");
+  EXPECT_EQ(run(g).status, 0);
+  const Diagnostics d = g.diagnostics();
+  EXPECT_GE(d.recovered, 3);
+  EXPECT_LT(d.theta2, 0.5);
+}
+
 // mem->error_estimate against the true error at T in the estimate's units,
 // max_r |x_r - ref_r| / (atol + rtol |ref_r|) with the defaults 1e-6, 1e-3.
 double scaled_error(const std::vector<double>& x, const std::vector<double>& ref) {
