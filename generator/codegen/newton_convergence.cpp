@@ -39,16 +39,18 @@ void emit_newton_macros(const EmitContext& ctx, CodeWriter& out) {
               "1, counts as converged.");
   out.line("#define " + ctx.macro("NEWTON_TOL") + " " + ctx.lit(newton_tolerance(ctx)));
   out.line("#define " + ctx.macro("NEWTON_FLOOR") + " " + ctx.lit(floor * floor));
-  // A step's own factorisations: IFT-R's one at the converged stages (which
-  // the next step's iterations reuse), IFT's at the initial guess and at the
-  // converged stages, the other schemes' at the initial guess.
-  // IFT-R's step after a recovered one also factorises at its initial guess.
-  const int factorisations = ctx.options.sens == Sensitivities::Ift || ctx.options.sens == Sensitivities::IftR ? 2 : 1;
+  // A step's own factorisations: IFT-R's at the converged stages (which the
+  // next step's iterations reuse) and, after a recovered step, at its initial
+  // guess; IFT's at the initial guess and at the converged stages; the other
+  // schemes' at the initial guess.
+  const Sensitivities scheme = ctx.options.sens;
+  const int factorisations = scheme == Sensitivities::Ift || scheme == Sensitivities::IftR ? 2 : 1;
   out.comment("A step that has not converged refactorises M at its current iterate and iterates again, at most "
               "NEWTON_RECOVER times (--newton-recover); then STATUS_NEWTON. Worst case per step: NEWTON + "
               "NEWTON_RECOVER iterations and " + std::to_string(factorisations) +
               " + NEWTON_RECOVER factorisations of M.");
   out.line("#define " + ctx.macro("NEWTON_RECOVER") + " " + std::to_string(ctx.options.newton_recover));
+  if (ctx.options.newton_recover < 2) return;
   out.comment("After its first full Newton iteration, a recovery keeps the factors of M and only iterates while "
               "the last iteration contracted by theta^2 at most NEWTON_REUSE (theta <= 0.1): a modified iteration "
               "then cuts the error at least about tenfold for the price of an iteration instead of a "
@@ -83,9 +85,11 @@ void NewtonConvergence::emit_functions(CodeWriter& out) const {
   if (!recovers()) return;
   out.comment("Bounded recovery of a step whose iterations have not converged: at most NEWTON_RECOVER times, M "
               "evaluated and factorised at the current iterate, then one iteration (full Newton: quadratic "
-              "convergence near the solution), until " + ctx_.name("newton_converged") + "; after the first, the "
-              "factors are kept while the last full Newton iteration contracted by theta^2 <= NEWTON_REUSE. "
-              "Unrolled: the step loop stays the only loop. A non-finite correction is not recovered.");
+              "convergence near the solution), until " + ctx_.name("newton_converged") +
+              (ctx_.options.newton_recover > 1 ? "; after the first, the factors are kept while the last full "
+                                                 "Newton iteration contracted by theta^2 <= NEWTON_REUSE"
+                                               : "") +
+              ". Unrolled: the step loop stays the only loop. A non-finite correction is not recovered.");
   out.line("static int " + ctx_.name("newton_recover") + "(" + mem + "* mem, " + r + " t, const " + r +
            "* u, const " + r + "* p, " + r + " q_last)");
   out.open("");
