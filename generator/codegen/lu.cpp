@@ -230,7 +230,7 @@ struct SolveStep {
 };
 
 // The steps of the solve (thesis Alg. 2.5), in order: y = P b, the forward
-// substitution of each column of L, the back substitution of each row of U,
+// substitution of each row of L, the back substitution of each row of U,
 // b = y. The values are scalars y<i> declared by the first step, or, for a
 // solve in parts, entries y[i] of an array the parts share. With `rhs`
 // right-hand sides, the j-th at b + j * stride, each statement is printed for
@@ -257,15 +257,19 @@ std::vector<SolveStep> solve_steps(const LuFactors& f, const std::vector<int>& l
     const long double v = f.value(i, k), magnitude = v < 0 ? -v : v;
     return std::string(v < 0 ? " + " : " - ") + (magnitude == 1 ? y(k, j) : pr.literal(magnitude) + " * " + y(k, j));
   };
-  for (int k = 0; k < m; ++k) {
-    CodeWriter column;
-    for (int i = k + 1; i < m; ++i)
-      if (f.nonzero(i, k))
-        for (int j = 0; j < rhs; ++j) {
-          const std::string term = minus_term(i, k, j);  // " - t" or " + t": y_i -= t or y_i += t
-          column.line(y(i, j) + " " + term[1] + "= " + term.substr(3) + ";");
-        }
-    if (!column.str().empty()) steps.push_back({column.str(), false, false, true, false});
+  // Row by row, each y_i a sum over its row of L: the same roundings as
+  // column by column, but only the finished y_k stay live (x86-64 spilled the
+  // updated y_i of two right-hand sides: the chain's paired solves took 5%
+  // longer).
+  for (int i = 1; i < m; ++i) {
+    CodeWriter row;
+    for (int j = 0; j < rhs; ++j) {
+      std::string sum = y(i, j);
+      for (int k = 0; k < i; ++k)
+        if (f.nonzero(i, k)) sum += minus_term(i, k, j);
+      if (sum != y(i, j)) row.line(y(i, j) + " = " + sum + ";");
+    }
+    if (!row.str().empty()) steps.push_back({row.str(), false, false, true, false});
   }
   for (int i = m - 1; i >= 0; --i) {
     std::string code;
