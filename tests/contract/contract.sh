@@ -198,8 +198,12 @@ cmd_cli() {
   local dir="$WORK/cli"
   rm -rf "$dir"
   mkdir -p "$dir"
-  "$IRKGEN" --help | grep -q "usage: irkgen MODEL.irk -o OUTDIR" || fail "--help"
-  "$IRKGEN" --version | grep -qx "irkgen 0.1.0" || fail "--version"
+  # Captured first: grep -q stops reading at its match, and with pipefail the
+  # SIGPIPE of a longer --help would fail the check.
+  "$IRKGEN" --help > "$dir/help" || fail "--help exit code"
+  grep -q "usage: irkgen MODEL.irk -o OUTDIR" "$dir/help" || fail "--help"
+  "$IRKGEN" --version > "$dir/version" || fail "--version exit code"
+  grep -qx "irkgen 0.1.0" "$dir/version" || fail "--version"
   set +e
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --method gl5 2> "$dir/err"; [[ $? == 2 ]] || fail "unknown method exit code"
   grep -q "unknown method 'gl5'" "$dir/err" || fail "unknown method message"
@@ -218,7 +222,8 @@ cmd_cli() {
   # --const: arrays sized from the command line, recorded in the header; a const the model lacks is a usage error.
   "$IRKGEN" "$MODELS/chain.irk" -o "$dir" --const N=5 || fail "--const N=5"
   grep -q "#define CHAIN_NX 21 " "$dir/chain_integrator.h" || fail "--const N=5 does not give 21 states"
-  tr -s '\n ' '  ' < "$dir/chain_integrator.h" | grep -q -- "--const N=5" || fail "header does not record --const"
+  tr -s '\n ' '  ' < "$dir/chain_integrator.h" > "$dir/header_line"
+  grep -q -- "--const N=5" "$dir/header_line" || fail "header does not record --const"
   "$IRKGEN" "$MODELS/chain.irk" -o "$dir" --const M=5 2> "$dir/err"; [[ $? == 2 ]] || fail "--const M exit code"
   grep -q "the model has no top-level const 'M'" "$dir/err" || fail "--const M message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/chain.irk" -o "$dir" --const N 2> "$dir/err"; [[ $? == 2 ]] || fail "--const without ="
