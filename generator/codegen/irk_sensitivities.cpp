@@ -95,6 +95,7 @@ std::string SensitivitySchemes::right_hand_sides(int first, int last, bool share
   if (slots > 0)
     right.line(ctx_.pr.real() + " dX[" + std::to_string(s * slots) + "];  /* dX[i*" + std::to_string(slots) +
                " + t] = dx_n/dw + h sum_j a_ij dk_j/dw of eliminated state t at stage i */");
+  std::vector<std::vector<std::string>> eliminated_rhs(static_cast<std::size_t>(ny));  // per state, per stage
   auto row = [&](int i, int q) {
     LinearCombination v(ctx_);
     for (int c = 0; c < nx; ++c)
@@ -102,6 +103,7 @@ std::string SensitivitySchemes::right_hand_sides(int first, int last, bool share
         v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, c, eliminated_in(c, q) ? dX(i, c) : at.sens(c * nw));
     if (first >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, first);
     right.line(at.dk(i * ny + q) + " = " + v.str() + ";");
+    if (fold_slot[static_cast<std::size_t>(q)] >= 0) eliminated_rhs[static_cast<std::size_t>(q)].push_back(v.str());
   };
   for (const bool eliminated_rows : {true, false}) {
     for (int i = 0; i < s; ++i)
@@ -111,9 +113,16 @@ std::string SensitivitySchemes::right_hand_sides(int first, int last, bool share
     for (int i = 0; i < s; ++i)
       for (int c = 0; c < nx; ++c) {
         if (fold_slot[static_cast<std::size_t>(c)] < 0) continue;
+        // A right-hand side the same at every stage (der(q) = v: dx_v/dw)
+        // enters with h c_i, c_i = sum_j a_ij.
+        const std::vector<std::string>& b = eliminated_rhs[static_cast<std::size_t>(c)];
+        const bool same = std::all_of(b.begin(), b.end(), [&](const std::string& e) { return e == b.front(); });
         LinearCombination v(ctx_);
         v.add(at.sens(c * nw));
-        for (int j = 0; j < s; ++j) v.add(ctx_.h * ctx_.tableau.a(i, j), at.dk(j * ny + c));
+        if (same)
+          v.add(ctx_.h * ctx_.tableau.a.row(i).sum(), at.dk(c));
+        else
+          for (int j = 0; j < s; ++j) v.add(ctx_.h * ctx_.tableau.a(i, j), at.dk(j * ny + c));
         right.line(dX(i, c) + " = " + v.str() + ";");
       }
   }
@@ -121,8 +130,42 @@ std::string SensitivitySchemes::right_hand_sides(int first, int last, bool share
   return right.str();
 }
 
+// h sum_i b_i dk_i/dw of state c. When the folded solve left the recovery
+// of c's eliminated rows to the advance (recovery_left_to_advance), dk_i/dw
+// there still holds b_E,i, and y_E,i = b_E,i - sum_r C_ir y_r: the advance
+// reads the y_r it needs, their weights summed over the stages.
+std::string SensitivitySchemes::advance_terms(int first, int last, int c, bool shared) const {
+  const int s = ctx_.stages(), ny = ctx_.ny();
+  const GroupIndex at{first, last, ctx_.nk()};
+  const std::vector<NewtonBlock>& blocks = system_.structure().blocks;
+  const std::size_t left = shared ? blocks.size() : system_.recovery_left_to_advance(reached(first));
+  std::vector<std::pair<int, long double>> weights;  // per stage unknown, in the order of their first use
+  auto add = [&](int unknown, long double weight) {
+    auto it = std::find_if(weights.begin(), weights.end(), [&](const auto& e) { return e.first == unknown; });
+    if (it == weights.end()) weights.emplace_back(unknown, weight);
+    else it->second += weight;
+  };
+  for (int i = 0; i < s; ++i) {
+    const int unknown = i * ny + c;
+    const long double hb = ctx_.h * ctx_.tableau.b(i);
+    add(unknown, hb);
+    if (left == blocks.size()) continue;
+    const NewtonBlock& block = blocks[left];
+    const auto k = std::find(block.eliminated.unknowns.begin(), block.eliminated.unknowns.end(), unknown);
+    if (k == block.eliminated.unknowns.end()) continue;
+    const std::vector<long double>& recovery =
+        block.eliminated.recovery[static_cast<std::size_t>(k - block.eliminated.unknowns.begin())];
+    for (std::size_t r = 0; r < block.unknowns.size(); ++r)
+      if (recovery[r] != 0) add(block.unknowns[r], -hb * recovery[r]);
+  }
+  LinearCombination v(ctx_);
+  for (const auto& [unknown, weight] : weights)
+    if (weight != 0) v.add(weight, at.dk(unknown));
+  return v.str();
+}
+
 void SensitivitySchemes::sensitivities(CodeWriter& out) const {
-  const int nx = ctx_.nx(), s = ctx_.stages(), nw = ctx_.nw(), ny = ctx_.ny();
+  const int nx = ctx_.nx(), nw = ctx_.nw();
   const ModelFunctions& f = ctx_.fns;
   const std::string r = ctx_.pr.real();
   const std::string doc = std::string("IFT sensitivities of the stages (thesis eq. 3.7, 4.17): solve M dK/dw = "
@@ -162,12 +205,8 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     const std::string right = right_hand_sides(first, at.last, shared, folded);
     CodeWriter advance;
     if (ctx_.advances_sensitivities_in_solve())  // dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw
-      for (int c = 0; c < nx; ++c) {
-        if (!f.sens[c][first]) continue;
-        LinearCombination v(ctx_);
-        for (int i = 0; i < s; ++i) v.add(ctx_.h * ctx_.tableau.b(i), at.dk(i * ny + c));
-        advance.line(at.sens(c * nw) + " += " + v.str() + ";");
-      }
+      for (int c = 0; c < nx; ++c)
+        if (f.sens[c][first]) advance.line(at.sens(c * nw) + " += " + advance_terms(first, at.last, c, shared) + ";");
     // Solve code on b, with the declarations of b and the factors it reads:
     // in a block of its own unless `into` has just opened one.
     auto solve_block = [&](NewtonSystem::SolveUses uses, const std::string& code, CodeWriter& into,

@@ -253,7 +253,14 @@ std::vector<MemoryMember> irk_memory(const EmitContext& ctx, const NewtonStructu
                           " at each stage: jac[i*" + std::to_string(ctx.varying()) + " + slot]"});
   if (ctx.sensitivities()) {
     memory.push_back(sensitivity_member(ctx));
-    memory.push_back({"real", "dk", nk * ctx.nw(), "dK/dw, column-major: dk[w*NK + k index]"});
+    const bool advance_recovers = ctx.advances_sensitivities_in_solve() &&
+                                  std::any_of(newton.blocks.begin(), newton.blocks.end(),
+                                              [&](const NewtonBlock& b) { return folds_eliminated_rows(ctx, b); });
+    memory.push_back({"real", "dk", nk * ctx.nw(),
+                      std::string("dK/dw, column-major: dk[w*NK + k index]") +
+                          (advance_recovers ? "; the step's scratch: the eliminated rows of a block whose recovery "
+                                              "the advance of dx/dw takes hold their right-hand sides"
+                                            : "")});
     if (ctx.nz() > 0) memory.push_back({"real", "sens_z", ctx.nz() * ctx.nw(), "dz_n/dw, row-major: sens_z[r*NW + w]"});
   }
   if (ctx.options.sens == Sensitivities::IndAd && ctx.varying() > 0)

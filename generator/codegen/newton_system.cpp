@@ -346,7 +346,7 @@ void NewtonSystem::emit_eliminated_couplings(const NewtonBlock& block, SolveUses
 }
 
 void NewtonSystem::emit_block_core(std::size_t b, bool in_function, bool rhs_folded, SolveUses& uses,
-                                   CodeWriter& out, CodeWriter* after) const {
+                                   CodeWriter& out, CodeWriter* after, bool recover) const {
   const NewtonBlock& block = newton_.blocks[b];
   const Elimination& el = block.eliminated;
   const bool folded = rhs_folded && folds_eliminated_rows(ctx_, block);
@@ -371,7 +371,7 @@ void NewtonSystem::emit_block_core(std::size_t b, bool in_function, bool rhs_fol
     else
       emit_lu_solve(runtime_factors(block.plan, block.lu_offset, block.row_offset), block.unknowns, ctx_.pr, out);
   }
-  for (std::size_t k = 0; k < el.unknowns.size(); ++k) {  // y_E = b_E - C y_R
+  for (std::size_t k = 0; k < el.unknowns.size() && recover; ++k) {  // y_E = b_E - C y_R
     LinearCombination v(ctx_);
     bool any = false;
     for (std::size_t c = 0; c < block.unknowns.size(); ++c) {
@@ -397,9 +397,19 @@ std::pair<NewtonSystem::SolveUses, NewtonSystem::SolveUses> NewtonSystem::emit_s
   return uses;
 }
 
+std::size_t NewtonSystem::recovery_left_to_advance(const std::vector<bool>& active) const {
+  const std::size_t none = newton_.blocks.size();
+  if (!ctx_.advances_sensitivities_in_solve()) return none;
+  for (std::size_t b = none; b-- > 0;)
+    if (active[static_cast<std::size_t>(newton_.blocks[b].members.front())])
+      return folds_eliminated_rows(ctx_, newton_.blocks[b]) ? b : none;
+  return none;
+}
+
 void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_folded, std::size_t cut,
                                     SolveUses& uses, CodeWriter& out, SolveUses& after_uses, CodeWriter& after) const {
   const int s = ctx_.stages(), ny = ctx_.ny();
+  const std::size_t left = rhs_folded ? recovery_left_to_advance(active) : newton_.blocks.size();
   SolveUses* now_uses = &uses;
   CodeWriter* now = &out;
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
@@ -423,10 +433,10 @@ void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_fo
         if (coupled) now->line(element("b", i * ny + row) + " += " + v.str() + ";");
       }
     if (b != cut) {
-      emit_block_core(b, false, rhs_folded, *now_uses, *now);
+      emit_block_core(b, false, rhs_folded, *now_uses, *now, nullptr, b != left);
       continue;
     }
-    emit_block_core(b, false, rhs_folded, *now_uses, *now, &after);
+    emit_block_core(b, false, rhs_folded, *now_uses, *now, &after, b != left);
     now_uses = &after_uses;
     now = &after;
   }

@@ -96,10 +96,16 @@ class NewtonSystem {
   SolveUses emit_solve(const std::vector<bool>& active, CodeWriter& out, bool rhs_folded = false) const;
   // The rhs_folded solve around block b's LU solve, which the caller makes
   // (for several right-hand sides at once): `before` solves up to it, `after`
-  // recovers the eliminated rows and solves the later blocks. Block b must
+  // recovers the eliminated rows (but see recovery_left_to_advance) and solves
+  // the later blocks. Block b must
   // fold its eliminated rows and have an LU solve function.
   std::pair<SolveUses, SolveUses> emit_solve_around(const std::vector<bool>& active, std::size_t b, CodeWriter& before,
                                                     CodeWriter& after) const;
+  // The block whose recovery y_E = b_E - C y_R the rhs_folded solves leave
+  // to their caller's advance of dx/dw, as nothing else reads y_E: the last
+  // block `active` reaches, when it folds its eliminated rows and P_sensitivities
+  // advances dx/dw. Else blocks().size().
+  std::size_t recovery_left_to_advance(const std::vector<bool>& active) const;
   // P_block_solve_<b>_lu, the LU solve function of block b (has_lu_solve_function).
   std::string lu_solve_name(std::size_t b) const { return block_solve_name(b) + "_lu"; }
   // Pointers to what emit_solve's code reads, declared at the start of a block.
@@ -115,9 +121,10 @@ class NewtonSystem {
   // with eliminated rows, b_E := M_EE^-1 b_E, b_R -= M_RE b_E, the LU solve
   // and y_E = b_E - C y_R (newton_blocks.h); inside P_block_solve_<b> when
   // `in_function`.
-  // With `after`, the LU solve is left to the caller and what follows it goes there.
+  // With `after`, the LU solve is left to the caller and what follows it goes
+  // there; without `recover`, y_E is too (recovery_left_to_advance).
   void emit_block_core(std::size_t b, bool in_function, bool rhs_folded, SolveUses& uses, CodeWriter& out,
-                       CodeWriter* after = nullptr) const;
+                       CodeWriter* after = nullptr, bool recover = true) const;
   // emit_solve, its code after block `cut`'s LU solve in `after` (cut past the
   // last block: none).
   void emit_solve_parts(const std::vector<bool>& active, bool rhs_folded, std::size_t cut, SolveUses& uses,
