@@ -131,14 +131,14 @@ std::string SensitivitySchemes::right_hand_sides(int first, int last, bool share
 }
 
 // h sum_i b_i dk_i/dw of state c. When the folded solve left the recovery
-// of c's eliminated rows to the advance (recovery_left_to_advance), dk_i/dw
+// of block `left`'s eliminated rows to the advance (recovery_left_to_advance;
+// past the last block: none), dk_i/dw
 // there still holds b_E,i, and y_E,i = b_E,i - sum_r C_ir y_r: the advance
 // reads the y_r it needs, their weights summed over the stages.
-std::string SensitivitySchemes::advance_terms(int first, int last, int c, bool shared) const {
+std::string SensitivitySchemes::advance_terms(int first, int last, int c, std::size_t left) const {
   const int s = ctx_.stages(), ny = ctx_.ny();
   const GroupIndex at{first, last, ctx_.nk()};
   const std::vector<NewtonBlock>& blocks = system_.structure().blocks;
-  const std::size_t left = shared ? blocks.size() : system_.recovery_left_to_advance(reached(first));
   std::vector<std::pair<int, long double>> weights;  // per stage unknown, in the order of their first use
   auto add = [&](int unknown, long double weight) {
     auto it = std::find_if(weights.begin(), weights.end(), [&](const auto& e) { return e.first == unknown; });
@@ -204,9 +204,12 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     bool folded = false;
     const std::string right = right_hand_sides(first, at.last, shared, folded);
     CodeWriter advance;
-    if (ctx_.advances_sensitivities_in_solve())  // dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw
+    if (ctx_.advances_sensitivities_in_solve()) {  // dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw
+      // The folded solves (not P_newton_solve's) may leave a recovery to it.
+      const std::size_t left = shared ? blocks.size() : system_.recovery_left_to_advance(reached(first));
       for (int c = 0; c < nx; ++c)
-        if (f.sens[c][first]) advance.line(at.sens(c * nw) + " += " + advance_terms(first, at.last, c, shared) + ";");
+        if (f.sens[c][first]) advance.line(at.sens(c * nw) + " += " + advance_terms(first, at.last, c, left) + ";");
+    }
     // Solve code on b, with the declarations of b and the factors it reads:
     // in a block of its own unless `into` has just opened one.
     auto solve_block = [&](NewtonSystem::SolveUses uses, const std::string& code, CodeWriter& into,

@@ -64,7 +64,7 @@ class SensitivitySchemes {
                                  CodeWriter& out) const;
   std::vector<bool> reached(int w) const;
   std::string right_hand_sides(int first, int last, bool shared, bool& folded) const;
-  std::string advance_terms(int first, int last, int c, bool shared) const;
+  std::string advance_terms(int first, int last, int c, std::size_t left) const;
   std::vector<std::string> multi_solve_functions() const;
   std::size_t multi_solve_block(int w, const std::vector<std::string>& functions) const;
   void paired_solves(std::size_t b, int first, int last, CodeWriter& out) const;

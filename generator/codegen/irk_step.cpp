@@ -100,7 +100,7 @@ class IrkEmitter {
       case Sensitivities::Ift:
         body.comment(scheme() == Sensitivities::IftR
                          ? "IFT-R (thesis 3.1.1): M at the converged stages gives this step's sensitivities and "
-                           "serves the next step's Newton iterations."
+                           "serves the next step's Newton iterations, unless this step needed a recovery."
                          : "IFT (thesis 3.1, eq. 3.7): M evaluated and factorised again at the converged stages "
                            "for this step's sensitivities.");
         system_.matrix_call(body, "t", false);

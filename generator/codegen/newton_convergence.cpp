@@ -137,9 +137,10 @@ void NewtonConvergence::emit_first_step_count(CodeWriter& out) const {
 void NewtonConvergence::emit_iterations(CodeWriter& out) const {
   const int n = ctx_.options.newton;
   if (refactorises_after_recovery()) {
-    out.comment("The last step needed a recovery: its M, from its converged stages, is too far from this step's "
-                "for the modified Newton iterations to contract (Hairer and Wanner IV.8: a new Jacobian after slow "
-                "convergence), so M is factorised at this step's initial guess, as the other schemes do every step.");
+    out.comment("After a step that needed a recovery, its M, from its converged stages, is likely too far from "
+                "this step's for the modified Newton iterations to contract (Hairer and Wanner IV.8: a new Jacobian "
+                "after slow convergence): M is then factorised at this step's initial guess, as the other schemes do "
+                "every step.");
     out.open("if (recovered)");
     out.line("recovered = 0;");
     system_.matrix_call(out, "t", false);
