@@ -117,11 +117,12 @@ void emit_qr_solve(const QrPlan& plan, int lu_offset, int row_offset, const std:
     out.line(b(k) + " -= s;");
     for (int i : below) out.line(b(i) + " -= s * " + lu(i, k) + ";");
   }
-  // R x = Q^T b by back substitution.
+  // R x = Q^T b by back substitution, each row from its last column to the
+  // diagonal so that x_k+1, finished last, is subtracted last (as in lu.cpp).
   for (int k = m - 1; k >= 0; --k) {
     std::string v = b(k);
     bool coupled = false;
-    for (int j = k + 1; j < m; ++j)
+    for (int j = m - 1; j > k; --j)
       if (plan.fill[k][j]) {
         v += " - " + lu(k, j) + " * " + b(j);
         coupled = true;
