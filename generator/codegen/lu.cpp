@@ -27,12 +27,21 @@ LuPlan plan_lu(const Pattern& matrix) {
     for (int i : rows)
       for (int j = 0; j < m; ++j) uni[j] = uni[j] || plan.fill[i][j];
     for (int i : rows) plan.fill[i] = uni;
-    for (int i : rows)
-      if (i != k)
-        for (int j = k + 1; j < m; ++j) plan.flops += uni[j] ? 1 : 0;
     plan.candidates.push_back(cand);
   }
+  for (int k = 0; k < m; ++k) {
+    for (int i : plan.candidates[k]) plan.flops += static_cast<long>(crout_terms(plan, i, k).size());
+    for (int j = k + 1; j < m; ++j)
+      if (plan.fill[k][j]) plan.flops += static_cast<long>(crout_terms(plan, k, j).size());
+  }
   return plan;
+}
+
+std::vector<int> crout_terms(const LuPlan& plan, int i, int j) {
+  std::vector<int> terms;
+  for (int t = 0; t < std::min(i, j); ++t)
+    if (plan.fill[i][t] && plan.fill[t][j]) terms.push_back(t);
+  return terms;
 }
 
 namespace {
@@ -48,23 +57,39 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
   const int m = plan.m;
   const std::string r = pr.real();
   const std::string abs = pr.macro("PIVOT_ABS");
-  // Chunks of code, each self-contained, and the scratch variables each
-  // needs, between which a long factorisation is split: a column, or when a
-  // column alone is longer than max_lines its pivot choice and exchange and
-  // then each row's elimination (fewer parts cost fewer calls).
+  // Crout order: column k of L and row k of U each entry as one sum over the
+  // columns before k, so every entry is stored once where eliminating column
+  // by column stored it after each update (the same subtractions in the same
+  // order: the same roundings). Chunks of code, each self-contained, and the
+  // scratch variables each needs, between which a long factorisation is
+  // split: a column, or when a column alone is longer than max_lines each of
+  // its sums and its pivot choice, exchange and scaling (fewer parts cost
+  // fewer calls).
   std::vector<std::string> chunks;
-  std::vector<bool> searches, eliminates;
-  auto add_chunk = [&](const std::string& code, bool search, bool eliminate) {
+  std::vector<bool> searches;
+  auto add_chunk = [&](const std::string& code, bool search) {
     chunks.push_back(code);
     searches.push_back(search);
-    eliminates.push_back(eliminate);
+  };
+  // a(i, j) - sum_t L(i, t) U(t, j) over the earlier columns t, or "" when
+  // no earlier column reaches (i, j).
+  auto reduced = [&](int i, int j) {
+    const std::vector<int> terms = crout_terms(plan, i, j);
+    if (terms.empty()) return std::string();
+    std::string sum = at(plan, i, j) + " = " + at(plan, i, j);
+    for (int t : terms) sum += " - " + at(plan, i, t) + " * " + at(plan, t, j);
+    return sum + ";";
   };
   for (int k = 0; k < m; ++k) {
-    CodeWriter body;
     const std::vector<int>& cand = plan.candidates[k];
     const std::string kk = at(plan, k, k);
     const bool search = !(cand.size() == 1 && cand[0] == k);
-    body.comment("column " + std::to_string(k) + (cand.size() > 1 ? ": pivot among rows" : ": pivot row"));
+    std::vector<std::string> column_sums, row_sums;
+    for (int i : cand) column_sums.push_back(reduced(i, k));
+    for (int j = k + 1; j < m; ++j)
+      if (plan.fill[k][j]) row_sums.push_back(reduced(k, j));
+    CodeWriter head, body;
+    head.comment("column " + std::to_string(k) + (cand.size() > 1 ? ": pivot among rows" : ": pivot row"));
     if (!search) {
       body.line("if (!(" + abs + "(" + kk + ") > 0)) return " + pr.macro("STATUS_SINGULAR") + ";");
     } else {
@@ -89,32 +114,32 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
       body.line("itmp = perm[" + std::to_string(k) + "]; perm[" + std::to_string(k) + "] = perm[p]; perm[p] = itmp;");
       body.close();
     }
-    body.line("dinv[" + std::to_string(k) + "] = " + pr.literal(1) + " / " + kk + ";");
-    std::vector<std::string> rows;
-    for (int i : cand) {  // after the exchange, every candidate row but k may be nonzero in column k
-      if (i == k) continue;
-      CodeWriter elimination;
-      const std::string ik = at(plan, i, k);
-      elimination.line("l = " + ik + " * dinv[" + std::to_string(k) + "];");
-      elimination.line(ik + " = l;");
-      for (int j = k + 1; j < m; ++j)
-        if (plan.fill[k][j]) elimination.line(at(plan, i, j) + " -= l * " + at(plan, k, j) + ";");
-      rows.push_back(elimination.str());
-    }
-    const std::string column = std::accumulate(rows.begin(), rows.end(), body.str());
+    const std::string reciprocal = "dinv[" + std::to_string(k) + "]";
+    body.line(reciprocal + " = " + pr.literal(1) + " / " + kk + ";");
+    // after the exchange, every candidate row but k may be nonzero in column k
+    for (int i : cand)
+      if (i != k) body.line(at(plan, i, k) + " *= " + reciprocal + ";");
+    // its sums over the earlier columns, its pivot and scaling, the sums of
+    // its row of U
+    std::vector<std::pair<std::string, bool>> pieces;
+    for (const std::string& sum : column_sums)
+      if (!sum.empty()) pieces.emplace_back(sum + "\n", false);
+    pieces.emplace_back(body.str(), search);
+    for (const std::string& sum : row_sums)
+      if (!sum.empty()) pieces.emplace_back(sum + "\n", false);
+    pieces.front().first = head.str() + pieces.front().first;
+    std::string column;
+    for (const auto& piece : pieces) column += piece.first;
     if (line_count(column) <= max_lines) {
-      add_chunk(column, search, !rows.empty());
+      add_chunk(column, search);
       continue;
     }
-    add_chunk(body.str(), search, false);
-    for (const std::string& row : rows) add_chunk(row, false, true);
+    for (const auto& [code, searches_pivot] : pieces) add_chunk(code, searches_pivot);
   }
   const std::string signature = "(" + r + "* a, int* perm, " + r + "* dinv)";
   // static int fn(a, perm, dinv) { scratch; chunks [first, last) ...: the caller closes it.
   auto open_chunks = [&](const std::string& qualifiers, const std::string& fn, std::size_t first, std::size_t last) {
     const bool search = std::find(searches.begin() + first, searches.begin() + last, true) != searches.begin() + last;
-    const bool eliminate =
-        std::find(eliminates.begin() + first, eliminates.begin() + last, true) != eliminates.begin() + last;
     out.line(qualifiers + " int " + fn + signature);
     out.open("");
     if (search) {
@@ -122,12 +147,13 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
       out.line(r + "* row;");
       out.line("int p, itmp;");
     }
-    if (eliminate) out.line(r + " l;");
     if (!search) out.line("(void)perm;  /* no row exchange is possible in this structure */");
     for (std::size_t c = first; c < last; ++c) out.block(chunks[c]);
   };
   const std::string doc = "LU factorisation with partial pivoting (thesis Alg. 2.2) of " + used_by + ", " +
-                          std::to_string(m) + "x" + std::to_string(m) + ", unrolled over its structural pattern: " +
+                          std::to_string(m) + "x" + std::to_string(m) + ", in Crout order (each column of L, "
+                          "then each row of U, as a sum over the earlier ones), unrolled over its structural "
+                          "pattern: " +
                           std::to_string(plan.flops) + " multiply-add" + (plan.flops == 1 ? "" : "s") + ".";
   const auto runs = split_runs(chunks, max_lines);
   if (runs.size() == 1) {

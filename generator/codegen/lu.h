@@ -31,6 +31,10 @@ struct LuPlan {
 // (the matrix is structurally singular).
 LuPlan plan_lu(const Pattern& matrix);
 
+// The earlier columns t < min(i, j) whose L(i, t) U(t, j) the factorisation
+// subtracts from entry (i, j) of the plan's pattern, in order.
+std::vector<int> crout_terms(const LuPlan& plan, int i, int j);
+
 // Greedy minimum degree on the symmetric pattern P + P^T (its elimination
 // graph; ties to the lowest index): order[k] is the row and column of P that
 // goes k-th, an order whose factors fill less.

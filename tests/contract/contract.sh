@@ -324,14 +324,14 @@ cmd_split() {
   # builds of these large integrators take seconds instead of a minute.
   for spec in "chain:gl4:$chain" "pendulum:gl4:$pendulum"; do
     IFS=: read -r model method input <<< "$spec"
-    for bound in 10000000 600 200; do
+    for bound in 10000000 600 150; do
       generate "$model" "$dir/$bound" s_ --method "$method" --steps 3 --max-function-lines "$bound" --emit-driver
       gcc -std=c89 -O0 "$dir/$bound"/*.c -lm -o "$dir/$bound/driver"
       "$dir/$bound/driver" <<< "$input" > "$dir/$bound.out"
       grep -qx "status 0" "$dir/$bound.out" || fail "$model $method --max-function-lines $bound: $(head -1 "$dir/$bound.out")"
       cmp -s "$dir/$bound.out" "$dir/10000000.out" || fail "$model $method: results differ at --max-function-lines $bound"
     done
-    grep -q "_part2(" "$dir/200/s_integrator.c" || fail "$model $method: nothing was split at 200 lines"
+    grep -q "_part2(" "$dir/150/s_integrator.c" || fail "$model $method: nothing was split at 150 lines"
     # Functions (a '{' at column 0 to its '}') stay near the bound: only one column or one direction is indivisible.
     local longest
     longest=$(awk '/^\{/ { start = NR } /^\}/ && start { if (NR - start > m) m = NR - start; start = 0 } END { print m }' \
