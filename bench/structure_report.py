@@ -7,14 +7,17 @@ order), side by side.
 Table 1, per model and method (double precision, 10 steps over 0.1 s, IFT-R):
 the run-time LU sizes, the source KB, the estimated floating-point operations per
 step (irkgen --report) and the native time per step at -O2 (the generated driver's
---bench, the fastest of --runs interleaved runs of both structures).
+--bench: per copy of each binary the fastest of --runs interleaved runs of both
+structures, then the median over --copies copies; a copy's code lands on other
+physical pages, which on this machine moved an identical binary's time by up to
+15% for as long as it stayed in the page cache).
 
 Table 2, gl4 in single precision with sensitivities (the firmware case):
 arm-none-eabi-gcc -O2 (Cortex-M4F flags) compile time and peak memory, the text
 KB, and the instructions per step under QEMU mps2-an386 with the project's plugin
 (one call of 4 steps between the firmware's markers, divided by 4).
 
-  python3 bench/structure_report.py --build build [--runs 3] [--models crane,chain4]
+  python3 bench/structure_report.py --build build [--runs 3] [--copies 3] [--models crane,chain4]
       [--methods gl4] [--target-models crane,chain5] [--no-native] [--no-target]
       [--baseline OLD_BUILD/generator/irkgen]
 
@@ -23,6 +26,8 @@ Needs the build's irkgen and, for table 2, its tests/qemu/insn_count.so.
 import argparse
 import os
 import re
+import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -101,8 +106,9 @@ def native_table(args, irkgen, work):
     labels = [v[0] for v in variants]
     print("## Per model and method: double precision, {} steps over 0.1 s, IFT-R\n".format(STEPS))
     print("Run-time LU sizes (one per block), source KB, estimated flops per step (irkgen --report) and "
-          "native µs per step (-O2, fastest of {} interleaved runs), {}.\n".format(
-              args.runs, " → ".join(("the generator of --baseline" if l == "issue" else "--structure " + l)
+          "native µs per step (-O2, the median over {} copies of each binary of the fastest of {} interleaved "
+          "runs), {}.\n".format(
+              args.copies, args.runs, " → ".join(("the generator of --baseline" if l == "issue" else "--structure " + l)
                                     for l in labels)))
     print("| model | method | LU sizes | source KB | flops/step | µs/step | speed-up |" +
           (" against the baseline |" if args.baseline else ""))
@@ -122,15 +128,23 @@ def native_table(args, irkgen, work):
                 subprocess.run(["gcc", "-O2", "-o", exe, os.path.join(out, "m_integrator.c"),
                                 os.path.join(out, "m_driver.c"), "-lm"], check=True)
                 size = sum(os.path.getsize(os.path.join(out, f)) for f in ("m_integrator.c", "m_integrator.h"))
+                copies = []
+                for c in range(args.copies):
+                    copies.append("{}.{}".format(exe, c))
+                    shutil.copy2(exe, copies[-1])
                 once = bench(exe, inputs, 50)
-                row[label] = {"exe": exe, "lu": lu_sizes(os.path.join(out, "m_integrator.h")),
+                row[label] = {"copies": copies, "lu": lu_sizes(os.path.join(out, "m_integrator.h")),
                               "kb": size / 1024.0, "flops": flops_per_step(generator, name, consts, method, structure),
-                              "count": max(50, int(0.2e6 / (once * STEPS))), "us": float("inf")}
+                              "count": max(50, int(0.2e6 / (once * STEPS))), "fastest": [float("inf")] * args.copies}
             for _ in range(args.runs):  # interleaved: every variant sees the same machine
-                for label in labels:
-                    r = row[label]
-                    if "exe" in r:
-                        r["us"] = min(r["us"], bench(r["exe"], inputs, r["count"]))
+                for c in range(args.copies):
+                    for label in labels:
+                        r = row[label]
+                        if "copies" in r:
+                            r["fastest"][c] = min(r["fastest"][c], bench(r["copies"][c], inputs, r["count"]))
+            for label in labels:
+                if "copies" in row[label]:
+                    row[label]["us"] = statistics.median(row[label]["fastest"])
             if all("error" in row[s] for s in STRUCTURES):  # the limit is on the unknowns, before any structure
                 refused.append("{} {}: {}".format(name, method, row["none"]["error"].replace("irkgen: error: ", "")))
                 continue
@@ -240,6 +254,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", required=True)
     ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--copies", type=int, default=3)
     ap.add_argument("--models", default=",".join(n for n, _ in MODELS))
     ap.add_argument("--target-models", default=",".join(n for n, _ in MODELS if n != "chain6"),
                     help="table 2's models (the 6-mass chain's whole blocks take arm-none-eabi-gcc many minutes)")
