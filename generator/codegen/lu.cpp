@@ -448,6 +448,39 @@ std::vector<int> minimum_degree(const Pattern& p) {
   return order;
 }
 
+std::vector<int> markowitz_order(const Pattern& p) {
+  const std::size_t n = p.size();
+  Pattern filled = p;
+  std::vector<bool> done(n, false);
+  std::vector<int> order;
+  for (std::size_t step = 0; step < n; ++step) {
+    std::size_t best = n, best_cost = 0;
+    for (std::size_t v = 0; v < n; ++v) {
+      if (done[v]) continue;
+      std::size_t row = 0, column = 0;
+      for (std::size_t u = 0; u < n; ++u) {
+        if (done[u] || u == v) continue;
+        row += filled[v][u] ? 1 : 0;
+        column += filled[u][v] ? 1 : 0;
+      }
+      if (best == n || row * column < best_cost) best = v, best_cost = row * column;
+    }
+    done[best] = true;
+    order.push_back(static_cast<int>(best));
+    for (std::size_t a = 0; a < n; ++a) {
+      if (done[a] || !filled[a][best]) continue;
+      for (std::size_t b = 0; b < n; ++b)
+        if (!done[b] && filled[best][b]) filled[a][b] = true;
+    }
+  }
+  return order;
+}
+
+std::vector<int> fill_reducing_order(const Pattern& p) {
+  const std::vector<int> degree = minimum_degree(p), markowitz = markowitz_order(p);
+  return plan_lu(reordered(p, markowitz)).flops < plan_lu(reordered(p, degree)).flops ? markowitz : degree;
+}
+
 Pattern reordered(const Pattern& p, const std::vector<int>& order) {
   Pattern out(p.size(), std::vector<bool>(p.size(), false));
   for (std::size_t r = 0; r < p.size(); ++r)

@@ -39,6 +39,16 @@ std::vector<int> crout_terms(const LuPlan& plan, int i, int j);
 // graph; ties to the lowest index): order[k] is the row and column of P that
 // goes k-th, an order whose factors fill less.
 std::vector<int> minimum_degree(const Pattern& p);
+// Greedy Markowitz order with diagonal pivots on the unsymmetric pattern:
+// next the unknown v whose (row count - 1) x (column count - 1) in the
+// partly eliminated pattern is least (ties to the lowest index), filling as
+// eliminating v would. Unlike minimum_degree it sees that a column with few
+// entries is cheap to eliminate however full its row is, e.g. an algebraic
+// state of one stage (thesis 4.1.3: dG/dZ is block diagonal over the stages).
+std::vector<int> markowitz_order(const Pattern& p);
+// minimum_degree or markowitz_order, whichever plans the factorisation of
+// fewer multiply-adds (minimum_degree on a tie).
+std::vector<int> fill_reducing_order(const Pattern& p);
 // P with its rows and columns in `order` (order[k]: the row and column that
 // goes k-th), e.g. minimum_degree's.
 Pattern reordered(const Pattern& p, const std::vector<int>& order);

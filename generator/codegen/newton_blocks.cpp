@@ -151,12 +151,12 @@ Pattern eliminate_constant_rows(const EmitContext& ctx, const Pattern& whole, Ne
   return p;
 }
 
-// Reorders the run-time block's unknowns by minimum degree when that gives a
-// factorisation of fewer multiply-adds (pivoting included: the plan is a
-// superset of every pivot sequence's pattern). Returns the block's pattern
-// in its order; p is the pattern before.
+// Reorders the run-time block's unknowns by fill_reducing_order when that
+// gives a factorisation of fewer multiply-adds (pivoting included: the plan
+// is a superset of every pivot sequence's pattern). Returns the block's
+// pattern in its order; p is the pattern before.
 Pattern order_for_sparsity(const Pattern& p, NewtonBlock& b) {
-  const std::vector<int> order = minimum_degree(p);
+  const std::vector<int> order = fill_reducing_order(p);
   const Pattern permuted = reordered(p, order);
   if (plan_lu(permuted).flops >= plan_lu(p).flops) return p;
   std::vector<int> unknowns;

@@ -21,8 +21,8 @@
 // are linear combinations of the stage Jacobians like M's own. A solve is
 //   b_E := M_EE^-1 b_E,  S y_R = b_R - M_RE b_E,  y_E = b_E - C y_R,
 // so the sensitivities of IFT-R go through the same reduced factorisation.
-// The unknowns of such a block are then ordered by minimum degree on its
-// pattern when that gives a factorisation of fewer multiply-adds.
+// The unknowns of such a block are then ordered by fill_reducing_order (lu.h)
+// when that gives a factorisation of fewer multiply-adds.
 #pragma once
 
 #include <string>
@@ -49,7 +49,7 @@ struct NewtonBlock {
   std::vector<int> members;   // the component's unknowns q, ascending
   std::vector<int> reduced;   // the members factorised: all but the eliminated ones
   // The stage unknowns i*NY + q of `reduced` in the order factorised:
-  // stage-major, or by minimum degree where that fills less.
+  // stage-major, or by fill_reducing_order where that fills less.
   std::vector<int> unknowns;
   Elimination eliminated;     // run-time blocks
   bool identity = false;      // diagonal block is I: nothing to factorise

@@ -1,5 +1,5 @@
 // Writes lu_cases.h and lu_cases.c: the generator's unrolled LU factorisation
-// (codegen/lu.h) of each Newton-matrix pattern below, in minimum-degree order
+// (codegen/lu.h) of each Newton-matrix pattern below, in fill_reducing_order
 // (as the generator orders a run-time block when that fills less), for
 // tests/unit/test_lu_growth.cpp to run on random and stiff values against
 // dense partial pivoting.
@@ -28,6 +28,7 @@ struct Case {
   std::string name;
   int stages;
   Pattern jacobian;
+  int algebraic = 0;  // the last states are algebraic: no identity, their columns within their stage
 };
 
 Pattern random_jacobian(int n, double density, unsigned seed) {
@@ -57,16 +58,24 @@ Pattern arrow_jacobian(int n) {
   return p;
 }
 
-// The pattern of I - h A (x) J, unknown i*n + r for stage i and state r.
+// The pattern of M = dF/dK, unknown i*n + r for stage i and state r: I - h A (x) J
+// in the differential states, and an algebraic state's column (f_z, g_z) only
+// in its own stage's rows (thesis eq. 4.5).
 Pattern newton_pattern(const Case& c) {
   const std::size_t n = c.jacobian.size(), s = static_cast<std::size_t>(c.stages);
+  const std::size_t differential = n - static_cast<std::size_t>(c.algebraic);
   Pattern p(s * n, std::vector<bool>(s * n, false));
   for (std::size_t i = 0; i < s; ++i)
     for (std::size_t j = 0; j < s; ++j)
       for (std::size_t r = 0; r < n; ++r)
-        for (std::size_t q = 0; q < n; ++q) p[i * n + r][j * n + q] = (i == j && r == q) || c.jacobian[r][q];
+        for (std::size_t q = 0; q < n; ++q)
+          p[i * n + r][j * n + q] = q < differential ? (i == j && r == q) || c.jacobian[r][q] : i == j && c.jacobian[r][q];
   return p;
 }
+
+// A kite-like DAE: 3 velocities coupled to each other and to 1 algebraic
+// state (a tether force), whose constraint reads all of them.
+Pattern tether_jacobian() { return Pattern(4, std::vector<bool>(4, true)); }
 
 std::string ints(const std::vector<int>& v) {
   std::string out;
@@ -86,7 +95,8 @@ int main(int argc, char** argv) {
       {"random8_s2", 2, random_jacobian(8, 0.3, 1)},  {"random10_s2", 2, random_jacobian(10, 0.2, 2)},
       {"random6_s3", 3, random_jacobian(6, 0.35, 3)}, {"random12_s1", 1, random_jacobian(12, 0.25, 4)},
       {"chain3x3_s2", 2, chain_jacobian(3, 3)},       {"chain4x3_s1", 1, chain_jacobian(4, 3)},
-      {"arrow9_s2", 2, arrow_jacobian(9)},
+      {"arrow9_s2", 2, arrow_jacobian(9)},           {"tether4_s2", 2, tether_jacobian(), 1},
+      {"tether4_s3", 3, tether_jacobian(), 1},
   };
   const CPrinter pr("lucase_", Precision::Double);
   CodeWriter c, h;
@@ -98,6 +108,8 @@ int main(int argc, char** argv) {
   h.line("extern const char* const lucase_name[LUCASE_COUNT];");
   h.line("extern const int lucase_stages[LUCASE_COUNT];");
   h.line("extern const int lucase_states[LUCASE_COUNT];");
+  h.comment("algebraic[k]: the last states of case k that are algebraic (newton_pattern).");
+  h.line("extern const int lucase_algebraic[LUCASE_COUNT];");
   h.comment("jacobian[k]: the pattern of J, row-major; order[k][i]: the unknown of I - h A (x) J factorised i-th.");
   h.line("extern const unsigned char* const lucase_jacobian[LUCASE_COUNT];");
   h.line("extern const int* const lucase_order[LUCASE_COUNT];");
@@ -113,11 +125,11 @@ int main(int argc, char** argv) {
   c.line("#define LUCASE_PIVOT_ABS(v) ((v) < 0 ? -(v) : (v))");
   c.block(pr.separate_definition());
   c.block(pr.nonfinite_function());
-  std::vector<std::string> names, stages, states, jacobians, orders, calls;
+  std::vector<std::string> names, stages, states, algebraic, jacobians, orders, calls;
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& cs = cases[k];
     const Pattern p = newton_pattern(cs);
-    const std::vector<int> order = minimum_degree(p);
+    const std::vector<int> order = fill_reducing_order(p);
     const std::string fn = "lucase_factorize_" + std::to_string(k);
     emit_lu_factorize(plan_lu(reordered(p, order)), pr, fn, cs.name, 400, c);
     std::vector<int> pattern;
@@ -128,6 +140,7 @@ int main(int argc, char** argv) {
     names.push_back("\"" + cs.name + "\"");
     stages.push_back(std::to_string(cs.stages));
     states.push_back(std::to_string(cs.jacobian.size()));
+    algebraic.push_back(std::to_string(cs.algebraic));
     jacobians.push_back("jacobian_" + std::to_string(k));
     orders.push_back("order_" + std::to_string(k));
     calls.push_back("case " + std::to_string(k) + ": return " + fn + "(a, perm, dinv);");
@@ -140,6 +153,7 @@ int main(int argc, char** argv) {
   c.line("const char* const lucase_name[LUCASE_COUNT] = {" + join(names) + "};");
   c.line("const int lucase_stages[LUCASE_COUNT] = {" + join(stages) + "};");
   c.line("const int lucase_states[LUCASE_COUNT] = {" + join(states) + "};");
+  c.line("const int lucase_algebraic[LUCASE_COUNT] = {" + join(algebraic) + "};");
   c.line("const unsigned char* const lucase_jacobian[LUCASE_COUNT] = {" + join(jacobians) + "};");
   c.line("const int* const lucase_order[LUCASE_COUNT] = {" + join(orders) + "};");
   c.line("int lucase_factorize(int k, double* a, int* perm, double* dinv)");

@@ -1,6 +1,6 @@
 // The generated LU's pivoting against dense partial pivoting (issue 14): the
 // unrolled factorisations of tests/support/emit_lu_cases.cpp (Newton-matrix
-// patterns in the generator's minimum-degree order) on random values and on
+// patterns in the generator's fill-reducing order) on random values and on
 // stiff M = I - h A (x) J, A the Gauss-Legendre tableau, J with entries over
 // six decades. The run-time pivot search covers every row that can be
 // nonzero, so the pivots are those of dense partial pivoting on the
@@ -93,10 +93,14 @@ TEST(LuGrowth, PivotsAreDensePartialPivotingsOnRandomAndStiffMatrices) {
   std::uniform_real_distribution<double> uniform(-1, 1), decades(0, 6);
   Figures random, stiff;
   for (int k = 0; k < LUCASE_COUNT; ++k) {
-    const int s = lucase_stages[k], n = lucase_states[k], m = s * n;
+    const int s = lucase_stages[k], n = lucase_states[k], m = s * n, differential = n - lucase_algebraic[k];
     const irkgen::methods::Tableau gauss = irkgen::methods::make_tableau("gl" + std::to_string(2 * s));
-    // Unknown r is stage r / n, state r % n: every stage block has J's pattern.
-    auto in_pattern = [&](int r, int c) { return r == c || lucase_jacobian[k][(r % n) * n + c % n] != 0; };
+    // Unknown r is stage r / n, state r % n: every stage block has J's pattern;
+    // an algebraic state's column only in its own stage's rows.
+    auto local = [&](int r, int c) { return c % n < differential || r / n == c / n; };
+    auto in_pattern = [&](int r, int c) {
+      return r == c || (local(r, c) && lucase_jacobian[k][(r % n) * n + c % n] != 0);
+    };
     for (int sample = 0; sample < 40; ++sample) {
       // Random values on the pattern.
       Dense values(static_cast<std::size_t>(m), std::vector<double>(static_cast<std::size_t>(m), 0.0));
@@ -104,7 +108,9 @@ TEST(LuGrowth, PivotsAreDensePartialPivotingsOnRandomAndStiffMatrices) {
         for (int c = 0; c < m; ++c)
           if (in_pattern(r, c)) values[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] = uniform(rng);
       check_instance(k, values, random, std::string(lucase_name[k]) + " random " + std::to_string(sample));
-      // M = I - h A (x) J with |J| from 1 to 1e6, h = 0.1.
+      // M = I - h A (x) J with |J| from 1 to 1e6, h = 0.1; for an algebraic
+      // state no identity in its row and -J (f_z, g_z) in its own stage's
+      // column (thesis eq. 4.5).
       Dense jacobian(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(n), 0.0));
       for (int r = 0; r < n; ++r)
         for (int c = 0; c < n; ++c)
@@ -112,10 +118,12 @@ TEST(LuGrowth, PivotsAreDensePartialPivotingsOnRandomAndStiffMatrices) {
             jacobian[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] = uniform(rng) * std::pow(10.0, decades(rng));
       Dense newton(static_cast<std::size_t>(m), std::vector<double>(static_cast<std::size_t>(m), 0.0));
       for (int r = 0; r < m; ++r)
-        for (int c = 0; c < m; ++c)
+        for (int c = 0; c < m; ++c) {
+          const double j = jacobian[static_cast<std::size_t>(r % n)][static_cast<std::size_t>(c % n)];
           newton[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] =
-              (r == c ? 1.0 : 0.0) - 0.1 * static_cast<double>(gauss.a(r / n, c / n)) *
-                                         jacobian[static_cast<std::size_t>(r % n)][static_cast<std::size_t>(c % n)];
+              c % n >= differential ? (local(r, c) ? -j : 0.0)
+                                    : (r == c ? 1.0 : 0.0) - 0.1 * static_cast<double>(gauss.a(r / n, c / n)) * j;
+        }
       check_instance(k, newton, stiff, std::string(lucase_name[k]) + " stiff " + std::to_string(sample));
     }
   }

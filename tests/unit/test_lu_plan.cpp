@@ -2,6 +2,7 @@
 // every entry the numeric factorisation touches lies inside the plan's fill.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -79,6 +80,30 @@ TEST(LuPlan, StructurallySingularIsRefused) {
   Pattern p(3, std::vector<bool>(3, true));
   for (auto& row : p) row[1] = false;
   EXPECT_THROW(plan_lu(p), std::runtime_error);
+}
+
+// M = dF/dK of 2 stages of a DAE with 3 differential states and 1 algebraic
+// one, all coupled (unknown i*4 + r): the algebraic state's column only in its
+// own stage's rows, its row (the constraint) full.
+Pattern two_stage_dae() {
+  Pattern p(8, std::vector<bool>(8, true));
+  for (int r = 0; r < 8; ++r)
+    for (int c = 3; c < 8; c += 4) p[r][c] = r / 4 == c / 4;
+  return p;
+}
+
+TEST(LuOrder, MarkowitzEliminatesEachStagesAlgebraicStateFirst) {
+  // Thesis 4.1.3: dG/dZ is block diagonal over the stages, so each Z_i goes
+  // first and the rest is a system in K only. Minimum degree on P + P^T sees
+  // the constraint's full row and takes only one of them first.
+  const Pattern p = two_stage_dae();
+  const std::vector<int> order = irkgen::codegen::markowitz_order(p);
+  EXPECT_EQ(order[0], 3);
+  EXPECT_EQ(order[1], 7);
+  const long markowitz = plan_lu(irkgen::codegen::reordered(p, order)).flops;
+  const long degree = plan_lu(irkgen::codegen::reordered(p, irkgen::codegen::minimum_degree(p))).flops;
+  EXPECT_LT(markowitz, degree);
+  EXPECT_EQ(irkgen::codegen::fill_reducing_order(p), order);
 }
 
 }  // namespace
