@@ -48,6 +48,14 @@ namespace {
 
 std::string at(const LuPlan& plan, int i, int j) { return "a[" + std::to_string(i * plan.m + j) + "]"; }
 
+// In double precision a factorisation of this many unknowns or more stays
+// out of its caller, as the LU solves do: inlined into P_newton_matrix, the
+// two compete for 16 double registers (x86-64 SSE2, Cortex-M7 FPv5-D16); the
+// kite DAE's 12-unknown one took 2.3 M more x86 instructions in 300 calls
+// than on its own. With the Cortex-M4F's 32 float registers inlining is the
+// cheaper (kite DAE and quadrotor gl4: 0.6% and 1.0% fewer instructions).
+constexpr int kSeparateFactorisation = 8;
+
 }  // namespace
 
 bool same_structure(const LuPlan& a, const LuPlan& b) { return a.fill == b.fill && a.candidates == b.candidates; }
@@ -158,7 +166,8 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
   const auto runs = split_runs(chunks, max_lines);
   if (runs.size() == 1) {
     out.comment(doc);
-    open_chunks("static", name, 0, chunks.size());
+    const bool separate = m >= kSeparateFactorisation && pr.precision() == Precision::Double;
+    open_chunks(separate ? "static " + pr.separate() : std::string("static"), name, 0, chunks.size());
   } else {
     for (std::size_t j = 0; j < runs.size(); ++j) {
       out.comment("Part " + std::to_string(j + 1) + " of " + name + ", in order of its columns (" +
