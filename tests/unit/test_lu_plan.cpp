@@ -2,7 +2,6 @@
 // every entry the numeric factorisation touches lies inside the plan's fill.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <random>
 
