@@ -96,8 +96,17 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
     for (int i : cand) column_sums.push_back(reduced(i, k));
     for (int j = k + 1; j < m; ++j)
       if (plan.fill[k][j]) row_sums.push_back(reduced(k, j));
+    // What the column's code does, in order: e.g. "column 2: its sums over the
+    // earlier columns, pivot among rows, row 2 of U"
+    auto has_sum = [](const std::vector<std::string>& sums) {
+      return std::any_of(sums.begin(), sums.end(), [](const std::string& sum) { return !sum.empty(); });
+    };
+    std::string what = "column " + std::to_string(k) + ": ";
+    if (has_sum(column_sums)) what += "its sums over the earlier columns, ";
+    what += cand.size() > 1 ? "pivot among rows" : "pivot row";
+    if (has_sum(row_sums)) what += ", row " + std::to_string(k) + " of U";
     CodeWriter head, body;
-    head.comment("column " + std::to_string(k) + (cand.size() > 1 ? ": pivot among rows" : ": pivot row"));
+    head.comment(what);
     if (!search) {
       body.line("if (!(" + abs + "(" + kk + ") > 0)) return " + pr.macro("STATUS_SINGULAR") + ";");
     } else {
