@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "codegen/integrator.h"
+#include "codegen/integrator/integrator.h"
 #include "methods/tableau.h"
 #include "model/model.h"
 #include "model/parser.h"

@@ -9,7 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "codegen/integrator.h"
+#include "codegen/integrator/integrator.h"
+#include "codegen/integrator/version.h"
 #include "methods/tableau.h"
 #include "model/model.h"
 

@@ -1,4 +1,4 @@
-// --structure eliminate against --structure none (codegen/newton_blocks.h):
+// --structure eliminate against --structure none (codegen/linalg/newton_blocks.h):
 // eliminating the constant rows changes only the order of the operations of
 // each linear solve, so states, algebraic states and sensitivities agree to
 // rounding (issue 14's bar: 1e-11 relative), for every shipped model and

@@ -43,6 +43,13 @@ if(IRKGEN_ARM_GCC_FOR_BUDGET)
   set_tests_properties(contract.budget PROPERTIES LABELS "native;contract" TIMEOUT 600 PROCESSORS 2 COST 100)
 endif()
 
+# The generator's layout (layers.py, generator/README.md): no include cycle
+# among its units or its folders, at most 10 source files a folder, and no
+# include chain longer than 10 units.
+add_test(NAME contract.layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers.py
+                                      ${PROJECT_SOURCE_DIR}/generator)
+set_tests_properties(contract.layers PROPERTIES LABELS "native;contract")
+
 # The status matrix (flag_matrix.py): target/status_matrix.c and its
 # integrators built with each flag set of status_matrix.cmake by gcc and
 # clang, in both precisions; statuses and results against the -O2 build.

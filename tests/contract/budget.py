@@ -7,7 +7,7 @@ and running (natively, with tests/support/counted_real.h as the real type)
 give. Prints one table; with --check exits 1 unless every estimate is within
 a factor of --factor (1.5) of its figure.
 
-The flash weights of codegen/budget.cpp were fitted on CALIBRATION
+The flash weights of codegen/budget/budget.cpp were fitted on CALIBRATION
 (--calibrate prints the table and the fit); the test checks CHECKED, other
 models, methods and options.
 

@@ -14,7 +14,7 @@ get_target_property(eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 # and the objects compile a quarter faster.
 set(fuzz_flags -std=c++17 -O1 -gline-tables-only ${sanitizers} -I${PROJECT_SOURCE_DIR}/generator -I${eigen_include})
 file(GLOB_RECURSE generator_headers ${PROJECT_SOURCE_DIR}/generator/*.h)
-get_target_property(core_sources irkgen_core SOURCES)
+get_property(core_sources GLOBAL PROPERTY IRKGEN_GENERATOR_SOURCES)
 set(frontend_objects "")
 set(core_objects "")
 # Except methods/tableau.cpp: the Butcher tableaux depend on the method's name

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "codegen/integrator.h"
+#include "codegen/integrator/integrator.h"
 #include "methods/tableau.h"
 #include "model/model.h"
 #include "model/parser.h"

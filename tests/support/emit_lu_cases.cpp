@@ -1,5 +1,5 @@
 // Writes lu_cases.h and lu_cases.c: the generator's unrolled LU factorisation
-// (codegen/lu.h) of each Newton-matrix pattern below, in fill_reducing_order
+// (codegen/linalg/lu.h) of each Newton-matrix pattern below, in fill_reducing_order
 // (as the generator orders a run-time block when that fills less), for
 // tests/unit/test_lu_growth.cpp to run on random and stiff values against
 // dense partial pivoting.
@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "codegen/code_writer.h"
-#include "codegen/lu.h"
+#include "codegen/linalg/lu.h"
+#include "codegen/print/code_writer.h"
 
 namespace {
 

@@ -1,12 +1,12 @@
 // Constants the generated code would contain must be finite in its precision
-// (codegen/constant_check.h): what differentiation folds to NaN or infinity,
+// (codegen/integrator/constant_check.h): what differentiation folds to NaN or infinity,
 // and what only overflows a float, is refused at the equation or output group
 // it comes from instead of printing `nan` or `inff` into the C source.
 #include <string>
 
 #include <gtest/gtest.h>
 
-#include "codegen/integrator.h"
+#include "codegen/integrator/integrator.h"
 #include "model/model.h"
 #include "model/parser.h"
 

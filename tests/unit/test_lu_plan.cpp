@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "codegen/lu.h"
+#include "codegen/linalg/lu.h"
 
 namespace {
 

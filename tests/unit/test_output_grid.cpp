@@ -1,13 +1,13 @@
 // The --output argument and the assignment of output points to steps at
-// generation time (codegen/continuous_output.h), and the requests the
+// generation time (codegen/outputs/continuous_output.h), and the requests the
 // generator refuses.
 #include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
 
-#include "codegen/continuous_output.h"
-#include "codegen/integrator.h"
+#include "codegen/integrator/integrator.h"
+#include "codegen/outputs/continuous_output.h"
 #include "model/model.h"
 #include "model/parser.h"
 

@@ -1,4 +1,4 @@
-// Size limits (codegen/size_estimate.h): the estimate of the generated source
+// Size limits (codegen/budget/size_estimate.h): the estimate of the generated source
 // is within a factor of 1.5 of what is generated, and generation above
 // --max-unknowns or --max-code-kb refuses with the figure, the cheapest
 // change that fits and the option that raises the limit.
@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "codegen/integrator.h"
+#include "codegen/integrator/integrator.h"
 #include "model/model.h"
 #include "model/parser.h"
 #include "support/dense_model.h"

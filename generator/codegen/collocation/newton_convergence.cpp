@@ -1,0 +1,172 @@
+#include "codegen/collocation/newton_convergence.h"
+
+#include <algorithm>
+#include <string>
+
+#include "codegen/collocation/newton_system.h"
+
+namespace irkgen::codegen {
+
+long double newton_tolerance(const EmitContext& ctx) {
+  if (ctx.options.newton_tol > 0) return ctx.options.newton_tol;
+  return ctx.pr.precision() == Precision::Single ? 1e-3L : 1e-5L;
+}
+
+void add_newton_diagnostics(std::vector<MemoryMember>& memory) {
+  memory.push_back({"long", "newton_iterations", 1,
+                    "Newton iterations of the last call, the first step's extra ones and the recoveries' included",
+                    true});
+  memory.push_back({"long", "newton_recovered", 1,
+                    "steps of the last call whose iterations had not converged (NEWTON_TOL) and converged after a "
+                    "recovery (NEWTON_RECOVER)",
+                    true});
+  memory.push_back({"real", "newton_theta2_max", 1,
+                    "the square of the largest contraction rate theta = |delta_k| / |delta_k-1| of the last call's "
+                    "steps whose last correction was above NEWTON_FLOOR (1 when a step's corrections did not shrink; 0 "
+                    "with --newton 1, which measures none)",
+                    true});
+}
+
+void emit_newton_macros(const EmitContext& ctx, CodeWriter& out) {
+  if (!ctx.newton_check()) return;
+  const long double floor = std::max(newton_tolerance(ctx) / 100, 100 * ctx.epsilon());
+  out.line("");
+  out.comment("A step's Newton iterations have converged when the estimated remaining error theta / (1 - theta) "
+              "|delta_k| (Hairer and Wanner IV.8, eq. 8.10) is at most NEWTON_TOL, sizes relative to 1 + |K| "
+              "(|delta|^2 / (1 + |K|^2) is what " + ctx.name("newton_iteration") + " returns), or when |delta_k|^2 is "
+              "at most NEWTON_FLOOR: (NEWTON_TOL / 100)^2, below which the remaining error is within NEWTON_TOL for "
+              "any theta up to 0.99, or (100 epsilon)^2 when larger, so that rounding noise, whose theta is about "
+              "1, counts as converged.");
+  out.line("#define " + ctx.macro("NEWTON_TOL") + " " + ctx.lit(newton_tolerance(ctx)));
+  out.line("#define " + ctx.macro("NEWTON_FLOOR") + " " + ctx.lit(floor * floor));
+  // A step's own factorisations: IFT-R's at the converged stages (which the
+  // next step's iterations reuse) and, after a recovered step, at its initial
+  // guess; IFT's at the initial guess and at the converged stages; the other
+  // schemes' at the initial guess.
+  const Sensitivities scheme = ctx.options.sens;
+  const int factorisations = scheme == Sensitivities::Ift || scheme == Sensitivities::IftR ? 2 : 1;
+  out.comment("A step that has not converged refactorises M at its current iterate and iterates again, at most "
+              "NEWTON_RECOVER times (--newton-recover); then STATUS_NEWTON. Worst case per step: NEWTON + "
+              "NEWTON_RECOVER iterations and " + std::to_string(factorisations) +
+              " + NEWTON_RECOVER factorisations of M.");
+  out.line("#define " + ctx.macro("NEWTON_RECOVER") + " " + std::to_string(ctx.options.newton_recover));
+  if (ctx.options.newton_recover < 2) return;
+  out.comment("After its first full Newton iteration, a recovery keeps the factors of M and only iterates while "
+              "the last iteration contracted by theta^2 at most NEWTON_REUSE (theta <= 0.1): a modified iteration "
+              "then cuts the error at least about tenfold for the price of an iteration instead of a "
+              "factorisation and an iteration (Hairer and Wanner IV.8 keep the Jacobian while theta is small).");
+  out.line("#define " + ctx.macro("NEWTON_REUSE") + " " + ctx.lit(0.01L));
+}
+
+void NewtonConvergence::emit_functions(CodeWriter& out) const {
+  if (!checked()) return;
+  const std::string r = ctx_.pr.real(), mem = ctx_.name("memory");
+  out.comment("Whether the iterations have converged, from their last two squared corrections q = |delta|^2 / "
+              "(1 + |K|^2); records theta^2 = q_last / q_previous. theta / (1 - theta) |delta| <= NEWTON_TOL is "
+              "tested as 4 theta^2 q_last <= NEWTON_TOL^2 (1 - theta^2)^2, without a square root: 1 - theta >= "
+              "(1 - theta^2) / 2, so the test is stricter by at most a factor of 2. A NaN never converges (tested "
+              "on its bits first, so that -ffast-math cannot fold it).");
+  out.line("static int " + ctx_.name("newton_converged") + "(" + mem + "* mem, " + r + " q_previous, " + r +
+           " q_last)");
+  out.open("");
+  out.line(r + " rate;");
+  out.line("if (" + ctx_.pr.nonfinite_condition({"q_last"}) + ") return 0;");
+  out.line("if (q_last <= " + ctx_.macro("NEWTON_FLOOR") + ") return 1;");
+  out.open("if (!(q_last < q_previous))");
+  out.line("mem->newton_theta2_max = " + ctx_.lit(1) + ";");
+  out.line("return 0;");
+  out.close();
+  out.line("rate = q_last / q_previous;");
+  out.line("if (rate > mem->newton_theta2_max) mem->newton_theta2_max = rate;");
+  out.line("return " + ctx_.lit(4) + " * rate * q_last <= " + ctx_.macro("NEWTON_TOL") + " * " +
+           ctx_.macro("NEWTON_TOL") + " * (" + ctx_.lit(1) + " - rate) * (" + ctx_.lit(1) + " - rate);");
+  out.close();
+  out.line("");
+  if (!recovers()) return;
+  out.comment("Bounded recovery of a step whose iterations have not converged: at most NEWTON_RECOVER times, M "
+              "evaluated and factorised at the current iterate, then one iteration (full Newton: quadratic "
+              "convergence near the solution), until " + ctx_.name("newton_converged") +
+              (ctx_.options.newton_recover > 1 ? "; after the first, the factors are kept while the last full "
+                                                 "Newton iteration contracted by theta^2 <= NEWTON_REUSE"
+                                               : "") +
+              ". Unrolled: the step loop stays the only loop. A non-finite correction is not recovered.");
+  out.line("static int " + ctx_.name("newton_recover") + "(" + mem + "* mem, " + r + " t, const " + r +
+           "* u, const " + r + "* p, " + r + " q_last)");
+  out.open("");
+  out.line("int status;");
+  out.line(r + (ctx_.options.newton_recover > 1 ? " q, q_previous;" : " q;"));
+  out.line("if (" + ctx_.pr.nonfinite_condition({"q_last"}) + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
+  for (int recovery = 1; recovery <= ctx_.options.newton_recover; ++recovery) {
+    out.comment("Recovery " + std::to_string(recovery) + " of " + std::to_string(ctx_.options.newton_recover) + ".");
+    if (recovery > 1) out.open("if (!(q_last <= " + ctx_.macro("NEWTON_REUSE") + " * q_previous))");
+    system_.matrix_call(out, "t", false);
+    if (recovery > 1) out.close();
+    out.line("q = " + system_.later_iteration_call("t") + ";");
+    out.line("++mem->newton_iterations;");
+    out.open("if (" + ctx_.name("newton_converged") + "(mem, q_last, q))");
+    out.line("++mem->newton_recovered;");
+    out.line("return " + ctx_.macro("STATUS_OK") + ";");
+    out.close();
+    if (recovery == ctx_.options.newton_recover) break;
+    out.line("if (" + ctx_.pr.nonfinite_condition({"q"}) + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
+    out.line("q_previous = q_last;");
+    out.line("q_last = q;");
+  }
+  out.line("return " + ctx_.macro("STATUS_NEWTON") + ";");
+  out.close();
+  out.line("");
+}
+
+void NewtonConvergence::emit_declarations(CodeWriter& out) const {
+  if (checked())
+    out.line(ctx_.pr.real() + " newton_previous, newton_last;  /* the step's last two squared Newton corrections */");
+  if (refactorises_after_recovery()) out.line("int recovered = 0;  /* whether the last step needed a recovery */");
+}
+
+void NewtonConvergence::emit_reset(CodeWriter& out) const {
+  out.line("mem->newton_iterations = 0;");
+  out.line("mem->newton_recovered = 0;");
+  out.line("mem->newton_theta2_max = " + ctx_.lit(0) + ";");
+}
+
+void NewtonConvergence::emit_first_step_count(CodeWriter& out) const {
+  if (ctx_.options.newton_init > 0)
+    out.line("mem->newton_iterations += " + std::to_string(ctx_.options.newton_init) + ";");
+}
+
+void NewtonConvergence::emit_iterations(CodeWriter& out) const {
+  const int n = ctx_.options.newton;
+  if (refactorises_after_recovery()) {
+    out.comment("After a step that needed a recovery, its M, from its converged stages, is likely too far from "
+                "this step's for the modified Newton iterations to contract (Hairer and Wanner IV.8: a new Jacobian "
+                "after slow convergence): M is then factorised at this step's initial guess, as the other schemes do "
+                "every step.");
+    out.open("if (recovered)");
+    out.line("recovered = 0;");
+    system_.matrix_call(out, "t", false);
+    out.close();
+  }
+  for (int i = 0; i < n; ++i) {
+    // Without extra first-step iterations, the first step's first one starts from K = 0.
+    const std::string call =
+        (i == 0 ? system_.iteration_call("t", ctx_.options.newton_init == 0 ? "step == 0" : "0")
+                : system_.later_iteration_call("t")) +
+        ";";
+    out.line(!checked() ? call : i == n - 2 ? "newton_previous = " + call : i == n - 1 ? "newton_last = " + call
+                                                                                  : "(void)" + call);
+  }
+  out.line("mem->newton_iterations += " + std::to_string(n) + ";");
+  if (!checked()) return;
+  const std::string converged = ctx_.name("newton_converged") + "(mem, newton_previous, newton_last)";
+  if (!recovers()) {
+    out.line("if (!" + converged + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
+    return;
+  }
+  out.open("if (!" + converged + ")");
+  if (refactorises_after_recovery()) out.line("recovered = 1;");
+  out.line("status = " + ctx_.name("newton_recover") + "(mem, t, u, p, newton_last);");
+  out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+  out.close();
+}
+
+}  // namespace irkgen::codegen
