@@ -97,7 +97,7 @@ void NewtonSystem::emit_block_solves(CodeWriter& out) const {
     CodeWriter body;
     SolveUses uses;
     emit_block_core(b, true, false, uses, body);
-    out.comment(doc + " The eliminated rows are solved and recovered around the LU solve (codegen/newton_blocks.h).");
+    out.comment(doc + " The eliminated rows are solved and recovered around the LU solve (generator/codegen/linalg/newton_blocks.h).");
     out.line("static " + ctx_.pr.separate() + " void " + block_solve_name(b) + "(const " + r + "* lu, const int* perm, const " +
              r + "* dinv, const " + r + "* jac, " + r + "* b)");
     out.open("");

@@ -148,7 +148,7 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
   out.line("#define " + guard);
   out.line("");
   if (!companion.empty()) {
-    out.comment("The error estimate's companion integrator (--error-estimate, codegen/error_estimate.h).");
+    out.comment("The error estimate's companion integrator (--error-estimate, generator/codegen/outputs/error_estimate.h).");
     out.block(companion);
     out.line("");
   }

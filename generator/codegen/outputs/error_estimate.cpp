@@ -92,7 +92,7 @@ void emit_error_estimate_start(const EmitContext& ctx, CodeWriter& out) {
 
 void emit_error_estimate_finish(const EmitContext& ctx, CodeWriter& out) {
   if (!ctx.options.error_estimate) return;
-  out.comment("Richardson's estimate of the error at T (codegen/error_estimate.h).");
+  out.comment("Richardson's estimate of the error at T (generator/codegen/outputs/error_estimate.h).");
   out.open("if (companion_status != " + ctx.macro("STATUS_OK") + ")");
   out.line("mem->error_estimate = " + ctx.lit(1e30L) + ";");
   out.close();
