@@ -191,7 +191,7 @@ def main():
             sys.exit("FAIL: instruction counts differ between runs: {} vs {}".format(instructions, other_instructions))
     sys.stdout.write(output)
     print("instructions {}".format(instructions))
-    print("estimated_cycles {} ({}, TRM timings; an estimate)".format(cycles.estimate(histogram, args.core), args.core))
+    print("estimated_cycles {} ({}, timings of qemu/cycles.py; an estimate)".format(cycles.estimate(histogram, args.core), args.core))
     if args.repeat > 1:
         print("ok: {} runs gave identical counts".format(args.repeat))
     if args.baseline:

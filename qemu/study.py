@@ -17,7 +17,7 @@ import cycles  # noqa: E402
 import firmware_info  # noqa: E402
 import run  # noqa: E402
 
-BOARDS = ["mps2-an386", "mps2-an500", "mps2-an385", "netduinoplus2"]
+BOARDS = ["mps2-an386", "mps2-an500", "mps2-an385", "netduinoplus2", "mps2-an505", "mps3-an547"]
 NAME = re.compile(r"study_(?P<model>[a-z]+)_(?P<method>[a-z0-9]+)_n(?P<steps>\d+)_(?P<precision>single|double)$")
 
 
@@ -63,13 +63,15 @@ def write_markdown(path, rows, floors, plot):
              "  rtol = atol = 1e-13), the crane and Van der Pol scenarios of tests/qemu (sensitivities on).",
              "- **instructions**: exact, one integrate call, counted by the project's TCG plugin",
              "  (qemu/plugin/insn_count.c).",
-             "- **cycles**: an *estimate* from the instruction histogram and the Cortex-M4/M7 TRM timings",
-             "  (qemu/cycles.py); no pipeline, wait-state or dual-issue model.",
+             "- **cycles**: an *estimate* from the instruction histogram and each core's timings in",
+             "  qemu/cycles.py (the Cortex-M4/M7 TRMs; the M33 as the M4; the M55 after LLVM's scheduling",
+             "  model); no pipeline, wait-state or dual-issue model.",
              "- **flash**: the integrator object's text; **RAM**: its data + bss plus the caller-owned memory",
              "  struct; **stack**: worst case over the integrator's call graph from `-fcallgraph-info=su`",
              "  (libm's sinf/cosf excluded), and the measured high-water mark of the whole test firmware.",
              "- Boards: mps2-an386 (Cortex-M4F, single FPU), mps2-an500 (Cortex-M7, double FPU),",
-             "  mps2-an385 (Cortex-M3, soft float), netduinoplus2 (STM32F405, Cortex-M4F). Double precision",
+             "  mps2-an385 (Cortex-M3, soft float), netduinoplus2 (STM32F405, Cortex-M4F), mps2-an505",
+             "  (Cortex-M33, single FPU), mps3-an547 (Cortex-M55, double FPU and MVE). Double precision",
              "  is not built for single-FPU boards (it would be soft float).", ""]
     lines += ["## Error floor of single precision", "",
               "**rounding** is the distance of a single-precision run from the double-precision run of the same",

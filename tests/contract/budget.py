@@ -61,6 +61,8 @@ TARGETS = [
     ("M4F double", ["-mcpu=cortex-m4", "-mthumb", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard"], "double", "Cortex-M4F"),
     ("M7 double", ["-mcpu=cortex-m7", "-mthumb", "-mfpu=fpv5-d16", "-mfloat-abi=hard"], "double", "Cortex-M7"),
     ("M3 single", ["-mcpu=cortex-m3", "-mthumb", "-mfloat-abi=soft"], "single", "Cortex-M3"),
+    ("M33 single", ["-mcpu=cortex-m33", "-mthumb", "-mfpu=fpv5-sp-d16", "-mfloat-abi=hard"], "single", "Cortex-M33"),
+    ("M55 double", ["-mcpu=cortex-m55", "-mthumb", "-mfloat-abi=hard"], "double", "Cortex-M55"),
 ]
 
 

@@ -11,10 +11,11 @@ if(NOT IRKGEN_ARM_GCC OR NOT IRKGEN_QEMU OR NOT Python3_FOUND)
 endif()
 include(ExternalProject)
 
-set(IRKGEN_BOARDS mps2-an386 mps2-an500 mps2-an385 netduinoplus2)
+set(IRKGEN_BOARDS mps2-an386 mps2-an500 mps2-an385 netduinoplus2 mps2-an505 mps3-an547)
 # The status matrix under every flag set (tests/contract/flag_matrix.py) on
-# the Cortex-M4F (single precision) and the Cortex-M7 (double).
-set(IRKGEN_STATUS_BOARDS mps2-an386 mps2-an500)
+# the cores with an FPU, each in its precision: Cortex-M4F and M33 single,
+# Cortex-M7 and M55 double.
+set(IRKGEN_STATUS_BOARDS mps2-an386 mps2-an500 mps2-an505 mps3-an547)
 # name | model | options | inputs t0 x0 u p
 set(crane_inputs 0 0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3 0.1 -0.2)
 set(vanderpol_inputs 0 2 0)
@@ -137,7 +138,7 @@ add_test(NAME qemu.netduinoplus2.example
                  ${CMAKE_CURRENT_BINARY_DIR}/example)
 set_tests_properties(qemu.netduinoplus2.example PROPERTIES LABELS qemu TIMEOUT 300)
 # The crane NMPC's closed loop as firmware, against the native double loop.
-foreach(run mps2-an386:single mps2-an500:double)
+foreach(run mps2-an386:single mps2-an500:double mps2-an505:single mps3-an547:double)
   string(REPLACE ":" ";" run "${run}")
   list(GET run 0 board)
   list(GET run 1 precision)

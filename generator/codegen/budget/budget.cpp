@@ -38,7 +38,9 @@ const std::vector<Core>& cores() {
   static const std::vector<Core> list = {
       {"Cortex-M3", "mps2-an385", Fpu::None},
       {"Cortex-M4F", "mps2-an386, netduinoplus2", Fpu::Single},
+      {"Cortex-M33", "mps2-an505", Fpu::Single},
       {"Cortex-M7", "mps2-an500", Fpu::Double},
+      {"Cortex-M55", "mps3-an547", Fpu::Double},
   };
   return list;
 }
