@@ -3,7 +3,7 @@
 #                 [LINEAR_SOLVER lu|qr] [STRUCTURE eliminate|none]
 #                 [NEWTON L] [NEWTON_INIT L0] [NEWTON_RECOVER R] [NEWTON_TOL TOL]
 #                 [ALG_NEWTON L] [ALG_INIT L0] [INIT extrapolate|warm] [FIRST_GUESS zero|rhs]
-#                 [ERROR_ESTIMATE] [ATOL a] [RTOL r]
+#                 [ERROR_ESTIMATE] [ATOL a] [RTOL r] [WORST_PATH]
 #                 [OUTPUT NAME:GRID ...] [CONST NAME=VALUE ...] [DRIVER])
 #
 # Runs the generator at build time into ${CMAKE_CURRENT_BINARY_DIR}/<name>/ and
@@ -13,7 +13,7 @@
 function(irkgen_generate name)
   set(options METHOD STEPS HORIZON PRECISION SENS LINEAR_SOLVER STRUCTURE NEWTON NEWTON_INIT NEWTON_RECOVER NEWTON_TOL
       ALG_NEWTON ALG_INIT INIT FIRST_GUESS ATOL RTOL)
-  cmake_parse_arguments(G "DRIVER;ERROR_ESTIMATE" "MODEL;PREFIX;${options}" "OUTPUT;CONST" ${ARGN})
+  cmake_parse_arguments(G "DRIVER;ERROR_ESTIMATE;WORST_PATH" "MODEL;PREFIX;${options}" "OUTPUT;CONST" ${ARGN})
   if(NOT G_MODEL)
     message(FATAL_ERROR "irkgen_generate(${name}): MODEL is required")
   endif()
@@ -32,6 +32,9 @@ function(irkgen_generate name)
   endforeach()
   if(G_ERROR_ESTIMATE)
     list(APPEND args --error-estimate)
+  endif()
+  if(G_WORST_PATH)
+    list(APPEND args --worst-path)
   endif()
   foreach(spec ${G_OUTPUT})
     list(APPEND args --output "${spec}")

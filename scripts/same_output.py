@@ -121,13 +121,16 @@ def main():
     parser.add_argument("--keep", help="build the base here and keep it (default: a temporary folder)")
     args = parser.parse_args()
 
+    # The revision as this checkout names it (in a kept worktree, HEAD is the worktree's own).
+    base = subprocess.run(["git", "-C", ROOT, "rev-parse", "--verify", args.base + "^{commit}"], check=True,
+                          capture_output=True, text=True).stdout.strip()
     base_dir = args.keep or tempfile.mkdtemp(prefix="irkgen-base-")
     tree = os.path.join(base_dir, "tree")
     if not os.path.exists(tree):
-        subprocess.run(["git", "-C", ROOT, "worktree", "add", "--detach", tree, args.base], check=True,
+        subprocess.run(["git", "-C", ROOT, "worktree", "add", "--detach", tree, base], check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     else:
-        subprocess.run(["git", "-C", tree, "checkout", "-q", "--detach", args.base], check=True)
+        subprocess.run(["git", "-C", tree, "checkout", "-q", "--detach", base], check=True)
     try:
         old = build(tree, os.path.join(base_dir, "build"))
         new = build(ROOT, args.build)

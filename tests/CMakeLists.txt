@@ -235,6 +235,11 @@ irkgen_test_integrator(crane_gl4_n4_h1 MODEL ${IRKGEN_MODELS}/crane.irk METHOD g
 irkgen_test_integrator(crane_gl4_n4_h1_tight MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 HORIZON 1
                        NEWTON 8 NEWTON_TOL 1e-13)
 irkgen_test_integrator(kite_dae_gl6_n4_h1 MODEL ${IRKGEN_MODELS}/kite_dae.irk METHOD gl6 STEPS 4 HORIZON 1)
+# --worst-path: every step takes all its recoveries, a DAE all its consistency
+# iterations; the results are those of converged iterations.
+irkgen_test_integrator(crane_gl4_n4_h1_worst MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 HORIZON 1 WORST_PATH)
+irkgen_test_integrator(pendulum_radau5_n10_worst MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD radau5 STEPS 10 HORIZON 1
+                       WORST_PATH)
 foreach(n 4 16 32)
   irkgen_test_integrator(crane_gl4_n${n}_h1_estimate MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS ${n} HORIZON 1
                          ERROR_ESTIMATE)

@@ -66,6 +66,9 @@ const char* const kUsage =
     "  --emit-driver     also write <prefix>driver.c, a command-line test driver\n"
     "  --profile         call <prefix>profile_enter/leave(phase), which the caller defines, around\n"
     "                    every LU factorisation, linear solve and Jacobian evaluation\n"
+    "  --worst-path      for measuring the worst case only: every step of an implicit method takes\n"
+    "                    all --newton-recover recoveries and a DAE all --alg-init consistency\n"
+    "                    iterations, the path the header's WORST_ bounds are for\n"
     "  --report          print the estimated budgets of the integrator these options generate;\n"
     "                    write nothing\n"
     "  --max-unknowns N  refuse methods with more than N stage unknowns per step, STAGES*(NX+NZ)\n"
@@ -186,6 +189,7 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
       inv.options.consts[name] = parse_real("--const " + name, v.substr(equals + 1));
     } else if (a == "--emit-driver") inv.options.emit_driver = true;
     else if (a == "--profile") inv.options.profile = true;
+    else if (a == "--worst-path") inv.options.worst_path = true;
     else if (a == "--report") inv.report = true;
     else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option '" + a + "' (see --help)"};
     else if (inv.model.empty()) inv.model = a;

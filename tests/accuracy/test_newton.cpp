@@ -73,6 +73,34 @@ TEST(NewtonRecovery, AStepAfterARecoveryIteratesWithAMatrixAtItsOwnGuess) {
   EXPECT_LT(d.theta2, 0.5);
 }
 
+TEST(WorstPath, EveryStepTakesEveryRecoveryAndConverges) {
+  // --worst-path: NEWTON_RECOVER (8) recoveries in each of the 4 steps after
+  // their 2 iterations, the first step's extra one: 1 + 4 (2 + 8) iterations,
+  // each recovery at a refactorised M, so the stages converge and the results
+  // are those of the tightly iterated integrator.
+  const GeneratedIntegrator& g = integrator("crane_gl4_n4_h1_worst");
+  const Scenario s = scenario("crane");
+  const RunResult worst = run(g, s), tight = run(integrator("crane_gl4_n4_h1_tight"), s);
+  ASSERT_EQ(worst.status, 0);
+  const Diagnostics d = g.diagnostics();
+  EXPECT_EQ(d.recovered, 4);
+  EXPECT_EQ(d.iterations, 1 + 4 * (2 + 8));
+  expect_close(worst.x, tight.x, g.nx, 1, 1e-10, g.name);
+  expect_close(worst.dx, tight.dx, g.nx, g.nw(), 1e-9, g.name);
+}
+
+TEST(WorstPath, ADaesStepsAndConsistencyIterationsAllRun) {
+  const GeneratedIntegrator& g = integrator("pendulum_radau5_n10_worst");
+  const Scenario s = scenario("pendulum");
+  const RunResult worst = run(g, s), converged = run(integrator("pendulum_radau5_n10_newton8"), s);
+  ASSERT_EQ(worst.status, 0);
+  const Diagnostics d = g.diagnostics();
+  EXPECT_EQ(d.recovered, 10);
+  EXPECT_EQ(d.iterations, 1 + 10 * (2 + 8));
+  expect_close(worst.x, converged.x, g.nx, 1, 1e-9, g.name);
+  expect_close(worst.z, converged.z, g.nz, 1, 1e-9, g.name);
+}
+
 // mem->error_estimate against the true error at T in the estimate's units,
 // max_r |x_r - ref_r| / (atol + rtol |ref_r|) with the defaults 1e-6, 1e-3.
 double scaled_error(const std::vector<double>& x, const std::vector<double>& ref) {

@@ -83,6 +83,10 @@ void NewtonConvergence::emit_functions(CodeWriter& out) const {
   out.close();
   out.line("");
   if (!recovers()) return;
+  if (ctx_.options.worst_path) {
+    emit_worst_recoveries(out);
+    return;
+  }
   out.comment("Bounded recovery of a step whose iterations have not converged: at most NEWTON_RECOVER times, M "
               "evaluated and factorised at the current iterate, then one iteration (full Newton: quadratic "
               "convergence near the solution), until " + ctx_.name("newton_converged") +
@@ -90,8 +94,7 @@ void NewtonConvergence::emit_functions(CodeWriter& out) const {
                                                  "Newton iteration contracted by theta^2 <= NEWTON_REUSE"
                                                : "") +
               ". Unrolled: the step loop stays the only loop. A non-finite correction is not recovered.");
-  out.line("static int " + ctx_.name("newton_recover") + "(" + mem + "* mem, " + r + " t, const " + r +
-           "* u, const " + r + "* p, " + r + " q_last)");
+  out.line("static int " + ctx_.name("newton_recover") + recover_parameters());
   out.open("");
   out.line("int status;");
   out.line(r + (ctx_.options.newton_recover > 1 ? " q, q_previous;" : " q;"));
@@ -113,6 +116,33 @@ void NewtonConvergence::emit_functions(CodeWriter& out) const {
     out.line("q_last = q;");
   }
   out.line("return " + ctx_.macro("STATUS_NEWTON") + ";");
+  out.close();
+  out.line("");
+}
+
+std::string NewtonConvergence::recover_parameters() const {
+  const std::string r = ctx_.pr.real();
+  return "(" + ctx_.name("memory") + "* mem, " + r + " t, const " + r + "* u, const " + r + "* p, " + r + " q_last)";
+}
+
+void NewtonConvergence::emit_worst_recoveries(CodeWriter& out) const {
+  const int recoveries = ctx_.options.newton_recover;
+  out.comment("--worst-path: all NEWTON_RECOVER recoveries of every step, each with M evaluated and factorised at "
+              "the current iterate and one iteration, whatever the corrections; then the step counts as converged "
+              "unless its last correction is not finite.");
+  out.line("static int " + ctx_.name("newton_recover") + recover_parameters());
+  out.open("");
+  out.line("int status;");
+  out.line(ctx_.pr.real() + " q = q_last;");
+  for (int recovery = 1; recovery <= recoveries; ++recovery) {
+    out.line("if (" + ctx_.pr.nonfinite_condition({"q"}) + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
+    system_.matrix_call(out, "t", false);
+    out.line("q = " + system_.later_iteration_call("t") + ";");
+    out.line("++mem->newton_iterations;");
+  }
+  out.line("if (" + ctx_.pr.nonfinite_condition({"q"}) + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
+  out.line("++mem->newton_recovered;");
+  out.line("return " + ctx_.macro("STATUS_OK") + ";");
   out.close();
   out.line("");
 }
@@ -162,7 +192,13 @@ void NewtonConvergence::emit_iterations(CodeWriter& out) const {
     out.line("if (!" + converged + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
     return;
   }
-  out.open("if (!" + converged + ")");
+  if (ctx_.options.worst_path) {
+    out.comment("--worst-path: every step recovers, whether or not its iterations converged.");
+    out.line("(void)" + converged + ";");
+    out.open("");
+  } else {
+    out.open("if (!" + converged + ")");
+  }
   if (refactorises_after_recovery()) out.line("recovered = 1;");
   out.line("status = " + ctx_.name("newton_recover") + "(mem, t, u, p, newton_last);");
   out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");

@@ -91,7 +91,7 @@ std::string Options::describe() const {
          " --alg-newton " + std::to_string(alg_newton) + " --alg-init " + std::to_string(alg_init) +
          " --init " + to_string(init) + (first_guess == FirstGuess::Rhs ? " --first-guess rhs" : "") + " --sens " + to_string(sens) + " --linear-solver " + to_string(linear_solver) +
          " --structure " + to_string(structure) + " --precision " +
-         to_string(precision) + " --prefix " + prefix + (emit_driver ? " --emit-driver" : "") + (profile ? " --profile" : "") +
+         to_string(precision) + " --prefix " + prefix + (emit_driver ? " --emit-driver" : "") + (profile ? " --profile" : "") + (worst_path ? " --worst-path" : "") +
          (max_function_lines != Options().max_function_lines
               ? " --max-function-lines " + std::to_string(max_function_lines)
               : std::string()) +

@@ -76,6 +76,11 @@ struct Options {
   // companion): the source omits its file comment and its #include.
   bool embedded = false;
   bool profile = false;  // calls P_profile_enter/leave around factorisations, solves and Jacobians
+  // For measuring the worst case (docs/TARGETS.md): every convergence test of
+  // an implicit method fails but the last recovery's, and every recovery and
+  // consistency iteration runs, so that each call takes the path the header's
+  // WORST_ bounds are for. The results are those of more iterations.
+  bool worst_path = false;
   std::vector<OutputRequest> outputs;  // continuous output groups, in command-line order
   std::map<std::string, long double> consts;  // --const NAME=VALUE: the model's consts replaced
   long max_unknowns = 60;    // STAGES*(NX+NZ) above which generation refuses

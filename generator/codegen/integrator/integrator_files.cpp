@@ -147,6 +147,12 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
   out.line("#ifndef " + guard);
   out.line("#define " + guard);
   out.line("");
+  if (ctx.options.worst_path) {
+    out.comment("Generated with --worst-path, for measuring the worst case only: every step of an implicit method "
+                "takes all its Newton recoveries and a DAE all its consistency iterations, whatever their "
+                "convergence.");
+    out.line("");
+  }
   if (!companion.empty()) {
     out.comment("The error estimate's companion integrator (--error-estimate, generator/codegen/outputs/error_estimate.h).");
     out.block(companion);

@@ -203,7 +203,7 @@ void AlgebraicSystem::emit_functions(CodeWriter& out) const {
   out.open("for (i = 0; i < " + std::to_string(ctx_.options.alg_init) + "; ++i)");
   matrix_call(out, "t", false);
   out.line("correction = " + ctx_.name("alg_newton") + "(mem, t, u, p);");
-  out.line("if (correction <= " + ctx_.macro("CONSISTENCY_CONVERGED") + ") break;");
+  if (!ctx_.options.worst_path) out.line("if (correction <= " + ctx_.macro("CONSISTENCY_CONVERGED") + ") break;");
   out.close();
   out.line("mem->alg_correction[0] = correction;");
   emit_finite_check(ctx_, "mem->z", ctx_.nz(), out);
