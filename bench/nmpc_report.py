@@ -11,7 +11,8 @@ loop's figures in docs/nmpc/.
 2. For each method at that step size, the example is built out of tree
    against the installed package (as tests/ do), natively in double precision
    and as firmware for mps2-an386 (Cortex-M4F, single) and mps2-an500
-   (Cortex-M7, double). Native: wall-clock time of every phase of the
+   (Cortex-M7, double); gl4 alone for mps2-an505 (Cortex-M33, single) and
+   mps3-an547 (Cortex-M55, single, with and without MVE). Native: wall-clock time of every phase of the
    real-time iteration, each sample's fastest of the closed loop's 5
    identical runs, averaged over the 80 samples; the program runs --runs
    times, interleaved over the methods, and the table takes each method's
@@ -44,8 +45,13 @@ ACCURACY = 1e-3
 # Thesis Table 6.10: step size (s), integration, condensing, QP, rest, one RTI (us).
 THESIS = {"erk4": (0.025, 290, 154, 9, 17, 470), "gl2": (0.01, 266, 131, 9, 14, 420),
           "gl4": (0.05, 161, 142, 9, 8, 320), "gl6": (0.1, 222, 142, 10, 6, 380)}
-BOARDS = [("mps2-an386", "single", "Cortex-M4F", 168, "STM32F405, as on the netduinoplus2"),
-          ("mps2-an500", "double", "Cortex-M7", 216, "STM32F746-class")]
+# (key, board, precision, core, MHz, the part the MHz are of, extra cmake arguments, methods)
+BOARDS = [("mps2-an386", "mps2-an386", "single", "Cortex-M4F", 168, "STM32F405, as on the netduinoplus2", [], METHODS),
+          ("mps2-an500", "mps2-an500", "double", "Cortex-M7", 216, "STM32F746-class", [], METHODS),
+          ("mps2-an505", "mps2-an505", "single", "Cortex-M33", 160, "STM32U5-class", [], ["gl4"]),
+          ("mps3-an547", "mps3-an547", "single", "Cortex-M55", 400, "Alif Ensemble-class", [], ["gl4"]),
+          ("mps3-an547-nomve", "mps3-an547", "single", "Cortex-M55 without MVE", 400, "Alif Ensemble-class",
+           ["-DIRKGEN_M55_MVE=OFF"], ["gl4"])]
 X0 = [0.5, 0.1, 0.7, -0.1, 0.5, -0.07, 0.2, -0.3]
 U = [0.1, -0.2]
 
@@ -97,7 +103,7 @@ def step_sizes(irkgen, work):
     return rows, chosen
 
 
-def build(build_dir, work, name, method, steps, precision, board=None):
+def build(build_dir, work, name, method, steps, precision, board=None, extra=()):
     prefix = os.path.join(work, "prefix")
     if not os.path.isdir(prefix):
         run(["cmake", "--install", build_dir, "--prefix", prefix])
@@ -108,7 +114,7 @@ def build(build_dir, work, name, method, steps, precision, board=None):
     if board:
         args += ["-DNMPC_BOARD=" + board,
                  "-DCMAKE_TOOLCHAIN_FILE=" + os.path.join(prefix, "share", "irkgen", "toolchains", "arm-none-eabi.cmake")]
-    run(args)
+    run(args + list(extra))
     run(["cmake", "--build", out])
     return out
 
@@ -181,19 +187,19 @@ def main():
         native_figures[m] = best
     boards = {}
     board_runs = {}
-    for board, precision, core_name, mhz, part in BOARDS:
+    for key, board, precision, core_name, mhz, part, extra, methods in BOARDS:
         machine, core = closed_loop.board_settings(os.path.join(args.work, "prefix", "share", "irkgen", "boards"),
                                                    board)
-        for m in METHODS:
-            out = build(args.build, args.work, "{}_{}".format(board, m), m, chosen[m], precision, board)
+        for m in methods:
+            out = build(args.build, args.work, "{}_{}".format(key, m), m, chosen[m], precision, board, extra)
             ns = argparse.Namespace(output_elf=os.path.join(out, "closed_loop.elf"), machine=machine, core=core,
                                     plugin=plugin, timeout=600)
             code, text, phases = closed_loop.run_qemu(ns)
             if code != 0:
                 sys.exit("the {} firmware of {} failed:\n{}".format(board, m, text[-2000:]))
-            boards[(board, m)] = closed_loop.phase_figures(phases)
-            board_runs[(board, m)] = closed_loop.parse(text, precision == "single")
-            print(board, m, "rti cycles", round(boards[(board, m)]["rti"]["mean_cycles"]), flush=True)
+            boards[(key, m)] = closed_loop.phase_figures(phases)
+            board_runs[(key, m)] = closed_loop.parse(text, precision == "single")
+            print(key, m, "rti cycles", round(boards[(key, m)]["rti"]["mean_cycles"]), flush=True)
 
     figures = os.path.join(args.docs, "nmpc")
     os.makedirs(figures, exist_ok=True)
@@ -256,21 +262,23 @@ def write_doc(args, accuracy_rows, chosen, native, boards, runs, board_runs):
             t["rest"]["mean_us"], total, th[1], th[2], th[3], th[4], th[5], th[5] / total))
     w("\nThe largest QP time of a sample (gl4): {:.1f} µs, in the samples with the most active constraints.\n".format(
         native["gl4"]["qp"]["max_us"]))
-    for board, precision, core_name, mhz, part in BOARDS:
-        w("### {} ({}, {} precision)\n".format(core_name, board, precision))
-        w("Exact instructions per RTI from the QEMU plugin and estimated cycles (qemu/cycles.py: the TRM's issue "
-          "cycles per instruction, no pipeline or memory model), mean over the 80 samples and the largest sample; "
+    for key, board, precision, core_name, mhz, part, extra, methods in BOARDS:
+        w("### {} ({}, {} precision{})\n".format(core_name, board, precision,
+                                                  ", " + " ".join(extra) if extra else ""))
+        w("Exact instructions per RTI from the QEMU plugin and estimated cycles (qemu/cycles.py: issue cycles per "
+          "instruction from the core's manual, no pipeline or memory model), mean over the 80 samples and the largest "
+          "sample; "
           "µs at {} MHz ({}):\n".format(mhz, part))
         w("| method | integration | condensing | QP | rest | instructions | cycles, mean | cycles, largest | µs, mean "
           "| µs, largest |")
         w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-        for m in METHODS:
-            f = boards[(board, m)]
+        for m in methods:
+            f = boards[(key, m)]
             w("| {} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} |".format(
                 m, f["integration"]["mean_cycles"], f["condensing"]["mean_cycles"], f["qp"]["mean_cycles"],
                 f["rest"]["mean_cycles"], f["rti"]["mean_instructions"], f["rti"]["mean_cycles"],
                 f["rti"]["max_cycles"], f["rti"]["mean_cycles"] / mhz, f["rti"]["max_cycles"] / mhz))
-        f = boards[(board, "gl4")]
+        f = boards[(key, "gl4")]
         share = {ph: 100 * f[ph]["mean_cycles"] / f["rti"]["mean_cycles"] for ph in closed_loop.PHASES}
         w("\n(The phase columns are estimated cycles.) With gl4 the mean RTI is {:.0f}% integration, {:.0f}% "
           "condensing and {:.0f}% QP; the integration alone, {:.0f} cycles, is {:.2f} ms at {} MHz.\n".format(

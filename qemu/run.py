@@ -10,6 +10,9 @@ and, on request:
   --repeat N       N runs must give identical counts and histograms;
   --baseline FILE  the count must not exceed the committed baseline by more
                    than 5% (IRKGEN_REFRESH_BASELINE=1 rewrites the entry);
+  --worst-bound    the estimated cycles of a --worst-path firmware are at
+                   most the header's <PREFIX>WORST_CYCLES_<core> bound, and
+                   the bound at most twice them (a bound one can plan with);
   --symbols-only   no allocator linked; no double-precision helper (__aeabi_d*)
                    in a single-precision firmware on a board without a
                    double-precision FPU (on the Cortex-M7, newlib's own sinf
@@ -84,7 +87,7 @@ def parse(output, double):
         f = line.split()
         if not f:
             continue
-        if f[0] in ("x", "dx", "error_x", "error_dx"):
+        if f[0] in ("x", "dx", "z", "dz", "error_x", "error_dx"):
             result[f[0]] = decode(f[1:], 8 if double else 4)
         elif f[0] in ("status", "ticks", "stack_bytes"):
             result[f[0]] = int(f[1])
@@ -149,6 +152,22 @@ def check_baseline(args, instructions):
         sys.exit("FAIL: {} instructions exceed the baseline {} by more than 5%".format(instructions, entries[key]))
 
 
+# The header's name of each core of qemu/cycles.py (the Cortex-M4 boards have the FPU).
+BOUND_MACRO = {"cortex-m3": "CORTEX_M3", "cortex-m4": "CORTEX_M4F", "cortex-m33": "CORTEX_M33",
+               "cortex-m7": "CORTEX_M7", "cortex-m55": "CORTEX_M55"}
+
+
+def check_worst_bound(args, estimated):
+    cross = os.path.dirname(os.path.dirname(os.path.abspath(args.elf)))
+    name = os.path.basename(args.elf)[:-len(".elf")]
+    header = os.path.join(cross, "target", name, name + "_integrator.h")
+    bound = firmware_info.header_macro(header, name.upper() + "_WORST_CYCLES_" + BOUND_MACRO[args.core])
+    print("worst path: {} estimated cycles, bound {} ({:.2f}x)".format(estimated, bound, bound / estimated))
+    if not estimated <= bound <= 2 * estimated:
+        sys.exit("FAIL: the worst path's {} estimated cycles and the bound {} are not within 1x..2x".format(
+            estimated, bound))
+
+
 def check_symbols(args):
     syms = symbols(args.elf)
     allocators = [s for s in syms if s in ("malloc", "calloc", "realloc", "free", "_malloc_r", "_sbrk")]
@@ -179,6 +198,7 @@ def main():
     p.add_argument("--baseline")
     p.add_argument("--repeat", type=int, default=1)
     p.add_argument("--symbols-only", action="store_true")
+    p.add_argument("--worst-bound", action="store_true")
     p.add_argument("--timeout", type=float, default=60)
     args = p.parse_args()
     if args.symbols_only:
@@ -191,11 +211,14 @@ def main():
             sys.exit("FAIL: instruction counts differ between runs: {} vs {}".format(instructions, other_instructions))
     sys.stdout.write(output)
     print("instructions {}".format(instructions))
-    print("estimated_cycles {} ({}, timings of qemu/cycles.py; an estimate)".format(cycles.estimate(histogram, args.core), args.core))
+    estimated = cycles.estimate(histogram, args.core)
+    print("estimated_cycles {} ({}, timings of qemu/cycles.py; an estimate)".format(estimated, args.core))
     if args.repeat > 1:
         print("ok: {} runs gave identical counts".format(args.repeat))
     if args.baseline:
         check_baseline(args, instructions)
+    if args.worst_bound:
+        check_worst_bound(args, estimated)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,8 @@ if [[ ! -f $build/build.ninja ]]; then
   cmake -S "$here/.." -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DIRKGEN_STUDY=ON >/dev/null
 fi
 cmake --build "$build" --parallel "$(nproc)" --target irkgen insn_count firmware_vectors reference_crane \
-  reference_vanderpol firmware_mps2-an386 firmware_mps2-an500 firmware_mps2-an385 firmware_netduinoplus2 >/dev/null
+  reference_vanderpol firmware_mps2-an386 firmware_mps2-an500 firmware_mps2-an385 firmware_netduinoplus2 \
+  firmware_mps2-an505 firmware_mps3-an547 >/dev/null
 # Debian's python3, where python3-matplotlib is installed (a python3 earlier
 # on PATH may lack it; the study then writes no plot).
 py=/usr/bin/python3

@@ -31,6 +31,7 @@ foreach(fw ${IRKGEN_FIRMWARE})
        "#include \"${fw}_integrator.h\"\n"
        "#define TEST_NAME \"${fw}\"\n#define TEST_MEMORY ${fw}_memory\n#define TEST_REAL ${fw}_real\n"
        "#define TEST_INIT ${fw}_init\n#define TEST_INTEGRATE ${fw}_integrate\n#define TEST_NX ${MACRO}NX\n"
+       "#define TEST_NZ ${MACRO}NZ\n"
        "#define TEST_NW ${MACRO}NW\n#define TEST_SENSITIVITIES ${MACRO}SENSITIVITIES\n"
        "#include \"${F_VECTORS}\"\n")
   add_executable(${fw}.elf firmware.c)

@@ -13,6 +13,10 @@ unsigned long irkgen_stack_high_water(void);
 static TEST_MEMORY memory;
 static TEST_REAL x_end[TEST_NX];
 static TEST_REAL dx_end[TEST_NX * TEST_NW];
+#if TEST_NZ > 0
+static TEST_REAL z_end[TEST_NZ];
+static TEST_REAL dz_end[TEST_NZ * TEST_NW];
+#endif
 
 static TEST_REAL magnitude(TEST_REAL v)
 {
@@ -54,22 +58,45 @@ int main(void)
     irkgen_marker_end();
     counter_start();
     irkgen_marker_begin();
+#if TEST_NZ > 0
+    status = TEST_INTEGRATE(&memory, test_t0, test_x0, test_z0, test_u, test_p, x_end, dx_end, z_end, dz_end);
+#else
     status = TEST_INTEGRATE(&memory, test_t0, test_x0, test_u, test_p, x_end, dx_end);
+#endif
     irkgen_marker_end();
     ticks = counter_read();
     semihost_write_count("status", (unsigned long)status);
     if (status != 0) return 1;
     write_reals("x", x_end, TEST_NX);
     write_reals("dx", dx_end, TEST_NX * TEST_NW);
+#if TEST_NZ > 0
+    write_reals("z", z_end, TEST_NZ);
+    write_reals("dz", dz_end, TEST_NZ * TEST_NW);
+#endif
     semihost_write_count("ticks", ticks);
     semihost_write_count("stack_bytes", irkgen_stack_high_water());
 
     error_x = max_relative_difference(x_end, test_expected_x, TEST_NX, (TEST_REAL)1e-30);
+#if TEST_NZ > 0
+    {
+        TEST_REAL error_z = max_relative_difference(z_end, test_expected_z, TEST_NZ, (TEST_REAL)1e-30);
+        if (!(error_z <= error_x)) error_x = error_z; /* x and z together */
+    }
+#endif
 #if TEST_SENSITIVITIES
     /* sensitivities relative to the largest one (structural zeros stay zero) */
     for (i = 0; i < TEST_NX * TEST_NW; ++i)
         if (magnitude(test_expected_dx[i]) > dx_floor) dx_floor = magnitude(test_expected_dx[i]);
     error_dx = max_relative_difference(dx_end, test_expected_dx, TEST_NX * TEST_NW, dx_floor);
+#if TEST_NZ > 0
+    {
+        TEST_REAL dz_floor = 0, error_dz;
+        for (i = 0; i < TEST_NZ * TEST_NW; ++i)
+            if (magnitude(test_expected_dz[i]) > dz_floor) dz_floor = magnitude(test_expected_dz[i]);
+        error_dz = max_relative_difference(dz_end, test_expected_dz, TEST_NZ * TEST_NW, dz_floor);
+        if (!(error_dz <= error_dx)) error_dx = error_dz; /* dx and dz together */
+    }
+#endif
 #endif
     write_reals("error_x", &error_x, 1);
     write_reals("error_dx", &error_dx, 1);

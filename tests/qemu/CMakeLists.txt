@@ -19,6 +19,10 @@ set(IRKGEN_STATUS_BOARDS mps2-an386 mps2-an500 mps2-an505 mps3-an547)
 # name | model | options | inputs t0 x0 u p
 set(crane_inputs 0 0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3 0.1 -0.2)
 set(vanderpol_inputs 0 2 0)
+set(pendulum_inputs 0 1 -5 1 0.1 -0.5 0.1 -1.5 -0.3 -0.3 -3 19 0)  # t0 x0 z0 u
+set(chain_inputs 0 0.3333333333333333 0.6666666666666666 0 0 0 0 0 0 0 0 0 0 1 0 0 0.1 -0.1 0.2)  # N = 4
+set(kite_dae_inputs 0 43.30127018922193 0 25 0 10 0 50 0 0 0.8 0 0.4 0 0 0.8)  # t0 x0 z0 u
+set(quadrotor_inputs 0 0 0 1 0 0 0 1 0 0 0 0.1 -0.05 0.02 1.3 1.2 1.25 1.22)
 set(firmware_specs
     "crane_gl4_n4_single|crane|METHOD,gl4,STEPS,4,PRECISION,single"
     "crane_gl4_n4_double|crane|METHOD,gl4,STEPS,4,PRECISION,double"
@@ -29,6 +33,33 @@ set(firmware_specs
     "crane_gl4_n16_estimate_double|crane|METHOD,gl4,STEPS,16,HORIZON,1,PRECISION,double,ERROR_ESTIMATE"
     "crane_main_single|crane|PRECISION,single"    # the main job: defaults, single precision,
     "crane_main_double|crane|PRECISION,double")   # and its double-precision twin
+# The worst case of a call (docs/TARGETS.md): each configuration as generated
+# and with --worst-path, whose estimated cycles the header's bound must cover
+# (the bound's costs were fitted to these five, bench/worst_case.py); the kite
+# DAE and the quadrotor, not fitted, with --worst-path only.
+foreach(spec "crane_gl4_n4|crane|METHOD,gl4,STEPS,4" "crane_radau5_n4|crane|METHOD,radau5,STEPS,4"
+             "pendulum_radau5_n4|pendulum|METHOD,radau5,STEPS,4" "chain4_gl4_n4|chain|METHOD,gl4,STEPS,4,CONST,N=4"
+             "vanderpol_gl2_n4|vanderpol|METHOD,gl2,STEPS,4")
+  string(REPLACE "|" ";" parts "${spec}")
+  list(GET parts 0 name)
+  list(GET parts 1 model)
+  list(GET parts 2 options)
+  foreach(precision single double)
+    if(NOT name MATCHES "^(crane_gl4_n4|vanderpol_gl2_n4)$")  # their nominal firmware is above
+      list(APPEND firmware_specs "${name}_${precision}|${model}|${options},PRECISION,${precision}")
+    endif()
+    list(APPEND firmware_specs "${name}_worst_${precision}|${model}|${options},PRECISION,${precision},WORST_PATH")
+  endforeach()
+endforeach()
+foreach(spec "kite_dae_gl4_n4|kite_dae|METHOD,gl4,STEPS,4" "quadrotor_gl4_n4|quadrotor|METHOD,gl4,STEPS,4")
+  string(REPLACE "|" ";" parts "${spec}")
+  list(GET parts 0 name)
+  list(GET parts 1 model)
+  list(GET parts 2 options)
+  foreach(precision single double)
+    list(APPEND firmware_specs "${name}_worst_${precision}|${model}|${options},PRECISION,${precision},WORST_PATH")
+  endforeach()
+endforeach()
 
 # The single-versus-double study (scripts/study.sh): more models, methods and
 # step counts, in both precisions, not part of the test suite.
@@ -120,6 +151,10 @@ foreach(board ${IRKGEN_BOARDS})
              --fpu ${IRKGEN_BOARD_FPU})
     set_tests_properties(qemu.${board}.${name} qemu.${board}.${name}.deterministic qemu.${board}.${name}.symbols
                          PROPERTIES LABELS qemu TIMEOUT 120)
+    if(name MATCHES "_worst_")
+      add_test(NAME qemu.${board}.${name}.bound COMMAND ${Python3_EXECUTABLE} ${runner} ${common} --worst-bound)
+      set_tests_properties(qemu.${board}.${name}.bound PROPERTIES LABELS qemu TIMEOUT 120)
+    endif()
   endforeach()
   if(status_matrix)
     include(${PROJECT_SOURCE_DIR}/tests/contract/status_matrix.cmake)

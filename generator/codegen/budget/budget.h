@@ -23,20 +23,34 @@ struct CodeEstimate {
   long printed_terms = 0;  // arithmetic statements and multiply-add terms in the source
   long printed_pivoting = 0;  // pivot comparisons and row-exchange entries in the source
   long flops_per_call = 0;    // + - * / and math functions one call executes (a multiply-add is two)
+  // ... on the worst path: every step of an implicit method with all its
+  // recoveries, a DAE's consistency with all its iterations (--worst-path)
+  long worst_flops_per_call = 0;
+  long worst_math_calls_per_call = 0;  // ... of them math-function calls (sin, exp, sqrt, ...)
 };
 
 struct Budget {
   CodeEstimate code;
   std::vector<MemoryMember> memory;  // <prefix>memory, in order
   int nk = 0;                        // STAGES * (NX + NZ)
+  long steps = 0;                    // steps per call, the error estimate's companion's included
+};
+
+// Estimated cycles (qemu/cycles.py's timings) per floating-point operation
+// other than a math-function call, per math-function call and per step, on
+// the worst path of a call.
+struct CycleCost {
+  double per_flop, per_math_call, per_step;
 };
 
 // The Cortex-M cores of boards/, by how they do floating point.
 enum class Fpu { None, Single, Double };
 struct Core {
   const char* name;    // "Cortex-M4F"
+  const char* macro;   // "CORTEX_M4F", for <PREFIX>WORST_CYCLES_<macro>
   const char* boards;  // boards/ folders with this core
   Fpu fpu;
+  CycleCost single, dbl;  // double without a double-precision FPU is soft float
 };
 const std::vector<Core>& cores();
 
@@ -48,6 +62,11 @@ long memory_bytes(const Budget& budget, Precision precision);
 long stack_bound(const Budget& budget, Precision precision);
 // The integrator's text (code and constant tables) from arm-none-eabi-gcc -O2.
 long flash_bytes(const Budget& budget, const Core& core, Precision precision);
+// The bound on one call's estimated cycles on its worst path (--worst-path:
+// every step with all its recoveries, a DAE's consistency with all its
+// iterations, the error estimate's companion included), from the worst
+// path's operations (CodeEstimate) and the core's CycleCost.
+long worst_cycles(const Budget& budget, const Core& core, Precision precision);
 
 // The --report table: one line per figure, single and double precision side
 // by side; `what` names the integrator ("crane, gl4, 4 steps ...").

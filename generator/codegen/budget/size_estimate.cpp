@@ -37,13 +37,13 @@ constexpr long kDirectionBlockBytes = 250;  // IND-AD and FD: a direction's bloc
 // Operations of the algebraic rows: with `values`, g and N = dg/dz's varying
 // entries (what a Newton iteration on z evaluates), else all their varying
 // Jacobian entries (the evaluation dz/dw reads).
-long algebraic_operations(const graph::Graph& g, const ModelFunctions& fns, bool values) {
+long algebraic_operations(const graph::Graph& g, const ModelFunctions& fns, bool values, bool math_only = false) {
   std::vector<bool> used(g.size());
   if (values)
     for (std::size_t row = static_cast<std::size_t>(fns.nx); row < fns.values.size(); ++row)
       used[static_cast<std::size_t>(fns.values[row])] = true;
   for (const ModelFunctions::Entry& e : varying_algebraic_entries(fns, values)) used[static_cast<std::size_t>(e.node)] = true;
-  return operations(g, used);
+  return operations(g, used, math_only);
 }
 
 // ... of an output group's values and varying Jacobian entries.
@@ -74,6 +74,8 @@ long stage_state_terms(const EmitContext& ctx) {
 // program operations, `flops` what one execution of each piece costs.
 struct Pieces {
   long values = 0, jacobian = 0;  // operations of the model's values, and with its varying Jacobian entries
+  long values_math = 0, jacobian_math = 0;  // ... their math-function calls (CPrinter::needs_libm)
+  long algebraic_iteration_math = 0, algebraic_jacobian_math = 0;  // ... those of the two below
   long printed_jacobian = 0;      // the Jacobian's program and a line per entry
   long algebraic_iteration = 0;   // operations of g's values and N's varying entries
   long algebraic_jacobian = 0;    // ... of all of g's varying Jacobian entries
@@ -95,6 +97,15 @@ struct Pieces {
   long folded_saving = 0;         // multiply-adds a direction's solve saves by folds_eliminated_rows
   long folded_terms = 0;          // ... and the terms its dX_i and recovery print per direction group
   long paired_solve_terms = 0;    // P_block_solve_<b>_lu2 of such blocks, printed once
+};
+
+// What one evaluation of each of the model's programs costs, in the unit executed() counts.
+struct Programs {
+  long values, jacobian, algebraic_iteration, algebraic_jacobian;
+};
+
+struct Executed {
+  long nominal = 0, worst = 0;
 };
 
 // The multiply-adds a solve spends on a block's eliminated rows: M_EE^-1 b_E,
@@ -157,10 +168,14 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
   Pieces p;
   p.values = program_operations(ctx.model.graph, f, true, false);
   p.jacobian = program_operations(ctx.model.graph, f, true, true);
+  p.values_math = program_operations(ctx.model.graph, f, true, false, true);
+  p.jacobian_math = program_operations(ctx.model.graph, f, true, true, true);
   p.printed_jacobian = p.jacobian + static_cast<long>(f.jac.size());
   if (ctx.nz() > 0) {
     p.algebraic_iteration = algebraic_operations(ctx.model.graph, f, true);
     p.algebraic_jacobian = algebraic_operations(ctx.model.graph, f, false);
+    p.algebraic_iteration_math = algebraic_operations(ctx.model.graph, f, true, true);
+    p.algebraic_jacobian_math = algebraic_operations(ctx.model.graph, f, false, true);
   }
   for (const ModelFunctions::Entry& e : f.jac) p.state_entries += e.col < nx;
   for (int w = 0; w < ctx.nw(); ++w) {
@@ -254,6 +269,89 @@ long in_place_terms(const EmitContext& ctx, bool implicit) {
   return terms;
 }
 
+// What one call executes, nominal and on the worst path (--worst-path): in
+// floating-point operations with `linear_algebra` 1 and the model's programs
+// at their operations, or in math-function calls with `linear_algebra` 0 and
+// the programs at their calls. The sensitivities are specialised to the
+// unknowns each direction reaches: `directions` of them on average reach
+// every state.
+Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const Pieces& p, const Programs& programs,
+                  long linear_algebra, long output_flops) {
+  const long s = ctx.stages(), nw = ctx.nw(), nx = ctx.nx(), nz = ctx.nz(), nk = ctx.nk();
+  const long la = linear_algebra;
+  const long stage_states = la * stage_state_terms(ctx);
+  const double directions = ctx.sensitivities() ? static_cast<double>(p.sens_entries) / ctx.ny() : 0;
+  auto per_direction = [&](double flops) { return la * static_cast<long>(directions * flops); };
+  const long inputs = la * (1 + nx + nz + ctx.model.nu() + ctx.model.np());
+  const long advance = la * (2 * nx * s + nx) + per_direction(2 * nx * s);
+  long step = 0, first = 0;
+  long worst_extra = 0;  // what the worst path adds to a call
+  if (!newton) {
+    const long stage_flops = 2 * stage_states + s * (ctx.sensitivities() ? programs.jacobian : programs.values);
+    step = stage_flops + advance + per_direction(2 * stage_state_terms(ctx) + 2 * s * p.state_entries);
+  } else {
+    const long L = ctx.options.newton;
+    const long solve = la * (2 * p.solve_terms + p.rows);
+    const long iteration =
+        2 * stage_states + s * programs.values + la * (2 * nk + (ctx.newton_check() ? 4 * nk + 2 : 0)) + solve;
+    const long matrix =
+        2 * stage_states + s * programs.jacobian + la * (p.fill + 2 * p.schur_terms + 2 * p.lu_flops + 2 * p.rows);
+    const long rhs = 2 * s * (p.state_entries + ctx.ny());
+    const long extrapolation = ctx.options.init == Init::Extrapolate && s > 1 ? 2 * nk * s : 0;
+    step = L * iteration + matrix + advance + la * extrapolation;
+    switch (ctx.options.sens) {
+      case Sensitivities::IftR: step += per_direction(rhs + 2 * p.solve_terms + p.rows - 2 * p.folded_saving); break;
+      case Sensitivities::Ift:
+        step += matrix + per_direction(rhs + 2 * p.solve_terms + p.rows - 2 * p.folded_saving);
+        break;
+      case Sensitivities::IndAd:
+        step += s * programs.jacobian +
+                L * per_direction(rhs + 2 * p.solve_terms + p.rows + 2 * s * nx * (s + 1) + 2 * nk) +
+                per_direction(extrapolation);
+        break;
+      case Sensitivities::Fd: {  // every used direction repeats the whole iteration
+        long used = 0;
+        for (int w = 0; w < nw; ++w) used += ctx.fns.direction_used(w);
+        step += used * (L * iteration + la * (3 * nk + extrapolation));
+        break;
+      }
+      case Sensitivities::None: break;
+    }
+    // The worst path: every step's NEWTON_RECOVER recoveries, each a matrix
+    // and an iteration, and with IFT-R the refactorisation at the initial
+    // guess of every step after a recovered one.
+    if (ctx.newton_check() && ctx.options.newton_recover > 0) {
+      const long steps = ctx.options.steps;
+      worst_extra = steps * ctx.options.newton_recover * (matrix + iteration) +
+                    (ctx.options.sens == Sensitivities::IftR ? (steps - 1) * matrix : 0);
+    }
+    first = std::max(ctx.options.newton_init, 1) * matrix + ctx.options.newton_init * iteration;
+    if (start_shares_jacobian(ctx)) first -= (s - 1) * programs.jacobian;  // one stage's Jacobian at the start
+    if (nz > 0) {  // Newton iterations on g(z) = 0 with N = dg/dz, then dz/dw once
+      const long algebraic_iteration = programs.algebraic_iteration + la * 2 * algebraic_lu_flops(ctx);
+      // dz/dw per direction: dg/dx dx/dw over dg's state entries, then a
+      // solve with N's factors (about one multiply-add per factor entry).
+      long algebraic_state_entries = 0;
+      for (const ModelFunctions::Entry& entry : ctx.fns.jac) algebraic_state_entries += entry.row >= nx && entry.col < nx;
+      const long algebraic_sensitivities =
+          per_direction(2 * (algebraic_state_entries + filled(plan_lu(algebraic_pattern(ctx.fns)).fill)));
+      // The consistency iterations end once a correction is at rounding level:
+      // the second when g is linear in z, from a guess about the fourth otherwise.
+      const int typical = linear_in_z(ctx) ? 2 : 4;
+      first += std::min(ctx.options.alg_init, typical) * algebraic_iteration + algebraic_sensitivities;
+      worst_extra += (ctx.options.alg_init - std::min(ctx.options.alg_init, typical)) * algebraic_iteration;
+      // The end point's dz/dw reads all of dg, evaluated at the corrected point.
+      if (!ctx.tableau.stiffly_accurate())
+        step += ctx.options.alg_newton * algebraic_iteration + algebraic_sensitivities +
+                (ctx.sensitivities() ? programs.algebraic_jacobian + la * 2 * algebraic_lu_flops(ctx) : 0);
+    }
+  }
+  Executed e;
+  e.nominal = inputs + first + ctx.options.steps * step + la * output_flops;
+  e.worst = e.nominal + worst_extra;
+  return e;
+}
+
 CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton,
                            const std::vector<OutputGroupPlan>& plans) {
   const long s = ctx.stages(), nw = ctx.nw(), nx = ctx.nx(), nz = ctx.nz(), nk = ctx.nk();
@@ -340,60 +438,13 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
   e.source_bytes = bytes;
   e.printed_terms = terms + multiply_adds + flop_terms + table_entries;
   e.printed_pivoting = p.pivoting;
-  // Executed, per call. The sensitivities are specialised to the unknowns
-  // each direction reaches: `directions` of them on average reach every state.
-  const double directions = ctx.sensitivities() ? static_cast<double>(p.sens_entries) / ctx.ny() : 0;
-  auto per_direction = [&](double flops) { return static_cast<long>(directions * flops); };
-  const long inputs = 1 + nx + nz + ctx.model.nu() + ctx.model.np();
-  const long advance = 2 * nx * s + nx + per_direction(2 * nx * s);
-  long step = 0, first = 0;
-  if (!newton) {
-    const long stage_flops = 2 * stage_states + s * (ctx.sensitivities() ? p.jacobian : p.values);
-    step = stage_flops + advance + per_direction(2 * stage_states + 2 * s * p.state_entries);
-  } else {
-    const long L = ctx.options.newton;
-    const long solve = 2 * p.solve_terms + p.rows;
-    const long iteration = 2 * stage_states + s * p.values + nk + solve + nk + (ctx.newton_check() ? 4 * nk + 2 : 0);
-    const long matrix = 2 * stage_states + s * p.jacobian + p.fill + 2 * p.schur_terms + 2 * p.lu_flops + 2 * p.rows;
-    const long rhs = 2 * s * (p.state_entries + ctx.ny());
-    const long extrapolation = ctx.options.init == Init::Extrapolate && s > 1 ? 2 * nk * s : 0;
-    step = L * iteration + matrix + advance + extrapolation;
-    switch (ctx.options.sens) {
-      case Sensitivities::IftR: step += per_direction(rhs + solve - 2 * p.folded_saving); break;
-      case Sensitivities::Ift: step += matrix + per_direction(rhs + solve - 2 * p.folded_saving); break;
-      case Sensitivities::IndAd:
-        step += s * p.jacobian + L * per_direction(rhs + solve + 2 * s * nx * (s + 1) + 2 * nk) +
-                per_direction(extrapolation);
-        break;
-      case Sensitivities::Fd: {  // every used direction repeats the whole iteration
-        long used = 0;
-        for (int w = 0; w < nw; ++w) used += ctx.fns.direction_used(w);
-        step += used * (L * iteration + 3 * nk + extrapolation);
-        break;
-      }
-      case Sensitivities::None: break;
-    }
-    first = std::max(ctx.options.newton_init, 1) * matrix + ctx.options.newton_init * iteration;
-    if (start_shares_jacobian(ctx)) first -= (s - 1) * p.jacobian;  // one stage's Jacobian at the start
-    if (nz > 0) {  // Newton iterations on g(z) = 0 with N = dg/dz, then dz/dw once
-      const long algebraic_iteration = p.algebraic_iteration + 2 * algebraic_lu_flops(ctx);
-      // dz/dw per direction: dg/dx dx/dw over dg's state entries, then a
-      // solve with N's factors (about one multiply-add per factor entry).
-      long algebraic_state_entries = 0;
-      for (const ModelFunctions::Entry& entry : ctx.fns.jac) algebraic_state_entries += entry.row >= nx && entry.col < nx;
-      const long algebraic_sensitivities =
-          per_direction(2 * (algebraic_state_entries + filled(plan_lu(algebraic_pattern(ctx.fns)).fill)));
-      // The consistency iterations end once a correction is at rounding level:
-      // the second when g is linear in z, from a guess about the fourth otherwise.
-      const int typical = linear_in_z(ctx) ? 2 : 4;
-      first += std::min(ctx.options.alg_init, typical) * algebraic_iteration + algebraic_sensitivities;
-      // The end point's dz/dw reads all of dg, evaluated at the corrected point.
-      if (!ctx.tableau.stiffly_accurate())
-        step += ctx.options.alg_newton * algebraic_iteration + algebraic_sensitivities +
-                (ctx.sensitivities() ? p.algebraic_jacobian + 2 * algebraic_lu_flops(ctx) : 0);
-    }
-  }
-  e.flops_per_call = inputs + first + ctx.options.steps * step + output_flops;
+  const Executed flops = executed(ctx, newton, p, {p.values, p.jacobian, p.algebraic_iteration, p.algebraic_jacobian}, 1,
+                                  output_flops);
+  const Executed math = executed(ctx, newton, p, {p.values_math, p.jacobian_math, p.algebraic_iteration_math,
+                                                  p.algebraic_jacobian_math}, 0, 0);
+  e.flops_per_call = flops.nominal;
+  e.worst_flops_per_call = flops.worst;
+  e.worst_math_calls_per_call = math.worst;
   return e;
 }
 

@@ -81,6 +81,7 @@ class Analysis {
     }
     add_error_estimate_memory(ctx_, b.memory);
     b.nk = ctx_.nk();
+    b.steps = options_.steps;
     if (options_.error_estimate) add_companion(b);
     return b;
   }
@@ -94,6 +95,9 @@ class Analysis {
     b.code.printed_terms += c.code.printed_terms;
     b.code.printed_pivoting += c.code.printed_pivoting;
     b.code.flops_per_call += c.code.flops_per_call;
+    b.code.worst_flops_per_call += c.code.worst_flops_per_call;
+    b.code.worst_math_calls_per_call += c.code.worst_math_calls_per_call;
+    b.steps += c.steps;
     std::vector<MemoryMember> memory;
     for (const MemoryMember& m : b.memory)
       if (m.name != kCompanionMember) memory.push_back(m);
@@ -209,7 +213,7 @@ GeneratedIntegrator generate(model::Model& model, Options options) {
   CodeWriter header, source;
   const std::string companion_header = companion ? companion->header.text : std::string();
   const std::string companion_source = companion ? companion->source.text : std::string();
-  emit_header(ctx, step, outputs, guard, companion_header, header);
+  emit_header(ctx, step, outputs, budget, guard, companion_header, header);
   emit_source(ctx, step, outputs, plans, out.header.name, companion_source, source);
   out.header.text = header.str();
   out.source.text = source.str();

@@ -134,9 +134,32 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
   out.close();
 }
 
+// The bounds on one call's worst path (issue 36; docs/TARGETS.md).
+void emit_worst_case(const EmitContext& ctx, const Budget& budget, CodeWriter& out) {
+  std::string path;
+  if (ctx.tableau.is_explicit()) {
+    path = "an explicit method's calls all take the same path";
+  } else {
+    path = ctx.newton_check() && ctx.options.newton_recover > 0
+               ? "every step with all NEWTON_RECOVER recoveries, M refactorised in each"
+               : "every step's fixed iterations";
+    if (ctx.nz() > 0) path += ", the consistency of z0 with all " + std::to_string(ctx.options.alg_init) + " iterations";
+  }
+  if (ctx.options.error_estimate) path += ", the error estimate's companion on its worst path too";
+  out.line("");
+  out.comment("The worst case of one call: " + path +
+              " (--worst-path generates that path). Estimated before generation (docs/TARGETS.md, \"Worst case per "
+              "call\"): floating-point operations, and cycles per Cortex-M core at the instruction timings of "
+              "qemu/cycles.py, without wait states (soft float on a core without an FPU for this precision).");
+  out.line("#define " + ctx.macro("WORST_FLOPS") + " " + std::to_string(budget.code.worst_flops_per_call) + "L");
+  for (const Core& core : cores())
+    out.line("#define " + ctx.macro(std::string("WORST_CYCLES_") + core.macro) + " " +
+             std::to_string(worst_cycles(budget, core, ctx.pr.precision())) + "L");
+}
+
 }  // namespace
 
-void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousOutput& outputs,
+void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousOutput& outputs, const Budget& budget,
                  const std::string& guard, const std::string& companion, CodeWriter& out) {
   const model::Model& m = ctx.model;
   const std::string r = ctx.pr.real();
@@ -229,6 +252,7 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
     out.line("#define " + ctx.macro("CONSISTENCY_CONVERGED") + " " + ctx.lit(100 * ctx.epsilon()));
   }
   emit_newton_macros(ctx, out);
+  emit_worst_case(ctx, budget, out);
   if (ctx.options.sens == Sensitivities::Fd) {
     out.line("");
     out.comment("Perturbation of the finite-difference sensitivities (--sens fd, thesis eq. 3.8): the power of two "

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "codegen/budget/budget.h"
 #include "codegen/context/emit_context.h"
 #include "codegen/outputs/continuous_output.h"
 #include "codegen/print/code_writer.h"
@@ -14,10 +15,10 @@
 
 namespace irkgen::codegen {
 
-// `step.memory` is the whole memory struct; `companion` is the error
-// estimate's companion header (empty without --error-estimate), placed before
-// the main integrator's declarations.
-void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousOutput& outputs,
+// `step.memory` is the whole memory struct, `budget` gives the worst-case
+// bounds; `companion` is the error estimate's companion header (empty
+// without --error-estimate), placed before the main integrator's declarations.
+void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousOutput& outputs, const Budget& budget,
                  const std::string& guard, const std::string& companion, CodeWriter& out);
 // `companion` is the companion's source, placed before the main integrator's.
 void emit_source(const EmitContext& ctx, const StepCode& step, const ContinuousOutput& outputs,

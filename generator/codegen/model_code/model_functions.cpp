@@ -239,13 +239,14 @@ bool values_read_time(const graph::Graph& g, const ModelFunctions& fns) {
   return reads_input(g, fns.values, graph::InputKind::Time);
 }
 
-long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool values, bool jacobian) {
+long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool values, bool jacobian,
+                        bool math_only) {
   std::vector<bool> used(g.size());
   for (NodeId v : fns.values)
     if (values) used[static_cast<std::size_t>(v)] = true;
   for (const ModelFunctions::Entry& e : fns.jac)
     if (jacobian && !e.constant) used[static_cast<std::size_t>(e.node)] = true;
-  return operations(g, used);
+  return operations(g, used, math_only);
 }
 
 bool values_in_place(const graph::Graph& g, const ModelFunctions& fns) {

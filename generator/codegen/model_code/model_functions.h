@@ -126,7 +126,8 @@ std::string model_arguments(const ModelFunctions& fns, const std::string& t, con
 
 // Operations of a program computing the model's values and/or its varying
 // Jacobian entries (P_ode: values; P_ode_jac: jacobian; both for ERK's).
-long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool values, bool jacobian);
+long program_operations(const graph::Graph& g, const ModelFunctions& fns, bool values, bool jacobian,
+                        bool math_only = false);
 
 // A stage's evaluation of the model (the Newton iteration's values, the
 // Newton matrix's Jacobians) prints the function's statements in place of

@@ -52,13 +52,13 @@ std::vector<Op> ops_used(const graph::Graph& g, const std::vector<NodeId>& roots
 
 // Node ids are topologically ordered (children first), so one backward
 // sweep marks what the used nodes reach.
-long operations(const graph::Graph& g, std::vector<bool> used) {
+long operations(const graph::Graph& g, std::vector<bool> used, bool math_only) {
   long ops = 0;
   for (std::size_t id = g.size(); id-- > 0;) {
     if (!used[id]) continue;
     const Node& n = g.node(static_cast<NodeId>(id));
     if (is_leaf(n)) continue;
-    ++ops;
+    ops += !math_only || CPrinter::needs_libm(n.op);
     if (n.a >= 0) used[static_cast<std::size_t>(n.a)] = true;
     if (n.b >= 0) used[static_cast<std::size_t>(n.b)] = true;
   }

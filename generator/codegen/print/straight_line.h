@@ -26,8 +26,9 @@ using InputSpelling = std::function<std::string(const graph::Node&)>;
 // The ops a set of outputs uses (for the math preamble).
 std::vector<graph::Op> ops_used(const graph::Graph& g, const std::vector<graph::NodeId>& roots);
 // Operations of the straight-line program computing the nodes `used` marks
-// (indexed by node id) and what they reach: each node once, leaves free.
-long operations(const graph::Graph& g, std::vector<bool> used);
+// (indexed by node id) and what they reach: each node once, leaves free;
+// with `math_only` only its math-function calls (CPrinter::needs_libm).
+long operations(const graph::Graph& g, std::vector<bool> used, bool math_only = false);
 // Whether a set of outputs reads an input of the given kind.
 bool reads_input(const graph::Graph& g, const std::vector<graph::NodeId>& roots, graph::InputKind kind);
 
