@@ -42,7 +42,8 @@ irkgen_stage(irkgen_outputs
   SOURCES codegen/outputs/continuous_output.cpp codegen/outputs/error_estimate.cpp
   DEPENDS irkgen_step)
 irkgen_stage(irkgen_budget
-  SOURCES codegen/budget/budget.cpp codegen/budget/size_estimate.cpp
+  SOURCES codegen/budget/budget.cpp codegen/budget/executed.cpp
+          codegen/budget/size_estimate.cpp
   DEPENDS irkgen_collocation irkgen_outputs)
 irkgen_stage(irkgen_integrator
   SOURCES codegen/integrator/constant_check.cpp codegen/integrator/driver.cpp

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "codegen/budget/executed.h"
+#include "codegen/budget/pieces.h"
 #include "codegen/collocation/irk_sensitivities.h"
 #include "codegen/collocation/newton_system.h"
 #include "codegen/step/algebraic.h"
@@ -12,27 +14,10 @@
 namespace irkgen::codegen {
 namespace {
 
-// Bytes of C per printed term, measured on the generated code: a
-// straight-line temporary, an "a[i] -= l * a[j];" factorisation line, a
-// " + lu[i] * b[j]" solve term, a swapped entry of a row exchange, a pivot
-// comparison, a table entry.
-constexpr long kBytesPerOperation = 48;
-constexpr long kBytesPerFlop = 26;
-constexpr long kBytesPerTerm = 24;
+// Bytes of C per swapped entry of a row exchange and per pivot comparison,
+// measured on the generated code (size_estimate.cpp has the other terms').
 constexpr long kBytesPerExchange = 40;
 constexpr long kBytesPerComparison = 90;
-constexpr long kBytesPerTableEntry = 12;
-// Headers, comments, declarations, the step loop and the checks; implicit
-// methods add the Newton iteration's and the step's functions around them.
-constexpr long kFixedBytes = 9000;
-constexpr long kFixedImplicitBytes = 5000;
-constexpr long kRuntimeBlockBytes = 1500;  // per run-time block: its factorisation's comment, checks and assembly lines
-constexpr long kConvergenceBytes = 2200;  // --newton 2 or more: the convergence test and its header text
-constexpr long kRecoveryBytes = 480;      // per --newton-recover: one unrolled recovery
-constexpr long kAlgebraicBytes = 6000;   // DAEs: the algebraic system's functions
-constexpr long kStartJacobianBytes = 400; // start_shares_jacobian: P_newton_matrix's branch for a call's start
-constexpr long kOutputGroupBytes = 6000; // per output group: its functions inside and at the end of steps
-constexpr long kDirectionBlockBytes = 250;  // IND-AD and FD: a direction's block, its comment and declarations
 
 // Operations of the algebraic rows: with `values`, g and N = dg/dz's varying
 // entries (what a Newton iteration on z evaluates), else all their varying
@@ -45,68 +30,6 @@ long algebraic_operations(const graph::Graph& g, const ModelFunctions& fns, bool
   for (const ModelFunctions::Entry& e : varying_algebraic_entries(fns, values)) used[static_cast<std::size_t>(e.node)] = true;
   return operations(g, used, math_only);
 }
-
-// ... of an output group's values and varying Jacobian entries.
-long program_operations(const graph::Graph& g, const OutputGroupPlan& plan) {
-  std::vector<bool> used(g.size());
-  for (graph::NodeId v : plan.group->values) used[static_cast<std::size_t>(v)] = true;
-  for (const ModelFunctions::Entry& e : plan.jac)
-    if (!e.constant) used[static_cast<std::size_t>(e.node)] = true;
-  return operations(g, used);
-}
-
-long filled(const Pattern& fill) {
-  long n = 0;
-  for (const auto& row : fill)
-    for (bool b : row) n += b;
-  return n;
-}
-
-// Multiply-adds of the stage states X_i = x_n + h sum_j a_ij k_j of every stage.
-long stage_state_terms(const EmitContext& ctx) {
-  long terms = 0;
-  for (int i = 0; i < ctx.stages(); ++i)
-    for (int j = 0; j < ctx.stages(); ++j) terms += ctx.tableau.a(i, j) != 0 ? ctx.nx() : 0;
-  return terms;
-}
-
-// The emitters' pieces, counted once: `printed` multiply-add terms and
-// program operations, `flops` what one execution of each piece costs.
-struct Pieces {
-  long values = 0, jacobian = 0;  // operations of the model's values, and with its varying Jacobian entries
-  long values_math = 0, jacobian_math = 0;  // ... their math-function calls (CPrinter::needs_libm)
-  long algebraic_iteration_math = 0, algebraic_jacobian_math = 0;  // ... those of the two below
-  long printed_jacobian = 0;      // the Jacobian's program and a line per entry
-  long algebraic_iteration = 0;   // operations of g's values and N's varying entries
-  long algebraic_jacobian = 0;    // ... of all of g's varying Jacobian entries
-  long state_entries = 0;         // Jacobian entries by a state
-  long fill = 0;                  // entries of M's run-time blocks
-  long schur_terms = 0;           // the terms an elimination adds to their assembly (-M_RE C)
-  long lu_flops = 0;              // multiply-adds of their factorisations
-  long pivoting = 0;              // their pivot comparisons and row-exchange entries
-  long pivoting_bytes = 0;
-  long solve_terms = 0;           // multiply-adds of one solve with M
-  long shared_solve_terms = 0;    // ... of it in block solve functions (has_solve_function): printed once
-  long rows = 0;                  // unknowns of the run-time blocks
-  long runtime_blocks = 0;
-  long sens_entries = 0;          // structurally nonzero dx/dw and dz/dw
-  long specialised_solves = 0;    // used directions that do not reach every unknown: their own solve
-  long direction_groups = 0;      // IFT, IFT-R: the right-hand sides printed (direction_groups)
-  long group_solves = 0;          // ... and their own solves
-  long advanced_rows = 0;         // statements advancing dx/dw (sensitivity_row_runs)
-  long folded_saving = 0;         // multiply-adds a direction's solve saves by folds_eliminated_rows
-  long folded_terms = 0;          // ... and the terms its dX_i and recovery print per direction group
-  long paired_solve_terms = 0;    // P_block_solve_<b>_lu2 of such blocks, printed once
-};
-
-// What one evaluation of each of the model's programs costs, in the unit executed() counts.
-struct Programs {
-  long values, jacobian, algebraic_iteration, algebraic_jacobian;
-};
-
-struct Executed {
-  long nominal = 0, worst = 0;
-};
 
 // The multiply-adds a solve spends on a block's eliminated rows: M_EE^-1 b_E,
 // the stage combinations and b_R -= M_RE b_E, y_E = b_E - C y_R
@@ -131,6 +54,51 @@ long elimination_terms(const EmitContext& ctx, const NewtonBlock& block) {
       terms += s * ((f.entry(r, e) != nullptr) + (f.entry(r, f.xdot_column(e)) != nullptr));
     }
   }
+  return terms;
+}
+
+
+// Bytes of C per printed term, measured on the generated code: a
+// straight-line temporary, an "a[i] -= l * a[j];" factorisation line, a
+// " + lu[i] * b[j]" solve term, a table entry (pieces.cpp counts the
+// pivoting's).
+constexpr long kBytesPerOperation = 48;
+constexpr long kBytesPerFlop = 26;
+constexpr long kBytesPerTerm = 24;
+constexpr long kBytesPerTableEntry = 12;
+// Headers, comments, declarations, the step loop and the checks; implicit
+// methods add the Newton iteration's and the step's functions around them.
+constexpr long kFixedBytes = 9000;
+constexpr long kFixedImplicitBytes = 5000;
+constexpr long kRuntimeBlockBytes = 1500;  // per run-time block: its factorisation's comment, checks and assembly lines
+constexpr long kConvergenceBytes = 2200;  // --newton 2 or more: the convergence test and its header text
+constexpr long kRecoveryBytes = 480;      // per --newton-recover: one unrolled recovery
+constexpr long kAlgebraicBytes = 6000;   // DAEs: the algebraic system's functions
+constexpr long kStartJacobianBytes = 400; // start_shares_jacobian: P_newton_matrix's branch for a call's start
+constexpr long kOutputGroupBytes = 6000; // per output group: its functions inside and at the end of steps
+constexpr long kDirectionBlockBytes = 250;  // IND-AD and FD: a direction's block, its comment and declarations
+
+// Operations of an output group's values and varying Jacobian entries.
+long program_operations(const graph::Graph& g, const OutputGroupPlan& plan) {
+  std::vector<bool> used(g.size());
+  for (graph::NodeId v : plan.group->values) used[static_cast<std::size_t>(v)] = true;
+  for (const ModelFunctions::Entry& e : plan.jac)
+    if (!e.constant) used[static_cast<std::size_t>(e.node)] = true;
+  return operations(g, used);
+}
+
+// The stage evaluations printed in place of their calls (values_in_place,
+// jacobian_in_place): the Newton iteration's values, FD's perturbed one's,
+// the Newton matrix's stage Jacobians and the start's; an ERK step's values
+// unless it evaluates P_ode_jac there (sensitivities of a varying Jacobian).
+long in_place_terms(const EmitContext& ctx, bool implicit) {
+  const graph::Graph& g = ctx.model.graph;
+  const long s = ctx.stages();
+  const long values = values_in_place(g, ctx.fns) ? program_operations(g, ctx.fns, true, false) : 0;
+  if (!implicit) return ctx.sensitivities() && ctx.varying() > 0 ? 0 : s * values;
+  long terms = s * (ctx.options.sens == Sensitivities::Fd ? 2 : 1) * values;
+  if (ctx.varying() > 0 && jacobian_in_place(g, ctx.fns))
+    terms += (s + (start_shares_jacobian(ctx) ? 1 : 0)) * program_operations(g, ctx.fns, false, true);
   return terms;
 }
 
@@ -162,6 +130,7 @@ bool linear_in_z(const EmitContext& ctx) {
   return true;
 }
 
+// The pieces of an integrator (pieces.h); `newton` is null for explicit methods.
 Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
   const ModelFunctions& f = ctx.fns;
   const long s = ctx.stages(), nx = ctx.nx();
@@ -190,6 +159,12 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
   }
   for (int r = 0; r < nx; ++r) p.advanced_rows += static_cast<long>(sensitivity_row_runs(ctx, r).size());
   if (!newton) return p;
+  p.start_shares_jacobian = start_shares_jacobian(ctx);
+  if (ctx.nz() > 0) {
+    p.algebraic_lu_flops = algebraic_lu_flops(ctx);
+    p.algebraic_factor_entries = filled(plan_lu(algebraic_pattern(ctx.fns)).fill);
+    p.linear_in_z = linear_in_z(ctx);
+  }
   std::vector<int> block_of(static_cast<std::size_t>(ctx.ny()));
   for (std::size_t b = 0; b < newton->blocks.size(); ++b) {
     const NewtonBlock& block = newton->blocks[b];
@@ -252,104 +227,6 @@ void check_unknowns(const model::Model& model, const methods::Tableau& tableau, 
       " unknowns per step, above the limit of " + std::to_string(options.max_unknowns) +
       ": fully unrolled code grows with their cube. Use a method with fewer stages, or raise the limit with "
       "--max-unknowns " + std::to_string(unknowns));
-}
-
-// The stage evaluations printed in place of their calls (values_in_place,
-// jacobian_in_place): the Newton iteration's values, FD's perturbed one's,
-// the Newton matrix's stage Jacobians and the start's; an ERK step's values
-// unless it evaluates P_ode_jac there (sensitivities of a varying Jacobian).
-long in_place_terms(const EmitContext& ctx, bool implicit) {
-  const graph::Graph& g = ctx.model.graph;
-  const long s = ctx.stages();
-  const long values = values_in_place(g, ctx.fns) ? program_operations(g, ctx.fns, true, false) : 0;
-  if (!implicit) return ctx.sensitivities() && ctx.varying() > 0 ? 0 : s * values;
-  long terms = s * (ctx.options.sens == Sensitivities::Fd ? 2 : 1) * values;
-  if (ctx.varying() > 0 && jacobian_in_place(g, ctx.fns))
-    terms += (s + (start_shares_jacobian(ctx) ? 1 : 0)) * program_operations(g, ctx.fns, false, true);
-  return terms;
-}
-
-// What one call executes, nominal and on the worst path (--worst-path): in
-// floating-point operations with `linear_algebra` 1 and the model's programs
-// at their operations, or in math-function calls with `linear_algebra` 0 and
-// the programs at their calls. The sensitivities are specialised to the
-// unknowns each direction reaches: `directions` of them on average reach
-// every state.
-Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const Pieces& p, const Programs& programs,
-                  long linear_algebra, long output_flops) {
-  const long s = ctx.stages(), nw = ctx.nw(), nx = ctx.nx(), nz = ctx.nz(), nk = ctx.nk();
-  const long la = linear_algebra;
-  const long stage_states = la * stage_state_terms(ctx);
-  const double directions = ctx.sensitivities() ? static_cast<double>(p.sens_entries) / ctx.ny() : 0;
-  auto per_direction = [&](double flops) { return la * static_cast<long>(directions * flops); };
-  const long inputs = la * (1 + nx + nz + ctx.model.nu() + ctx.model.np());
-  const long advance = la * (2 * nx * s + nx) + per_direction(2 * nx * s);
-  long step = 0, first = 0;
-  long worst_extra = 0;  // what the worst path adds to a call
-  if (!newton) {
-    const long stage_flops = 2 * stage_states + s * (ctx.sensitivities() ? programs.jacobian : programs.values);
-    step = stage_flops + advance + per_direction(2 * stage_state_terms(ctx) + 2 * s * p.state_entries);
-  } else {
-    const long L = ctx.options.newton;
-    const long solve = la * (2 * p.solve_terms + p.rows);
-    const long iteration =
-        2 * stage_states + s * programs.values + la * (2 * nk + (ctx.newton_check() ? 4 * nk + 2 : 0)) + solve;
-    const long matrix =
-        2 * stage_states + s * programs.jacobian + la * (p.fill + 2 * p.schur_terms + 2 * p.lu_flops + 2 * p.rows);
-    const long rhs = 2 * s * (p.state_entries + ctx.ny());
-    const long extrapolation = ctx.options.init == Init::Extrapolate && s > 1 ? 2 * nk * s : 0;
-    step = L * iteration + matrix + advance + la * extrapolation;
-    switch (ctx.options.sens) {
-      case Sensitivities::IftR: step += per_direction(rhs + 2 * p.solve_terms + p.rows - 2 * p.folded_saving); break;
-      case Sensitivities::Ift:
-        step += matrix + per_direction(rhs + 2 * p.solve_terms + p.rows - 2 * p.folded_saving);
-        break;
-      case Sensitivities::IndAd:
-        step += s * programs.jacobian +
-                L * per_direction(rhs + 2 * p.solve_terms + p.rows + 2 * s * nx * (s + 1) + 2 * nk) +
-                per_direction(extrapolation);
-        break;
-      case Sensitivities::Fd: {  // every used direction repeats the whole iteration
-        long used = 0;
-        for (int w = 0; w < nw; ++w) used += ctx.fns.direction_used(w);
-        step += used * (L * iteration + la * (3 * nk + extrapolation));
-        break;
-      }
-      case Sensitivities::None: break;
-    }
-    // The worst path: every step's NEWTON_RECOVER recoveries, each a matrix
-    // and an iteration, and with IFT-R the refactorisation at the initial
-    // guess of every step after a recovered one.
-    if (ctx.newton_check() && ctx.options.newton_recover > 0) {
-      const long steps = ctx.options.steps;
-      worst_extra = steps * ctx.options.newton_recover * (matrix + iteration) +
-                    (ctx.options.sens == Sensitivities::IftR ? (steps - 1) * matrix : 0);
-    }
-    first = std::max(ctx.options.newton_init, 1) * matrix + ctx.options.newton_init * iteration;
-    if (start_shares_jacobian(ctx)) first -= (s - 1) * programs.jacobian;  // one stage's Jacobian at the start
-    if (nz > 0) {  // Newton iterations on g(z) = 0 with N = dg/dz, then dz/dw once
-      const long algebraic_iteration = programs.algebraic_iteration + la * 2 * algebraic_lu_flops(ctx);
-      // dz/dw per direction: dg/dx dx/dw over dg's state entries, then a
-      // solve with N's factors (about one multiply-add per factor entry).
-      long algebraic_state_entries = 0;
-      for (const ModelFunctions::Entry& entry : ctx.fns.jac) algebraic_state_entries += entry.row >= nx && entry.col < nx;
-      const long algebraic_sensitivities =
-          per_direction(2 * (algebraic_state_entries + filled(plan_lu(algebraic_pattern(ctx.fns)).fill)));
-      // The consistency iterations end once a correction is at rounding level:
-      // the second when g is linear in z, from a guess about the fourth otherwise.
-      const int typical = linear_in_z(ctx) ? 2 : 4;
-      first += std::min(ctx.options.alg_init, typical) * algebraic_iteration + algebraic_sensitivities;
-      worst_extra += (ctx.options.alg_init - std::min(ctx.options.alg_init, typical)) * algebraic_iteration;
-      // The end point's dz/dw reads all of dg, evaluated at the corrected point.
-      if (!ctx.tableau.stiffly_accurate())
-        step += ctx.options.alg_newton * algebraic_iteration + algebraic_sensitivities +
-                (ctx.sensitivities() ? programs.algebraic_jacobian + la * 2 * algebraic_lu_flops(ctx) : 0);
-    }
-  }
-  Executed e;
-  e.nominal = inputs + first + ctx.options.steps * step + la * output_flops;
-  e.worst = e.nominal + worst_extra;
-  return e;
 }
 
 CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton,

@@ -1,0 +1,100 @@
+#include "codegen/budget/executed.h"
+
+#include <algorithm>
+
+namespace irkgen::codegen {
+
+long filled(const Pattern& fill) {
+  long n = 0;
+  for (const auto& row : fill)
+    for (bool b : row) n += b;
+  return n;
+}
+
+long stage_state_terms(const EmitContext& ctx) {
+  long terms = 0;
+  for (int i = 0; i < ctx.stages(); ++i)
+    for (int j = 0; j < ctx.stages(); ++j) terms += ctx.tableau.a(i, j) != 0 ? ctx.nx() : 0;
+  return terms;
+}
+
+// The sensitivities are specialised to the unknowns each direction reaches:
+// `directions` of them on average reach every state.
+Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const Pieces& p, const Programs& programs,
+                  long linear_algebra, long output_flops) {
+  const long s = ctx.stages(), nw = ctx.nw(), nx = ctx.nx(), nz = ctx.nz(), nk = ctx.nk();
+  const long la = linear_algebra;
+  const long stage_states = la * stage_state_terms(ctx);
+  const double directions = ctx.sensitivities() ? static_cast<double>(p.sens_entries) / ctx.ny() : 0;
+  auto per_direction = [&](double flops) { return la * static_cast<long>(directions * flops); };
+  const long inputs = la * (1 + nx + nz + ctx.model.nu() + ctx.model.np());
+  const long advance = la * (2 * nx * s + nx) + per_direction(2 * nx * s);
+  long step = 0, first = 0;
+  long worst_extra = 0;  // what the worst path adds to a call
+  if (!newton) {
+    const long stage_flops = 2 * stage_states + s * (ctx.sensitivities() ? programs.jacobian : programs.values);
+    step = stage_flops + advance + per_direction(2 * stage_state_terms(ctx) + 2 * s * p.state_entries);
+  } else {
+    const long L = ctx.options.newton;
+    const long solve = la * (2 * p.solve_terms + p.rows);
+    const long iteration =
+        2 * stage_states + s * programs.values + la * (2 * nk + (ctx.newton_check() ? 4 * nk + 2 : 0)) + solve;
+    const long matrix =
+        2 * stage_states + s * programs.jacobian + la * (p.fill + 2 * p.schur_terms + 2 * p.lu_flops + 2 * p.rows);
+    const long rhs = 2 * s * (p.state_entries + ctx.ny());
+    const long extrapolation = ctx.options.init == Init::Extrapolate && s > 1 ? 2 * nk * s : 0;
+    step = L * iteration + matrix + advance + la * extrapolation;
+    switch (ctx.options.sens) {
+      case Sensitivities::IftR: step += per_direction(rhs + 2 * p.solve_terms + p.rows - 2 * p.folded_saving); break;
+      case Sensitivities::Ift:
+        step += matrix + per_direction(rhs + 2 * p.solve_terms + p.rows - 2 * p.folded_saving);
+        break;
+      case Sensitivities::IndAd:
+        step += s * programs.jacobian +
+                L * per_direction(rhs + 2 * p.solve_terms + p.rows + 2 * s * nx * (s + 1) + 2 * nk) +
+                per_direction(extrapolation);
+        break;
+      case Sensitivities::Fd: {  // every used direction repeats the whole iteration
+        long used = 0;
+        for (int w = 0; w < nw; ++w) used += ctx.fns.direction_used(w);
+        step += used * (L * iteration + la * (3 * nk + extrapolation));
+        break;
+      }
+      case Sensitivities::None: break;
+    }
+    // The worst path: every step's NEWTON_RECOVER recoveries, each a matrix
+    // and an iteration, and with IFT-R the refactorisation at the initial
+    // guess of every step after a recovered one.
+    if (ctx.newton_check() && ctx.options.newton_recover > 0) {
+      const long steps = ctx.options.steps;
+      worst_extra = steps * ctx.options.newton_recover * (matrix + iteration) +
+                    (ctx.options.sens == Sensitivities::IftR ? (steps - 1) * matrix : 0);
+    }
+    first = std::max(ctx.options.newton_init, 1) * matrix + ctx.options.newton_init * iteration;
+    if (p.start_shares_jacobian) first -= (s - 1) * programs.jacobian;  // one stage's Jacobian at the start
+    if (nz > 0) {  // Newton iterations on g(z) = 0 with N = dg/dz, then dz/dw once
+      const long algebraic_iteration = programs.algebraic_iteration + la * 2 * p.algebraic_lu_flops;
+      // dz/dw per direction: dg/dx dx/dw over dg's state entries, then a
+      // solve with N's factors (about one multiply-add per factor entry).
+      long algebraic_state_entries = 0;
+      for (const ModelFunctions::Entry& entry : ctx.fns.jac) algebraic_state_entries += entry.row >= nx && entry.col < nx;
+      const long algebraic_sensitivities =
+          per_direction(2 * (algebraic_state_entries + p.algebraic_factor_entries));
+      // The consistency iterations end once a correction is at rounding level:
+      // the second when g is linear in z, from a guess about the fourth otherwise.
+      const int typical = p.linear_in_z ? 2 : 4;
+      first += std::min(ctx.options.alg_init, typical) * algebraic_iteration + algebraic_sensitivities;
+      worst_extra += (ctx.options.alg_init - std::min(ctx.options.alg_init, typical)) * algebraic_iteration;
+      // The end point's dz/dw reads all of dg, evaluated at the corrected point.
+      if (!ctx.tableau.stiffly_accurate())
+        step += ctx.options.alg_newton * algebraic_iteration + algebraic_sensitivities +
+                (ctx.sensitivities() ? programs.algebraic_jacobian + la * 2 * p.algebraic_lu_flops : 0);
+    }
+  }
+  Executed e;
+  e.nominal = inputs + first + ctx.options.steps * step + la * output_flops;
+  e.worst = e.nominal + worst_extra;
+  return e;
+}
+
+}  // namespace irkgen::codegen
