@@ -14,8 +14,8 @@ The matrix: every model of models/ and tests/models/ (and the chain of masses
 at N = 6) x every method x the option sets the tests and benchmarks use:
 each sensitivity scheme, --structure none, QR, continuous output of every
 output group, --error-estimate, single precision, the driver with --profile,
-other initial guesses, recovery and iteration counts, small function splits
-and --report. A configuration the generator refuses is compared too: both
+other initial guesses, recovery and iteration counts, small function splits,
+--worst-path and --report. A configuration the generator refuses is compared too: both
 must refuse it with the same message.
 """
 import argparse
@@ -44,6 +44,7 @@ OPTION_SETS = [
     ["--init", "warm", "--first-guess", "rhs", "--newton", "3", "--newton-init", "0"],
     ["--steps", "5", "--horizon", "0.5", "--newton-recover", "0", "--newton-tol", "1e-8", "--alg-newton", "2"],
     ["--max-function-lines", "150", "--steps", "2"],
+    ["--worst-path", "--steps", "3"],
     ["--report"],
 ]
 

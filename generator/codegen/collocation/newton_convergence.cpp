@@ -83,66 +83,51 @@ void NewtonConvergence::emit_functions(CodeWriter& out) const {
   out.close();
   out.line("");
   if (!recovers()) return;
-  if (ctx_.options.worst_path) {
-    emit_worst_recoveries(out);
-    return;
-  }
-  out.comment("Bounded recovery of a step whose iterations have not converged: at most NEWTON_RECOVER times, M "
-              "evaluated and factorised at the current iterate, then one iteration (full Newton: quadratic "
-              "convergence near the solution), until " + ctx_.name("newton_converged") +
-              (ctx_.options.newton_recover > 1 ? "; after the first, the factors are kept while the last full "
-                                                 "Newton iteration contracted by theta^2 <= NEWTON_REUSE"
-                                               : "") +
-              ". Unrolled: the step loop stays the only loop. A non-finite correction is not recovered.");
-  out.line("static int " + ctx_.name("newton_recover") + recover_parameters());
+  // --worst-path takes every recovery whatever the corrections: no test of
+  // convergence or of NEWTON_REUSE until the last.
+  const bool worst = ctx_.options.worst_path;
+  const int recoveries = ctx_.options.newton_recover;
+  out.comment(worst ? "--worst-path: all NEWTON_RECOVER recoveries of every step, each with M evaluated and factorised "
+                      "at the current iterate and one iteration, whatever the corrections; then the step counts as "
+                      "converged unless its last correction is not finite."
+                    : "Bounded recovery of a step whose iterations have not converged: at most NEWTON_RECOVER times, M "
+                      "evaluated and factorised at the current iterate, then one iteration (full Newton: quadratic "
+                      "convergence near the solution), until " + ctx_.name("newton_converged") +
+                          (recoveries > 1 ? "; after the first, the factors are kept while the last full Newton "
+                                            "iteration contracted by theta^2 <= NEWTON_REUSE"
+                                          : "") +
+                          ". Unrolled: the step loop stays the only loop. A non-finite correction is not recovered.");
+  out.line("static int " + ctx_.name("newton_recover") + "(" + mem + "* mem, " + r + " t, const " + r +
+           "* u, const " + r + "* p, " + r + " q_last)");
   out.open("");
   out.line("int status;");
-  out.line(r + (ctx_.options.newton_recover > 1 ? " q, q_previous;" : " q;"));
+  out.line(r + (recoveries > 1 && !worst ? " q, q_previous;" : " q;"));
   out.line("if (" + ctx_.pr.nonfinite_condition({"q_last"}) + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
-  for (int recovery = 1; recovery <= ctx_.options.newton_recover; ++recovery) {
-    out.comment("Recovery " + std::to_string(recovery) + " of " + std::to_string(ctx_.options.newton_recover) + ".");
-    if (recovery > 1) out.open("if (!(q_last <= " + ctx_.macro("NEWTON_REUSE") + " * q_previous))");
+  for (int recovery = 1; recovery <= recoveries; ++recovery) {
+    out.comment("Recovery " + std::to_string(recovery) + " of " + std::to_string(recoveries) + ".");
+    const bool may_reuse = recovery > 1 && !worst;
+    if (may_reuse) out.open("if (!(q_last <= " + ctx_.macro("NEWTON_REUSE") + " * q_previous))");
     system_.matrix_call(out, "t", false);
-    if (recovery > 1) out.close();
+    if (may_reuse) out.close();
     out.line("q = " + system_.later_iteration_call("t") + ";");
     out.line("++mem->newton_iterations;");
-    out.open("if (" + ctx_.name("newton_converged") + "(mem, q_last, q))");
-    out.line("++mem->newton_recovered;");
-    out.line("return " + ctx_.macro("STATUS_OK") + ";");
-    out.close();
-    if (recovery == ctx_.options.newton_recover) break;
+    if (!worst) {
+      out.open("if (" + ctx_.name("newton_converged") + "(mem, q_last, q))");
+      out.line("++mem->newton_recovered;");
+      out.line("return " + ctx_.macro("STATUS_OK") + ";");
+      out.close();
+    }
+    if (recovery == recoveries) break;
     out.line("if (" + ctx_.pr.nonfinite_condition({"q"}) + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
+    if (worst) continue;
     out.line("q_previous = q_last;");
     out.line("q_last = q;");
   }
-  out.line("return " + ctx_.macro("STATUS_NEWTON") + ";");
-  out.close();
-  out.line("");
-}
-
-std::string NewtonConvergence::recover_parameters() const {
-  const std::string r = ctx_.pr.real();
-  return "(" + ctx_.name("memory") + "* mem, " + r + " t, const " + r + "* u, const " + r + "* p, " + r + " q_last)";
-}
-
-void NewtonConvergence::emit_worst_recoveries(CodeWriter& out) const {
-  const int recoveries = ctx_.options.newton_recover;
-  out.comment("--worst-path: all NEWTON_RECOVER recoveries of every step, each with M evaluated and factorised at "
-              "the current iterate and one iteration, whatever the corrections; then the step counts as converged "
-              "unless its last correction is not finite.");
-  out.line("static int " + ctx_.name("newton_recover") + recover_parameters());
-  out.open("");
-  out.line("int status;");
-  out.line(ctx_.pr.real() + " q = q_last;");
-  for (int recovery = 1; recovery <= recoveries; ++recovery) {
+  if (worst) {
     out.line("if (" + ctx_.pr.nonfinite_condition({"q"}) + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
-    system_.matrix_call(out, "t", false);
-    out.line("q = " + system_.later_iteration_call("t") + ";");
-    out.line("++mem->newton_iterations;");
+    out.line("++mem->newton_recovered;");
   }
-  out.line("if (" + ctx_.pr.nonfinite_condition({"q"}) + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
-  out.line("++mem->newton_recovered;");
-  out.line("return " + ctx_.macro("STATUS_OK") + ";");
+  out.line("return " + ctx_.macro(worst ? "STATUS_OK" : "STATUS_NEWTON") + ";");
   out.close();
   out.line("");
 }
@@ -192,17 +177,17 @@ void NewtonConvergence::emit_iterations(CodeWriter& out) const {
     out.line("if (!" + converged + ") return " + ctx_.macro("STATUS_NEWTON") + ";");
     return;
   }
-  if (ctx_.options.worst_path) {
+  const bool worst = ctx_.options.worst_path;
+  if (worst) {
     out.comment("--worst-path: every step recovers, whether or not its iterations converged.");
     out.line("(void)" + converged + ";");
-    out.open("");
   } else {
     out.open("if (!" + converged + ")");
   }
   if (refactorises_after_recovery()) out.line("recovered = 1;");
   out.line("status = " + ctx_.name("newton_recover") + "(mem, t, u, p, newton_last);");
   out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
-  out.close();
+  if (!worst) out.close();
 }
 
 }  // namespace irkgen::codegen

@@ -45,10 +45,6 @@ class NewtonConvergence {
   // their initial guess): after a step that needed a recovery, the next one
   // factorises M at its initial guess first.
   bool refactorises_after_recovery() const { return recovers() && ctx_.options.sens == Sensitivities::IftR; }
-  // "(P_memory* mem, real t, const real* u, const real* p, real q_last)"
-  std::string recover_parameters() const;
-  // P_newton_recover under --worst-path: every recovery, whatever the corrections.
-  void emit_worst_recoveries(CodeWriter& out) const;
 
   const EmitContext& ctx_;
   const NewtonSystem& system_;
