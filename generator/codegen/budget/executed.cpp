@@ -24,7 +24,8 @@ Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const P
                   long linear_algebra, long output_flops) {
   const long s = ctx.stages(), nw = ctx.nw(), nx = ctx.nx(), nz = ctx.nz(), nk = ctx.nk();
   const long la = linear_algebra;
-  const long stage_states = la * stage_state_terms(ctx);
+  const long stage_terms = stage_state_terms(ctx);
+  const long stage_states = la * stage_terms;
   const double directions = ctx.sensitivities() ? static_cast<double>(p.sens_entries) / ctx.ny() : 0;
   auto per_direction = [&](double flops) { return la * static_cast<long>(directions * flops); };
   const long inputs = la * (1 + nx + nz + ctx.model.nu() + ctx.model.np());
@@ -33,10 +34,11 @@ Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const P
   long worst_extra = 0;  // what the worst path adds to a call
   if (!newton) {
     const long stage_flops = 2 * stage_states + s * (ctx.sensitivities() ? programs.jacobian : programs.values);
-    step = stage_flops + advance + per_direction(2 * stage_state_terms(ctx) + 2 * s * p.state_entries);
+    step = stage_flops + advance + per_direction(2 * stage_terms + 2 * s * p.state_entries);
   } else {
     const long L = ctx.options.newton;
-    const long solve = la * (2 * p.solve_terms + p.rows);
+    const long solve_flops = 2 * p.solve_terms + p.rows;  // one solve with M
+    const long solve = la * solve_flops;
     const long iteration =
         2 * stage_states + s * programs.values + la * (2 * nk + (ctx.newton_check() ? 4 * nk + 2 : 0)) + solve;
     const long matrix =
@@ -45,13 +47,11 @@ Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const P
     const long extrapolation = ctx.options.init == Init::Extrapolate && s > 1 ? 2 * nk * s : 0;
     step = L * iteration + matrix + advance + la * extrapolation;
     switch (ctx.options.sens) {
-      case Sensitivities::IftR: step += per_direction(rhs + 2 * p.solve_terms + p.rows - 2 * p.folded_saving); break;
-      case Sensitivities::Ift:
-        step += matrix + per_direction(rhs + 2 * p.solve_terms + p.rows - 2 * p.folded_saving);
-        break;
+      case Sensitivities::IftR: step += per_direction(rhs + solve_flops - 2 * p.folded_saving); break;
+      case Sensitivities::Ift: step += matrix + per_direction(rhs + solve_flops - 2 * p.folded_saving); break;
       case Sensitivities::IndAd:
         step += s * programs.jacobian +
-                L * per_direction(rhs + 2 * p.solve_terms + p.rows + 2 * s * nx * (s + 1) + 2 * nk) +
+                L * per_direction(rhs + solve_flops + 2 * s * nx * (s + 1) + 2 * nk) +
                 per_direction(extrapolation);
         break;
       case Sensitivities::Fd: {  // every used direction repeats the whole iteration
@@ -82,9 +82,9 @@ Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const P
           per_direction(2 * (algebraic_state_entries + p.algebraic_factor_entries));
       // The consistency iterations end once a correction is at rounding level:
       // the second when g is linear in z, from a guess about the fourth otherwise.
-      const int typical = p.linear_in_z ? 2 : 4;
-      first += std::min(ctx.options.alg_init, typical) * algebraic_iteration + algebraic_sensitivities;
-      worst_extra += (ctx.options.alg_init - std::min(ctx.options.alg_init, typical)) * algebraic_iteration;
+      const int typical = std::min(ctx.options.alg_init, p.linear_in_z ? 2 : 4);
+      first += typical * algebraic_iteration + algebraic_sensitivities;
+      worst_extra += (ctx.options.alg_init - typical) * algebraic_iteration;
       // The end point's dz/dw reads all of dg, evaluated at the corrected point.
       if (!ctx.tableau.stiffly_accurate())
         step += ctx.options.alg_newton * algebraic_iteration + algebraic_sensitivities +
