@@ -27,7 +27,6 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "qemu"))
 import cycles  # noqa: E402
-import firmware_info  # noqa: E402
 import run  # noqa: E402
 
 MARGIN = 1.25
@@ -56,13 +55,11 @@ def worst_path_figures(irkgen, model, options, precision):
 
 def measure(qemu_dir, board, name):
     """Estimated cycles of one firmware and its header's bound, or None if not built."""
-    cross = os.path.join(qemu_dir, board)
-    if not os.path.exists(os.path.join(cross, "target", name + ".elf")):
+    elf = os.path.join(qemu_dir, board, "target", name + ".elf")
+    if not os.path.exists(elf):
         return None
     _, _, histogram, info = run.measure_built(qemu_dir, board, name)
-    header = os.path.join(cross, "target", name, name + "_integrator.h")
-    bound = firmware_info.header_macro(header, name.upper() + "_WORST_CYCLES_" + run.BOUND_MACRO[info["core"]])
-    return cycles.estimate(histogram, info["core"]), bound, info["core"]
+    return cycles.estimate(histogram, info["core"]), run.worst_cycles_bound(elf, info["core"]), info["core"]
 
 
 def fit(points):

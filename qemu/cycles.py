@@ -31,7 +31,6 @@ division the middle of its 2-12 range.
 """
 import re
 
-CORES = ("cortex-m3", "cortex-m4", "cortex-m33", "cortex-m7", "cortex-m55")
 # The column of each core in _TABLE: M3, M4 and M33 share the M4's timings.
 _COLUMN = {"cortex-m3": 0, "cortex-m4": 0, "cortex-m33": 0, "cortex-m7": 1, "cortex-m55": 2}
 
@@ -65,9 +64,9 @@ _TABLE = [
 
 
 def cycles(mnemonic, core):
-    """Cycles charged to one execution of mnemonic on core (one of CORES)."""
+    """Cycles charged to one execution of mnemonic on core (cortex-m3, -m4, -m33, -m7 or -m55)."""
     if core not in _COLUMN:
-        raise ValueError("no cycle model for core {!r} (qemu/cycles.py knows {})".format(core, ", ".join(CORES)))
+        raise ValueError("no cycle model for core {!r} (qemu/cycles.py knows {})".format(core, ", ".join(_COLUMN)))
     if "/" in mnemonic:  # load/store multiple with its word count
         return 1 + int(mnemonic.split("/")[1])
     column = _COLUMN[core]

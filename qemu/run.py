@@ -157,11 +157,21 @@ BOUND_MACRO = {"cortex-m3": "CORTEX_M3", "cortex-m4": "CORTEX_M4F", "cortex-m33"
                "cortex-m7": "CORTEX_M7", "cortex-m55": "CORTEX_M55"}
 
 
+def built_firmware(elf):
+    """(cross build, firmware name, its integrator's header) of a firmware tests/qemu built."""
+    cross = os.path.dirname(os.path.dirname(os.path.abspath(elf)))
+    name = os.path.basename(elf)[:-len(".elf")]
+    return cross, name, os.path.join(cross, "target", name, name + "_integrator.h")
+
+
+def worst_cycles_bound(elf, core):
+    """The header's <PREFIX>WORST_CYCLES_<core> of a firmware tests/qemu built."""
+    _, name, header = built_firmware(elf)
+    return firmware_info.header_macro(header, name.upper() + "_WORST_CYCLES_" + BOUND_MACRO[core])
+
+
 def check_worst_bound(args, estimated):
-    cross = os.path.dirname(os.path.dirname(os.path.abspath(args.elf)))
-    name = os.path.basename(args.elf)[:-len(".elf")]
-    header = os.path.join(cross, "target", name, name + "_integrator.h")
-    bound = firmware_info.header_macro(header, name.upper() + "_WORST_CYCLES_" + BOUND_MACRO[args.core])
+    bound = worst_cycles_bound(args.elf, args.core)
     print("worst path: {} estimated cycles, bound {} ({:.2f}x)".format(estimated, bound, bound / estimated))
     if not estimated <= bound <= 2 * estimated:
         sys.exit("FAIL: the worst path's {} estimated cycles and the bound {} are not within 1x..2x".format(
@@ -178,10 +188,9 @@ def check_symbols(args):
         if helpers:
             sys.exit("FAIL: double-precision helpers in a single-precision firmware: " + " ".join(helpers))
     print("ok: no allocator, no double helper in single precision ({} symbols)".format(len(syms)))
-    cross = os.path.dirname(os.path.dirname(os.path.abspath(args.elf)))
-    name = os.path.basename(args.elf)[:-len(".elf")]
+    cross, name, header = built_firmware(args.elf)
     stack, _ = firmware_info.worst_case_stack(cross, name, name + "_integrate")
-    bound = firmware_info.stack_bound(os.path.join(cross, "target", name, name + "_integrator.h"), name.upper() + "_")
+    bound = firmware_info.stack_bound(header, name.upper() + "_")
     if not 0 < stack <= bound:
         sys.exit("FAIL: worst-case stack of {}_integrate is {} bytes, the documented bound {}".format(name, stack, bound))
     print("ok: worst-case stack {} bytes <= bound {} (1 KiB + 48 NK sizeof(real))".format(stack, bound))

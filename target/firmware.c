@@ -23,6 +23,12 @@ static TEST_REAL magnitude(TEST_REAL v)
     return v < 0 ? -v : v;
 }
 
+/* The larger of two differences; NaN when either is. */
+static TEST_REAL larger(TEST_REAL a, TEST_REAL b)
+{
+    return a > b || a != a ? a : b;
+}
+
 /* max |a_i - b_i| / max(|b_i|, floor) over n values */
 static TEST_REAL max_relative_difference(const TEST_REAL* a, const TEST_REAL* b, int n, TEST_REAL floor)
 {
@@ -30,11 +36,22 @@ static TEST_REAL max_relative_difference(const TEST_REAL* a, const TEST_REAL* b,
     int i;
     for (i = 0; i < n; ++i) {
         TEST_REAL scale = magnitude(b[i]) > floor ? magnitude(b[i]) : floor;
-        TEST_REAL d = magnitude(a[i] - b[i]) / scale;
-        if (!(d <= worst)) worst = d; /* also catches NaN */
+        worst = larger(worst, magnitude(a[i] - b[i]) / scale);
     }
     return worst;
 }
+
+#if TEST_SENSITIVITIES
+/* ... relative to the largest |b_j|: sensitivities, whose structural zeros stay zero */
+static TEST_REAL difference_to_largest(const TEST_REAL* a, const TEST_REAL* b, int n)
+{
+    TEST_REAL largest = 0;
+    int i;
+    for (i = 0; i < n; ++i)
+        if (magnitude(b[i]) > largest) largest = magnitude(b[i]);
+    return max_relative_difference(a, b, n, largest);
+}
+#endif
 
 /* The bits of each value, exactly and without printf. */
 static void write_reals(const char* label, const TEST_REAL* v, int n)
@@ -46,10 +63,7 @@ int main(void)
 {
     int status, ok;
     unsigned long ticks;
-    TEST_REAL error_x, error_dx = 0, dx_floor = 0;
-    int i;
-    (void)i;
-    (void)dx_floor;
+    TEST_REAL error_x, error_dx = 0;
 
     semihost_write("firmware " TEST_NAME "\n");
     TEST_INIT(&memory);
@@ -78,24 +92,12 @@ int main(void)
 
     error_x = max_relative_difference(x_end, test_expected_x, TEST_NX, (TEST_REAL)1e-30);
 #if TEST_NZ > 0
-    {
-        TEST_REAL error_z = max_relative_difference(z_end, test_expected_z, TEST_NZ, (TEST_REAL)1e-30);
-        if (!(error_z <= error_x)) error_x = error_z; /* x and z together */
-    }
+    error_x = larger(error_x, max_relative_difference(z_end, test_expected_z, TEST_NZ, (TEST_REAL)1e-30));
 #endif
 #if TEST_SENSITIVITIES
-    /* sensitivities relative to the largest one (structural zeros stay zero) */
-    for (i = 0; i < TEST_NX * TEST_NW; ++i)
-        if (magnitude(test_expected_dx[i]) > dx_floor) dx_floor = magnitude(test_expected_dx[i]);
-    error_dx = max_relative_difference(dx_end, test_expected_dx, TEST_NX * TEST_NW, dx_floor);
+    error_dx = difference_to_largest(dx_end, test_expected_dx, TEST_NX * TEST_NW);
 #if TEST_NZ > 0
-    {
-        TEST_REAL dz_floor = 0, error_dz;
-        for (i = 0; i < TEST_NZ * TEST_NW; ++i)
-            if (magnitude(test_expected_dz[i]) > dz_floor) dz_floor = magnitude(test_expected_dz[i]);
-        error_dz = max_relative_difference(dz_end, test_expected_dz, TEST_NZ * TEST_NW, dz_floor);
-        if (!(error_dz <= error_dx)) error_dx = error_dz; /* dx and dz together */
-    }
+    error_dx = larger(error_dx, difference_to_largest(dz_end, test_expected_dz, TEST_NZ * TEST_NW));
 #endif
 #endif
     write_reals("error_x", &error_x, 1);

@@ -33,30 +33,24 @@ set(firmware_specs
     "crane_gl4_n16_estimate_double|crane|METHOD,gl4,STEPS,16,HORIZON,1,PRECISION,double,ERROR_ESTIMATE"
     "crane_main_single|crane|PRECISION,single"    # the main job: defaults, single precision,
     "crane_main_double|crane|PRECISION,double")   # and its double-precision twin
-# The worst case of a call (docs/TARGETS.md): each configuration as generated
-# and with --worst-path, whose estimated cycles the header's bound must cover
-# (the bound's costs were fitted to these five, bench/worst_case.py); the kite
-# DAE and the quadrotor, not fitted, with --worst-path only.
-foreach(spec "crane_gl4_n4|crane|METHOD,gl4,STEPS,4" "crane_radau5_n4|crane|METHOD,radau5,STEPS,4"
-             "pendulum_radau5_n4|pendulum|METHOD,radau5,STEPS,4" "chain4_gl4_n4|chain|METHOD,gl4,STEPS,4,CONST,N=4"
-             "vanderpol_gl2_n4|vanderpol|METHOD,gl2,STEPS,4")
+# The worst case of a call (docs/TARGETS.md): each configuration with
+# --worst-path, whose estimated cycles the header's bound must cover, and as
+# generated ("nominal"; crane gl4 and Van der Pol gl2 have theirs above). The
+# bound's costs were fitted to the first five (bench/worst_case.py); the kite
+# DAE and the quadrotor check it on models it was not fitted to.
+foreach(spec "crane_gl4_n4|crane|METHOD,gl4,STEPS,4|worst" "crane_radau5_n4|crane|METHOD,radau5,STEPS,4|nominal"
+             "pendulum_radau5_n4|pendulum|METHOD,radau5,STEPS,4|nominal"
+             "chain4_gl4_n4|chain|METHOD,gl4,STEPS,4,CONST,N=4|nominal" "vanderpol_gl2_n4|vanderpol|METHOD,gl2,STEPS,4|worst"
+             "kite_dae_gl4_n4|kite_dae|METHOD,gl4,STEPS,4|worst" "quadrotor_gl4_n4|quadrotor|METHOD,gl4,STEPS,4|worst")
   string(REPLACE "|" ";" parts "${spec}")
   list(GET parts 0 name)
   list(GET parts 1 model)
   list(GET parts 2 options)
+  list(GET parts 3 firmware)
   foreach(precision single double)
-    if(NOT name MATCHES "^(crane_gl4_n4|vanderpol_gl2_n4)$")  # their nominal firmware is above
+    if(firmware STREQUAL "nominal")
       list(APPEND firmware_specs "${name}_${precision}|${model}|${options},PRECISION,${precision}")
     endif()
-    list(APPEND firmware_specs "${name}_worst_${precision}|${model}|${options},PRECISION,${precision},WORST_PATH")
-  endforeach()
-endforeach()
-foreach(spec "kite_dae_gl4_n4|kite_dae|METHOD,gl4,STEPS,4" "quadrotor_gl4_n4|quadrotor|METHOD,gl4,STEPS,4")
-  string(REPLACE "|" ";" parts "${spec}")
-  list(GET parts 0 name)
-  list(GET parts 1 model)
-  list(GET parts 2 options)
-  foreach(precision single double)
     list(APPEND firmware_specs "${name}_worst_${precision}|${model}|${options},PRECISION,${precision},WORST_PATH")
   endforeach()
 endforeach()
