@@ -18,6 +18,10 @@ loop's figures in docs/nmpc/.
    times, interleaved over the methods, and the table takes each method's
    fastest run. Boards: exact instructions of every phase from the QEMU
    plugin and the estimated cycles (qemu/cycles.py), per sample.
+3. The QP's iteration limit (NMPC_QP_ITERATIONS, examples/nmpc_crane/
+   nmpc_config.h): gl4 natively in double and on the Cortex-M4F in single
+   precision with the limits of LIMITS (0: none), the closed loop's cost and
+   constraints beside its largest sample.
 
   bench/nmpc_report.py --build build [--docs docs] [--work /tmp/irkgen-nmpc] [--runs 3]
 """
@@ -58,7 +62,16 @@ U = [0.1, -0.2]
 
 # The controller integrator's options besides method and steps
 # (examples/nmpc_crane/CMakeLists.txt).
-CONTROLLER_OPTIONS = ("--newton-init", "0")
+CONTROLLER_OPTIONS = ("--newton", "1", "--newton-init", "0", "--init", "warm")
+# QP iteration limits of the bounded-sample study (0: none, QP_MAX_ITERATIONS).
+LIMITS = [0, 8, 6, 5, 4, 3]
+DEADLINE = 168e3  # 1 ms at 168 MHz, the Cortex-M4F's
+
+
+def default_limit():
+    """NMPC_QP_ITERATIONS of examples/nmpc_crane/nmpc_config.h."""
+    text = open(os.path.join(EXAMPLE, "nmpc_config.h")).read()
+    return int(text.split("#define NMPC_QP_ITERATIONS")[1].split()[0])
 
 
 def run(cmd, **kw):
@@ -201,6 +214,27 @@ def main():
             board_runs[(key, m)] = closed_loop.parse(text, precision == "single")
             print(key, m, "rti cycles", round(boards[(key, m)]["rti"]["mean_cycles"]), flush=True)
 
+    limit_study = {}
+    m4_machine, m4_core = closed_loop.board_settings(os.path.join(args.work, "prefix", "share", "irkgen", "boards"),
+                                                     "mps2-an386")
+    for limit in LIMITS:
+        flags = ["-DCMAKE_C_FLAGS=-DNMPC_QP_ITERATIONS={}".format(limit)]
+        out = build(args.build, args.work, "limit_native_{}".format(limit), "gl4", chosen["gl4"], "double",
+                    extra=flags)
+        # A loop with failed real-time iterations exits 1: its output is the figure.
+        native_run = closed_loop.parse(subprocess.run([os.path.join(out, "closed_loop")], capture_output=True,
+                                                      text=True).stdout, False)
+        out = build(args.build, args.work, "limit_m4_{}".format(limit), "gl4", chosen["gl4"], "single",
+                    "mps2-an386", flags)
+        ns = argparse.Namespace(output_elf=os.path.join(out, "closed_loop.elf"), machine=m4_machine, core=m4_core,
+                                plugin=plugin, timeout=600)
+        code, text, phases = closed_loop.run_qemu(ns)
+        if not phases["integration"]:
+            sys.exit("the Cortex-M4F firmware with QP limit {} failed:\n{}".format(limit, text[-2000:]))
+        limit_study[limit] = {"native": native_run, "m4": closed_loop.parse(text, True),
+                              "cycles": closed_loop.sample_cycles(phases)}
+        print("QP limit", limit, "largest sample", round(max(limit_study[limit]["cycles"])), flush=True)
+
     figures = os.path.join(args.docs, "nmpc")
     os.makedirs(figures, exist_ok=True)
     plot([("double (native)", runs["gl4"], "-"), ("single (Cortex-M4F)", board_runs[("mps2-an386", "gl4")], "--")],
@@ -208,10 +242,51 @@ def main():
     with open(os.path.join(figures, "figures.json"), "w") as f:
         json.dump({"steps": chosen, "native": native_figures,
                    "boards": {"{} {}".format(b, m): v for (b, m), v in boards.items()}}, f, indent=1, sort_keys=True)
-    write_doc(args, accuracy_rows, chosen, native_figures, boards, runs, board_runs)
+    write_doc(args, accuracy_rows, chosen, native_figures, boards, runs, board_runs, limit_study)
 
 
-def write_doc(args, accuracy_rows, chosen, native, boards, runs, board_runs):
+def write_limit_study(w, study):
+    """The section on the QP's iteration limit (LIMITS)."""
+    chosen = default_limit()
+    none = closed_loop.metrics(study[0]["native"])["cost"]
+    w("## A bounded sample: the QP's iteration limit\n")
+    w("The QP of a sample may take at most NMPC_QP_ITERATIONS = {} active-set changes (`nmpc_config.h`; "
+      "`nmpc.qp_iterations` at run time). When it reaches them, `qp_solve` returns QP_STATUS_MAX_ITERATIONS with "
+      "its last iterate clipped into the bounds and the controller applies it like a solution: a dual active-set "
+      "iterate is the minimiser subject to the constraints it has added, so the controls keep every bound on w + dw "
+      "(clipped) and every row of uT and phi the QP added. The QP adds the violated rows before the violated "
+      "bounds (`qp_problem.rows_first`), so that the changes the limit allows go to the constraints clipping cannot "
+      "keep, and among them the farthest from its hyperplane first (the distance, not the slack, which favoured "
+      "the bounds and left the uT rows, whose normals are small, to the last changes). A row the QP had not reached "
+      "is the plan's, revised at the next sample from the warm start (the previous active set, preferred). The "
+      "integrator takes one Newton iteration per step (`CMakeLists.txt`), whose time has no convergence test "
+      "and no recovery to vary.\n".format(chosen))
+    w("The closed loop of gl4 with each limit (0: none), natively in double precision and on the Cortex-M4F in "
+      "single precision, its cost relative to the loop without a limit, the largest violation of a bound by the "
+      "plant, the samples whose QP stopped at its limit or failed, and the Cortex-M4F's largest sample:\n")
+    w("| QP limit | cost, double | vs no limit | largest violation, double | QPs at the limit | failed RTIs | "
+      "cost, Cortex-M4F | largest violation, Cortex-M4F | largest sample, cycles | µs at 168 MHz | "
+      "samples over 1 ms |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for limit in LIMITS:
+        r = study[limit]
+        d, m = closed_loop.metrics(r["native"]), closed_loop.metrics(r["m4"])
+        w("| {}{} | {:.4f} | {:+.2f}% | {:.2g} | {} | {} | {:.4f} | {:.2g} | {:.0f} | {:.0f} | {} |".format(
+            limit if limit else "none", " (default)" if limit == chosen else "", d["cost"],
+            100 * (d["cost"] / none - 1), d["violation"], r["native"]["limited"], r["native"]["failures"],
+            m["cost"], m["violation"], max(r["cycles"]), max(r["cycles"]) / 168, sum(
+                1 for c in r["cycles"] if c > DEADLINE)))
+    r = study[chosen]
+    largest = max(r["cycles"])
+    w("\nWith the default limit the Cortex-M4F's largest sample takes {:.0f} estimated cycles, {:.0f} µs at "
+      "168 MHz: {} (ctest checks every sample against 168000 cycles, `qemu.mps2-an386.nmpc_crane`). The closed "
+      "loop's cost in double precision is {:+.2f}% of the loop without a limit.\n".format(
+          largest, largest / 168, "every one of the 80 samples within 1 ms" if largest <= DEADLINE else
+          "{} samples over 1 ms".format(sum(1 for c in r["cycles"] if c > DEADLINE)),
+          100 * (closed_loop.metrics(r["native"])["cost"] / none - 1)))
+
+
+def write_doc(args, accuracy_rows, chosen, native, boards, runs, board_runs, limit_study):
     limits = runs["gl4"]["scenario"]["limits"]
     cpu = "unknown CPU"
     for line in open("/proc/cpuinfo"):
@@ -225,11 +300,12 @@ def write_doc(args, accuracy_rows, chosen, native, boards, runs, board_runs):
       "The example is `examples/nmpc_crane/`: one real-time iteration (RTI) per 0.1 s sample, Gauss-Newton on the "
       "least-squares objective of thesis eq. 6.11 over 10 shooting intervals (1 s), single shooting with the "
       "integrator's sensitivities, condensed to a dense QP in the 20 control increments and solved by the "
-      "example's Goldfarb-Idnani dual active-set solver (`qp.c`). Bounds: |duT|, |duL| <= {}, |uT| <= {}, "
+      "example's Goldfarb-Idnani dual active-set solver (`qp.c`) with at most {} active-set changes per sample. "
+      "Bounds: |duT|, |duL| <= {}, |uT| <= {}, "
       "|phi| <= {} rad (the OCP keeps 0.001 rad of back-off, `nmpc.h`). The closed loop starts at rest and moves "
       "the load's reference by 1 m sideways and 0.2 m up at t = 0.5 s; the plant is a radau5 integrator of the "
       "same model with 100 steps per sample.\n".format(
-          cpu, os.cpu_count(), platform.system(), limits["du"], limits["uT"], limits["phi"]))
+          cpu, os.cpu_count(), platform.system(), default_limit(), limits["du"], limits["uT"], limits["phi"]))
     w("## Step sizes\n")
     w("The fewest steps per 0.1 s sample with a horizon error of at most {:g} (ten chained calls from the thesis's "
       "crane state x0 = ({}) with u = ({}), largest state error relative to max(1, |x|), against radau5 with 1000 "
@@ -311,6 +387,7 @@ def write_doc(args, accuracy_rows, chosen, native, boards, runs, board_runs):
           m4["rti"]["mean_cycles"] / 168e3, m4["rti"]["max_cycles"] / 168e3, m4["integration"]["mean_cycles"],
           m4["integration"]["mean_cycles"] / 168e3, m4["integration"]["mean_cycles"] / 10,
           m4["condensing"]["mean_cycles"], m4["qp"]["mean_cycles"], m4["qp"]["max_cycles"], verdict))
+    write_limit_study(w, limit_study)
     w("## Closed loop\n")
     w("Closed-loop cost (the sum over the 80 samples of |x - xref|^2_Q + |u|^2_R with the OCP's weights), the "
       "largest violation of a bound by the plant (at its 10 checks per sample; 0: never exceeded), the load's final "

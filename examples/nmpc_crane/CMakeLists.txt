@@ -36,13 +36,16 @@ else()
   target_compile_definitions(closed_loop PRIVATE IRKGEN_HOSTED TIMING_REPEATS=5)
   target_link_libraries(closed_loop PRIVATE m)
 endif()
-# The controller's integrator: one sample per call, with sensitivities. A
-# call's first step starts its Newton iterations from K = 0 without the extra
-# iteration of the default (NEWTON_INIT 0): the ten calls of an RTI save one
-# iteration each, and in the example's closed loop as many calls need a
-# recovery (newton_recovered) as with the extra iteration.
+# The controller's integrator: one sample per call, with sensitivities. Every
+# step takes one Newton iteration (NEWTON 1), which has no convergence test
+# and hence no recovery: the integration takes the same time at every
+# sample. A call's first step starts from K = 0 without the default's extra
+# iteration (NEWTON_INIT 0), its second from the first step's stages (INIT
+# warm): after one iteration the collocation polynomial extrapolates worse
+# than it is, and warm stages keep the horizon within 1e-3 with two steps
+# (2.6e-3 extrapolated, docs/NMPC.md).
 irkgen_add_integrator(closed_loop MODEL ${NMPC_MODEL} METHOD ${NMPC_METHOD} STEPS ${NMPC_STEPS} HORIZON 0.1
-                      NEWTON_INIT 0 PRECISION ${NMPC_PRECISION} PREFIX crane_)
+                      NEWTON 1 NEWTON_INIT 0 INIT warm PRECISION ${NMPC_PRECISION} PREFIX crane_)
 # The plant: Radau IIA order 5, 100 steps per sample in ten calls, no sensitivities.
 irkgen_add_integrator(closed_loop MODEL ${NMPC_MODEL} METHOD radau5 STEPS 10 HORIZON 0.01 SENS none
                       PRECISION ${NMPC_PRECISION} PREFIX plant_)
@@ -56,7 +59,13 @@ if(NOT NMPC_BOARD)
   nmpc_executable(test_qp_limit test_qp_limit.c qp.c)
   target_compile_definitions(test_qp_limit PRIVATE QP_MAX_ITERATIONS=2)
   target_link_libraries(test_qp_limit PRIVATE crane_integrator m)
-  # The real-time iteration's failure paths and its condensed QP.
+  # The real-time iteration's failure paths and its condensed QP. Checking
+  # the condensing against differences of the simulated trajectory needs
+  # sensitivities that are the derivative of the integrator's map: the
+  # test's integrator iterates Newton to convergence (the controller's one
+  # iteration per step leaves a difference of about 2e-5 of the Hessian).
   nmpc_executable(test_nmpc test_nmpc.c nmpc.c qp.c)
-  target_link_libraries(test_nmpc PRIVATE crane_integrator m)
+  irkgen_add_integrator(test_nmpc MODEL ${NMPC_MODEL} METHOD ${NMPC_METHOD} STEPS ${NMPC_STEPS} HORIZON 0.1
+                        NEWTON 3 PRECISION ${NMPC_PRECISION} PREFIX crane_ LIBRARY crane_converged_integrator)
+  target_link_libraries(test_nmpc PRIVATE m)
 endif()

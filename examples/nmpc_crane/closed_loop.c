@@ -11,7 +11,9 @@
    every sample one line: "sample" and the hexadecimal words of the plant
    state at its start, the control applied,
    the largest |phi| the plant reached within the sample (after each of its
-   PLANT_CALLS calls) and the number of constraints active in the QP. The loop
+   PLANT_CALLS calls) and the number of constraints active in the QP, after
+   "qp_limit" and the sample's number when its QP stopped at its iteration
+   limit (nmpc.h). The loop
    runs TIMING_REPEATS times (natively, for the minimum time of every phase;
    the runs are identical) and prints the first. Exit status 0 when every
    real-time iteration returned OK. */
@@ -109,6 +111,8 @@ static int run_closed_loop(int print)
         if (status != NMPC_STATUS_OK) {
             if (print) semihost_write_count("rti_status", (unsigned long)status);
             ++failures;
+        } else if (print && controller.qp_status == QP_STATUS_MAX_ITERATIONS) {
+            semihost_write_count("qp_limit", (unsigned long)sample);
         }
         if (!simulate_plant((nmpc_real)sample * (nmpc_real)NMPC_SAMPLE_TIME, x, u, &line[NMPC_NX + NMPC_NU])) {
             semihost_write("the plant integration failed\n");

@@ -5,13 +5,15 @@ or from a firmware under QEMU, and checks it.
   closed_loop.py summary OUTPUT_FILE [--single]
   closed_loop.py check OUTPUT_FILE [--single] [--save JSON] [--against JSON --bound B]
   closed_loop.py qemu ELF --board B --boards-dir DIR --plugin SO --output OUTPUT_FILE [--phases JSON]
+                 [--deadline CYCLES]
 
 `qemu` runs a firmware build of the closed loop under qemu-system-arm (the
 QEMU machine and the core's timings from DIR/B/board.cmake, e.g. the installed
 package's share/irkgen/boards) with the instruction-count plugin, writes the firmware's output to OUTPUT_FILE and
 prints, per phase of the real-time iteration (closed_loop.c marks each as one
 region), the mean and largest instructions and estimated cycles (qemu/cycles.py)
-over the samples.
+over the samples; with --deadline it fails when a sample's real-time iteration
+takes more estimated cycles than CYCLES (1 ms at the core's clock, say).
 
 `check` fails unless every real-time iteration succeeded, the plant kept
 every constraint of the OCP (controls, |uT|, |phi| at every plant call) within
@@ -47,9 +49,9 @@ def scenario(values):
 
 
 def parse(text, single):
-    """{'scenario': {...}, 'samples': [{'t', 'x', 'u', 'phi_peak', 'active'}], 'failures': n, 'ok': bool,
-    'timing': {...}}"""
-    samples, failures, timing, setup = [], 0, {}, None
+    """{'scenario': {...}, 'samples': [{'t', 'x', 'u', 'phi_peak', 'active'}], 'failures': n, 'limited': n,
+    'ok': bool, 'timing': {...}}"""
+    samples, failures, limited, timing, setup = [], 0, 0, {}, None
     for line in text.splitlines():
         f = line.split()
         if not f:
@@ -62,9 +64,12 @@ def parse(text, single):
                             "phi_peak": v[NX + NU], "active": int(v[NX + NU + 1])})
         elif f[0] == "rti_status":
             failures += 1
+        elif f[0] == "qp_limit":
+            limited += 1
         elif f[0] == "timing" and f[1] != "runs":
             timing[f[1]] = {"mean_us": float(f[3]), "max_us": float(f[5])}
-    return {"scenario": setup, "samples": samples, "failures": failures, "ok": "ok" in text.split(), "timing": timing}
+    return {"scenario": setup, "samples": samples, "failures": failures, "limited": limited,
+            "ok": "ok" in text.split(), "timing": timing}
 
 
 def metrics(run):
@@ -122,6 +127,11 @@ def run_qemu(args):
     return code, output, phases
 
 
+def sample_cycles(phases):
+    """Each sample's estimated cycles, its four phases together."""
+    return [sum(phases[name][k][1] for name in PHASES) for k in range(len(phases[PHASES[0]]))]
+
+
 def phase_figures(phases):
     """{phase: {mean_instructions, mean_cycles, max_cycles}} and the whole iteration's."""
     figures = {}
@@ -129,7 +139,7 @@ def phase_figures(phases):
         figures[name] = {"mean_instructions": sum(v[0] for v in values) / len(values),
                          "mean_cycles": sum(v[1] for v in values) / len(values),
                          "max_cycles": max(v[1] for v in values)}
-    totals = [sum(phases[name][k][1] for name in PHASES) for k in range(len(phases[PHASES[0]]))]
+    totals = sample_cycles(phases)
     instructions = [sum(phases[name][k][0] for name in PHASES) for k in range(len(phases[PHASES[0]]))]
     figures["rti"] = {"mean_instructions": sum(instructions) / len(instructions),
                       "mean_cycles": sum(totals) / len(totals), "max_cycles": max(totals)}
@@ -146,6 +156,7 @@ def main():
     p.add_argument("--output", dest="output_file")
     p.add_argument("--phases", help="qemu: write the per-phase figures to this JSON file")
     p.add_argument("--timeout", type=float, default=300)
+    p.add_argument("--deadline", type=float, help="qemu: the most estimated cycles one sample's RTI may take")
     p.add_argument("--single", action="store_true")
     p.add_argument("--tolerance", type=float, default=1e-6, help="constraint violation allowed")
     p.add_argument("--save")
@@ -167,14 +178,22 @@ def main():
         if args.phases:
             with open(args.phases, "w") as f:
                 json.dump(figures, f)
+        if args.deadline is not None:
+            totals = sample_cycles(phases)
+            late = [k for k, cycles_k in enumerate(totals) if cycles_k > args.deadline]
+            print("largest sample {:.0f} estimated cycles (sample {}), deadline {:.0f}".format(
+                max(totals), totals.index(max(totals)), args.deadline))
+            if late:
+                sys.exit("FAIL: {} samples over the deadline, the first {}".format(len(late), late[0]))
         return
     run = parse(open(args.output).read(), args.single)
     if not run["samples"] or not run["scenario"]:
         sys.exit("FAIL: no scenario or no samples in the output")
     m = metrics(run)
     print("samples {} failures {} cost {:.6g} largest violation {:.3g} final load distance {:.3g} "
-          "samples with active constraints {}".format(len(run["samples"]), run["failures"], m["cost"], m["violation"],
-                                                      m["final_distance"], m["active_samples"]))
+          "samples with active constraints {} QPs at their iteration limit {}".format(
+              len(run["samples"]), run["failures"], m["cost"], m["violation"], m["final_distance"],
+              m["active_samples"], run["limited"]))
     if args.command == "summary":
         for s in run["samples"]:
             print("{:5.1f} xT {:8.5f} xL {:8.5f} phi {:9.5f} uT {:8.4f} du {:9.4f} {:9.4f} active {}".format(

@@ -102,6 +102,7 @@ int nmpc_init(nmpc* c)
     for (i = 0; i < QP_NC; ++i) c->solver.is_active[i] = 0;
     c->integrator_status = 0;
     c->qp_status = 0;
+    c->qp_iterations = NMPC_QP_ITERATIONS;
     crane_init(&c->integrator);
     return sensitivity_pattern(c) ? NMPC_STATUS_OK : NMPC_STATUS_PATTERN;
 }
@@ -255,9 +256,9 @@ static void condense_gradient(nmpc* c, const nmpc_real* xref)
 
 /* Bounds on w + dw, and the rows of G for the bounded states at every node
    (the entries past node m, and those of a control that does not reach the
-   state, stay zero from nmpc_init). The previous QP's
-   active set, shifted by one interval like the controls, is the QP's
-   preferred set (its last interval keeps its own). */
+   state, stay zero from nmpc_init). The previous QP's active set, shifted by
+   one interval like the controls, is the QP's preferred set (its last
+   interval keeps its own). */
 static void condense_constraints(nmpc* c)
 {
     const int bounds = 2 * NMPC_NV, rows = 2 * NMPC_NA; /* constraints of each kind */
@@ -266,6 +267,8 @@ static void condense_constraints(nmpc* c)
     for (k = 0; k < bounds; ++k) c->qp.preferred[k] = active[k + 2 * NU < bounds ? k + 2 * NU : k];
     for (k = 0; k < rows; ++k)
         c->qp.preferred[bounds + k] = active[bounds + (k + 2 * NMPC_NBX < rows ? k + 2 * NMPC_NBX : k)];
+    c->qp.max_iterations = c->qp_iterations;
+    c->qp.rows_first = 1;
     for (i = 0; i < NMPC_NV; ++i) {
         c->qp.lb[i] = -(nmpc_real)NMPC_DU_MAX - c->w[i];
         c->qp.ub[i] = (nmpc_real)NMPC_DU_MAX - c->w[i];
@@ -301,7 +304,7 @@ void nmpc_condense(nmpc* c, const nmpc_real* xref)
 int nmpc_solve_qp(nmpc* c)
 {
     c->qp_status = qp_solve(&c->solver, &c->qp);
-    return c->qp_status == QP_STATUS_OK ? NMPC_STATUS_OK : NMPC_STATUS_QP;
+    return c->qp_status == QP_STATUS_OK || c->qp_status == QP_STATUS_MAX_ITERATIONS ? NMPC_STATUS_OK : NMPC_STATUS_QP;
 }
 
 void nmpc_apply_and_shift(nmpc* c, int qp_ok, nmpc_real* u0)

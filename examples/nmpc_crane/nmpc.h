@@ -19,6 +19,12 @@ enum { NMPC_DUT, NMPC_DUL };
 #define NMPC_STATUS_OK 0
 #define NMPC_STATUS_INTEGRATOR 1 /* an integrator call failed: nmpc.integrator_status; the controls are unchanged */
 #define NMPC_STATUS_QP 2         /* the QP failed: nmpc.qp_status; the controls are unchanged */
+/* A QP that reaches its iteration limit (nmpc.qp_iterations) is not a failure: nmpc.qp_status is
+   QP_STATUS_MAX_ITERATIONS, and the controls move by the QP's last iterate
+   clipped into the bounds (qp_solve): every bound on w + dw holds, and so do
+   the rows of uT and phi the QP added, which it adds before its bounds
+   (qp_problem.rows_first); a row it had not reached is the plan's, revised
+   at the next sample. */
 #define NMPC_STATUS_BAD_INPUT 3  /* the measured state or the reference is not finite */
 #define NMPC_STATUS_PATTERN 4    /* nmpc_init: the model's sensitivities do not have the pattern of nmpc_config.h */
 
@@ -63,6 +69,7 @@ typedef struct nmpc_ {
     int bound_position[NMPC_NBX][NMPC_NU];
     qp_problem qp;
     qp_solver solver;
+    int qp_iterations;                                   /* the QP's active-set changes per sample (nmpc_init: NMPC_QP_ITERATIONS) */
     crane_memory integrator;
     int integrator_status;
     int qp_status;

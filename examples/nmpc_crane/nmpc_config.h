@@ -39,5 +39,12 @@ float sqrtf(float); /* C99's; <math.h> hides it in C89 mode */
 #define NMPC_SHARED 2
 #define NMPC_NA (NMPC_N * NMPC_NBX) /* general QP rows: the state bounds of nodes 1..N */
 #define NMPC_SAMPLE_TIME CRANE_HORIZON
+/* Active-set changes the QP may take per sample (nmpc.qp_iterations, which
+   a caller may change at run time): the bound on the real-time iteration's
+   time (docs/NMPC.md). At the limit the controller applies the QP's last
+   iterate (nmpc.h). */
+#ifndef NMPC_QP_ITERATIONS
+#define NMPC_QP_ITERATIONS 5
+#endif
 
 #endif

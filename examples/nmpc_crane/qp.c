@@ -36,52 +36,18 @@ static QP_REAL slack(const qp_solver* s, int c)
     return (c % 2 ? -value : value) - s->b[c];
 }
 
-static QP_REAL dot(const QP_REAL* a, const QP_REAL* b, int n)
+/* Every constraint's right-hand side and the thresholds of its violation:
+   constraint c = 2*row + side, row < NV the bound of v[row], otherwise the
+   general row row - NV; side 0 the lower bound (n = +e or +a, b = lb), side 1
+   the upper one (n = -e or -a, b = -ub). A NaN bound is bad input, also when
+   another pair of bounds contradicts. H, g and A are checked on the way
+   (qp_solve): a NaN or an infinity in H's lower triangle fails the
+   factorisation (a NaN, or an infinite square, reaches a later pivot) or
+   makes L's diagonal infinite, and v = -H^-1 g and A v are finite only for
+   a finite g and A. */
+static int check_bounds(qp_solver* s, const qp_problem* p)
 {
-    QP_REAL sum = 0;
-    int k;
-    for (k = 0; k < n; ++k) sum += a[k] * b[k];
-    return sum;
-}
-
-/* The dot products of c with four rows a, a + NV, a + 2 NV, a + 3 NV over n
-   entries, sharing the loads of c. */
-static void dot4(const QP_REAL* a, const QP_REAL* c, int n, QP_REAL* out)
-{
-    QP_REAL s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-    int k;
-    for (k = 0; k < n; ++k) {
-        const QP_REAL x = c[k];
-        s0 += a[k] * x;
-        s1 += a[NV + k] * x;
-        s2 += a[2 * NV + k] * x;
-        s3 += a[3 * NV + k] * x;
-    }
-    out[0] = s0;
-    out[1] = s1;
-    out[2] = s2;
-    out[3] = s3;
-}
-
-/* Finiteness is checked on sums (a NaN or an infinity makes the sum
-   non-finite), which costs one addition per entry read (H's lower triangle,
-   g; A's entries are checked through A v, unconstrained_minimum). Every constraint's right-hand side and the thresholds of its
-   violation are set: constraint c = 2*row +
-   side, row < NV the bound of v[row], otherwise the general row row - NV;
-   side 0 the lower bound (n = +e or +a, b = lb), side 1 the upper one (n = -e
-   or -a, b = -ub). A NaN bound is bad input, also when another pair of
-   bounds contradicts. */
-static int check_input(qp_solver* s, const qp_problem* p)
-{
-    QP_REAL sum = 0;
-    int i, j, nan_bound = 0, contradicting = -1;
-    for (i = 0; i < NV; ++i) {
-        const QP_REAL* h = p->H + i * NV;
-#pragma GCC unroll 4
-        for (j = 0; j <= i; ++j) sum += h[j];
-        sum += p->g[i];
-    }
-    if (!is_finite(sum)) return QP_STATUS_BAD_INPUT;
+    int i, nan_bound = 0, contradicting = -1;
     for (i = 0; i < NV + QP_NA; ++i) {
         const QP_REAL lower = i < NV ? p->lb[i] : p->lbA[i - NV];
         const QP_REAL upper = i < NV ? p->ub[i] : p->ubA[i - NV];
@@ -100,25 +66,46 @@ static int check_input(qp_solver* s, const qp_problem* p)
     return QP_STATUS_OK;
 }
 
-/* The Cholesky factor L of H. Returns 0 when a pivot is not positive. */
+/* After a failed factorisation: QP_STATUS_BAD_INPUT when H's lower triangle
+   or g holds a NaN or an infinity (a sum of them is then not finite), else
+   QP_STATUS_NOT_CONVEX. */
+static int factorisation_failure(const qp_problem* p)
+{
+    QP_REAL sum = 0;
+    int i, j;
+    for (i = 0; i < NV; ++i) {
+        for (j = 0; j <= i; ++j) sum += p->H[i * NV + j];
+        sum += p->g[i];
+    }
+    return is_finite(sum) ? QP_STATUS_NOT_CONVEX : QP_STATUS_BAD_INPUT;
+}
+
+/* The Cholesky factor L of H, a column at a time. Returns 0 when a pivot is
+   not positive. Every loop has a trip count fixed at build time: fully
+   unrolled, the factorisation is straight-line code without loop overhead or
+   indexing (for QP_NV = 20 about 21 KB of Thumb-2 and on the Cortex-M4F 7.6k
+   estimated cycles, against 12.6k for loops over four rows at a time). */
 static int factorise(qp_solver* s, const qp_problem* p)
 {
     QP_REAL* L = s->L;
-    int i, j;
+    int i, j, k;
+#pragma GCC unroll 32
     for (j = 0; j < NV; ++j) {
         const QP_REAL* Lj = L + j * NV;
-        const QP_REAL pivot = p->H[j * NV + j] - dot(Lj, Lj, j);
+        QP_REAL pivot = p->H[j * NV + j], inverse;
+#pragma GCC unroll 32
+        for (k = 0; k < j; ++k) pivot -= Lj[k] * Lj[k];
         if (!(pivot > 0)) return 0;
         L[j * NV + j] = QP_SQRT(pivot);
-        s->diagonal_inverse[j] = 1 / L[j * NV + j];
-        for (i = j + 1; i + 3 < NV; i += 4) {
-            QP_REAL sums[4];
-            int r;
-            dot4(L + i * NV, Lj, j, sums);
-#pragma GCC unroll 4
-            for (r = 0; r < 4; ++r) L[(i + r) * NV + j] = (p->H[(i + r) * NV + j] - sums[r]) * s->diagonal_inverse[j];
+        inverse = s->diagonal_inverse[j] = 1 / L[j * NV + j];
+#pragma GCC unroll 32
+        for (i = j + 1; i < NV; ++i) {
+            const QP_REAL* Li = L + i * NV;
+            QP_REAL sum = p->H[i * NV + j];
+#pragma GCC unroll 32
+            for (k = 0; k < j; ++k) sum -= Li[k] * Lj[k];
+            L[i * NV + j] = sum * inverse;
         }
-        for (; i < NV; ++i) L[i * NV + j] = (p->H[i * NV + j] - dot(L + i * NV, Lj, j)) * s->diagonal_inverse[j];
     }
     return 1;
 }
@@ -169,6 +156,14 @@ static void back_substitute(const qp_solver* s, QP_REAL* x)
     }
 }
 
+/* A v at the current v. */
+static void evaluate_Av(qp_solver* s, const qp_problem* p)
+{
+    int i;
+    for (i = 0; i < QP_NA; ++i) s->Av[i] = 0;
+    update_Av(s, p, s->v, 1);
+}
+
 /* v = -H^-1 g, the unconstrained minimum: L y = -g, then L' v = y. */
 static void unconstrained_minimum(qp_solver* s, const qp_problem* p)
 {
@@ -176,42 +171,79 @@ static void unconstrained_minimum(qp_solver* s, const qp_problem* p)
     for (i = 0; i < NV; ++i) s->v[i] = -p->g[i];
     forward_substitute(s, s->v);
     back_substitute(s, s->v);
-    for (i = 0; i < QP_NA; ++i) s->Av[i] = 0;
-    update_Av(s, p, s->v, 1);
+    evaluate_Av(s, p);
 }
 
-/* Makes constraint c (slack value, violated beyond its tolerance) the
-   candidate of most_violated when it is inactive and comes first: preferred
-   ones before the others, then the most negative slack. */
-static void compare_violated(const qp_solver* s, const qp_problem* p, int c, QP_REAL value,
-                             int* worst, QP_REAL* worst_value, int* worst_preferred)
+/* 1 / |a_i| of every general row (1 for a zero row, which is never violated
+   beyond its tolerance unless its bounds exclude 0: check_bounds'
+   contradiction or an infeasible row the method finds). */
+static void row_scales(qp_solver* s, const qp_problem* p)
 {
-    const int preferred = p->preferred[c] != 0;
-    if (!s->is_active[c] &&
-        (preferred > *worst_preferred || (preferred == *worst_preferred && value < *worst_value))) {
-        *worst = c;
-        *worst_value = value;
-        *worst_preferred = preferred;
+    int i, j;
+    for (i = 0; i < QP_NA; ++i) {
+        const QP_REAL* a = p->A + i * NV;
+        QP_REAL norm2 = 0;
+#pragma GCC unroll 32
+        for (j = 0; j < NV; ++j) norm2 += a[j] * a[j];
+        s->row_scale[i] = norm2 > 0 ? 1 / QP_SQRT(norm2) : 1;
     }
 }
 
-/* The inactive constraint with the most negative slack among those violated
-   beyond their tolerance, preferred ones (qp_problem.preferred) first, or -1.
-   Both sides of a row violated would need lb > ub, which check_input
-   returned as QP_STATUS_INFEASIBLE: the upper side is tested only when the
-   lower one holds. */
+/* The candidate of most_violated so far: constraint c, its rank in the order
+   of compare_violated and its distance, the slack over |n| (negative). */
+typedef struct candidate_ {
+    int c;
+    int rank;
+    QP_REAL distance;
+} candidate;
+
+/* Constraint c, violated at its distance (beyond its tolerance), becomes the
+   candidate when it is inactive and comes first: preferred ones first, then
+   (qp_problem.rows_first) general rows before bounds, then the farthest from
+   its hyperplane. */
+static void compare_violated(const qp_solver* s, const qp_problem* p, int c, QP_REAL distance, candidate* worst)
+{
+    const int rank = 2 * (p->preferred[c] != 0) + (p->rows_first && c >= 2 * NV);
+    if (!s->is_active[c] && (rank > worst->rank || (rank == worst->rank && distance < worst->distance))) {
+        worst->c = c;
+        worst->rank = rank;
+        worst->distance = distance;
+    }
+}
+
+/* The rows first..first+count-1 with their values (n'v, a'v) and 1 / |n|
+   (scale; 0: 1): compare_violated of each side violated beyond its
+   tolerance. Both sides of a row violated would need lb > ub, which
+   check_bounds returned as QP_STATUS_INFEASIBLE: the upper side is tested
+   only when the lower one holds. */
+static void scan_rows(const qp_solver* s, const qp_problem* p, int first, int count, const QP_REAL* values,
+                      const QP_REAL* scale, candidate* worst)
+{
+    int i;
+    for (i = 0; i < count; ++i) {
+        const int row = first + i;
+        const QP_REAL value = values[i];
+        if (value < s->lowest[row])
+            compare_violated(s, p, 2 * row, (value - s->b[2 * row]) * (scale ? scale[i] : 1), worst);
+        else if (value > s->highest[row])
+            compare_violated(s, p, 2 * row + 1, (-value - s->b[2 * row + 1]) * (scale ? scale[i] : 1), worst);
+    }
+}
+
+/* The inactive constraint farthest from its hyperplane (slack / |n|) among
+   those violated beyond their tolerance, in the order of compare_violated,
+   or -1. The distance, unlike the slack, does not favour a row for its
+   scale: in the NMPC's QP the rows of the slowly moved state uT have small
+   normals, and picking by slack left them to the last changes. */
 static int most_violated(const qp_solver* s, const qp_problem* p)
 {
-    int row, worst = -1, worst_preferred = 0;
-    QP_REAL worst_value = 0;
-    for (row = 0; row < NV + QP_NA; ++row) {
-        const QP_REAL value = row < NV ? s->v[row] : s->Av[row - NV];
-        if (value < s->lowest[row])
-            compare_violated(s, p, 2 * row, value - s->b[2 * row], &worst, &worst_value, &worst_preferred);
-        else if (value > s->highest[row])
-            compare_violated(s, p, 2 * row + 1, -value - s->b[2 * row + 1], &worst, &worst_value, &worst_preferred);
-    }
-    return worst;
+    candidate worst;
+    worst.c = -1;
+    worst.rank = 0;
+    worst.distance = 0;
+    scan_rows(s, p, 0, NV, s->v, 0, &worst);
+    scan_rows(s, p, NV, QP_NA, s->Av, s->row_scale, &worst);
+    return worst.c;
 }
 
 /* The loops over the QP_NV entries of a column of V have a fixed trip count;
@@ -239,31 +271,36 @@ static QP_REAL map_normal(qp_solver* s, const qp_problem* p, int c)
    into r and R^-T V'x into d. Returns |e|^2. */
 static QP_REAL split(qp_solver* s, int q, QP_REAL* x)
 {
-    QP_REAL t[NV + 1], norm2 = 0;
+    QP_REAL e[NV], t[NV + 1], norm2 = 0;
     int i, k;
+#pragma GCC unroll 32
+    for (i = 0; i < NV; ++i) e[i] = x[i];
     for (k = 0; k < q; ++k) {
         const QP_REAL* Vk = s->V + k * NV;
         QP_REAL sum = 0;
 #pragma GCC unroll 32
-        for (i = 0; i < NV; ++i) sum += Vk[i] * x[i];
+        for (i = 0; i < NV; ++i) sum += Vk[i] * e[i];
         for (i = 0; i < k; ++i) sum -= s->R[i * NV + k] * t[i];
-        t[k] = sum / s->R[k * NV + k];
+        t[k] = sum * s->R_diagonal_inverse[k];
         s->d[k] += t[k];
     }
     for (k = q - 1; k >= 0; --k) {
         QP_REAL sum = t[k];
         for (i = k + 1; i < q; ++i) sum -= s->R[k * NV + i] * t[i];
-        t[k] = sum / s->R[k * NV + k];
+        t[k] = sum * s->R_diagonal_inverse[k];
         s->r[k] += t[k];
     }
     for (k = 0; k < q; ++k) {
         const QP_REAL* Vk = s->V + k * NV;
         const QP_REAL w = t[k];
 #pragma GCC unroll 32
-        for (i = 0; i < NV; ++i) x[i] -= w * Vk[i];
+        for (i = 0; i < NV; ++i) e[i] -= w * Vk[i];
     }
 #pragma GCC unroll 32
-    for (i = 0; i < NV; ++i) norm2 += x[i] * x[i];
+    for (i = 0; i < NV; ++i) {
+        norm2 += e[i] * e[i];
+        x[i] = e[i];
+    }
     return norm2;
 }
 
@@ -295,6 +332,7 @@ static void add_constraint(qp_solver* s, int q, int c)
     for (i = 0; i < NV; ++i) s->V[q * NV + i] = s->y[i];
     for (i = 0; i < q; ++i) s->R[i * NV + q] = s->d[i];
     s->R[q * NV + q] = s->e_norm;
+    s->R_diagonal_inverse[q] = 1 / s->e_norm;
     s->active[q] = c;
     s->is_active[c] = 1;
 }
@@ -334,6 +372,7 @@ static void drop_constraint(qp_solver* s, int q, int l)
             s->R[(j + 1) * NV + k] = -sn * a + cs * b;
         }
     }
+    for (j = l; j < q - 1; ++j) s->R_diagonal_inverse[j] = 1 / s->R[j * NV + j];
 }
 
 static void write_multipliers(qp_solver* s, int q)
@@ -347,28 +386,61 @@ static void write_multipliers(qp_solver* s, int q)
     s->active_count = q;
 }
 
+/* The iterate at the iteration limit, clipped into the bounds (qp_solve). */
+static void clip_into_bounds(qp_solver* s, const qp_problem* p)
+{
+    int i;
+    for (i = 0; i < NV; ++i) {
+        if (s->v[i] < p->lb[i]) s->v[i] = p->lb[i];
+        if (s->v[i] > p->ub[i]) s->v[i] = p->ub[i];
+    }
+}
+
 int qp_solve(qp_solver* s, const qp_problem* p)
 {
+    const int limit = p->max_iterations > 0 && p->max_iterations < QP_MAX_ITERATIONS ? p->max_iterations
+                                                                                      : QP_MAX_ITERATIONS;
     QP_REAL sum = 0;
-    int q = 0, c, k;
-    const int status = check_input(s, p);
+    int q = 0, c, k, evaluated = 1;
+    const int status = check_bounds(s, p);
     s->iterations = 0;
     s->active_count = 0;
     s->blocking = -1;
     if (status != QP_STATUS_OK) return status;
-    if (!factorise(s, p)) return QP_STATUS_NOT_CONVEX;
+    if (!factorise(s, p)) return factorisation_failure(p);
     unconstrained_minimum(s, p);
-    /* A non-finite entry of A makes its row's A v non-finite (0 * inf is NaN). */
+    /* An infinite diagonal of H makes L's infinite, a non-finite entry of g
+       v non-finite, one of A its row's A v (0 * inf is NaN). */
+    for (k = 0; k < NV; ++k) sum += s->L[k * NV + k] + s->v[k];
     for (k = 0; k < QP_NA; ++k) sum += s->Av[k];
     if (!is_finite(sum)) return QP_STATUS_BAD_INPUT;
+    row_scales(s, p);
     for (c = 0; c < QP_NC; ++c) s->is_active[c] = 0;
-    while ((c = most_violated(s, p)) >= 0) {
-        const QP_REAL y_norm2 = map_normal(s, p, c);
+    for (;;) {
+        QP_REAL y_norm2;
+        c = most_violated(s, p);
+        if (c < 0) {
+            /* A v, updated step by step, drifts by the steps' roundings (in
+               single precision beyond the feasibility tolerance after a few
+               dozen steps): evaluated afresh when no constraint seems
+               violated, it may show one that still is. */
+            if (evaluated) break;
+            evaluate_Av(s, p);
+            evaluated = 1;
+            continue;
+        }
+        evaluated = 0;
+        y_norm2 = map_normal(s, p, c);
         s->u[q] = 0;
         for (;;) {
             QP_REAL e_norm2, partial = QP_INFINITY, full = QP_INFINITY, t;
             int drop = -1;
-            if (++s->iterations > QP_MAX_ITERATIONS) return QP_STATUS_MAX_ITERATIONS;
+            if (s->iterations == limit) {
+                clip_into_bounds(s, p);
+                write_multipliers(s, q);
+                return QP_STATUS_MAX_ITERATIONS;
+            }
+            ++s->iterations;
             e_norm2 = directions(s, q, y_norm2);
             for (k = 0; k < q; ++k)
                 if (s->r[k] > 0 && s->u[k] / s->r[k] < partial) {

@@ -4,9 +4,10 @@
 #   test.sh native NATIVE_BUILD WORK
 #       the QP solver's and the RTI's tests and the closed loop, natively in double and in
 #       single precision; the double loop's trajectory is WORK/native.json
-#   test.sh BOARD PRECISION NATIVE_BUILD WORK REFERENCE_JSON
+#   test.sh BOARD PRECISION NATIVE_BUILD WORK REFERENCE_JSON [DEADLINE_CYCLES]
 #       the closed loop as firmware under qemu-system-arm, checked against
-#       the native double trajectory
+#       the native double trajectory, and every sample's real-time iteration
+#       within DEADLINE_CYCLES estimated cycles when given
 # Bounds: constraints kept to 1e-6 in double and 2e-5 in single (the QP's
 # float feasibility tolerance, 1e-6 (1 + |bound|) with bounds up to 10); a
 # double-precision board agrees with the native double loop to 1e-9
@@ -44,12 +45,12 @@ if [[ $1 == native ]]; then
   exit 0
 fi
 
-board=$1 precision=$2 build=$3 work=$4 reference=$5
+board=$1 precision=$2 build=$3 work=$4 reference=$5 deadline=${6:+--deadline $6}
 install "$build" "$work"
 configure "$work" firmware -DNMPC_BOARD="$board" -DNMPC_PRECISION="$precision" \
   -DCMAKE_TOOLCHAIN_FILE="$work/prefix/share/irkgen/toolchains/arm-none-eabi.cmake"
 $check qemu "$work/firmware/closed_loop.elf" --board "$board" --boards-dir "$work/prefix/share/irkgen/boards" \
-  --plugin "$build/tests/qemu/insn_count.so" --output "$work/firmware.txt"
+  --plugin "$build/tests/qemu/insn_count.so" --output "$work/firmware.txt" $deadline
 if [[ $precision == single ]]; then
   $check check "$work/firmware.txt" --single --tolerance 2e-5 --against "$reference" --bound 1e-2
 else

@@ -108,6 +108,7 @@ int main(void)
     nmpc_real x[NMPC_NX] = {0, 0, 0.7, 0, 0, 0, 0, 0};
     nmpc_real xref[NMPC_NX] = {1, 0, 0.5, 0, 0, 0, 0, 0};
     nmpc_real u[NMPC_NU], planned[NMPC_NU];
+    static nmpc saved;
     int status, i;
 
     expect(nmpc_init(&controller) == NMPC_STATUS_OK, "the crane's sensitivities have nmpc_config.h's pattern");
@@ -123,14 +124,26 @@ int main(void)
            "... and applies the previous plan's next control");
 
     /* The cable angle far beyond its bound cannot come back within one
-       interval: the state bounds make the QP infeasible. */
+       interval: the state bounds make the QP infeasible, which a QP without
+       an iteration limit finds, ... */
     x[NMPC_PHI] = 0.5;
+    saved = controller;
+    controller.qp_iterations = QP_MAX_ITERATIONS;
     planned[0] = controller.w[0];
     planned[1] = controller.w[1];
     status = nmpc_rti(&controller, x, xref, u);
     expect(status == NMPC_STATUS_QP && controller.qp_status == QP_STATUS_INFEASIBLE,
            "an angle of 0.5 rad makes the QP infeasible: NMPC_STATUS_QP");
     expect(finite_controls(u) && u[0] == planned[0] && u[1] == planned[1], "... and applies the previous plan");
+    /* ... while NMPC_QP_ITERATIONS ends the QP before: the controls move by
+       its last iterate, within their bounds. */
+    controller = saved;
+    status = nmpc_rti(&controller, x, xref, u);
+    expect(status == NMPC_STATUS_OK && controller.qp_status == QP_STATUS_MAX_ITERATIONS &&
+               controller.solver.iterations == NMPC_QP_ITERATIONS,
+           "with NMPC_QP_ITERATIONS, the QP stops at its limit: NMPC_STATUS_OK, QP_STATUS_MAX_ITERATIONS");
+    expect(finite_controls(u) && fabs(u[0]) <= NMPC_DU_MAX && fabs(u[1]) <= NMPC_DU_MAX && u[0] != planned[0],
+           "... and applies a new control within its bounds");
 
     /* A cable of zero length makes the model's 1/xL infinite. */
     x[NMPC_PHI] = 0;
@@ -144,5 +157,5 @@ int main(void)
     (void)nmpc_init(&controller);
     for (i = 0; i < NMPC_NV; ++i) controller.w[i] = (nmpc_real)(0.3 * sin(1.7 * i));
     if (sizeof(nmpc_real) == sizeof(double)) check_condensing(x, xref);
-    return failures ? 1 : 0;    return failures ? 1 : 0;
+    return failures ? 1 : 0;
 }

@@ -9,7 +9,11 @@
    the NMPC's condensed structure (lower block triangular rows), on
    degenerate ones (duplicated rows, a vertex with more active constraints
    than unknowns, equal bounds) and on infeasible, non-convex and non-finite
-   ones, which must return their status. Prints one line per group and exits
+   ones, which must return their status. A solve stopped by its iteration
+   limit (qp_problem.max_iterations) must return its last iterate within
+   the bounds after exactly that many changes; the changes add the
+   farthest violated constraint (in distance, not slack) first, with
+   qp_problem.rows_first the violated rows before the bounds. Prints one line per group and exits
    nonzero on the first failure. */
 #include <math.h>
 #include <stdio.h>
@@ -225,6 +229,92 @@ static void degenerate(void)
     if (expect_status("degenerate vertex", QP_STATUS_OK)) check_optimal("degenerate vertex");
 }
 
+/* The run-time iteration limit on random problems, rows first: every limit
+   below the changes a solve needs returns QP_STATUS_MAX_ITERATIONS after
+   exactly that many with v within the bounds; a limit at the changes needed
+   returns the solution itself. */
+static void iteration_limit(void)
+{
+    static QP_REAL solution[NV];
+    int n, limit, i, status, checked = 0, ok = 1;
+    for (n = 0; n < 20; ++n) {
+        int needed;
+        random_problem(0.1, 1, 0.05);
+        for (i = 0; i < QP_NC; ++i) problem.preferred[i] = 0;
+        problem.max_iterations = 0;
+        problem.rows_first = 1;
+        status = qp_solve(&solver, &problem);
+        if (status != QP_STATUS_OK) {
+            printf("FAIL iteration limit: problem %d returned status %d without a limit\n", n, status);
+            ok = 0;
+            continue;
+        }
+        check_optimal("rows first, no limit");
+        needed = solver.iterations;
+        for (i = 0; i < NV; ++i) solution[i] = solver.v[i];
+        for (limit = 1; limit <= needed; ++limit) {
+            int expected;
+            problem.max_iterations = limit;
+            status = qp_solve(&solver, &problem);
+            expected = limit < needed ? QP_STATUS_MAX_ITERATIONS : QP_STATUS_OK;
+            if (status != expected || solver.iterations != limit) {
+                printf("FAIL iteration limit %d of %d: status %d after %d changes\n", limit, needed, status,
+                       solver.iterations);
+                ok = 0;
+            }
+            for (i = 0; i < NV; ++i)
+                if (limit < needed ? !(solver.v[i] >= problem.lb[i] && solver.v[i] <= problem.ub[i])
+                                   : solver.v[i] != solution[i]) {
+                    printf("FAIL iteration limit %d of %d: v[%d] = %g\n", limit, needed, i, (double)solver.v[i]);
+                    ok = 0;
+                }
+            ++checked;
+        }
+    }
+    problem.max_iterations = 0;
+    problem.rows_first = 0;
+    if (!ok) ++failures;
+    printf("%s iteration limit: %d limited solves\n", ok ? "ok" : "FAIL", checked);
+}
+
+/* The order of the changes: at v = -H^-1 g = (10, ..., 10), every bound
+   |v| <= 3 (distance 7) and the rows 1000 v0 <= 5000 (slack 5000, distance
+   5) and v1 <= 1 (slack 9, distance 9) are violated. The first change adds
+   the second row, the farthest; the second the first row with rows_first,
+   otherwise the bound of v0 (the first of the farthest, v1 now being 1). */
+static void change_order(void)
+{
+    int i, j, rows_first, ok;
+    for (i = 0; i < NV; ++i) {
+        for (j = 0; j < NV; ++j) problem.H[i * NV + j] = (QP_REAL)(i == j);
+        problem.g[i] = -10;
+        problem.lb[i] = -3;
+        problem.ub[i] = 3;
+    }
+    for (i = 0; i < NA; ++i) {
+        for (j = 0; j < NV; ++j) problem.A[i * NV + j] = 0;
+        problem.lbA[i] = -QP_INFINITY;
+        problem.ubA[i] = QP_INFINITY;
+    }
+    for (i = 0; i < QP_NC; ++i) problem.preferred[i] = 0;
+    problem.A[0 * NV + 0] = 1000;
+    problem.ubA[0] = 5000;
+    problem.A[1 * NV + 1] = 1;
+    problem.ubA[1] = 1;
+    problem.max_iterations = 2;
+    for (rows_first = 0; rows_first < 2; ++rows_first) {
+        const int second = rows_first ? 2 * (NV + 0) + 1 : 1;
+        problem.rows_first = (unsigned char)rows_first;
+        ok = qp_solve(&solver, &problem) == QP_STATUS_MAX_ITERATIONS && solver.active_count == 2 &&
+             solver.active[0] == 2 * (NV + 1) + 1 && solver.active[1] == second;
+        if (!ok) ++failures;
+        printf("%s change order, rows_first %d: the farthest first (added %d, %d; expected %d, %d)\n",
+               ok ? "ok" : "FAIL", rows_first, solver.active[0], solver.active[1], 2 * (NV + 1) + 1, second);
+    }
+    problem.max_iterations = 0;
+    problem.rows_first = 0;
+}
+
 static void infeasible(void)
 {
     int j;
@@ -268,6 +358,12 @@ static void bad_input(void)
     problem.H[2 * NV + 5] = zero / zero;
     expect_status("NaN in H's upper triangle, which is not read", QP_STATUS_OK);
     random_problem(1, 0, 1);
+    problem.H[4 * NV + 4] = 1 / zero;
+    expect_status("infinity on H's diagonal", QP_STATUS_BAD_INPUT);
+    random_problem(1, 0, 1);
+    problem.H[6 * NV + 1] = 1 / zero;
+    expect_status("infinity in H's lower triangle", QP_STATUS_BAD_INPUT);
+    random_problem(1, 0, 1);
     problem.g[7] = zero / zero;
     expect_status("NaN in g", QP_STATUS_BAD_INPUT);
     random_problem(1, 0, 1);
@@ -289,6 +385,8 @@ int main(void)
     random_group("random, random constraints preferred", 200, 0.1, 1, 0.05, 1);
     random_group("random, the previous problem's active set preferred", 200, 0.1, 1, 0.05, 2);
     unconstrained();
+    iteration_limit();
+    change_order();
     degenerate();
     infeasible();
     bad_input();

@@ -166,13 +166,21 @@ add_test(NAME qemu.netduinoplus2.example
          COMMAND bash ${PROJECT_SOURCE_DIR}/examples/netduinoplus2/test.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/example)
 set_tests_properties(qemu.netduinoplus2.example PROPERTIES LABELS qemu TIMEOUT 300)
-# The crane NMPC's closed loop as firmware, against the native double loop.
-foreach(run mps2-an386:single mps2-an500:double mps2-an505:single mps3-an547:double)
+# The crane NMPC's closed loop as firmware, against the native double loop;
+# on the Cortex-M4F every sample within 1 ms at 168 MHz (issue 36's deadline,
+# estimated cycles of deterministic instruction counts, docs/NMPC.md).
+foreach(run mps2-an386:single:168000 mps2-an500:double mps2-an505:single mps3-an547:double)
   string(REPLACE ":" ";" run "${run}")
   list(GET run 0 board)
   list(GET run 1 precision)
+  set(deadline "")
+  list(LENGTH run fields)
+  if(fields GREATER 2)
+    list(GET run 2 deadline)
+  endif()
   add_test(NAME qemu.${board}.nmpc_crane
            COMMAND bash ${PROJECT_SOURCE_DIR}/examples/nmpc_crane/test.sh ${board} ${precision} ${CMAKE_BINARY_DIR}
-                   ${CMAKE_CURRENT_BINARY_DIR}/nmpc_crane_${board} ${PROJECT_BINARY_DIR}/tests/nmpc_crane/native.json)
+                   ${CMAKE_CURRENT_BINARY_DIR}/nmpc_crane_${board} ${PROJECT_BINARY_DIR}/tests/nmpc_crane/native.json
+                   ${deadline})
   set_tests_properties(qemu.${board}.nmpc_crane PROPERTIES LABELS qemu TIMEOUT 300 FIXTURES_REQUIRED nmpc_crane_native)
 endforeach()
