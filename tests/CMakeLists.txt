@@ -404,6 +404,14 @@ add_test(NAME example.nmpc_crane.native
                  ${CMAKE_CURRENT_BINARY_DIR}/nmpc_crane)
 set_tests_properties(example.nmpc_crane.native PROPERTIES LABELS "native;example" TIMEOUT 300
                      FIXTURES_SETUP nmpc_crane_native)
+# The crane MHE example (examples/mhe_crane) likewise: its three estimators
+# and the NMPC fed by it, natively in double and single precision; the
+# native double outputs are the firmware runs' reference.
+add_test(NAME example.mhe_crane.native
+         COMMAND bash ${PROJECT_SOURCE_DIR}/examples/mhe_crane/test.sh native ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/mhe_crane)
+set_tests_properties(example.mhe_crane.native PROPERTIES LABELS "native;example" TIMEOUT 300
+                     FIXTURES_SETUP mhe_crane_native)
 
 add_subdirectory(contract)
 add_subdirectory(fuzz)

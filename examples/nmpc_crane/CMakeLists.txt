@@ -25,7 +25,7 @@ function(nmpc_executable name)
   endif()
 endfunction()
 
-nmpc_executable(closed_loop closed_loop.c nmpc.c qp.c)
+nmpc_executable(closed_loop closed_loop.c nmpc.c qp.c reference.c)
 if(NMPC_BOARD)
   target_sources(closed_loop PRIVATE timing_target.c)
   irkgen_add_board_support(closed_loop BOARD ${NMPC_BOARD})

@@ -7,7 +7,7 @@
    The same file runs natively (IRKGEN_HOSTED: stdout, exit status, wall-clock
    timing in timing_native.c) and as firmware under QEMU (semihosting,
    instruction counts of the phases through the plugin's markers in
-   timing_target.c). It first prints the scenario (print_scenario), then for
+   timing_target.c). It first prints the scenario (reference_print), then for
    every sample one line: "sample" and the hexadecimal words of the plant
    state at its start, the control applied,
    the largest |phi| the plant reached within the sample (after each of its
@@ -19,11 +19,11 @@
    real-time iteration returned OK. */
 #include "nmpc.h"
 #include "plant_integrator.h"
+#include "reference.h"
 #include "semihost.h"
 #include "timing.h"
 
 #define CLOSED_LOOP_SAMPLES 80   /* 8 s */
-#define REFERENCE_CHANGE 5       /* samples at the initial reference */
 #define PLANT_CALLS 10           /* plant calls per sample, PLANT_HORIZON each */
 
 static nmpc controller;
@@ -48,38 +48,12 @@ static int simulate_plant(nmpc_real t0, nmpc_real* x, const nmpc_real* u, nmpc_r
     return 1;
 }
 
-/* At rest with the load 0.7 below the trolley, the initial reference; then
-   1 to the right and 0.2 up. */
-static const nmpc_real start[NMPC_NX] = {0, 0, 0.7, 0, 0, 0, 0, 0};
-static const nmpc_real target[NMPC_NX] = {1, 0, 0.5, 0, 0, 0, 0, 0};
-
-/* The line "scenario" the checker reads (closed_loop.py): the bounds the
-   plant must keep (|du|, |uT|, |phi|), the sample of the reference change,
-   the initial state and reference, the target reference, and the weights Q
-   and R of the cost it reports. */
-static void print_scenario(void)
-{
-    nmpc_real words[4 + 2 * NMPC_NX + NMPC_NX + NMPC_NU];
-    int i;
-    words[0] = (nmpc_real)NMPC_DU_MAX;
-    words[1] = (nmpc_real)NMPC_UT_MAX;
-    words[2] = (nmpc_real)NMPC_PHI_MAX;
-    words[3] = (nmpc_real)REFERENCE_CHANGE;
-    for (i = 0; i < NMPC_NX; ++i) {
-        words[4 + i] = start[i];
-        words[4 + NMPC_NX + i] = target[i];
-        words[4 + 2 * NMPC_NX + i] = nmpc_weight_Q[i];
-    }
-    for (i = 0; i < NMPC_NU; ++i) words[4 + 3 * NMPC_NX + i] = nmpc_weight_R[i];
-    semihost_write_words("scenario", words, (int)sizeof words);
-}
-
 /* Returns the number of real-time iterations that failed. */
 static int run_closed_loop(int print)
 {
     nmpc_real x[NMPC_NX], xref[NMPC_NX];
     int sample, failures = 0, i;
-    for (i = 0; i < NMPC_NX; ++i) x[i] = xref[i] = start[i];
+    for (i = 0; i < NMPC_NX; ++i) x[i] = xref[i] = reference_start[i];
     if (nmpc_init(&controller) != NMPC_STATUS_OK) {
         semihost_write("the model's sensitivity pattern is not nmpc_config.h's\n");
         semihost_exit(2);
@@ -91,7 +65,7 @@ static int run_closed_loop(int print)
         nmpc_real* u = line + NMPC_NX;
         int status;
         if (sample == REFERENCE_CHANGE)
-            for (i = 0; i < NMPC_NX; ++i) xref[i] = target[i];
+            for (i = 0; i < NMPC_NX; ++i) xref[i] = reference_target[i];
         for (i = 0; i < NMPC_NX; ++i) line[i] = x[i];
         /* Every phase is timed, also when an earlier one failed: the runner
            reads the regions in groups of four. */
@@ -127,7 +101,7 @@ static int run_closed_loop(int print)
 int main(void)
 {
     int repeat, failures = 0;
-    print_scenario();
+    reference_print();
     for (repeat = 0; repeat < TIMING_REPEATS; ++repeat) failures = run_closed_loop(repeat == 0);
     timing_report();
     semihost_write(failures ? "failed\n" : "ok\n");

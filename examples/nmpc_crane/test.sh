@@ -16,23 +16,13 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 check="python3 $here/closed_loop.py"
 
-install() {  # NATIVE_BUILD WORK
-  rm -rf "$2"
-  cmake --install "$1" --prefix "$2/prefix" >/dev/null
-}
-
-configure() {  # WORK NAME [cmake arguments]
-  local work=$1 name=$2
-  shift 2
-  cmake -S "$here" -B "$work/$name" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$work/prefix" "$@" >/dev/null
-  cmake --build "$work/$name" >/dev/null
-}
+source "$here/../example_build.sh"
 
 if [[ $1 == native ]]; then
   build=$2 work=$3
-  install "$build" "$work"
-  configure "$work" double -DNMPC_PRECISION=double
-  configure "$work" single -DNMPC_PRECISION=single
+  example_install "$build" "$work"
+  example_configure "$here" "$work" double -DNMPC_PRECISION=double
+  example_configure "$here" "$work" single -DNMPC_PRECISION=single
   "$work/double/test_qp"
   "$work/single/test_qp"
   "$work/double/test_qp_limit"
@@ -46,8 +36,8 @@ if [[ $1 == native ]]; then
 fi
 
 board=$1 precision=$2 build=$3 work=$4 reference=$5 deadline=${6:+--deadline $6}
-install "$build" "$work"
-configure "$work" firmware -DNMPC_BOARD="$board" -DNMPC_PRECISION="$precision" \
+example_install "$build" "$work"
+example_configure "$here" "$work" firmware -DNMPC_BOARD="$board" -DNMPC_PRECISION="$precision" \
   -DCMAKE_TOOLCHAIN_FILE="$work/prefix/share/irkgen/toolchains/arm-none-eabi.cmake"
 $check qemu "$work/firmware/closed_loop.elf" --board "$board" --boards-dir "$work/prefix/share/irkgen/boards" \
   --plugin "$build/tests/qemu/insn_count.so" --output "$work/firmware.txt" $deadline

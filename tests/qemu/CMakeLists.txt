@@ -184,3 +184,14 @@ foreach(run mps2-an386:single:168000 mps2-an500:double mps2-an505:single mps3-an
                    ${deadline})
   set_tests_properties(qemu.${board}.nmpc_crane PROPERTIES LABELS qemu TIMEOUT 300 FIXTURES_REQUIRED nmpc_crane_native)
 endforeach()
+# The crane MHE's continuous-output estimator and its closed loop with the
+# NMPC as firmware, against the native double run.
+foreach(run mps2-an386:single mps2-an500:double)
+  string(REPLACE ":" ";" run "${run}")
+  list(GET run 0 board)
+  list(GET run 1 precision)
+  add_test(NAME qemu.${board}.mhe_crane
+           COMMAND bash ${PROJECT_SOURCE_DIR}/examples/mhe_crane/test.sh ${board} ${precision} ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/mhe_crane_${board} ${PROJECT_BINARY_DIR}/tests/mhe_crane/double)
+  set_tests_properties(qemu.${board}.mhe_crane PROPERTIES LABELS qemu TIMEOUT 300 FIXTURES_REQUIRED mhe_crane_native)
+endforeach()
