@@ -5,7 +5,8 @@
    iteration. The same file runs natively (IRKGEN_HOSTED: stdout and the exit
    status, wall-clock timing) and as firmware under QEMU (semihosting; the
    estimator's regions, mhe.h). It prints "config" (integrator steps per interval,
-   gyro points per interval, averaged, window, high-rate samples per interval), then
+   gyro points per interval, averaged, window, high-rate samples per interval,
+   the estimator's RAM: sizeof(mhe)), then
    per sample "sample" and the hexadecimal words of the true state, the
    estimate and the status; exit status 0 when every iteration succeeded. */
 #include "mhe.h"
@@ -30,13 +31,14 @@ static void excitation(int sample, mhe_real* u)
 int main(void)
 {
     mhe_real low[MHE_NY_LOW], high[MHE_HIGH_RATE], u[MHE_NC], peak;
-    mhe_real config[5];
+    mhe_real config[6];
     int sample, i, failures = 0;
     config[0] = (mhe_real)(CRANE_MHE_STEPS * MHE_CALLS);
     config[1] = (mhe_real)MHE_POINTS;
     config[2] = (mhe_real)MHE_AVERAGE;
     config[3] = (mhe_real)MHE_N;
     config[4] = (mhe_real)MHE_HIGH_RATE;
+    config[5] = (mhe_real)sizeof(mhe);
     semihost_write_words("config", config, (int)sizeof config);
     scenario_start(&truth, &estimator);
     for (sample = 0; sample < ESTIMATE_SAMPLES; ++sample) {

@@ -48,7 +48,7 @@ def parse(text, single):
         if f[0] == "config":
             v = closed_loop.decode(f[1:], single)
             out["config"] = {"steps": int(v[0]), "points": int(v[1]), "averaged": int(v[2]), "window": int(v[3]),
-                             "high_rate": int(v[4])}
+                             "high_rate": int(v[4]), "ram": int(v[5])}
         elif f[0] == "sample":
             v = closed_loop.decode(f[1:], single)
             out["samples"].append({"x": v[:NX], "estimate": v[NX:2 * NX], "status": int(v[2 * NX])})

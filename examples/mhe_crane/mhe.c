@@ -162,13 +162,13 @@ static void add_low(mhe* m, int k)
 
 /* Interval k's gyro points into its cost, S_k += c c' / sigma^2 and s_k +=
    c r / sigma^2 for each point's row c and residual r, and the
-   disturbances' prior. */
+   disturbances' prior. A row of S at a time over all points, its entries in
+   registers (the loops fully unrolled: constant trip counts). */
 static void fold_interval(mhe* m, int k)
 {
-    mhe_real weight = m->weight_gyro;
+    mhe_real residual[POINTS], weight = m->weight_gyro;
     int a, b, p, j;
     for (p = 0; p < POINTS; ++p) {
-        const mhe_real* c = m->dgyro[k][p];
         mhe_real measured;
         if (MHE_AVERAGE) {
             /* The interval's samples averaged: one value with 1/HIGH_RATE of the variance. */
@@ -179,13 +179,23 @@ static void fold_interval(mhe* m, int k)
         } else {
             measured = m->high[k][p];
         }
+        residual[p] = weight * (m->gyro[k][p] - measured);
+    }
 #pragma GCC unroll 16
-        for (a = 0; a < NL; ++a) {
+    for (a = 0; a < NL; ++a) {
+        mhe_real row[NL], gradient = 0;
+#pragma GCC unroll 16
+        for (b = 0; b <= a; ++b) row[b] = 0;
+        for (p = 0; p < POINTS; ++p) {
+            const mhe_real* c = m->dgyro[k][p];
             const mhe_real wc = weight * c[a];
-            m->s[k][a] += wc * (m->gyro[k][p] - measured);
+            gradient += c[a] * residual[p];
 #pragma GCC unroll 16
-            for (b = 0; b <= a; ++b) m->S[k][a][b] += wc * c[b];
+            for (b = 0; b <= a; ++b) row[b] += wc * c[b];
         }
+        m->s[k][a] += gradient;
+#pragma GCC unroll 16
+        for (b = 0; b <= a; ++b) m->S[k][a][b] += row[b];
     }
     for (a = 0; a < MHE_ND; ++a) {
         m->S[k][NX + a][NX + a] += m->weight_w[a];
