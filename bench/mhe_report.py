@@ -20,7 +20,6 @@ import argparse
 import json
 import math
 import os
-import subprocess
 import sys
 
 import matplotlib
@@ -28,7 +27,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from example_report import ROOT, arguments, cpu_name, finish_figure, run  # noqa: E402
+import example_report  # noqa: E402
+
 EXAMPLE = os.path.join(ROOT, "examples", "mhe_crane")
 sys.path.insert(0, EXAMPLE)
 import estimates  # noqa: E402
@@ -42,23 +43,9 @@ OBSERVED = ("angle phi", "rate omega")  # the groups the gyro observes
 XT, XL, PHI, OMEGA = 0, 2, 4, 5
 
 
-def run(cmd, **kw):
-    return subprocess.run(cmd, check=True, capture_output=True, text=True, **kw).stdout
-
-
 def build(build_dir, work, name, precision, board=None):
-    prefix = os.path.join(work, "prefix")
-    if not os.path.isdir(prefix):
-        run(["cmake", "--install", build_dir, "--prefix", prefix])
-    out = os.path.join(work, name)
-    args = ["cmake", "-S", EXAMPLE, "-B", out, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
-            "-DCMAKE_PREFIX_PATH=" + prefix, "-DMHE_PRECISION=" + precision]
-    if board:
-        args += ["-DMHE_BOARD=" + board,
-                 "-DCMAKE_TOOLCHAIN_FILE=" + os.path.join(prefix, "share", "irkgen", "toolchains", "arm-none-eabi.cmake")]
-    run(args)
-    run(["cmake", "--build", out])
-    return out
+    options = ["-DMHE_PRECISION=" + precision] + (["-DMHE_BOARD=" + board] if board else [])
+    return example_report.build(build_dir, work, EXAMPLE, name, options, board)
 
 
 def native_timing(text):
@@ -103,22 +90,12 @@ def plot(runs, loop, path):
     axes[1].set_ylabel("rad/s")
     axes[2].set_ylabel("m")
     axes[2].set_xlabel("t (s)")
-    for ax in axes:
-        ax.legend(fontsize=7, ncol=2)
-        ax.grid(alpha=0.3)
-    fig.suptitle("Crane MHE: estimates of the open-loop run (top), closed loop with the estimator (bottom)")
-    fig.tight_layout()
-    fig.savefig(path, metadata={"Date": None})
-    plt.close(fig)
+    finish_figure(fig, axes, "Crane MHE: estimates of the open-loop run (top), closed loop with the estimator (bottom)",
+                  path, plt)
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--build", required=True)
-    p.add_argument("--docs", default=os.path.join(ROOT, "docs"))
-    p.add_argument("--work", default="/tmp/irkgen-mhe")
-    p.add_argument("--runs", type=int, default=5)
-    args = p.parse_args()
+    args = arguments(__doc__, "/tmp/irkgen-mhe", 5)
     plugin = os.path.join(args.build, "tests", "qemu", "insn_count.so")
     run(["rm", "-rf", args.work])
     os.makedirs(args.work)
@@ -163,11 +140,7 @@ def main():
 
 
 def write_doc(args, runs, timing, loop, boards):
-    cpu = "unknown CPU"
-    for line in open("/proc/cpuinfo"):
-        if line.startswith("model name"):
-            cpu = line.split(":", 1)[1].strip()
-            break
+    cpu = cpu_name()
     config = runs["continuous"]["config"]
     out = []
     w = out.append

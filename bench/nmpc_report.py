@@ -38,7 +38,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from example_report import ROOT, arguments, cpu_name, finish_figure, run  # noqa: E402
+import example_report  # noqa: E402
+
 EXAMPLE = os.path.join(ROOT, "examples", "nmpc_crane")
 sys.path.insert(0, EXAMPLE)
 import closed_loop  # noqa: E402
@@ -72,10 +74,6 @@ def default_limit():
     """NMPC_QP_ITERATIONS of examples/nmpc_crane/nmpc_config.h."""
     text = open(os.path.join(EXAMPLE, "nmpc_config.h")).read()
     return int(text.split("#define NMPC_QP_ITERATIONS")[1].split()[0])
-
-
-def run(cmd, **kw):
-    return subprocess.run(cmd, check=True, capture_output=True, text=True, **kw).stdout
 
 
 def driver(irkgen, work, method, steps, options=()):
@@ -117,19 +115,10 @@ def step_sizes(irkgen, work):
 
 
 def build(build_dir, work, name, method, steps, precision, board=None, extra=()):
-    prefix = os.path.join(work, "prefix")
-    if not os.path.isdir(prefix):
-        run(["cmake", "--install", build_dir, "--prefix", prefix])
-    out = os.path.join(work, name)
-    args = ["cmake", "-S", EXAMPLE, "-B", out, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
-            "-DCMAKE_PREFIX_PATH=" + prefix, "-DNMPC_METHOD=" + method, "-DNMPC_STEPS=" + str(steps),
-            "-DNMPC_PRECISION=" + precision]
+    options = ["-DNMPC_METHOD=" + method, "-DNMPC_STEPS=" + str(steps), "-DNMPC_PRECISION=" + precision]
     if board:
-        args += ["-DNMPC_BOARD=" + board,
-                 "-DCMAKE_TOOLCHAIN_FILE=" + os.path.join(prefix, "share", "irkgen", "toolchains", "arm-none-eabi.cmake")]
-    run(args + list(extra))
-    run(["cmake", "--build", out])
-    return out
+        options.append("-DNMPC_BOARD=" + board)
+    return example_report.build(build_dir, work, EXAMPLE, name, options + list(extra), board)
 
 
 def plot(runs, path):
@@ -161,22 +150,11 @@ def plot(runs, path):
     axes[1].set_ylabel("control rate")
     axes[2].set_ylabel("fraction of the bound")
     axes[2].set_xlabel("t (s)")
-    for ax in axes:
-        ax.legend(fontsize=7, ncol=2)
-        ax.grid(alpha=0.3)
-    fig.suptitle("Crane NMPC, gl4, one real-time iteration per 0.1 s sample")
-    fig.tight_layout()
-    fig.savefig(path, metadata={"Date": None})
-    plt.close(fig)
+    finish_figure(fig, axes, "Crane NMPC, gl4, one real-time iteration per 0.1 s sample", path, plt)
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--build", required=True)
-    p.add_argument("--docs", default=os.path.join(ROOT, "docs"))
-    p.add_argument("--work", default="/tmp/irkgen-nmpc")
-    p.add_argument("--runs", type=int, default=3)
-    args = p.parse_args()
+    args = arguments(__doc__, "/tmp/irkgen-nmpc", 3)
     irkgen = os.path.join(args.build, "generator", "irkgen")
     plugin = os.path.join(args.build, "tests", "qemu", "insn_count.so")
     run(["rm", "-rf", args.work])
@@ -288,11 +266,7 @@ def write_limit_study(w, study):
 
 def write_doc(args, accuracy_rows, chosen, native, boards, runs, board_runs, limit_study):
     limits = runs["gl4"]["scenario"]["limits"]
-    cpu = "unknown CPU"
-    for line in open("/proc/cpuinfo"):
-        if line.startswith("model name"):
-            cpu = line.split(":", 1)[1].strip()
-            break
+    cpu = cpu_name()
     out = []
     w = out.append
     w("# NMPC of the crane with an irkgen integrator (thesis section 6.8)\n")
