@@ -64,3 +64,15 @@ target_include_directories(closed_loop PRIVATE ${NMPC_DIR})
 target_link_libraries(closed_loop PRIVATE continuous_integrator plant_integrator)
 irkgen_add_integrator(closed_loop MODEL ${CMAKE_CURRENT_SOURCE_DIR}/../../models/crane.irk METHOD gl4 STEPS 2
                       HORIZON 0.1 NEWTON 1 NEWTON_INIT 0 INIT warm PRECISION ${MHE_PRECISION} PREFIX crane_)
+
+if(NOT MHE_BOARD)
+  # The estimator's Gauss-Newton step against the dense normal equations, and
+  # its failure paths. Differences of the re-simulated residuals match the
+  # sensitivities only when they are the derivative of the integrator's map:
+  # the test's integrator iterates Newton to convergence (one iteration per
+  # step leaves a difference of about 1% of the step).
+  mhe_executable(test_mhe test_mhe.c)
+  irkgen_add_integrator(test_mhe MODEL ${MHE_MODEL} METHOD gl4 STEPS 2 HORIZON 0.1 OUTPUT gyro:25 NEWTON 3
+                        PRECISION ${MHE_PRECISION} PREFIX crane_mhe_ LIBRARY converged_integrator)
+  target_link_libraries(test_mhe PRIVATE plant_integrator)
+endif()

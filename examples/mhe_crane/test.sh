@@ -2,8 +2,8 @@
 # ctest: the crane MHE example built out of tree against the installed
 # package (cmake --install of the native build), as a user would build it.
 #   test.sh native NATIVE_BUILD WORK
-#       the three estimators and the closed loop natively in double and in
-#       single precision: no iteration fails, continuous output estimates as
+#       the estimator's tests (double), the three estimators and the closed
+#       loop natively in double and in single precision: no iteration fails, continuous output estimates as
 #       well as the brute force (every state group's error within 10% of its),
 #       the closed loop keeps the control bounds, single agrees with double;
 #       the double outputs are WORK/double/*.txt
@@ -24,6 +24,7 @@ if [[ $1 == native ]]; then
   example_install "$build" "$work"
   example_configure "$here" "$work" double -DMHE_PRECISION=double
   example_configure "$here" "$work" single -DMHE_PRECISION=single
+  "$work/double/test_mhe"
   for precision in double single; do
     flag=$([[ $precision == single ]] && echo --single || true)
     for estimator in continuous averaged brute_force closed_loop; do
