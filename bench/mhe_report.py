@@ -101,14 +101,17 @@ def main():
     os.makedirs(args.work)
 
     native = build(args.build, args.work, "native", "double")
-    runs, timing = {}, {key: None for key, _, _ in ESTIMATORS}
+    runs, timing, rounds = {}, {key: None for key, _, _ in ESTIMATORS}, []
     for _ in range(args.runs):  # interleaved, so that the machine's drift hits every estimator alike
+        round_total = {}
         for key, _, program in ESTIMATORS:
             text = run([os.path.join(native, program)])
             runs[key] = estimates.parse(text, False)
             t = native_timing(text)
-            if timing[key] is None or t["integration"] + t["linear_algebra"] < sum(timing[key].values()):
+            round_total[key] = t["integration"] + t["linear_algebra"]
+            if timing[key] is None or round_total[key] < sum(timing[key].values()):
                 timing[key] = {name: t[name] for name in ("integration", "linear_algebra")}
+        rounds.append(round_total)
     loop = estimates.parse(run([os.path.join(native, "closed_loop")]), False)
 
     boards = {}
@@ -133,13 +136,13 @@ def main():
     os.makedirs(figures, exist_ok=True)
     plot(runs, loop, os.path.join(figures, "estimates.svg"))
     with open(os.path.join(figures, "figures.json"), "w") as f:
-        json.dump({"native_us": timing, "rmse": {key: estimates.rmse(runs[key]) for key in runs},
+        json.dump({"native_us": timing, "native_rounds_us": rounds, "rmse": {key: estimates.rmse(runs[key]) for key in runs},
                    "boards": {"{} {}".format(*k): v["phases"] for k, v in boards.items()}}, f, indent=1,
                   sort_keys=True)
-    write_doc(args, runs, timing, loop, boards)
+    write_doc(args, runs, timing, rounds, loop, boards)
 
 
-def write_doc(args, runs, timing, loop, boards):
+def write_doc(args, runs, timing, rounds, loop, boards):
     cpu = cpu_name()
     config = runs["continuous"]["config"]
     out = []
@@ -192,7 +195,10 @@ def write_doc(args, runs, timing, loop, boards):
         w("| {} | {:.1f} | {:.1f} | **{:.1f}** | {:.2f} |".format(label, timing[key]["integration"],
                                                               timing[key]["linear_algebra"], total[key],
                                                               total[key] / total["brute_force"]))
-    w("\nIntegration includes (c)'s chaining of its calls' sensitivities; linear algebra is the folding of the "
+    ratios = sorted(r["continuous"] / r["brute_force"] for r in rounds)
+    w("\n(a) against (c) within each round of the interleaved runs: median {:.2f}, from {:.2f} to {:.2f} over the "
+      "{} rounds.\n".format(ratios[len(ratios) // 2], ratios[0], ratios[-1], len(ratios)))
+    w("Integration includes (c)'s chaining of its calls' sensitivities; linear algebra is the folding of the "
       "gyro samples into the intervals' costs, the Riccati recursion and the update.\n")
     for key, board, precision, core, mhz in BOARDS:
         w("### {} ({}, {} precision)\n".format(core, board, precision))

@@ -8,8 +8,8 @@
 #       the closed loop keeps the control bounds, single agrees with double;
 #       the double outputs are WORK/double/*.txt
 #   test.sh BOARD PRECISION NATIVE_BUILD WORK REFERENCE_DIR
-#       the continuous-output estimator and the closed loop as firmware
-#       under qemu-system-arm, checked against the native double outputs
+#       the three estimators and the closed loop as firmware under
+#       qemu-system-arm, the estimates checked against the native double ones
 # Bounds: single against double 1e-2 relative to each state's range (the
 # estimator's float Riccati recursion, measured in docs/MHE.md), a
 # double-precision board 1e-9; control bounds 1e-6 in double, 2e-5 in single.
@@ -50,9 +50,10 @@ example_configure "$here" "$work" firmware -DMHE_BOARD="$board" -DMHE_PRECISION=
 flag=$([[ $precision == single ]] && echo --single || true)
 bound=$([[ $precision == single ]] && echo 1e-2 || echo 1e-9)
 tolerance=$([[ $precision == single ]] && echo 2e-5 || echo 1e-6)
-for program in estimate_continuous closed_loop; do
+for estimator in continuous averaged brute_force closed_loop; do
+  program=$([[ $estimator == closed_loop ]] && echo closed_loop || echo "estimate_$estimator")
   $check qemu "$work/firmware/$program.elf" --board "$board" --boards-dir "$work/prefix/share/irkgen/boards" \
-    --plugin "$build/tests/qemu/insn_count.so" --output "$work/$program.txt" $flag
+    --plugin "$build/tests/qemu/insn_count.so" --output "$work/$estimator.txt" $flag
+  [[ $estimator == closed_loop ]] || $check rmse "$work/$estimator.txt" $flag --against "$reference/$estimator.txt" --bound "$bound"
 done
-$check rmse "$work/estimate_continuous.txt" $flag --against "$reference/continuous.txt" --bound "$bound"
 $check loop "$work/closed_loop.txt" $flag --tolerance "$tolerance"
