@@ -4,7 +4,7 @@
    of the NMPC example. The loop runs twice over CLOSED_LOOP_SAMPLES on the
    same disturbances: first with the true state fed back (the reference, not
    timed), then with the estimate (timed: per sample the NMPC's real-time
-   iteration as one region, then the estimator's 2 count + 1, mhe.h). It
+   iteration as one region, then the estimator's two, mhe.h). It
    prints "scenario" (examples/nmpc_crane/reference.h), then per
    sample "true" with the plant state, the control and the largest |phi| of
    the sample, and after the second loop "estimated" with the same and the

@@ -87,10 +87,11 @@ void mhe_init(mhe* m, const mhe_real* x_guess, const mhe_real* low0);
 int mhe_push(mhe* m, const mhe_real* u, const mhe_real* high, const mhe_real* low);
 /* One Gauss-Newton iteration over the window: mhe.estimate is then the
    current state's estimate. Returns an MHE_STATUS_ code (an integrator
-   failure ends the iteration at once: its regions stop there). Timed (timing.h)
-   as 2 count + 1 regions: each interval's integrator calls
-   (TIMING_INTEGRATION) and the folding of their sensitivities into the
-   normal equations (TIMING_LINEAR_ALGEBRA), then the solve
+   failure ends the iteration at once, the estimates unchanged). Timed
+   (timing.h) as two regions: the integrator calls over the window with, for
+   MHE_CALLS > 1, the chaining of their sensitivities over each interval
+   (TIMING_INTEGRATION); then the folding of the gyro points into the
+   intervals' costs, the Riccati recursion and the update
    (TIMING_LINEAR_ALGEBRA). */
 int mhe_estimate(mhe* m);
 
