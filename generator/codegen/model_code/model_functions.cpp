@@ -402,24 +402,22 @@ void emit_model_functions(const model::Model& m, const ModelFunctions& fns, bool
 void declare_public_model_functions(const ModelFunctions& fns, const CPrinter& pr, CodeWriter& out) {
   const std::string r = pr.real();
   const auto in = inputs(fns, false);
+  const auto declare = [&](const std::string& doc, const std::string& name, const std::string& result) {
+    out.comment(doc);
+    out.line("void " + function_signature(pr, in, pr.name(name), r + "* " + result) + ";");
+    out.line("");
+  };
   if (fns.ode_form) {
-    out.comment("Evaluates the model's right-hand side: f[i] = der(x_i) at (t, x, u, p).");
-    out.line("void " + function_signature(pr, in, pr.name("rhs"), r + "* f") + ";");
-    out.line("");
-    out.comment("Evaluates df/d(x, u, p) densely: jac[i*" + pr.macro("NW") +
-                " + j] = d f_i / d w_j, w = (x, u, p).");
-    out.line("void " + function_signature(pr, in, pr.name("rhs_jacobian"), r + "* jac") + ";");
-    out.line("");
+    declare("Evaluates the model's right-hand side: f[i] = der(x_i) at (t, x, u, p).", "rhs", "f");
+    declare("Evaluates df/d(x, u, p) densely: jac[i*" + pr.macro("NW") + " + j] = d f_i / d w_j, w = (x, u, p).",
+            "rhs_jacobian", "jac");
     return;
   }
-  out.comment("Evaluates the residuals res[e] = lhs - rhs of the model's NX + NZ equations in file order "
-              "(0 on a solution; der(x) is xdot).");
-  out.line("void " + function_signature(pr, in, pr.name("residual"), r + "* res") + ";");
-  out.line("");
-  out.comment("Evaluates d res/d v densely, v = (xdot, x, z, u, p): jac[e*" + pr.macro("NV") +
-              " + j] = d res_e / d v_j.");
-  out.line("void " + function_signature(pr, in, pr.name("residual_jacobian"), r + "* jac") + ";");
-  out.line("");
+  declare("Evaluates the residuals res[e] = lhs - rhs of the model's NX + NZ equations in file order (0 on a "
+          "solution; der(x) is xdot).",
+          "residual", "res");
+  declare("Evaluates d res/d v densely, v = (xdot, x, z, u, p): jac[e*" + pr.macro("NV") + " + j] = d res_e / d v_j.",
+          "residual_jacobian", "jac");
 }
 
 }  // namespace irkgen::codegen
