@@ -179,6 +179,11 @@ WeightLayout layout_of(const Reads& r, int stages) {
 
 std::string weight(int index, const std::string& term) { return element("c", index) + " * " + term; }
 
+// "1 value", "25 values".
+std::string counted(std::size_t count, const std::string& noun) {
+  return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
+}
+
 }  // namespace
 
 void ContinuousOutput::emit_header(CodeWriter& out) const {
@@ -186,14 +191,15 @@ void ContinuousOutput::emit_header(CodeWriter& out) const {
     const std::string& n = g.group->name;
     std::string grid;
     if (g.request.count > 0) {
-      grid = std::to_string(g.request.count) + " equidistant points, point j = 0.." + std::to_string(g.request.count - 1) +
+      grid = counted(static_cast<std::size_t>(g.request.count), "equidistant point") + ", point j = 0.." +
+             std::to_string(g.request.count - 1) +
              " at t0 + (j + 1) * HORIZON / " + std::to_string(g.request.count);
     } else {
-      grid = std::to_string(g.points.size()) + " points at t0 + " + g.request.spec().substr(n.size() + 1);
+      grid = counted(g.points.size(), "point") + " at t0 + " + g.request.spec().substr(n.size() + 1);
     }
     out.comment("Output group '" + n + "' (" + ctx_.model.file_name() + ":" + std::to_string(g.group->loc.line) + ":" +
                 std::to_string(g.group->loc.col) + "), --output " + g.request.spec() + ": " +
-                std::to_string(g.ny()) + " values at " + grid + ". y_" + n + "[j*" + ctx_.macro(n + "_NY") +
+                counted(static_cast<std::size_t>(g.ny()), "value") + " at " + grid + ". y_" + n + "[j*" + ctx_.macro(n + "_NY") +
                 " + i] is value i (declaration order) at point j" +
                 (ctx_.sensitivities() ? "; dy_" + n + "[(j*" + ctx_.macro(n + "_NY") + " + i)*NW + w] is its derivative by w = (x0, u, p)" : "") +
                 ".");
