@@ -1,7 +1,6 @@
 /* The simulated truth (scenario.h). */
 #include <math.h>
 
-#include "plant_integrator.h"
 #include "scenario.h"
 
 #define PLANT_CALLS_PER_DISTURBANCE 5 /* 20 ms */
@@ -9,8 +8,6 @@
 /* Disturbance deviations per 20 ms value; an interval's mean has 1/sqrt(5)
    of them (mhe_sigma_w). */
 static const double sigma_disturbance[MHE_ND] = {0.3, 0.1};
-
-static plant_memory plant;
 
 /* Uniform in (0, 1) from a 32-bit linear congruential generator. */
 static double uniform(unsigned long* seed)
@@ -35,7 +32,7 @@ void scenario_start(scenario* sc, mhe* m)
     sc->x[MHE_XL] = (mhe_real)0.7;
     sc->disturbance_seed = 20121127UL;
     sc->noise_seed = 19790101UL;
-    plant_init(&plant);
+    plant_init(&sc->plant);
     for (i = 0; i < MHE_NX; ++i) guess[i] = sc->x[i];
     guess[MHE_XT] += (mhe_real)0.01;
     guess[MHE_PHI] += (mhe_real)0.005;
@@ -61,7 +58,7 @@ int scenario_interval(scenario* sc, const mhe_real* u, mhe_real* high, mhe_real*
         if (j % PLANT_CALLS_PER_DISTURBANCE == 0)
             for (i = 0; i < MHE_ND; ++i)
                 input[MHE_NC + i] = (mhe_real)(sigma_disturbance[i] * normal(&sc->disturbance_seed));
-        if (plant_integrate(&plant, (plant_real)sc->t, sc->x, input, 0, sc->x, 0) != PLANT_STATUS_OK) return 0;
+        if (plant_integrate(&sc->plant, (plant_real)sc->t, sc->x, input, 0, sc->x, 0) != PLANT_STATUS_OK) return 0;
         sc->t += PLANT_HORIZON;
         if (fabs((double)sc->x[MHE_PHI]) > *phi_peak) *phi_peak = (mhe_real)fabs((double)sc->x[MHE_PHI]);
         high[j] = (mhe_real)(sc->x[MHE_OMEGA] + mhe_sigma_gyro * normal(&sc->noise_seed));

@@ -9,11 +9,13 @@
 #define SCENARIO_H
 
 #include "mhe.h"
+#include "plant_integrator.h"
 
 typedef struct scenario_ {
     double t;
     mhe_real x[MHE_NX];           /* the true state */
     unsigned long disturbance_seed, noise_seed;
+    plant_memory plant;
 } scenario;
 
 /* At rest with the load 0.7 below the trolley; and the estimator m started
