@@ -36,7 +36,7 @@ install(FILES target/startup.c target/semihost.c target/semihost.h target/counte
         DESTINATION share/irkgen/target)
 
 if(IRKGEN_BUILD_TESTS OR IRKGEN_BUILD_BENCH)
-  find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes idas nvecserial sunmatrixdense sunlinsoldense)
+  find_package(SUNDIALS 6 REQUIRED COMPONENTS arkode cvodes idas nvecserial sunmatrixdense sunlinsoldense)
   add_subdirectory(tests/support)
 endif()
 if(IRKGEN_BUILD_TESTS)

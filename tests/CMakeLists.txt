@@ -63,7 +63,8 @@ endfunction()
 # Newton iterations are raised so the orders are those of the methods.
 foreach(spec erk1:40:80:160 erk2:20:40:80 erk3:10:20:40 erk4:8:16:32
              gl2:16:32:64 gl4:4:8:16 gl6:2:4:8 gl8:2:4:8
-             radau1:40:80:160 radau3:8:16:32 radau5:3:6:12)
+             radau1:40:80:160 radau3:8:16:32 radau5:3:6:12
+             sdirk2:16:32:64 esdirk3:8:16:32 esdirk4:4:8:16)
   string(REPLACE ":" ";" spec "${spec}")
   list(GET spec 0 method)
   list(SUBLIST spec 1 -1 counts)
@@ -96,7 +97,8 @@ irkgen_test_integrator(crane_erk4_n12 MODEL ${IRKGEN_MODELS}/crane.irk METHOD er
 # converged collocation equations (thesis 3.1), so these integrators iterate
 # Newton to convergence (the explicit ones ignore the option).
 foreach(spec crane:erk4:5:0.1 crane:gl4:5:0.1 crane:radau5:5:0.1 vanderpol:radau3:10:0.1
-             smooth:gl4:6:1 smooth:erk3:20:1 powerkite:gl4:2:1)
+             smooth:gl4:6:1 smooth:erk3:20:1 powerkite:gl4:2:1
+             crane:esdirk4:5:0.1 vanderpol:esdirk3:10:0.1 smooth:sdirk2:6:1)
   string(REPLACE ":" ";" spec "${spec}")
   list(GET spec 0 model)
   list(GET spec 1 method)
@@ -189,7 +191,8 @@ irkgen_test_integrator(odd_chain_gl4_n4_newton6 MODEL ${IRKGEN_TEST_MODELS}/odd_
 
 # DAEs (thesis chapter 4). Orders on the pendulum, Newton iterated to
 # convergence, at step counts in each method's asymptotic range.
-foreach(spec gl2:8:16:32 gl4:2:4:8 gl6:2:4:8 gl8:2:4:8 radau1:16:32:64 radau3:4:8:16 radau5:2:4:8)
+foreach(spec gl2:8:16:32 gl4:2:4:8 gl6:2:4:8 gl8:2:4:8 radau1:16:32:64 radau3:4:8:16 radau5:2:4:8
+             sdirk2:16:32:64 esdirk3:8:16:32 esdirk4:4:8:16)
   string(REPLACE ":" ";" spec "${spec}")
   list(GET spec 0 method)
   list(SUBLIST spec 1 -1 counts)
@@ -203,7 +206,8 @@ endforeach()
 # matrix, start the fully implicit model's der(x) from 0). The kite turns
 # fast: its finite-difference runs take 20 steps.
 foreach(spec pendulum:gl4:50:5 pendulum:gl6:10:5 pendulum:radau5:50:5 mass_matrix:gl4:20:5 mass_matrix:radau3:40:5
-             fully_implicit:gl4:20:5 fully_implicit:radau5:20:5 kite_dae:gl4:100:20 kite_dae:radau5:100:20)
+             fully_implicit:gl4:20:5 fully_implicit:radau5:20:5 kite_dae:gl4:100:20 kite_dae:radau5:100:20
+             pendulum:esdirk4:50:5 kite_dae:esdirk4:100:20)
   string(REPLACE ":" ";" spec "${spec}")
   list(GET spec 0 model)
   list(GET spec 1 method)
@@ -270,7 +274,7 @@ irkgen_test_integrator(no_consistent_z_gl2_n1 MODEL ${IRKGEN_TEST_MODELS}/no_con
 # every three points lie inside a step (not at its midpoint, where Gauss
 # methods with an even number of stages superconverge). Newton iterated to
 # convergence.
-set(methods gl2 gl4 gl6 gl8 radau1 radau3 radau5)
+set(methods gl2 gl4 gl6 gl8 radau1 radau3 radau5 sdirk2 esdirk3 esdirk4)
 foreach(method ${methods})
   foreach(h 0.1 0.05 0.025)
     string(REPLACE "." "" tag "${h}")
@@ -278,7 +282,8 @@ foreach(method ${methods})
                            STEPS 1 HORIZON ${h} NEWTON 8 NEWTON_INIT 4 OUTPUT solution:3)
   endforeach()
 endforeach()
-foreach(spec gl2:16:32:64 gl4:4:8:16 gl6:2:4:8 gl8:2:4:8 radau1:40:80:160 radau3:8:16:32 radau5:3:6:12)
+foreach(spec gl2:16:32:64 gl4:4:8:16 gl6:2:4:8 gl8:2:4:8 radau1:40:80:160 radau3:8:16:32 radau5:3:6:12
+             sdirk2:16:32:64 esdirk3:8:16:32 esdirk4:4:8:16)
   string(REPLACE ":" ";" spec "${spec}")
   list(GET spec 0 method)
   list(SUBLIST spec 1 -1 counts)
@@ -304,7 +309,8 @@ irkgen_test_integrator(smooth_gl4_n4_nan MODEL ${IRKGEN_TEST_MODELS}/smooth.irk 
 irkgen_test_integrator(smooth_gl4_n40_rate100 MODEL ${IRKGEN_TEST_MODELS}/smooth.irk METHOD gl4 STEPS 40 HORIZON 1
                        NEWTON 6 NEWTON_INIT 3 OUTPUT rate:100)
 foreach(spec crane:gl4:load:10:0.1 crane:radau5:load:10:0.1 pendulum:gl4:forces:20:1
-             pendulum:radau5:forces:20:1 pendulum:gl4:position:20:1 kite_dae:gl4:position:20:1)
+             pendulum:radau5:forces:20:1 pendulum:gl4:position:20:1 kite_dae:gl4:position:20:1
+             crane:esdirk4:load:10:0.1 pendulum:esdirk4:forces:20:1)
   string(REPLACE ":" ";" spec "${spec}")
   list(GET spec 0 model)
   list(GET spec 1 method)
@@ -317,7 +323,7 @@ endforeach()
 # Output sensitivities against central differences: more points than steps
 # (7 in 5) and fewer (3 in 5; 7 in the kite's 20), Newton iterated to convergence.
 foreach(spec crane:gl4:load:5:7 crane:radau5:rates:5:3 pendulum:gl4:forces:5:7 pendulum:radau5:forces:5:3
-             pendulum:gl6:position:5:7 kite_dae:gl4:position:20:7)
+             pendulum:gl6:position:5:7 kite_dae:gl4:position:20:7 crane:esdirk4:load:5:7 pendulum:esdirk4:forces:5:3)
   string(REPLACE ":" ";" spec "${spec}")
   list(GET spec 0 model)
   list(GET spec 1 method)
@@ -371,7 +377,7 @@ target_compile_definitions(test_frontend PRIVATE IRKGEN_MODELS="${IRKGEN_MODELS}
 
 irkgen_gtest(test_methods unit/test_tableau.cpp unit/test_lu_plan.cpp unit/test_output_grid.cpp
              unit/test_size_limits.cpp unit/test_constant_check.cpp)
-target_link_libraries(test_methods PRIVATE irkgen_core)
+target_link_libraries(test_methods PRIVATE irkgen_core SUNDIALS::arkode)
 target_include_directories(test_methods PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_methods PRIVATE IRKGEN_MODELS="${IRKGEN_MODELS}"
                                                IRKGEN_TEST_MODELS="${IRKGEN_TEST_MODELS}")

@@ -4,6 +4,9 @@
 // c_i alone: a_ij = int_0^{c_i} l_j, b_j = int_0^1 l_j with l_j the Lagrange
 // basis on the nodes (thesis eq. 2.22), and the extrapolation matrix
 // D_ij = l_j(1 + c_i) (eq. 2.51) initialises the next step's stages.
+// Diagonally implicit methods (SDIRK, ESDIRK) are given in exact rational
+// or closed form (gamma the root of its L-stability polynomial), with their
+// embedded weights and a continuous extension of their own.
 // Everything is computed in long double with Eigen.
 #pragma once
 
@@ -18,7 +21,7 @@ using Real = long double;
 using Matrix = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>;
 using Vector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
 
-enum class Family { Explicit, GaussLegendre, RadauIIA };
+enum class Family { Explicit, GaussLegendre, RadauIIA, DiagonallyImplicit };
 
 struct Tableau {
   std::string name;  // CLI name, e.g. "gl4"
@@ -27,13 +30,23 @@ struct Tableau {
   Matrix a;
   Vector b;
   Vector c;
-  Matrix extrapolation;  // D (collocation methods only)
+  // D: the next step's stages from this step's, K_i <- sum_j D_ij K_j
+  // (implicit methods only; collocation eq. 2.51, the continuous extension's
+  // derivative at 1 + c_i for diagonally implicit ones).
+  Matrix extrapolation;
+  Vector embedded;       // b^ of the embedded method (diagonally implicit ones), order embedded_order
+  int embedded_order = 0;
+  int dense_order = 0;   // order of the continuous output
+  // The continuous extension x(t_n + tau h) = x_n + h sum_j b_j(tau) k_j of
+  // a diagonally implicit method: b_j(tau) = sum_m dense(j, m) tau^(m+1).
+  Matrix dense;
 
   int stages() const { return static_cast<int>(b.size()); }
   bool is_explicit() const { return family == Family::Explicit; }
   // c_s = 1 and a_sj = b_j (Radau IIA): the last stage is the step's end
   // point (thesis eq. 4.4).
-  bool stiffly_accurate() const { return family == Family::RadauIIA; }
+  bool stiffly_accurate() const { return family == Family::RadauIIA || family == Family::DiagonallyImplicit; }
+  bool is_collocation() const { return family == Family::GaussLegendre || family == Family::RadauIIA; }
 };
 
 // Names accepted by --method, in the order --help lists them.
@@ -67,5 +80,10 @@ struct DenseOutputWeights {
   Vector algebraic;   // P_0(tau) .. P_s(tau) (eq. 4.8)
 };
 DenseOutputWeights dense_output_weights(const Vector& nodes, Real tau);
+// The same weights for any implicit tableau: the collocation polynomial, or
+// a diagonally implicit method's continuous extension, with z interpolated
+// through (t_n, z_n) and the stages of distinct nonzero nodes (the others'
+// weights are zero).
+DenseOutputWeights dense_output_weights(const Tableau& tableau, Real tau);
 
 }  // namespace irkgen::methods

@@ -89,7 +89,7 @@ double max_error(const GeneratedIntegrator& g, const std::vector<double>& y, Tak
 
 struct DenseCase {
   const char* method;
-  int stages;
+  int dense;  // order of the continuous output: the stages of a collocation method, the extension's of a DIRK
   int order;  // of the method
   int n;      // smallest step count of the global-order integrators
 };
@@ -97,6 +97,7 @@ struct DenseCase {
 const DenseCase kMethods[] = {
     {"gl2", 1, 2, 16},     {"gl4", 2, 4, 4},      {"gl6", 3, 6, 2},      {"gl8", 4, 8, 2},
     {"radau1", 1, 1, 40}, {"radau3", 2, 3, 8},   {"radau5", 3, 5, 3},
+    {"sdirk2", 2, 2, 16}, {"esdirk3", 3, 3, 8},  {"esdirk4", 3, 4, 4},
 };
 
 std::string method_name(const ::testing::TestParamInfo<DenseCase>& i) { return i.param.method; }
@@ -105,8 +106,9 @@ class DenseOutputOrder : public ::testing::TestWithParam<DenseCase> {};
 
 // One step of size h from the exact initial value: the collocation
 // polynomial is within O(h^{s+1}) of the solution inside the step (thesis
-// Table 6.8's p* = s + 1), whatever the method's order at the nodes.
-TEST_P(DenseOutputOrder, LocalErrorInsideAStepIsOfOrderStagesPlusOne) {
+// Table 6.8's p* = s + 1), whatever the method's order at the nodes; a
+// DIRK's continuous extension of order q within O(h^{q+1}).
+TEST_P(DenseOutputOrder, LocalErrorInsideAStepIsOneAboveTheOutputsOrder) {
   const DenseCase& c = GetParam();
   double e[3];
   const char* tags[3] = {"h01", "h005", "h0025"};
@@ -118,12 +120,12 @@ TEST_P(DenseOutputOrder, LocalErrorInsideAStepIsOfOrderStagesPlusOne) {
   ASSERT_GT(e[2], 1e-12) << "errors at round-off level: the test cannot measure the order";
   const double order = std::log2(e[1] / e[2]);  // the smallest steps: the most asymptotic
   RecordProperty("order", std::to_string(order));
-  EXPECT_NEAR(order, c.stages + 1, 0.3) << c.method << ": errors " << e[0] << ", " << e[1] << ", " << e[2];
+  EXPECT_NEAR(order, c.dense + 1, 0.3) << c.method << ": errors " << e[0] << ", " << e[1] << ", " << e[2];
 }
 
 // N steps over T: inside a step the global error of x_n (order p) adds to the
 // polynomial's, so the order is min(p, s + 1).
-TEST_P(DenseOutputOrder, GlobalErrorInsideStepsIsOfOrderMinOfMethodAndStagesPlusOne) {
+TEST_P(DenseOutputOrder, GlobalErrorInsideStepsIsOfOrderMinOfMethodAndOutputPlusOne) {
   const DenseCase& c = GetParam();
   double e[3];
   for (int k = 0; k < 3; ++k) {
@@ -134,7 +136,7 @@ TEST_P(DenseOutputOrder, GlobalErrorInsideStepsIsOfOrderMinOfMethodAndStagesPlus
   ASSERT_GT(e[2], 1e-12) << "errors at round-off level: the test cannot measure the order";
   const double order = std::log2(e[1] / e[2]);
   RecordProperty("order", std::to_string(order));
-  EXPECT_NEAR(order, std::min(c.order, c.stages + 1), 0.3)
+  EXPECT_NEAR(order, std::min(c.order, c.dense + 1), 0.3)
       << c.method << ": errors " << e[0] << ", " << e[1] << ", " << e[2];
 }
 
@@ -187,7 +189,8 @@ const GridCase kGrids[] = {
     {"crane_gl4_n10_load100", kValues},          {"smooth_gl4_n40_rate100", kDerivatives},
     {"crane_radau5_n10_load100", kValues},       {"pendulum_gl4_n20_forces100", kDerivatives},
     {"pendulum_radau5_n20_forces100", kDerivatives}, {"pendulum_gl4_n20_position100", kValues},
-    {"kite_dae_gl4_n20_position100", kValues},
+    {"kite_dae_gl4_n20_position100", kValues},   {"crane_esdirk4_n10_load100", kValues},
+    {"pendulum_esdirk4_n20_forces100", kDerivatives},
 };
 
 std::string grid_name(const ::testing::TestParamInfo<GridCase>& i) { return i.param.name; }
@@ -221,6 +224,7 @@ TEST_P(OutputFiniteDifferences, AgreeToOneInAMillion) {
 
 INSTANTIATE_TEST_SUITE_P(Integrators, OutputFiniteDifferences,
                          ::testing::Values("crane_gl4_n5_load7_newton6", "crane_radau5_n5_rates3_newton6",
+                                           "crane_esdirk4_n5_load7_newton6", "pendulum_esdirk4_n5_forces3_newton6",
                                            "pendulum_gl4_n5_forces7_newton6", "pendulum_radau5_n5_forces3_newton6",
                                            "pendulum_gl6_n5_position7_newton6", "kite_dae_gl4_n20_position7_newton6"));
 

@@ -63,7 +63,9 @@ INSTANTIATE_TEST_SUITE_P(Integrators, Idas,
                                            IdasCase{"fully_implicit_gl4_n20_newton6", 1e-7},
                                            IdasCase{"fully_implicit_radau5_n20_newton6", 1e-7},
                                            IdasCase{"kite_dae_gl4_n100_newton6", 1e-6},
-                                           IdasCase{"kite_dae_radau5_n100_newton6", 1e-6}),
+                                           IdasCase{"kite_dae_radau5_n100_newton6", 1e-6},
+                                           IdasCase{"pendulum_esdirk4_n50_newton6", 1e-6},
+                                           IdasCase{"kite_dae_esdirk4_n100_newton6", 1e-5}),
                          [](const ::testing::TestParamInfo<IdasCase>& i) { return std::string(i.param.name); });
 
 // An MPC-like chain of calls, each starting from the previous call's end:
@@ -117,7 +119,8 @@ INSTANTIATE_TEST_SUITE_P(Integrators, DaeFiniteDifferences,
                                            "mass_matrix_radau3_n5_newton6", "fully_implicit_gl4_n5_newton6",
                                            "fully_implicit_radau5_n5_newton6", "kite_dae_gl4_n20_newton6",
                                            "kite_dae_gl4_n20_rhs_newton6",
-                                           "kite_dae_radau5_n20_newton6"),
+                                           "kite_dae_radau5_n20_newton6", "pendulum_esdirk4_n5_newton6",
+                                           "kite_dae_esdirk4_n20_newton6"),
                          [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 
 class IdasSensitivities : public ::testing::TestWithParam<const char*> {};
@@ -133,7 +136,7 @@ TEST_P(IdasSensitivities, AgreeForSmallSteps) {
 INSTANTIATE_TEST_SUITE_P(Integrators, IdasSensitivities,
                          ::testing::Values("pendulum_gl4_n50_newton6", "pendulum_radau5_n50_newton6",
                                            "mass_matrix_gl4_n20_newton6", "fully_implicit_gl4_n20_newton6",
-                                           "kite_dae_gl4_n100_newton6"),
+                                           "kite_dae_gl4_n100_newton6", "pendulum_esdirk4_n50_newton6"),
                          [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 
 TEST(DaeSinglePrecision, AgreesWithDoubleToOneInTenThousand) {

@@ -44,15 +44,19 @@ const OrderCase kOrders[] = {
     {"smooth", "", "erk1", 1, 40},  {"smooth", "", "erk2", 2, 20},   {"smooth", "", "erk3", 3, 10},
     {"smooth", "", "erk4", 4, 8},   {"smooth", "", "gl2", 2, 16},    {"smooth", "", "gl4", 4, 4},
     {"smooth", "", "gl6", 6, 2},    {"smooth", "", "gl8", 8, 2},     {"smooth", "", "radau1", 1, 40},
-    {"smooth", "", "radau3", 3, 8}, {"smooth", "", "radau5", 5, 3},
+    {"smooth", "", "radau3", 3, 8}, {"smooth", "", "radau5", 5, 3},  {"smooth", "", "sdirk2", 2, 16},
+    {"smooth", "", "esdirk3", 3, 8}, {"smooth", "", "esdirk4", 4, 4},
 };
 
-// Index-1 DAE: the collocation methods keep their order on x (thesis 4.1).
+// Index-1 DAE: the collocation methods keep their order on x (thesis 4.1),
+// and so do the stiffly accurate diagonally implicit ones (Hairer & Wanner
+// II, VI.1).
 const OrderCase kDaeOrders[] = {
     {"pendulum", "_converged", "gl2", 2, 8},      {"pendulum", "_converged", "gl4", 4, 2},
     {"pendulum", "_converged", "gl6", 6, 2},      {"pendulum", "_converged", "gl8", 8, 2},
     {"pendulum", "_converged", "radau1", 1, 16},  {"pendulum", "_converged", "radau3", 3, 4},
-    {"pendulum", "_converged", "radau5", 5, 2},
+    {"pendulum", "_converged", "radau5", 5, 2},   {"pendulum", "_converged", "sdirk2", 2, 16},
+    {"pendulum", "_converged", "esdirk3", 3, 8},  {"pendulum", "_converged", "esdirk4", 4, 4},
 };
 
 std::string case_name(const ::testing::TestParamInfo<OrderCase>& i) { return std::string(i.param.method); }

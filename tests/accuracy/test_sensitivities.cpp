@@ -20,7 +20,8 @@ INSTANTIATE_TEST_SUITE_P(Integrators, FiniteDifferences,
                                            "crane_radau5_n5_newton6", "vanderpol_radau3_n10_newton6",
                                            "smooth_gl4_n6_newton6", "smooth_erk3_n20_newton6",
                                            "smooth_gl6_n6_warm_newton6", "powerkite_gl4_n2_newton6",
-                                           "crane_gl4_n5_rhs_newton6",
+                                           "crane_gl4_n5_rhs_newton6", "crane_esdirk4_n5_newton6",
+                                           "vanderpol_esdirk3_n10_newton6", "smooth_sdirk2_n6_newton6",
                                            // directions solved in loops (EmitContext::loops_over_directions)
                                            "chain_gl4_n4_newton6"),
                          [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });

@@ -24,7 +24,7 @@
 set -euo pipefail
 
 : "${IRKGEN:?}" "${MODELS:?}" "${TEST_MODELS:?}" "${WORK:?}"
-METHODS="erk1 erk2 erk3 erk4 gl2 gl4 gl6 gl8 radau1 radau3 radau5"
+METHODS="erk1 erk2 erk3 erk4 gl2 gl4 gl6 gl8 radau1 radau3 radau5 sdirk2 esdirk3 esdirk4"
 STRICT_C="-std=c89 -pedantic -Wall -Wextra -Wshadow -Wdouble-promotion -Werror"
 STRICT_CXX="-x c++ -std=c++11 -pedantic -Wall -Wextra -Wshadow -Wdouble-promotion -Werror"
 
@@ -242,10 +242,14 @@ cmd_cli() {
   "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --alg-init 0 2> "$dir/err"; [[ $? == 1 ]] || fail "--alg-init 0 exit code"
   # Size limits: a malformed limit is a usage error, a model above it an error naming the option.
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --max-unknowns many 2> "$dir/err"; [[ $? == 2 ]] || fail "--max-unknowns many"
-  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --method gl8 --max-unknowns 20 2> "$dir/err"; [[ $? == 1 ]] ||
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --method gl8 --max-unknowns 3 2> "$dir/err"; [[ $? == 1 ]] ||
     fail "--max-unknowns exit code"
-  grep -q "gl8 on this model has 4 stages x 8 states = 32 unknowns per step, above the limit of 20" "$dir/err" &&
-    grep -q -- "--max-unknowns 32$" "$dir/err" || fail "--max-unknowns message: $(cat "$dir/err")"
+  grep -q "gl8 on this model has 4 stages x 8 states = 32 unknowns per step, more than 4 times the limit of 3" \
+    "$dir/err" && grep -q -- "--max-unknowns 32$" "$dir/err" || fail "--max-unknowns message: $(cat "$dir/err")"
+  "$IRKGEN" "$TEST_MODELS/dense.irk" --const N=30 -o "$dir" --method gl6 2> "$dir/err"
+  [[ $? == 1 ]] || fail "--max-unknowns block exit code"
+  grep -q "gl6 on this model factorises a block of 90 unknowns at run time" "$dir/err" &&
+    grep -q -- "--max-unknowns 90$" "$dir/err" || fail "--max-unknowns block message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --max-code-kb 5 2> "$dir/err"; [[ $? == 1 ]] || fail "--max-code-kb exit code"
   grep -q "the generated source would be about [0-9]* KB, above the limit of 5 KB" "$dir/err" ||
     fail "--max-code-kb message: $(cat "$dir/err")"

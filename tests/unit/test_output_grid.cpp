@@ -140,7 +140,7 @@ TEST(OutputRequest, GeneratorRefusesWhatTheModelCannotServe) {
   EXPECT_NE(generation_error(model, o).find("--output 'a:0.05': the group 'a' is requested twice"), std::string::npos);
   o.outputs = {parse_output_request("b:3")};
   o.method = "erk4";
-  EXPECT_NE(generation_error(model, o).find("continuous output needs a collocation method"), std::string::npos);
+  EXPECT_NE(generation_error(model, o).find("continuous output needs an implicit method"), std::string::npos);
   o.method = "gl4";
   o.outputs = {parse_output_request("a:0.5")};
   EXPECT_NE(generation_error(model, o).find("is beyond the horizon"), std::string::npos);

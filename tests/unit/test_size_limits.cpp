@@ -88,14 +88,46 @@ TEST(SizeLimits, TooManyUnknownsIsRefusedBeforeAnyAnalysis) {
   Options o;
   o.method = "gl8";
   EXPECT_EQ(refusal(m, o),
-            "gl8 on this model has 4 stages x 4096 states = 16384 unknowns per step, above the limit of 60: fully "
-            "unrolled code grows with their cube. Use a method with fewer stages, or raise the limit with "
-            "--max-unknowns 16384");
+            "gl8 on this model has 4 stages x 4096 states = 16384 unknowns per step, more than 4 times the limit of "
+            "60 on the largest block of the Newton matrix factorised at run time, so it is refused before any "
+            "analysis: fully unrolled code grows with the cube of a block's unknowns. Use a method with fewer "
+            "stages, or raise the limit with --max-unknowns 16384");
+  o.method = "esdirk4";  // blocks of one stage
+  EXPECT_EQ(refusal(m, o),
+            "esdirk4 on this model has 4096 states = 4096 unknowns per stage, more than 4 times the limit of 60 on "
+            "the largest block of the Newton matrix factorised at run time, so it is refused before any analysis: "
+            "fully unrolled code grows with the cube of a block's unknowns. Its blocks are one stage's: raise the "
+            "limit with --max-unknowns 4096");
+}
+
+// The limit counts what is factorised at run time: the chain of 5 masses
+// (21 states) with radau5 has 63 stage unknowns, but its end's position is
+// a block of its own, its other positions are eliminated (der(q) = v) and
+// its run-time block is 3 stages x 9 velocities.
+TEST(SizeLimits, TheLimitCountsTheLargestRunTimeBlock) {
+  model::Model m = model::load(std::string(IRKGEN_MODELS) + "/chain.irk", {{"N", 5}});
+  Options o;
+  o.method = "radau5";
+  EXPECT_EQ(refusal(m, o), "generated");
+  o.max_unknowns = 26;
+  EXPECT_EQ(refusal(m, o),
+            "radau5 on this model factorises a block of 27 unknowns at run time (the largest diagonal block of the "
+            "Newton matrix after structure analysis), above the limit of 26: fully unrolled code grows with the cube "
+            "of a block's unknowns. Use a method with fewer stages, or raise the limit with --max-unknowns 27");
+  o.structure = Structure::None;  // positions and velocities whole: 3 stages x 18
+  o.max_unknowns = 53;
+  EXPECT_NE(refusal(m, o).find("factorises a block of 54 unknowns at run time"), std::string::npos) << refusal(m, o);
+  o.structure = Structure::Eliminate;
+  o.method = "esdirk4";  // one stage's 9 velocities
+  o.max_unknowns = 9;
+  EXPECT_EQ(refusal(m, o), "generated");
+  o.max_unknowns = 8;
+  EXPECT_NE(refusal(m, o).find("factorises a block of 9 unknowns at run time"), std::string::npos) << refusal(m, o);
 }
 
 TEST(SizeLimits, DefaultsAcceptEveryShippedModelWithEveryMethod) {
   for (const char* name : {"crane", "powerkite", "vanderpol", "pendulum", "kite_dae"})
-    for (const char* method : {"gl2", "gl4", "gl6", "gl8", "radau1", "radau3", "radau5"}) {
+    for (const char* method : {"gl2", "gl4", "gl6", "gl8", "radau1", "radau3", "radau5", "sdirk2", "esdirk3", "esdirk4"}) {
       model::Model m = load(name);
       Options o;
       o.method = method;
@@ -112,7 +144,7 @@ TEST(SizeLimits, UnknownsAtTheLimitPassAndTheCodeSizeLimitDecides) {
   EXPECT_NE(message.find("KB, above the limit of 2048 KB"), std::string::npos) << message;
   EXPECT_NE(message.find("raise the limit with --max-code-kb "), std::string::npos) << message;
   o.method = "gl6";
-  EXPECT_NE(refusal(m, o).find("90 unknowns per step, above the limit of 60"), std::string::npos);
+  EXPECT_NE(refusal(m, o).find("factorises a block of 90 unknowns at run time"), std::string::npos);
   o.max_unknowns = 90;
   EXPECT_NE(refusal(m, o).find("--max-code-kb"), std::string::npos);
 }

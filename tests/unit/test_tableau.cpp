@@ -1,9 +1,13 @@
 // Butcher tableaux: the simplifying order conditions, stability functions and
-// extrapolation matrices of the computed methods.
+// extrapolation matrices of the computed methods; the diagonally implicit
+// methods against ARKODE's tables of the same methods.
 #include <gtest/gtest.h>
+
+#include <arkode/arkode_butcher_dirk.h>
 
 #include <cmath>
 #include <complex>
+#include <utility>
 
 #include "methods/tableau.h"
 
@@ -145,6 +149,110 @@ TEST(Collocation, ExtrapolationIsExactForLowDegreePolynomials) {
   // Thesis eq. 2.53 for gl4: D_11 = l_1(1 + c_1) = 1 - sqrt(3).
   const Tableau gl4 = make_tableau("gl4");
   EXPECT_NEAR(static_cast<double>(gl4.extrapolation(0, 0)), 1 - std::sqrt(3.0), 1e-15);
+}
+
+// The order conditions of every rooted tree up to order 4, residuals of
+// sum b Phi(t) = 1 / t! for the trees of order p.
+std::vector<long double> tree_conditions(const Tableau& t, int p) {
+  const Vector& b = t.b;
+  const Vector& c = t.c;
+  const Vector ac = t.a * c, c2 = c.cwiseProduct(c);
+  switch (p) {
+    case 1: return {b.sum() - 1};
+    case 2: return {b.dot(c) - 0.5L};
+    case 3: return {b.dot(c2) - 1.0L / 3, b.dot(ac) - 1.0L / 6};
+    default:
+      return {b.dot(c2.cwiseProduct(c)) - 0.25L, b.dot(c.cwiseProduct(ac)) - 0.125L,
+              b.dot(t.a * c2) - 1.0L / 12, b.dot(t.a * ac) - 1.0L / 24};
+  }
+}
+
+bool order_conditions(const Tableau& t, int order, long double tol) {
+  for (int p = 1; p <= order; ++p)
+    for (long double r : tree_conditions(t, p))
+      if (std::fabs(r) > tol) return false;
+  return true;
+}
+
+struct DirkCase {
+  const char* name;
+  int order;
+  int stage_order;
+  bool explicit_first_stage;
+};
+
+class Dirk : public ::testing::TestWithParam<DirkCase> {};
+
+TEST_P(Dirk, OrderConditionsStageOrderStiffAccuracy) {
+  const DirkCase m = GetParam();
+  const Tableau t = make_tableau(m.name);
+  EXPECT_EQ(t.family, Family::DiagonallyImplicit);
+  EXPECT_EQ(t.order, m.order);
+  EXPECT_TRUE(order_conditions(t, m.order, 1e-17L));
+  EXPECT_FALSE(condition_b(t, m.order + 1));
+  EXPECT_TRUE(condition_c(t, m.stage_order));
+  EXPECT_FALSE(condition_c(t, m.stage_order + 1));
+  const long double gamma = t.a(t.stages() - 1, t.stages() - 1);
+  for (int i = 0; i < t.stages(); ++i) {
+    EXPECT_EQ(t.a(i, i), i == 0 && m.explicit_first_stage ? 0 : gamma) << "one diagonal value, i = " << i;
+    for (int j = i + 1; j < t.stages(); ++j) EXPECT_EQ(t.a(i, j), 0.0L) << "lower triangular";
+    EXPECT_EQ(t.a(t.stages() - 1, i), t.b(i)) << "stiffly accurate";
+  }
+  EXPECT_NEAR(static_cast<double>(t.c(t.stages() - 1)), 1.0, 1e-18);
+}
+
+TEST_P(Dirk, LStable) {
+  const Tableau t = make_tableau(GetParam().name);
+  EXPECT_LT(std::abs(stability(t, Complex(-1e8L))), 1e-7L);
+  for (long double y : {0.01L, 0.5L, 1.0L, 3.0L, 10.0L, 100.0L, 1e4L})
+    EXPECT_LE(std::abs(stability(t, Complex(0, y))), 1.0L + 1e-15L) << "A-stable on the imaginary axis, y = " << y;
+  for (Complex z : {Complex(-0.1, 5), Complex(-10, -3), Complex(-1000)}) EXPECT_LT(std::abs(stability(t, z)), 1.0L);
+}
+
+TEST_P(Dirk, ContinuousExtension) {
+  const DirkCase m = GetParam();
+  const Tableau t = make_tableau(m.name);
+  EXPECT_EQ(t.dense_order, std::min(m.order, 3));
+  for (long double tau : {0.0L, 0.3L, 0.75L, 1.0L}) {
+    const DenseOutputWeights w = dense_output_weights(t, tau);
+    // The order conditions of the extension at tau: sum b_j(tau) Phi_j = tau^rho / gamma(t).
+    const Vector c2 = t.c.cwiseProduct(t.c);
+    EXPECT_NEAR(static_cast<double>(w.integral.sum()), static_cast<double>(tau), 1e-17);
+    EXPECT_NEAR(static_cast<double>(w.integral.dot(t.c)), static_cast<double>(tau * tau / 2), 1e-17);
+    if (t.dense_order >= 3) {
+      EXPECT_NEAR(static_cast<double>(w.integral.dot(c2)), static_cast<double>(tau * tau * tau / 3), 1e-17);
+      EXPECT_NEAR(static_cast<double>(w.integral.dot(t.a * t.c)), static_cast<double>(tau * tau * tau / 6), 1e-17);
+    }
+    EXPECT_NEAR(static_cast<double>(w.derivative.sum()), 1.0, 1e-17);
+    EXPECT_NEAR(static_cast<double>(w.algebraic.sum()), 1.0, 1e-15) << "z: weights of an interpolant";
+  }
+  const DenseOutputWeights end = dense_output_weights(t, 1);
+  for (int j = 0; j < t.stages(); ++j) EXPECT_NEAR(static_cast<double>(end.integral(j)), static_cast<double>(t.b(j)), 1e-17);
+  // The next step's stages from the extension's derivative at 1 + c_i: weights summing to one.
+  for (int i = 0; i < t.stages(); ++i) EXPECT_NEAR(static_cast<double>(t.extrapolation.row(i).sum()), 1.0, 1e-15);
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, Dirk,
+                         ::testing::Values(DirkCase{"sdirk2", 2, 1, false},
+                                           DirkCase{"esdirk3", 3, 2, true},
+                                           DirkCase{"esdirk4", 4, 2, true}),
+                         [](const ::testing::TestParamInfo<DirkCase>& info) { return std::string(info.param.name); });
+
+// ARKODE's tables of the same methods (its SDIRK_2_1_2 is another method).
+TEST(Dirk, SameCoefficientsAsArkode) {
+  for (const auto& [name, id] : {std::pair{"esdirk3", ARKODE_ESDIRK324L2SA_4_2_3}, std::pair{"esdirk4", ARKODE_ARK436L2SA_DIRK_6_3_4}}) {
+    const Tableau t = make_tableau(name);
+    const ARKodeButcherTable table = ARKodeButcherTable_LoadDIRK(id);
+    ASSERT_NE(table, nullptr);
+    ASSERT_EQ(table->stages, t.stages());
+    EXPECT_EQ(table->q, t.order);
+    for (int i = 0; i < t.stages(); ++i) {
+      EXPECT_NEAR(table->c[i], static_cast<double>(t.c(i)), 4e-16) << name << " c_" << i;
+      EXPECT_NEAR(table->b[i], static_cast<double>(t.b(i)), 4e-16) << name << " b_" << i;
+      for (int j = 0; j < t.stages(); ++j) EXPECT_NEAR(table->A[i][j], static_cast<double>(t.a(i, j)), 4e-16) << name;
+    }
+    ARKodeButcherTable_Free(table);
+  }
 }
 
 TEST(Explicit, OrderConditionsUpToFour) {

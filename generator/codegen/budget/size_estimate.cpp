@@ -37,7 +37,7 @@ long algebraic_operations(const graph::Graph& g, const ModelFunctions& fns, bool
 long elimination_terms(const EmitContext& ctx, const NewtonBlock& block) {
   const Elimination& el = block.eliminated;
   const ModelFunctions& f = ctx.fns;
-  const long s = ctx.stages();
+  const long s = static_cast<long>(block.stages.size());
   auto nonzeros = [](const std::vector<std::vector<long double>>& m) {
     long n = 0;
     for (const std::vector<long double>& row : m) n += static_cast<long>(std::count_if(row.begin(), row.end(), [](long double v) { return v != 0; }));
@@ -205,28 +205,64 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
     }
   }
   // The couplings to blocks solved before: through x every stage reaches
-  // every stage (h A), through der(x) and z only its own.
+  // the stages j with a_ij != 0 (h A), through der(x) and z only its own;
+  // with blocks per stage, also a component's earlier stages.
+  long coupled_stages = 0, own_stage = 0;
+  for (int i = 0; i < s; ++i)
+    for (int j = 0; j < s; ++j) {
+      coupled_stages += ctx.tableau.a(i, j) != 0;
+      own_stage += i == j && ctx.tableau.a(i, j) != 0;
+    }
   for (const ModelFunctions::Entry& e : f.jac) {
     const bool through_x = e.col < nx;
     const int unknown = through_x ? e.col : e.col >= f.z_column(0) ? nx + e.col - f.z_column(0) : e.col - f.xdot_column(0);
     if (e.col >= nx && e.col < f.xdot_column(0)) continue;  // u, p
     if (block_of[static_cast<std::size_t>(unknown)] != block_of[static_cast<std::size_t>(e.row)])
-      p.solve_terms += through_x ? s * s : s;
+      p.solve_terms += through_x ? coupled_stages : s;
+    else if (through_x && stage_equations(ctx).blocks_per_stage())
+      p.solve_terms += coupled_stages - own_stage;
   }
   return p;
 }
 
 }  // namespace
 
+namespace {
+
+// What the refusals advise: a block spans every stage of a collocation
+// method, one stage of a diagonally implicit one.
+std::string unknowns_advice(const methods::Tableau& tableau, long unknowns) {
+  return std::string(": fully unrolled code grows with the cube of a block's unknowns. ") +
+         (tableau.family == methods::Family::DiagonallyImplicit ? "Its blocks are one stage's: r"
+                                                                : "Use a method with fewer stages, or r") +
+         "aise the limit with --max-unknowns " + std::to_string(unknowns);
+}
+
+}  // namespace
+
 void check_unknowns(const model::Model& model, const methods::Tableau& tableau, const Options& options) {
-  const long unknowns = static_cast<long>(tableau.stages()) * (model.nx() + model.nz());
-  if (unknowns <= options.max_unknowns) return;
+  const bool per_stage = tableau.family == methods::Family::DiagonallyImplicit;
+  const long states = model.nx() + model.nz(), stages = per_stage ? 1 : tableau.stages();
+  const long unknowns = stages * states;
+  if (unknowns <= kUnanalysedFactor * options.max_unknowns) return;
   throw std::invalid_argument(
-      options.method + " on this model has " + std::to_string(tableau.stages()) + " stages x " +
-      std::to_string(model.nx() + model.nz()) + " states = " + std::to_string(unknowns) +
-      " unknowns per step, above the limit of " + std::to_string(options.max_unknowns) +
-      ": fully unrolled code grows with their cube. Use a method with fewer stages, or raise the limit with "
-      "--max-unknowns " + std::to_string(unknowns));
+      options.method + " on this model has " +
+      (per_stage ? "" : std::to_string(stages) + " stages x ") + std::to_string(states) + " states = " +
+      std::to_string(unknowns) + " unknowns per " + (per_stage ? "stage" : "step") + ", more than " +
+      std::to_string(kUnanalysedFactor) + " times the limit of " + std::to_string(options.max_unknowns) +
+      " on the largest block of the Newton matrix factorised at run time, so it is refused before any analysis" +
+      unknowns_advice(tableau, unknowns));
+}
+
+void check_largest_block(const methods::Tableau& tableau, const NewtonStructure& newton, const Options& options) {
+  long largest = 0;
+  for (const NewtonBlock& block : newton.blocks)
+    if (block.runtime()) largest = std::max(largest, static_cast<long>(block.size()));
+  if (largest <= options.max_unknowns) return;
+  throw std::invalid_argument(options.method + " on this model factorises a block of " + std::to_string(largest) +
+                              " unknowns at run time (the largest diagonal block of the Newton matrix after "
+                              "structure analysis), above the limit of " +
+                              std::to_string(options.max_unknowns) + unknowns_advice(tableau, largest));
 }
 
 CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton,

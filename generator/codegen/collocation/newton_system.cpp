@@ -61,7 +61,8 @@ bool has_lu_solve_function(const NewtonBlock& block) {
 
 bool folds_eliminated_rows(const EmitContext& ctx, const NewtonBlock& block) {
   const Elimination& el = block.eliminated;
-  if (el.empty() || !el.identity) return false;
+  // (A block of one stage of several reads the earlier stages' unknowns of its rows.)
+  if (el.empty() || !el.identity || static_cast<int>(block.stages.size()) < ctx.stages()) return false;
   const ModelFunctions& f = ctx.fns;
   for (int e : el.members) {
     if (e >= ctx.nx()) return false;
@@ -304,14 +305,15 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
 // Jacobian entry takes one multiply-add per stage instead of one per pair.
 void NewtonSystem::emit_eliminated_couplings(const NewtonBlock& block, SolveUses& uses, CodeWriter& out) const {
   const ModelFunctions& f = ctx_.fns;
-  const int s = ctx_.stages(), ny = ctx_.ny(), nx = ctx_.nx();
+  const int s = static_cast<int>(block.stages.size()), ny = ctx_.ny(), nx = ctx_.nx();
   const std::vector<int>& eliminated = block.eliminated.members;
   const int ne = static_cast<int>(eliminated.size());
-  auto d = [&](int i, int t) { return element("d", i * ne + t); };
+  auto d = [&](int k, int t) { return element("d", k * ne + t); };  // the block's k-th stage
   CodeWriter combinations, rows;
   bool any_combination = false;
-  for (int i = 0; i < s; ++i)
+  for (int k = 0; k < s; ++k)
     for (int r : block.reduced) {
+      const int i = block.stages[static_cast<std::size_t>(k)];
       LinearCombination v(ctx_);
       bool any = false;
       for (int t = 0; t < ne; ++t) {
@@ -329,7 +331,7 @@ void NewtonSystem::emit_eliminated_couplings(const NewtonBlock& block, SolveUses
         }
         add(f.xdot_column(e), element("b", i * ny + e));
         if (f.entry(r, e)) any_combination = true;
-        add(e, d(i, t));
+        add(e, d(k, t));
       }
       if (any) rows.line(element("b", i * ny + r) + " += " + v.str() + ";");
     }
@@ -337,13 +339,14 @@ void NewtonSystem::emit_eliminated_couplings(const NewtonBlock& block, SolveUses
     out.block(rows.str());
     return;
   }
-  for (int i = 0; i < s; ++i)
+  for (int k = 0; k < s; ++k)
     for (int t = 0; t < ne; ++t) {
       const int e = eliminated[static_cast<std::size_t>(t)];
       if (e >= nx) continue;
       LinearCombination v(ctx_);
-      for (int j = 0; j < s; ++j) v.add(ctx_.h * ctx_.tableau.a(i, j), element("b", j * ny + e));
-      combinations.line(d(i, t) + " = " + v.str() + ";");
+      for (int j : block.stages)
+        v.add(ctx_.h * ctx_.tableau.a(block.stages[static_cast<std::size_t>(k)], j), element("b", j * ny + e));
+      combinations.line(d(k, t) + " = " + v.str() + ";");
     }
   out.open("");
   out.line(ctx_.pr.real() + " d[" + std::to_string(s * ne) + "];  /* d[i*" + std::to_string(ne) +
@@ -423,15 +426,13 @@ void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_fo
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
     const NewtonBlock& block = newton_.blocks[b];
     if (!active[static_cast<std::size_t>(block.members.front())]) continue;
-    for (int i = 0; i < s; ++i)
+    for (int i : block.stages)
       for (int row : block.members) {
         LinearCombination v(ctx_);
         bool coupled = false;
         for (int j = 0; j < s; ++j)
           for (int c = 0; c < ny; ++c) {
-            if (!active[static_cast<std::size_t>(c)] ||
-                std::find(block.members.begin(), block.members.end(), c) != block.members.end())
-              continue;
+            if (!active[static_cast<std::size_t>(c)] || block.holds(j, c)) continue;
             newton_terms(equations_, i, j, row, c, [&](long double coefficient, const ModelFunctions::Entry* e) {
               coupled = true;
               now_uses->jac = now_uses->jac || !e->constant;

@@ -83,7 +83,7 @@ struct Options {
   bool worst_path = false;
   std::vector<OutputRequest> outputs;  // continuous output groups, in command-line order
   std::map<std::string, long double> consts;  // --const NAME=VALUE: the model's consts replaced
-  long max_unknowns = 60;    // STAGES*(NX+NZ) above which generation refuses
+  long max_unknowns = 60;    // unknowns of the largest run-time Newton block above which generation refuses
   long max_code_kb = 2048;   // estimated source size above which generation refuses
   // Longest unrolled function (lines) before it is split (codegen/print/function_split.h);
   // the default is the knee measured in docs/ROBUSTNESS.md.

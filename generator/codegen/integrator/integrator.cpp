@@ -62,7 +62,10 @@ class Analysis {
         ctx_{model, fns_, tableau_, options_, printer_, options_.horizon / options_.steps,
              options_.sens != Sensitivities::None && reads_algebraic(plans_, fns_)} {
     check_constants(model, fns_, plans_, options_.precision);
-    if (!tableau_.is_explicit()) newton_ = std::make_unique<NewtonStructure>(analyse_newton(stage_equations(ctx_), options_));
+    if (!tableau_.is_explicit()) {
+      newton_ = std::make_unique<NewtonStructure>(analyse_newton(stage_equations(ctx_), options_));
+      check_largest_block(tableau_, *newton_, options_);
+    }
   }
 
   const EmitContext& ctx() const { return ctx_; }
@@ -115,7 +118,7 @@ class Analysis {
       throw model::ModelError(model.path, model.first_implicit_loc(),
                               "the explicit method " + options.method +
                                   " integrates explicit ODEs only (der(x) = f, no algebraic states); this model "
-                                  "needs an implicit method: gl2 gl4 gl6 gl8 radau1 radau3 radau5");
+                                  "needs an implicit method: gl2 gl4 gl6 gl8 radau1 radau3 radau5 sdirk2 esdirk3 esdirk4");
     check_unknowns(model, tableau, options);
     return tableau;
   }

@@ -49,9 +49,10 @@ std::vector<std::vector<int>> components(const ModelFunctions& fns) {
 
 using Matrix = std::vector<std::vector<long double>>;
 
-std::vector<int> stage_unknowns(const StageEquations& eq, const std::vector<int>& members) {
+std::vector<int> stage_unknowns(const StageEquations& eq, const std::vector<int>& stages,
+                                const std::vector<int>& members) {
   std::vector<int> unknowns;
-  for (int i = 0; i < eq.stages(); ++i)
+  for (int i : stages)
     for (int q : members) unknowns.push_back(i * eq.ny() + q);
   return unknowns;
 }
@@ -87,17 +88,20 @@ Pattern reduced_pattern(const StageEquations& eq, const NewtonBlock& block) {
 }
 
 // M's entries in rows `rows` and columns `cols` (member lists, stage-major
-// over their stage unknowns), all of them constant.
-Matrix constant_part(const StageEquations& eq, const std::vector<int>& rows, const std::vector<int>& cols) {
-  const int s = eq.stages(), nr = static_cast<int>(rows.size()), nc = static_cast<int>(cols.size());
+// over their stage unknowns in `stages`), all of them constant.
+Matrix constant_part(const StageEquations& eq, const std::vector<int>& stages, const std::vector<int>& rows,
+                     const std::vector<int>& cols) {
+  const int s = static_cast<int>(stages.size()), nr = static_cast<int>(rows.size()),
+            nc = static_cast<int>(cols.size());
   Matrix a(static_cast<std::size_t>(s * nr), std::vector<long double>(static_cast<std::size_t>(s * nc), 0));
   for (int i = 0; i < s; ++i)
     for (int j = 0; j < s; ++j)
       for (int t = 0; t < nr; ++t)
         for (int u = 0; u < nc; ++u)
-          newton_terms(eq, i, j, rows[t], cols[u], [&](long double coefficient, const ModelFunctions::Entry* e) {
-            a[i * nr + t][j * nc + u] += coefficient * (e ? e->value : 1);
-          });
+          newton_terms(eq, stages[i], stages[j], rows[t], cols[u],
+                       [&](long double coefficient, const ModelFunctions::Entry* e) {
+                         a[i * nr + t][j * nc + u] += coefficient * (e ? e->value : 1);
+                       });
   return a;
 }
 
@@ -113,13 +117,12 @@ bool is_identity(const Matrix& a) {
 // costs fewer multiply-adds than the whole one. Returns the block's pattern
 // (`whole` when nothing is eliminated).
 Pattern eliminate_constant_rows(const StageEquations& eq, const Pattern& whole, NewtonBlock& b) {
-  const int s = eq.stages();
   Elimination el;
   std::vector<int> reduced;
   for (int q : b.members) {
     bool constant = true;
-    for (int i = 0; i < s; ++i)
-      for (int j = 0; j < s; ++j)
+    for (int i : b.stages)
+      for (int j : b.stages)
         for (int c : b.members)
           newton_terms(eq, i, j, q, c, [&](long double, const ModelFunctions::Entry* e) {
             constant = constant && (!e || e->constant);
@@ -127,9 +130,9 @@ Pattern eliminate_constant_rows(const StageEquations& eq, const Pattern& whole, 
     (constant ? el.members : reduced).push_back(q);
   }
   if (el.members.empty() || reduced.empty()) return whole;
-  el.unknowns = stage_unknowns(eq, el.members);
-  const Matrix m_ee = constant_part(eq, el.members, el.members);
-  el.recovery = constant_part(eq, el.members, reduced);
+  el.unknowns = stage_unknowns(eq, b.stages, el.members);
+  const Matrix m_ee = constant_part(eq, b.stages, el.members, el.members);
+  el.recovery = constant_part(eq, b.stages, el.members, reduced);
   el.identity = is_identity(m_ee);
   if (!el.identity) {
     if (!el.lu.factorise(m_ee)) return whole;
@@ -143,7 +146,7 @@ Pattern eliminate_constant_rows(const StageEquations& eq, const Pattern& whole, 
   }
   NewtonBlock candidate = b;
   candidate.reduced = reduced;
-  candidate.unknowns = stage_unknowns(eq, reduced);
+  candidate.unknowns = stage_unknowns(eq, b.stages, reduced);
   candidate.eliminated = el;
   const Pattern p = reduced_pattern(eq, candidate);
   if (plan_lu(p).flops >= plan_lu(whole).flops) return whole;
@@ -170,49 +173,65 @@ Pattern order_for_sparsity(const Pattern& p, NewtonBlock& b) {
   return permuted;
 }
 
+// The blocks of a component: one over all stages, or one per stage.
+std::vector<NewtonBlock> component_blocks(const StageEquations& eq, const std::vector<int>& comp) {
+  std::vector<std::vector<int>> stage_sets;
+  std::vector<int> all;
+  for (int i = 0; i < eq.stages(); ++i) {
+    all.push_back(i);
+    if (eq.blocks_per_stage()) stage_sets.push_back({i});
+  }
+  if (!eq.blocks_per_stage()) stage_sets.push_back(all);
+  std::vector<NewtonBlock> blocks;
+  for (const std::vector<int>& stages : stage_sets) {
+    NewtonBlock b;
+    b.members = comp;
+    b.reduced = comp;
+    b.stages = stages;
+    b.unknowns = stage_unknowns(eq, stages, comp);
+    blocks.push_back(b);
+  }
+  return blocks;
+}
+
 }  // namespace
 
 NewtonStructure analyse_newton(const StageEquations& eq, const Options& options) {
   NewtonStructure ns;
-  const int s = eq.stages();
-  for (const std::vector<int>& comp : components(eq.fns)) {
-    NewtonBlock b;
-    b.members = comp;
-    b.reduced = comp;
-    b.unknowns = stage_unknowns(eq, comp);
-    const int q = static_cast<int>(comp.size());
-    // Whether the block is the identity or constant, with its values then.
-    b.identity = true;
-    b.constant = true;
-    for (int i = 0; i < s; ++i)
-      for (int j = 0; j < s; ++j)
-        for (int t = 0; t < q; ++t)
-          for (int u = 0; u < q; ++u)
-            newton_terms(eq, i, j, comp[t], comp[u], [&](long double, const ModelFunctions::Entry* e) {
-              b.identity = b.identity && !e;
-              b.constant = b.constant && (!e || e->constant);
-            });
-    if (b.identity) b.constant = false;
-    if (b.constant) {
-      if (!b.constant_lu.factorise(constant_part(eq, comp, comp)))
-        throw std::invalid_argument("the Newton matrix block of " + block_name(eq.model, b) +
-                                    " is singular at this step size; change --steps or --horizon");
-    } else if (!b.identity) {
-      Pattern p = reduced_pattern(eq, b);
-      if (options.structure == Structure::Eliminate) p = order_for_sparsity(eliminate_constant_rows(eq, p, b), b);
-      const int m = static_cast<int>(b.unknowns.size());
-      b.householder = options.linear_solver == LinearSolver::Qr;
-      if (b.householder)
-        b.qr = plan_qr(p);
-      else
-        b.plan = plan_lu(p);
-      b.lu_offset = ns.lu_size;
-      b.row_offset = ns.rows;
-      ns.lu_size += m * m;
-      ns.rows += m;
+  for (const std::vector<int>& comp : components(eq.fns))
+    for (NewtonBlock& b : component_blocks(eq, comp)) {
+      // Whether the block is the identity or constant, with its values then.
+      b.identity = true;
+      b.constant = true;
+      for (int i : b.stages)
+        for (int j : b.stages)
+          for (int t : comp)
+            for (int u : comp)
+              newton_terms(eq, i, j, t, u, [&](long double, const ModelFunctions::Entry* e) {
+                b.identity = b.identity && !e;
+                b.constant = b.constant && (!e || e->constant);
+              });
+      if (b.identity) b.constant = false;
+      if (b.constant) {
+        if (!b.constant_lu.factorise(constant_part(eq, b.stages, comp, comp)))
+          throw std::invalid_argument("the Newton matrix block of " + block_name(eq.model, b) +
+                                      " is singular at this step size; change --steps or --horizon");
+      } else if (!b.identity) {
+        Pattern p = reduced_pattern(eq, b);
+        if (options.structure == Structure::Eliminate) p = order_for_sparsity(eliminate_constant_rows(eq, p, b), b);
+        const int m = static_cast<int>(b.unknowns.size());
+        b.householder = options.linear_solver == LinearSolver::Qr;
+        if (b.householder)
+          b.qr = plan_qr(p);
+        else
+          b.plan = plan_lu(p);
+        b.lu_offset = ns.lu_size;
+        b.row_offset = ns.rows;
+        ns.lu_size += m * m;
+        ns.rows += m;
+      }
+      ns.blocks.push_back(b);
     }
-    ns.blocks.push_back(b);
-  }
   return ns;
 }
 
@@ -239,10 +258,22 @@ std::string block_unknowns(const model::Model& m, const NewtonBlock& block) {
 std::string block_name(const model::Model& m, const NewtonBlock& block) { return "{" + block_unknowns(m, block) + "}"; }
 
 std::string NewtonStructure::describe(const model::Model& m) const {
+  auto brackets = [](const NewtonBlock& b) { return b.identity ? "[]" : b.constant ? "()" : "{}"; };
   std::string out;
-  for (const NewtonBlock& b : blocks) {
-    const char* brackets = b.identity ? "[]" : b.constant ? "()" : "{}";
-    out += (out.empty() ? "" : " ") + std::string(1, brackets[0]) + block_unknowns(m, b) + brackets[1];
+  for (std::size_t first = 0; first < blocks.size();) {
+    // A component's blocks, one per stage for a diagonally implicit method:
+    // named once, by its last stage's, with each stage's kind when they differ.
+    std::size_t last = first + 1;
+    while (last < blocks.size() && blocks[last].members == blocks[first].members) ++last;
+    const NewtonBlock& b = blocks[last - 1];
+    out += (out.empty() ? "" : " ") + std::string(1, brackets(b)[0]) + block_unknowns(m, b) + brackets(b)[1];
+    if (last - first > 1) {
+      std::string kinds;
+      for (std::size_t k = first; k < last; ++k) kinds += brackets(blocks[k]);
+      out += " per stage";
+      if (kinds.find_first_not_of(brackets(b)) != std::string::npos) out += " " + kinds;
+    }
+    first = last;
   }
   return out;
 }

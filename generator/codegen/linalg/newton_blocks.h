@@ -5,7 +5,9 @@
 // determine them (the model's index-1 matching) and grouped into the strongly
 // connected components of "row q contains unknown c", in dependency order.
 // Ordering the stage unknowns by component makes M block lower triangular:
-// only the diagonal blocks (one per component, all stages of its unknowns)
+// only the diagonal blocks (one per component, all stages of its unknowns;
+// one per component and stage for a diagonally implicit method, whose a is
+// lower triangular: the NX x NX matrix I - h gamma df/dx of each stage)
 // need an LU factorisation with partial pivoting; the blocks below the
 // diagonal enter the solve as substitutions. An explicit row whose unknown
 // nothing else in its block depends on has the identity as its block. This
@@ -25,6 +27,7 @@
 // when that gives a factorisation of fewer multiply-adds.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -48,6 +51,8 @@ struct StageEquations {
 
   int stages() const { return tableau.stages(); }
   int ny() const { return fns.ny(); }
+  // a is lower triangular: a component's stages form blocks of their own.
+  bool blocks_per_stage() const { return tableau.family == methods::Family::DiagonallyImplicit; }
 };
 
 // The rows of a run-time block eliminated at generation time.
@@ -63,6 +68,7 @@ struct Elimination {
 
 struct NewtonBlock {
   std::vector<int> members;   // the component's unknowns q, ascending
+  std::vector<int> stages;    // the stages of its unknowns: all, or one (StageEquations::blocks_per_stage)
   std::vector<int> reduced;   // the members factorised: all but the eliminated ones
   // The stage unknowns i*NY + q of `reduced` in the order factorised:
   // stage-major, or by fill_reducing_order where that fills less.
@@ -78,6 +84,11 @@ struct NewtonBlock {
   int row_offset = 0;         // run-time blocks: into lu_perm and lu_dinv (m entries)
 
   bool runtime() const { return !identity && !constant; }
+  // Whether unknown q of stage i is one of the block's.
+  bool holds(int i, int q) const {
+    return std::find(stages.begin(), stages.end(), i) != stages.end() &&
+           std::find(members.begin(), members.end(), q) != members.end();
+  }
   int size() const { return householder ? qr.m : plan.m; }
   // Where the run-time factorisation reads and writes: M is stored there.
   const Pattern& fill() const { return householder ? qr.fill : plan.fill; }

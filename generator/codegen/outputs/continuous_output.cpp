@@ -90,14 +90,14 @@ const char* index_type(unsigned long max) {
 }  // namespace
 
 std::vector<OutputGroupPlan> plan_outputs(model::Model& m, const ModelFunctions& fns, const Options& options,
-                                          bool collocation) {
+                                          bool implicit) {
   std::vector<OutputGroupPlan> plans;
   const std::vector<NodeId> columns = jacobian_columns(m);
   for (const OutputRequest& r : options.outputs) {
     const std::string arg = "--output '" + r.spec() + "': ";
-    if (!collocation)
-      throw std::invalid_argument(arg + "continuous output needs a collocation method (gl2 gl4 gl6 gl8 radau1 "
-                                        "radau3 radau5), not " + options.method);
+    if (!implicit)
+      throw std::invalid_argument(arg + "continuous output needs an implicit method (gl2 gl4 gl6 gl8 radau1 "
+                                        "radau3 radau5 sdirk2 esdirk3 esdirk4), not " + options.method);
     const model::OutputGroup* group = m.output(r.group);
     if (!group)
       throw std::invalid_argument(arg + "the model has no output group '" + r.group + "' (its groups: " +
@@ -318,7 +318,7 @@ void ContinuousOutput::emit_tables(const OutputGroupPlan& g, CodeWriter& out) co
   out.comment(doc + ".");
   std::vector<std::string> items;
   for (long double tau : g.taus) {
-    const methods::DenseOutputWeights dw = methods::dense_output_weights(ctx_.tableau.c, tau);
+    const methods::DenseOutputWeights dw = methods::dense_output_weights(ctx_.tableau, tau);
     std::string row = "{" + ctx_.lit(tau * ctx_.h);
     if (w.xdot >= 0)
       for (int m = 0; m < ctx_.stages(); ++m) row += ", " + ctx_.lit(dw.derivative(m));
@@ -341,7 +341,7 @@ void ContinuousOutput::emit_point_function(const OutputGroupPlan& g, bool end, C
   const std::string r = ctx_.pr.real();
   const Reads reads = reads_of(g, f);
   const WeightLayout wl = layout_of(reads, s);
-  const methods::DenseOutputWeights at_end = methods::dense_output_weights(ctx_.tableau.c, 1);
+  const methods::DenseOutputWeights at_end = methods::dense_output_weights(ctx_.tableau, 1);
   const bool sens = ctx_.sensitivities();
 
   // sum_m l_m(tau) K_m[q] over the stages in `array` (k, or dk from `base`):

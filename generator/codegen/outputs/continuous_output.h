@@ -44,7 +44,7 @@ struct OutputGroupPlan {
 
 // Throws std::invalid_argument for a request the model or method cannot serve.
 std::vector<OutputGroupPlan> plan_outputs(model::Model& m, const ModelFunctions& fns, const Options& options,
-                                          bool collocation);
+                                          bool implicit);
 
 // Whether some group reads an algebraic state: then the continuous output of
 // the first step needs dz_0/dw, the sensitivities of the consistent z0.
