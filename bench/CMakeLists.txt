@@ -114,6 +114,21 @@ add_executable(bench_continuous_output bench_continuous_output.cpp)
 target_include_directories(bench_continuous_output PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/output_list)
 target_link_libraries(bench_continuous_output PRIVATE ${output_integrators} irkgen_reference)
 
+# esdirk4 against ARKODE's ARKStep with the same table (bench_arkode.cpp):
+# the crane and the chain of 4 masses over 0.1 s in 10 steps.
+set(arkode_integrators "")
+foreach(model crane chain)
+  foreach(sens none ift-r)
+    string(REPLACE "-" "" tag ${sens})
+    set(name arkode_${model}_esdirk4_${tag})
+    irkgen_generate(${name} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.irk METHOD esdirk4 STEPS 10 SENS ${sens})
+    target_compile_options(${name} PRIVATE ${bench_cflags})
+    list(APPEND arkode_integrators ${name})
+  endforeach()
+endforeach()
+add_executable(bench_arkode bench_arkode.cpp)
+target_link_libraries(bench_arkode PRIVATE ${arkode_integrators} irkgen_reference)
+
 # Code size and Cortex-M compile time against the unknowns per step
 # (docs/GENERATED_CODE.md, "Size limits").
 find_program(IRKGEN_ARM_GCC_PATH arm-none-eabi-gcc)
@@ -129,7 +144,7 @@ if(IRKGEN_ARM_GCC_PATH AND IRKGEN_ARM_SIZE_PATH)
 endif()
 
 # Every program above: cmake --build build --target benchmarks.
-set(bench_programs main_job bench_crane reference_crane reference_vanderpol bench_dae bench_continuous_output)
+set(bench_programs main_job bench_crane reference_crane reference_vanderpol bench_dae bench_continuous_output bench_arkode)
 foreach(model vanderpol crane powerkite pendulum kite_dae)
   list(APPEND bench_programs sundials_sweep_${model})
 endforeach()

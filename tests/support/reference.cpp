@@ -5,40 +5,18 @@
 #include <string>
 
 #include <cvodes/cvodes.h>
-#include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
+
+#include "ode_callbacks.h"
 
 namespace irkgen_test {
 namespace {
 
-struct UserData {
-  const OdeProblem* problem;
-  const double* u;
-  const double* p;
-  std::vector<double> jac;  // scratch, nx x nw
-};
-
-int rhs(realtype t, N_Vector y, N_Vector ydot, void* data) {
-  auto* d = static_cast<UserData*>(data);
-  d->problem->rhs(t, N_VGetArrayPointer(y), d->u, d->p, N_VGetArrayPointer(ydot));
-  return 0;
-}
-
-int jacobian(realtype t, N_Vector y, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector, N_Vector) {
-  auto* d = static_cast<UserData*>(data);
-  const int nx = d->problem->nx, nw = d->problem->nw();
-  d->problem->jacobian(t, N_VGetArrayPointer(y), d->u, d->p, d->jac.data());
-  for (int i = 0; i < nx; ++i)
-    for (int j = 0; j < nx; ++j) SM_ELEMENT_D(J, i, j) = d->jac[static_cast<std::size_t>(i * nw + j)];
-  return 0;
-}
-
 // dS_j/dt = df/dx S_j + df/dw_j (the last term only for w = u, p).
 int sensitivity_rhs(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySdot, void* data, N_Vector,
                     N_Vector) {
-  auto* d = static_cast<UserData*>(data);
+  auto* d = static_cast<OdeUserData*>(data);
   const int nx = d->problem->nx, nw = d->problem->nw();
   d->problem->jacobian(t, N_VGetArrayPointer(y), d->u, d->p, d->jac.data());
   for (int j = 0; j < ns; ++j) {
@@ -82,7 +60,7 @@ struct CvodesSolver::State {
 
   OdeProblem problem;
   ReferenceOptions options;
-  UserData data;
+  OdeUserData data;
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
   N_Vector* yS = nullptr;
@@ -110,11 +88,11 @@ ReferenceResult CvodesSolver::solve(double t0, double horizon, const std::vector
       if (j < nx) NV_Ith_S(s.yS[j], j) = 1.0;
     }
   if (!s.initialised) {
-    check(CVodeInit(s.mem, rhs, t0, s.y), "CVodeInit");
+    check(CVodeInit(s.mem, ode_rhs, t0, s.y), "CVodeInit");
     check(CVodeSetUserData(s.mem, &s.data), "CVodeSetUserData");
     check(CVodeSStolerances(s.mem, s.options.rtol, s.options.atol), "CVodeSStolerances");
     check(CVodeSetLinearSolver(s.mem, s.LS, s.A), "CVodeSetLinearSolver");
-    check(CVodeSetJacFn(s.mem, jacobian), "CVodeSetJacFn");
+    check(CVodeSetJacFn(s.mem, ode_jacobian), "CVodeSetJacFn");
     check(CVodeSetMaxNumSteps(s.mem, s.options.max_steps), "CVodeSetMaxNumSteps");
     if (s.options.sensitivities) {
       check(CVodeSensInit(s.mem, nw, s.options.staggered ? CV_STAGGERED : CV_SIMULTANEOUS, sensitivity_rhs, s.yS),

@@ -426,7 +426,11 @@ void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_fo
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
     const NewtonBlock& block = newton_.blocks[b];
     if (!active[static_cast<std::size_t>(block.members.front())]) continue;
-    for (int i : block.stages)
+    for (int i : block.stages) {
+      // A block of one stage reads state c of the earlier stages through
+      // x: d_c = sum_j h a_ij b_jc is formed once for the rows' df/dx_c.
+      const std::vector<int> combined = earlier_stage_combinations(block, i, active);
+      CodeWriter rows;
       for (int row : block.members) {
         LinearCombination v(ctx_);
         bool coupled = false;
@@ -434,13 +438,38 @@ void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_fo
           for (int c = 0; c < ny; ++c) {
             if (!active[static_cast<std::size_t>(c)] || block.holds(j, c)) continue;
             newton_terms(equations_, i, j, row, c, [&](long double coefficient, const ModelFunctions::Entry* e) {
+              if (c < ctx_.nx() && e->col == c && combined[static_cast<std::size_t>(c)] >= 0) return;
               coupled = true;
               now_uses->jac = now_uses->jac || !e->constant;
               v.add_jacobian(-coefficient, i * ctx_.varying(), e->row, e->col, element("b", j * ny + c));
             });
           }
-        if (coupled) now->line(element("b", i * ny + row) + " += " + v.str() + ";");
+        for (int c = 0; c < ctx_.nx(); ++c)
+          if (combined[static_cast<std::size_t>(c)] >= 0 && ctx_.fns.entry(row, c)) {
+            coupled = true;
+            now_uses->jac = now_uses->jac || !ctx_.fns.entry(row, c)->constant;
+            v.add_jacobian(-ctx_.fns.sign(row), i * ctx_.varying(), row, c,
+                           element("d", combined[static_cast<std::size_t>(c)]));
+          }
+        if (coupled) rows.line(element("b", i * ny + row) + " += " + v.str() + ";");
       }
+      const int terms = static_cast<int>(*std::max_element(combined.begin(), combined.end())) + 1;
+      if (terms == 0) {
+        now->block(rows.str());
+        continue;
+      }
+      now->open("");
+      now->line(ctx_.pr.real() + " d[" + std::to_string(terms) + "];  /* sum_j h a_ij b_j of the earlier stages */");
+      for (int c = 0; c < ctx_.nx(); ++c) {
+        if (combined[static_cast<std::size_t>(c)] < 0) continue;
+        LinearCombination d(ctx_);
+        for (int j = 0; j < s; ++j)
+          if (ctx_.tableau.a(i, j) != 0 && !block.holds(j, c)) d.add(ctx_.h * ctx_.tableau.a(i, j), element("b", j * ny + c));
+        now->line(element("d", combined[static_cast<std::size_t>(c)]) + " = " + d.str() + ";");
+      }
+      now->block(rows.str());
+      now->close();
+    }
     if (b != cut) {
       emit_block_core(b, false, rhs_folded, *now_uses, *now, nullptr, b != left);
       continue;
@@ -449,6 +478,21 @@ void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_fo
     now_uses = &after_uses;
     now = &after;
   }
+}
+
+std::vector<int> NewtonSystem::earlier_stage_combinations(const NewtonBlock& block, int i,
+                                                           const std::vector<bool>& active) const {
+  std::vector<int> slot(static_cast<std::size_t>(ctx_.ny()), -1);
+  if (static_cast<int>(block.stages.size()) == ctx_.stages()) return slot;
+  int slots = 0;
+  for (int c = 0; c < ctx_.nx(); ++c) {
+    if (!active[static_cast<std::size_t>(c)]) continue;
+    int stages = 0, rows = 0;
+    for (int j = 0; j < ctx_.stages(); ++j) stages += ctx_.tableau.a(i, j) != 0 && !block.holds(j, c);
+    for (int row : block.members) rows += ctx_.fns.entry(row, c) != nullptr;
+    if (stages > 1 && rows > 0) slot[static_cast<std::size_t>(c)] = slots++;
+  }
+  return slot;
 }
 
 void NewtonSystem::declare_factors(const SolveUses& uses, CodeWriter& out) const {

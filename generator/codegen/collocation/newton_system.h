@@ -134,6 +134,10 @@ class NewtonSystem {
   void emit_solve_parts(const std::vector<bool>& active, bool rhs_folded, std::size_t cut, SolveUses& uses,
                         CodeWriter& out, SolveUses& after_uses, CodeWriter& after) const;
   void emit_eliminated_couplings(const NewtonBlock& block, SolveUses& uses, CodeWriter& out) const;
+  // Per state c: its slot in the d array of stage i's couplings through x to
+  // the earlier stages, for a block of one stage when two or more reach it;
+  // else -1.
+  std::vector<int> earlier_stage_combinations(const NewtonBlock& block, int i, const std::vector<bool>& active) const;
   void start_or_stage_jacobians(CodeWriter& out) const;
   void newton_matrix(CodeWriter& out) const;
   void newton_solve(CodeWriter& out) const;
