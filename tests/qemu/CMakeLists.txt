@@ -41,7 +41,8 @@ set(firmware_specs
 foreach(spec "crane_gl4_n4|crane|METHOD,gl4,STEPS,4|worst" "crane_radau5_n4|crane|METHOD,radau5,STEPS,4|nominal"
              "pendulum_radau5_n4|pendulum|METHOD,radau5,STEPS,4|nominal"
              "chain4_gl4_n4|chain|METHOD,gl4,STEPS,4,CONST,N=4|nominal" "vanderpol_gl2_n4|vanderpol|METHOD,gl2,STEPS,4|worst"
-             "kite_dae_gl4_n4|kite_dae|METHOD,gl4,STEPS,4|worst" "quadrotor_gl4_n4|quadrotor|METHOD,gl4,STEPS,4|worst")
+             "kite_dae_gl4_n4|kite_dae|METHOD,gl4,STEPS,4|worst" "quadrotor_gl4_n4|quadrotor|METHOD,gl4,STEPS,4|worst"
+             "crane_esdirk4_n4|crane|METHOD,esdirk4,STEPS,4|nominal")
   string(REPLACE "|" ";" parts "${spec}")
   list(GET parts 0 name)
   list(GET parts 1 model)
