@@ -254,6 +254,12 @@ irkgen_test_integrator(pendulum_radau5_n64 MODEL ${IRKGEN_MODELS}/pendulum.irk M
                        NEWTON 8)
 irkgen_test_integrator(crane_erk4_n64_h1_estimate MODEL ${IRKGEN_MODELS}/crane.irk METHOD erk4 STEPS 64 HORIZON 1
                        ERROR_ESTIMATE)
+# esdirk4's embedded pair instead of the companion, and the same integrator without it.
+foreach(n 16 32 64)
+  irkgen_test_integrator(crane_esdirk4_n${n}_h1_estimate MODEL ${IRKGEN_MODELS}/crane.irk METHOD esdirk4 STEPS ${n}
+                         HORIZON 1 ERROR_ESTIMATE)
+endforeach()
+irkgen_test_integrator(crane_esdirk4_n16_h1 MODEL ${IRKGEN_MODELS}/crane.irk METHOD esdirk4 STEPS 16 HORIZON 1)
 # Steps too large for two Newton iterations: STATUS_NEWTON (test_models.cpp).
 irkgen_test_integrator(kite_dae_gl4_n2 MODEL ${IRKGEN_MODELS}/kite_dae.irk METHOD gl4 STEPS 2 HORIZON 1)
 irkgen_test_integrator(vanderpol_gl4_n50_h5 MODEL ${IRKGEN_MODELS}/vanderpol.irk METHOD gl4 STEPS 50 HORIZON 5)

@@ -173,7 +173,8 @@ Tableau esdirk3() {
 }
 
 // The implicit half of ARK4(3)6L[2]SA (Kennedy & Carpenter, Appl. Numer.
-// Math. 44, 2003), gamma = 1/4: ARKODE's ARK436L2SA_DIRK_6_3_4 table.
+// Math. 44, 2003), gamma = 1/4: ARKODE's ARK436L2SA_DIRK_6_3_4 table, with
+// its embedded method of order 3.
 Tableau esdirk4() {
   auto q = [](Real n, Real d) { return n / d; };
   Matrix a = Matrix::Zero(6, 6);
@@ -192,7 +193,12 @@ Tableau esdirk4() {
   a(5, 3) = q(69875, 102672);
   a(5, 4) = q(-2260, 8211);
   for (int i = 1; i < 6; ++i) a(i, i) = q(1, 4);
-  return diagonally_implicit("esdirk4", 4, a);
+  Tableau t = diagonally_implicit("esdirk4", 4, a);
+  t.embedded = Vector(6);
+  t.embedded << q(4586570599, 29645900160), 0, q(178811875, 945068544), q(814220225, 1159782912),
+      q(-3700637, 11593932), q(61727, 225920);
+  t.embedded_order = 3;
+  return t;
 }
 
 // The continuous extension and the extrapolation D of a diagonally

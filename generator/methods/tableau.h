@@ -34,7 +34,9 @@ struct Tableau {
   // (implicit methods only; collocation eq. 2.51, the continuous extension's
   // derivative at 1 + c_i for diagonally implicit ones).
   Matrix extrapolation;
-  Vector embedded;       // b^ of the embedded method (diagonally implicit ones), order embedded_order
+  // b^ of an embedded method of order embedded_order (empty without one):
+  // h sum_j (b_j - b^_j) k_j estimates a step's local error.
+  Vector embedded;
   int embedded_order = 0;
   int dense_order = 0;   // order of the continuous output
   // The continuous extension x(t_n + tau h) = x_n + h sum_j b_j(tau) k_j of

@@ -136,6 +136,29 @@ TEST(ErrorEstimate, RichardsonIsWithinAFactorOfTenOfTheTrueError) {
   }
 }
 
+// The sum of the embedded order-3 method's local estimates bounds the
+// order-4 result's error from above (by a factor that grows like 1/h: on
+// the crane 34x at 16 steps, 200x at 64), falls at about the embedded
+// order, and changes no output.
+TEST(ErrorEstimate, EmbeddedPairBoundsTheTrueErrorAndChangesNoOutput) {
+  double estimates[3];
+  int k = 0;
+  for (const char* name : {"crane_esdirk4_n16_h1_estimate", "crane_esdirk4_n32_h1_estimate", "crane_esdirk4_n64_h1_estimate"}) {
+    const GeneratedIntegrator& g = integrator(name);
+    const ReferenceResult ref = reference(g);
+    const RunResult r = run(g, scenario(g.model), 0.0, true);
+    const double truth = scaled_error(r.x, ref.x), estimate = g.diagnostics().estimate;
+    EXPECT_EQ(r.status, estimate > 1 ? kStatusInaccurate : 0) << name;
+    EXPECT_GT(estimate, truth) << name;
+    estimates[k++] = estimate;
+  }
+  EXPECT_GT(std::log2(estimates[1] / estimates[2]), 2.0) << estimates[1] << " " << estimates[2];
+  const RunResult r = run(integrator("crane_esdirk4_n16_h1_estimate"), scenario("crane"), 0.0, true);
+  const RunResult plain = run(integrator("crane_esdirk4_n16_h1"));
+  EXPECT_EQ(r.x, plain.x);
+  EXPECT_EQ(r.dx, plain.dx);
+}
+
 TEST(ErrorEstimate, DaeEstimateCoversZ) {
   // 4 steps, where the discretisation error dominates: the estimate does not
   // see the Newton error left by NEWTON_TOL, which both integrations share.

@@ -251,8 +251,24 @@ TEST(Dirk, SameCoefficientsAsArkode) {
       EXPECT_NEAR(table->b[i], static_cast<double>(t.b(i)), 4e-16) << name << " b_" << i;
       for (int j = 0; j < t.stages(); ++j) EXPECT_NEAR(table->A[i][j], static_cast<double>(t.a(i, j)), 4e-16) << name;
     }
+    if (t.embedded.size() > 0) {
+      ASSERT_NE(table->d, nullptr);
+      EXPECT_EQ(table->p, t.embedded_order);
+      for (int i = 0; i < t.stages(); ++i) EXPECT_NEAR(table->d[i], static_cast<double>(t.embedded(i)), 4e-16) << name;
+    }
     ARKodeButcherTable_Free(table);
   }
+}
+
+// The embedded method of esdirk4: order 3 exactly (its local error estimate
+// is of order 4).
+TEST(Dirk, EmbeddedMethodOfOrderThree) {
+  Tableau t = make_tableau("esdirk4");
+  ASSERT_EQ(t.embedded.size(), t.stages());
+  t.b = t.embedded;
+  EXPECT_TRUE(order_conditions(t, 3, 1e-17L));
+  EXPECT_FALSE(order_conditions(t, 4, 1e-6L));
+  for (const char* other : {"sdirk2", "esdirk3"}) EXPECT_EQ(make_tableau(other).embedded.size(), 0) << other;
 }
 
 TEST(Explicit, OrderConditionsUpToFour) {

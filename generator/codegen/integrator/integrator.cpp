@@ -40,7 +40,7 @@ void validate(const Options& o, const methods::Tableau& t) {
     throw std::invalid_argument(std::string("--sens ") + to_string(o.sens) + " chooses how an implicit method " +
                                 "differentiates its Newton iterations; the explicit method " + o.method +
                                 " differentiates its stages exactly: use the default (ift-r) or none");
-  if (o.error_estimate && o.steps > 50000000)
+  if (o.error_estimate && !uses_embedded_pair(t) && o.steps > 50000000)
     throw std::invalid_argument("--error-estimate doubles --steps in its companion: at most 50000000 steps");
   if (o.error_estimate && !(o.atol >= 0 && o.rtol >= 0 && o.atol + o.rtol > 0 && o.atol < 1e30L && o.rtol < 1e30L))
     throw std::invalid_argument("--atol and --rtol must be non-negative and not both zero");
@@ -85,7 +85,7 @@ class Analysis {
     add_error_estimate_memory(ctx_, b.memory);
     b.nk = ctx_.nk();
     b.steps = options_.steps;
-    if (options_.error_estimate) add_companion(b);
+    if (options_.error_estimate && !uses_embedded_pair(tableau_)) add_companion(b);
     return b;
   }
 
@@ -204,7 +204,8 @@ GeneratedIntegrator generate(model::Model& model, Options options) {
   StepCode step = analysis.newton() ? emit_irk(ctx, *analysis.newton()) : emit_erk(ctx);
   add_error_estimate_memory(ctx, step.memory);
   std::unique_ptr<GeneratedIntegrator> companion;
-  if (o.error_estimate) companion = std::make_unique<GeneratedIntegrator>(generate(model, companion_options(o)));
+  if (o.error_estimate && !uses_embedded_pair(ctx))
+    companion = std::make_unique<GeneratedIntegrator>(generate(model, companion_options(o)));
   const ContinuousOutput outputs(ctx, plans);
   const CPrinter& printer = ctx.pr;
 

@@ -112,6 +112,7 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
   out.block(step.solve.str());
   outputs.emit_inside_step(out);
   out.block(step.advance.str());
+  emit_error_estimate_step(ctx, out);
   outputs.emit_step_end(out);
   out.block(step.next.str());
   out.close();
@@ -145,7 +146,8 @@ void emit_worst_case(const EmitContext& ctx, const Budget& budget, CodeWriter& o
                : "every step's fixed iterations";
     if (ctx.nz() > 0) path += ", the consistency of z0 with all " + std::to_string(ctx.options.alg_init) + " iterations";
   }
-  if (ctx.options.error_estimate) path += ", the error estimate's companion on its worst path too";
+  if (ctx.options.error_estimate && !uses_embedded_pair(ctx))
+    path += ", the error estimate's companion on its worst path too";
   out.line("");
   out.comment("The worst case of one call: " + path +
               " (--worst-path generates that path). Estimated before generation (docs/TARGETS.md, \"Worst case per "

@@ -5,6 +5,9 @@
 
 namespace irkgen::codegen {
 
+bool uses_embedded_pair(const methods::Tableau& tableau) { return tableau.embedded.size() > 0; }
+bool uses_embedded_pair(const EmitContext& ctx) { return ctx.options.error_estimate && uses_embedded_pair(ctx.tableau); }
+
 int companion_steps(int steps) { return 2 * steps; }
 
 Options companion_options(const Options& main) {
@@ -40,12 +43,21 @@ void emit_scaled_max(const EmitContext& ctx, const std::string& v, const std::st
 
 void add_error_estimate_memory(const EmitContext& ctx, std::vector<MemoryMember>& memory) {
   if (!ctx.options.error_estimate) return;
+  const std::string over_z = ctx.nz() > 0 && !uses_embedded_pair(ctx) ? " (and so over z)" : "";
   memory.push_back({"real", "error_estimate", 1,
-                    "the last call's estimated error at T, max_r |x_r - x(T)_r| / (ATOL + RTOL |x_r|)" +
-                        std::string(ctx.nz() > 0 ? " (and so over z)" : "") +
-                        " by Richardson extrapolation against the companion integrator; 1e30 when the companion "
-                        "failed; above 1 the call returns STATUS_INACCURATE",
+                    "the last call's estimated error at T, max_r |x_r - x(T)_r| / (ATOL + RTOL |x_r|)" + over_z +
+                        (uses_embedded_pair(ctx)
+                             ? std::string(" by the sum of the embedded pair's local estimates (error_sum)")
+                             : std::string(" by Richardson extrapolation against the companion integrator; 1e30 "
+                                           "when the companion failed")) +
+                        "; above 1 the call returns STATUS_INACCURATE",
                     true});
+  if (uses_embedded_pair(ctx)) {
+    memory.push_back({"real", "error_sum", ctx.nx(),
+                      "per state, the sum over the call's steps of |h sum_j (b_j - b^_j) k_j|, the embedded "
+                      "order-" + std::to_string(ctx.tableau.embedded_order) + " method's local error estimate"});
+    return;
+  }
   memory.push_back({ctx.name("companion_memory"), kCompanionMember, 1,
                     "the companion integrator's memory (" + std::to_string(companion_steps(ctx.options.steps)) +
                         " steps)",
@@ -58,31 +70,42 @@ void emit_error_estimate_macros(const EmitContext& ctx, CodeWriter& out) {
            " 6  /* the error estimate (mem->error_estimate) exceeded 1: every output is written, but less "
            "accurate than ATOL and RTOL ask (use more --steps) */");
   out.line("");
-  out.comment("The error estimate (--error-estimate): |x_r - x_companion_r| / RICHARDSON_DIVISOR, with x_companion "
-              "the companion's " + std::to_string(companion_steps(ctx.options.steps)) + " steps, in units of ATOL + "
-              "RTOL |x_r| (--atol, --rtol). RICHARDSON_DIVISOR = |1 - (STEPS / " +
-              std::to_string(companion_steps(ctx.options.steps)) + ")^" + std::to_string(ctx.tableau.order) +
-              "|, the method's order " + std::to_string(ctx.tableau.order) + ".");
+  if (uses_embedded_pair(ctx))
+    out.comment("The error estimate (--error-estimate): the sum over the steps of the embedded order-" +
+                std::to_string(ctx.tableau.embedded_order) + " method's local error estimate |h sum_j (b_j - b^_j) "
+                "k_j| per state, in units of ATOL + RTOL |x_r| (--atol, --rtol).");
+  else
+    out.comment("The error estimate (--error-estimate): |x_r - x_companion_r| / RICHARDSON_DIVISOR, with "
+                "x_companion the companion's " + std::to_string(companion_steps(ctx.options.steps)) +
+                " steps, in units of ATOL + RTOL |x_r| (--atol, --rtol). RICHARDSON_DIVISOR = |1 - (STEPS / " +
+                std::to_string(companion_steps(ctx.options.steps)) + ")^" + std::to_string(ctx.tableau.order) +
+                "|, the method's order " + std::to_string(ctx.tableau.order) + ".");
   out.line("#define " + ctx.macro("ATOL") + " " + ctx.lit(ctx.options.atol));
   out.line("#define " + ctx.macro("RTOL") + " " + ctx.lit(ctx.options.rtol));
-  out.line("#define " + ctx.macro("RICHARDSON_DIVISOR") + " " + ctx.lit(extrapolation_divisor(ctx)));
+  if (!uses_embedded_pair(ctx))
+    out.line("#define " + ctx.macro("RICHARDSON_DIVISOR") + " " + ctx.lit(extrapolation_divisor(ctx)));
 }
 
 void emit_error_estimate_declarations(const EmitContext& ctx, CodeWriter& out) {
   if (!ctx.options.error_estimate) return;
   const std::string r = ctx.pr.real();
-  out.line(r + " x_companion[" + std::to_string(ctx.nx()) + "];  /* the companion's x(T) */");
-  if (ctx.nz() > 0) out.line(r + " z_companion[" + std::to_string(ctx.nz()) + "];");
+  if (!uses_embedded_pair(ctx)) {
+    out.line(r + " x_companion[" + std::to_string(ctx.nx()) + "];  /* the companion's x(T) */");
+    if (ctx.nz() > 0) out.line(r + " z_companion[" + std::to_string(ctx.nz()) + "];");
+  }
   out.line(r + " ratio;");
-  out.line("int companion_status;");
+  if (!uses_embedded_pair(ctx)) out.line("int companion_status;");
 }
 
 void emit_error_estimate_reset(const EmitContext& ctx, CodeWriter& out) {
-  if (ctx.options.error_estimate) out.line("mem->error_estimate = " + ctx.lit(0) + ";");
+  if (!ctx.options.error_estimate) return;
+  out.line("mem->error_estimate = " + ctx.lit(0) + ";");
+  if (uses_embedded_pair(ctx))
+    for (int i = 0; i < ctx.nx(); ++i) out.line(element("mem->error_sum", i) + " = " + ctx.lit(0) + ";");
 }
 
 void emit_error_estimate_start(const EmitContext& ctx, CodeWriter& out) {
-  if (!ctx.options.error_estimate) return;
+  if (!ctx.options.error_estimate || uses_embedded_pair(ctx)) return;
   const bool dae = ctx.nz() > 0;
   out.comment("The error estimate's companion: the same integration in " +
               std::to_string(companion_steps(ctx.options.steps)) + " steps, without sensitivities.");
@@ -90,8 +113,40 @@ void emit_error_estimate_start(const EmitContext& ctx, CodeWriter& out) {
            "u, p, x_companion, 0" + (dae ? ", z_companion, 0" : "") + ");");
 }
 
+void emit_error_estimate_step(const EmitContext& ctx, CodeWriter& out) {
+  if (!uses_embedded_pair(ctx)) return;
+  const methods::Tableau& t = ctx.tableau;
+  const int last = (t.stages() - 1) * ctx.ny();
+  out.comment("The embedded pair's local error estimate, filtered by the last stage's I - h gamma df/dx (Hairer and "
+              "Wanner II, IV.8: the raw difference overestimates stiff components by their h |lambda|): the "
+              "Newton solve with it the only right-hand side (generator/codegen/outputs/error_estimate.h).");
+  out.open("");
+  out.line(ctx.pr.real() + " e[" + std::to_string(ctx.nk()) + "];");
+  out.line("int i;");
+  out.line("for (i = 0; i < " + std::to_string(ctx.nk()) + "; ++i) e[i] = " + ctx.lit(0) + ";");
+  for (int r = 0; r < ctx.nx(); ++r) {
+    LinearCombination v(ctx);
+    for (int j = 0; j < t.stages(); ++j) v.add(ctx.h * (t.b(j) - t.embedded(j)), element("mem->k", j * ctx.ny() + r));
+    out.line(element("e", last + r) + " = " + v.str() + ";");
+  }
+  out.line(ctx.name("newton_solve") + "(mem, e);");
+  for (int r = 0; r < ctx.nx(); ++r)
+    out.line(element("mem->error_sum", r) + " += " + ctx.macro("PIVOT_ABS") + "(" + element("e", last + r) + ");");
+  out.close();
+}
+
 void emit_error_estimate_finish(const EmitContext& ctx, CodeWriter& out) {
   if (!ctx.options.error_estimate) return;
+  const std::string abs = ctx.macro("PIVOT_ABS");
+  if (uses_embedded_pair(ctx)) {
+    out.comment("The summed local estimates in units of ATOL + RTOL |x_r|.");
+    for (int i = 0; i < ctx.nx(); ++i) {
+      out.line("ratio = " + element("mem->error_sum", i) + " / (" + ctx.macro("ATOL") + " + " + ctx.macro("RTOL") +
+               " * " + abs + "(" + element("mem->x", i) + "));");
+      out.line("if (ratio > mem->error_estimate) mem->error_estimate = ratio;");
+    }
+    return;
+  }
   out.comment("Richardson's estimate of the error at T (generator/codegen/outputs/error_estimate.h).");
   out.open("if (companion_status != " + ctx.macro("STATUS_OK") + ")");
   out.line("mem->error_estimate = " + ctx.lit(1e30L) + ";");

@@ -1,4 +1,8 @@
-// --error-estimate: the error at T estimated by Richardson extrapolation
+// --error-estimate: the error at T. A method with an embedded pair
+// (esdirk4) sums its local error estimates |h sum_j (b_j - b^_j) k_j| over
+// the call's steps, per state, in units of atol + rtol |x(T)| (the errors'
+// growth or damping between the steps is not modelled). The others estimate
+// it by Richardson extrapolation
 // (Hairer, Norsett and Wanner, Solving ODEs I, II.4): the same method from
 // the same x0 in twice the steps, in a companion integrator generated beside
 // the main one (prefix <prefix>companion_, no sensitivities, no outputs).
@@ -31,6 +35,11 @@ namespace irkgen::codegen {
 // count the companion's own members instead).
 constexpr const char* kCompanionMember = "companion";
 
+// Whether the estimate sums the embedded pair's local estimates instead of
+// running a companion.
+bool uses_embedded_pair(const EmitContext& ctx);
+bool uses_embedded_pair(const methods::Tableau& tableau);
+
 // The companion integrator's options; its step count is companion_steps.
 Options companion_options(const Options& main);
 int companion_steps(int steps);
@@ -44,6 +53,9 @@ void emit_error_estimate_macros(const EmitContext& ctx, CodeWriter& out);
 void emit_error_estimate_declarations(const EmitContext& ctx, CodeWriter& out);
 void emit_error_estimate_reset(const EmitContext& ctx, CodeWriter& out);
 void emit_error_estimate_start(const EmitContext& ctx, CodeWriter& out);
+// The step's local estimate added to the sums (embedded pairs; after the
+// step's advance, while mem->k holds its stages).
+void emit_error_estimate_step(const EmitContext& ctx, CodeWriter& out);
 void emit_error_estimate_finish(const EmitContext& ctx, CodeWriter& out);
 // What P_integrate returns after the last step: STATUS_OK, or with the
 // estimate STATUS_INACCURATE when it exceeds 1.
