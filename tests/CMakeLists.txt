@@ -133,6 +133,16 @@ foreach(scheme ift ind-ad fd)
   irkgen_test_integrator(pendulum_radau5_n5_newton6_${suffix} MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD radau5
                          STEPS 5 HORIZON 1 NEWTON 6 NEWTON_INIT 3 SENS ${scheme})
 endforeach()
+# A DIRK's Newton matrix with one Jacobian and one factorisation per step
+# (--sens ind-ad, fd and none): the schemes against central differences, and
+# none against IFT-R's states.
+foreach(scheme ind-ad fd none)
+  string(REPLACE "-" "_" suffix ${scheme})
+  irkgen_test_integrator(crane_esdirk4_n5_newton6_${suffix} MODEL ${IRKGEN_MODELS}/crane.irk METHOD esdirk4 STEPS 5
+                         HORIZON 0.1 NEWTON 6 SENS ${scheme})
+  irkgen_test_integrator(pendulum_esdirk4_n5_newton6_${suffix} MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD esdirk4
+                         STEPS 5 HORIZON 1 NEWTON 6 NEWTON_INIT 3 SENS ${scheme})
+endforeach()
 # Householder QR (--linear-solver qr) next to the LU integrators above.
 irkgen_test_integrator(crane_gl4_n5_newton6_qr MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 5 HORIZON 0.1
                        NEWTON 6 LINEAR_SOLVER qr)

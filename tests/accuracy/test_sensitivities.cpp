@@ -62,7 +62,11 @@ INSTANTIATE_TEST_SUITE_P(Schemes, SensitivityScheme,
                                            SchemeCase{"pendulum_radau5_n5_newton6_ift", 1e-6},
                                            SchemeCase{"pendulum_radau5_n5_newton6_ind_ad", 1e-6},
                                            SchemeCase{"pendulum_radau5_n5_newton6_fd", 1e-4},
-                                           SchemeCase{"odd_chain_gl4_n4_newton6", 1e-6}),
+                                           SchemeCase{"odd_chain_gl4_n4_newton6", 1e-6},
+                                           SchemeCase{"crane_esdirk4_n5_newton6_ind_ad", 1e-6},
+                                           SchemeCase{"crane_esdirk4_n5_newton6_fd", 1e-4},
+                                           SchemeCase{"pendulum_esdirk4_n5_newton6_ind_ad", 1e-6},
+                                           SchemeCase{"pendulum_esdirk4_n5_newton6_fd", 1e-4}),
                          [](const ::testing::TestParamInfo<SchemeCase>& i) { return std::string(i.param.integrator); });
 
 // Max relative difference of two dx, entries below 1e-3 of their row's
@@ -100,6 +104,24 @@ TEST(SensitivityScheme, IndAdConvergesToIftAndFdStaysNearIt) {
   EXPECT_LT(after6, 1e-12);
   EXPECT_LT(after6, 1e-3 * after2) << "2 iterations: " << after2 << ", 6: " << after6;
   EXPECT_LT(max_relative_difference(f6.dx, i6.dx, nx, nw), 1e-4);
+}
+
+// A DIRK without the IFT schemes evaluates df/dx once per Newton matrix and
+// factorises one stage block for all (NewtonStructure::one_jacobian): a
+// different M, the same converged stages, so the states agree with IFT-R's
+// to what 6 iterations leave (the crane: rounding; the pendulum's stages,
+// 0.2 s long, converge linearly with the last stage's df: 1e-10).
+TEST(SensitivityScheme, DirkWithOneJacobianReachesTheSameStates) {
+  for (const char* model : {"crane", "pendulum"}) {
+    const RunResult iftr = run(integrator(std::string(model) + "_esdirk4_n5_newton6"));
+    for (const char* scheme : {"none", "ind_ad", "fd"}) {
+      const RunResult r = run(integrator(std::string(model) + "_esdirk4_n5_newton6_" + scheme));
+      for (std::size_t i = 0; i < iftr.x.size(); ++i)
+        EXPECT_NEAR(r.x[i], iftr.x[i], 1e-9 * std::fmax(1, std::fabs(iftr.x[i]))) << model << " " << scheme << " " << i;
+      for (std::size_t i = 0; i < iftr.z.size(); ++i)
+        EXPECT_NEAR(r.z[i], iftr.z[i], 1e-9 * std::fmax(1, std::fabs(iftr.z[i]))) << model << " " << scheme;
+    }
+  }
 }
 
 }  // namespace

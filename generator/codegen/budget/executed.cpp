@@ -41,8 +41,9 @@ Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const P
     const long solve = la * solve_flops;
     const long iteration =
         2 * stage_states + s * programs.values + la * (2 * nk + (ctx.newton_check() ? 4 * nk + 2 : 0)) + solve;
-    const long matrix =
-        2 * stage_states + s * programs.jacobian + la * (p.fill + 2 * p.schur_terms + 2 * p.lu_flops + 2 * p.rows);
+    const long jacobians = newton->one_jacobian ? 1 : s;  // df/dx per matrix
+    const long matrix = 2 * stage_states + jacobians * programs.jacobian +
+                        la * (p.fill + 2 * p.schur_terms + 2 * p.lu_flops + 2 * p.rows);
     const long rhs = 2 * s * (p.state_entries + ctx.ny());
     const long extrapolation = ctx.options.init == Init::Extrapolate && s > 1 ? 2 * nk * s : 0;
     step = L * iteration + matrix + advance + la * extrapolation;

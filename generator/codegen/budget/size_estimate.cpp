@@ -171,11 +171,13 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
     for (int q : block.members) block_of[static_cast<std::size_t>(q)] = static_cast<int>(b);
     if (!block.runtime()) continue;
     const long fill = filled(block.fill());
-    p.fill += fill;
-    if (!block.eliminated.empty()) p.schur_terms += std::max(0L, assembly_terms(stage_equations(ctx), block) - fill);
     const long block_solve = fill + elimination_terms(ctx, block);
     p.solve_terms += block_solve;
     if (has_solve_function(block)) p.shared_solve_terms += block_solve;
+    p.rows += block.size();
+    if (block.shares_factors_of >= 0) continue;  // neither assembled nor factorised: copies of 2m entries
+    p.fill += fill;
+    if (!block.eliminated.empty()) p.schur_terms += std::max(0L, assembly_terms(stage_equations(ctx), block) - fill);
     if (folds_eliminated_rows(ctx, block)) {  // b_R -= M_RE b_E merges into the right-hand side
       for (int e : block.eliminated.members) {
         long coupled = -1;  // dX_ie's own addition of dx_n/dw
@@ -189,7 +191,6 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
           p.folded_terms += static_cast<long>(std::count_if(row.begin(), row.end(), [](long double v) { return v != 0; }));
       }
     }
-    p.rows += block.size();
     ++p.runtime_blocks;
     if (block.householder) {
       p.lu_flops += block.qr.flops;

@@ -196,12 +196,24 @@ void NewtonSystem::stage_jacobian_calls(const std::string& jac, CodeWriter& out)
 // At a call's start (start_shares_jacobian) one stage's Jacobian, at X = x_n,
 // copied to the others (unrolled up to kUnrolledEntries); else every stage's.
 void NewtonSystem::start_or_stage_jacobians(CodeWriter& out) const {
+  out.open("if (at_start)");
+  copied_jacobian(0, "mem->x", out);
+  out.close();
+  out.open("else");
+  stage_jacobian_calls("jac", out);
+  out.close();
+}
+
+// df/dx at stage `from` (X the array holding its state, already formed, or
+// x_n) into jac's first stage, copied to the others (unrolled up to
+// kUnrolledEntries).
+void NewtonSystem::copied_jacobian(int from, const std::string& x, CodeWriter& out) const {
   const int v = ctx_.varying();
   const bool loop = (ctx_.stages() - 1) * v > EmitContext::kUnrolledEntries;
-  out.open("if (at_start)");
   if (loop) out.line("int i;");
   profiled(ctx_, Phase::Jacobian, out, [&] {
-    emit_jacobian_at(ctx_.model, ctx_.fns, ctx_.pr, {stage_time(ctx_, 0), "t", "mem->x", "mem->k", 0}, "jac", 0, out);
+    emit_jacobian_at(ctx_.model, ctx_.fns, ctx_.pr, {stage_time(ctx_, from), "t", x, "mem->k", from * ctx_.ny()}, "jac", 0,
+                     out);
   });
   if (loop) out.open("for (i = 0; i < " + std::to_string(v) + "; ++i)");
   for (int i = 1; i < ctx_.stages(); ++i) {
@@ -212,10 +224,6 @@ void NewtonSystem::start_or_stage_jacobians(CodeWriter& out) const {
     for (int e = 0; e < v; ++e) out.line(element("jac", i * v + e) + " = " + element("jac", e) + ";");
   }
   if (loop) out.close();
-  out.close();
-  out.open("else");
-  stage_jacobian_calls("jac", out);
-  out.close();
 }
 
 void NewtonSystem::newton_matrix(CodeWriter& out) const {
@@ -226,7 +234,7 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
   std::size_t parts = 0;
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
     const NewtonBlock& block = newton_.blocks[b];
-    if (!block.runtime()) continue;
+    if (!block.runtime() || block.shares_factors_of >= 0) continue;
     const int m = block.size();
     std::vector<std::string> rows;
     for (int row = 0; row < m; ++row) {
@@ -275,16 +283,35 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
   if (newton_.rows > 0) out.line(r + "* const lu = mem->lu;");
   if (ctx_.varying() > 0) out.line(r + "* const jac = mem->jac;");
   if (newton_.rows > 0) out.line("int status;");
-  if (shares)
+  if (newton_.one_jacobian && ctx_.varying() > 0) {
+    if (shares) out.line("(void)at_start;  /* the last stage's Jacobian is every stage's anyway */");
+    emit_stage_state(ctx_, ctx_.stages() - 1, "mem->x", "mem->k", out);
+    out.open("");
+    copied_jacobian(ctx_.stages() - 1, "X", out);
+    out.close();
+  } else if (shares) {
     start_or_stage_jacobians(out);
-  else if (ctx_.varying() > 0)
+  } else if (ctx_.varying() > 0) {
     stage_jacobian_calls("jac", out);
+  }
   if (ctx_.varying() == 0) out.line("(void)X; (void)t; (void)u; (void)p;");
   if (ctx_.varying() == 0 && newton_.rows == 0) out.line("(void)mem;  /* M is constant: factorised at generation time */");
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
     const NewtonBlock& block = newton_.blocks[b];
     if (!block.runtime()) continue;
     const int m = block.size();
+    if (block.shares_factors_of >= 0) {  // the same matrix as an earlier stage's: its factors
+      const NewtonBlock& owner = newton_.blocks[static_cast<std::size_t>(block.shares_factors_of)];
+      const int shift = block.unknowns.front() - owner.unknowns.front();
+      for (int i = 0; i < m; ++i) {
+        out.line(element("mem->lu_dinv", block.row_offset + i) + " = " + element("mem->lu_dinv", owner.row_offset + i) +
+                 ";");
+        if (!qr())
+          out.line(element("mem->lu_perm", block.row_offset + i) + " = " +
+                   element("mem->lu_perm", owner.row_offset + i) + " + " + std::to_string(shift) + ";");
+      }
+      continue;
+    }
     for (const std::string& text : assembly[b]) out.block(text);
     for (int i = 0; i < m && !qr(); ++i)
       out.line(element("mem->lu_perm", block.row_offset + i) + " = " + std::to_string(block.unknowns[i]) + ";");

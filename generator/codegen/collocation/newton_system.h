@@ -139,6 +139,7 @@ class NewtonSystem {
   // else -1.
   std::vector<int> earlier_stage_combinations(const NewtonBlock& block, int i, const std::vector<bool>& active) const;
   void start_or_stage_jacobians(CodeWriter& out) const;
+  void copied_jacobian(int from, const std::string& x, CodeWriter& out) const;
   void newton_matrix(CodeWriter& out) const;
   void newton_solve(CodeWriter& out) const;
   void newton_iteration(CodeWriter& out) const;

@@ -173,6 +173,23 @@ Pattern order_for_sparsity(const Pattern& p, NewtonBlock& b) {
   return permuted;
 }
 
+// With one Jacobian per matrix (NewtonStructure::one_jacobian), the run-time
+// block b of a later stage takes the factors of the earlier block of its
+// component and gamma.
+void share_factors(const StageEquations& eq, const NewtonStructure& ns, NewtonBlock& b) {
+  if (!ns.one_jacobian) return;
+  const int i = b.stages.front();
+  for (std::size_t o = 0; o < ns.blocks.size(); ++o) {
+    const NewtonBlock& owner = ns.blocks[o];
+    const int j = owner.stages.front();
+    if (owner.runtime() && owner.shares_factors_of < 0 && owner.members == b.members &&
+        eq.tableau.a(j, j) == eq.tableau.a(i, i)) {
+      b.shares_factors_of = static_cast<int>(o);
+      return;
+    }
+  }
+}
+
 // The blocks of a component: one over all stages, or one per stage.
 std::vector<NewtonBlock> component_blocks(const StageEquations& eq, const std::vector<int>& comp) {
   std::vector<std::vector<int>> stage_sets;
@@ -198,6 +215,7 @@ std::vector<NewtonBlock> component_blocks(const StageEquations& eq, const std::v
 
 NewtonStructure analyse_newton(const StageEquations& eq, const Options& options) {
   NewtonStructure ns;
+  ns.one_jacobian = eq.blocks_per_stage() && options.sens != Sensitivities::IftR && options.sens != Sensitivities::Ift;
   for (const std::vector<int>& comp : components(eq.fns))
     for (NewtonBlock& b : component_blocks(eq, comp)) {
       // Whether the block is the identity or constant, with its values then.
@@ -225,10 +243,15 @@ NewtonStructure analyse_newton(const StageEquations& eq, const Options& options)
           b.qr = plan_qr(p);
         else
           b.plan = plan_lu(p);
-        b.lu_offset = ns.lu_size;
         b.row_offset = ns.rows;
-        ns.lu_size += m * m;
         ns.rows += m;
+        share_factors(eq, ns, b);
+        if (b.shares_factors_of >= 0) {
+          b.lu_offset = ns.blocks[static_cast<std::size_t>(b.shares_factors_of)].lu_offset;
+        } else {
+          b.lu_offset = ns.lu_size;
+          ns.lu_size += m * m;
+        }
       }
       ns.blocks.push_back(b);
     }
@@ -272,6 +295,7 @@ std::string NewtonStructure::describe(const model::Model& m) const {
       for (std::size_t k = first; k < last; ++k) kinds += brackets(blocks[k]);
       out += " per stage";
       if (kinds.find_first_not_of(brackets(b)) != std::string::npos) out += " " + kinds;
+      if (b.shares_factors_of >= 0) out += ", one factorisation for all";
     }
     first = last;
   }

@@ -80,6 +80,10 @@ struct NewtonBlock {
   bool householder = false;   // run-time blocks: factorised by QR, else by LU
   LuPlan plan;                // run-time LU blocks
   QrPlan qr;                  // run-time QR blocks
+  // With NewtonStructure::one_jacobian, a later stage's block of the same
+  // component and gamma: it reads that block's factors (lu_offset is its),
+  // and its own row permutation and reciprocals are copies.
+  int shares_factors_of = -1;
   int lu_offset = 0;          // run-time blocks: into the lu array (m*m entries)
   int row_offset = 0;         // run-time blocks: into lu_perm and lu_dinv (m entries)
 
@@ -96,6 +100,11 @@ struct NewtonBlock {
 
 struct NewtonStructure {
   std::vector<NewtonBlock> blocks;  // in dependency order
+  // A diagonally implicit method whose M serves only the Newton iterations
+  // (--sens none, ind-ad, fd): df/dx is evaluated once per matrix, at the
+  // last stage, so the stages' blocks I - h gamma df/dx are one matrix,
+  // factorised once (the IFT schemes need each stage's own).
+  bool one_jacobian = false;
   int lu_size = 0;
   int rows = 0;  // sum of the run-time blocks' sizes
 
