@@ -158,7 +158,7 @@ def native_table(args, irkgen, work):
                 cell("flops", str), cell("us", lambda v: "{:.2f}".format(v)), speed("none")) +
                   ("{}|".format(speed("issue")) if args.baseline else ""), flush=True)
     if refused:
-        print("\nRefused by either structure (--max-unknowns counts every stage unknown):\n")
+        print("\nRefused by either structure (--max-unknowns bounds the largest run-time block):\n")
         for line in refused:
             print("- " + line.split(":")[0] + ": " + line.split(": ", 1)[1].split(":")[0])
 
