@@ -528,6 +528,29 @@ class Report:
                        for line in out.rstrip().splitlines())
         self.md.append("")
 
+    def dirk(self):
+        """esdirk4 against gl4 and radau5 at 1e-6, against ARKODE, and on the Cortex-M4F."""
+        plugin = os.path.join(self.args.build, "tests", "qemu", "insn_count.so")
+        wp = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "work_precision.py"), "--irkgen",
+                             os.path.join(self.args.build, "generator", "irkgen"), "--rounds", "5", "--plugin", plugin,
+                             "--work", self.args.work], check=True, capture_output=True, text=True).stdout
+        subprocess.run(["cmake", "--build", self.args.build, "--target", "bench_arkode"], check=True,
+                       capture_output=True)
+        arkode = subprocess.run([os.path.join(self.args.build, "bench", "bench_arkode")], check=True,
+                                capture_output=True, text=True).stdout
+        self.heading("Diagonally implicit methods (issue 37)")
+        self.text("esdirk4 (the implicit ARK4(3)6L[2]SA) with its blocks of one stage, next to gl4 and radau5: the "
+                  "fewest steps that reach a state error of 1e-6 at T and the time of a call there "
+                  "(`bench/work_precision.py`, which finds the step counts itself), its instructions and text on "
+                  "the Cortex-M4F next to gl4, and against ARKODE's ARKStep with the same table "
+                  "(`build/bench/bench_arkode`).")
+        self.md.extend(wp.rstrip().splitlines())
+        self.md.append("")
+        self.md.append("```")
+        self.md.extend(arkode.rstrip().splitlines())
+        self.md.append("```")
+        self.md.append("")
+
     def machine(self):
         cpu = "unknown CPU"
         try:
@@ -563,7 +586,7 @@ def sundials_version():
 
 
 SCENARIOS = scenarios()
-SECTIONS = ["schemes", "profile", "precision", "init", "dae", "sundials", "output", "solvers", "structure"]
+SECTIONS = ["schemes", "profile", "precision", "init", "dae", "sundials", "output", "solvers", "structure", "dirk"]
 
 
 def main():
