@@ -3,21 +3,58 @@
 set(IRKGEN_BENCH_CFLAGS "-O2" CACHE STRING "Compiler flags for generated integrators in the benchmarks")
 separate_arguments(bench_cflags UNIX_COMMAND "${IRKGEN_BENCH_CFLAGS}")
 
+# bench_at_fewest_steps(<name> MODEL <file.irk> METHOD <m> ACCURACY <a> INPUT <stdin>
+#                       [HORIZON T] [OUTPUT NAME:GRID] [MAX_STEPS N])
+# The integrator at the fewest steps whose maximum relative state error at T
+# reaches the accuracy (bench/find_step_counts.py against gl8 in 400 steps),
+# found while it builds, so every method is timed at its own count (the
+# count is <PREFIX>STEPS in its header; MAX_STEPS, default 4096, when none
+# reaches it); a static library <name>, compiled at the benchmarks' flags.
+function(bench_at_fewest_steps name)
+  cmake_parse_arguments(B "" "MODEL;METHOD;ACCURACY;INPUT;HORIZON;OUTPUT;MAX_STEPS" "" ${ARGN})
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  if(NOT B_MAX_STEPS)
+    set(B_MAX_STEPS 4096)
+  endif()
+  set(options --horizon ${B_HORIZON})
+  if(B_OUTPUT)
+    list(APPEND options --output ${B_OUTPUT})
+  endif()
+  add_custom_command(
+    OUTPUT ${out}/${name}_integrator.h ${out}/${name}_integrator.c
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/generate_at_fewest_steps.py --irkgen $<TARGET_FILE:irkgen>
+            --model ${B_MODEL} --input ${B_INPUT} --method ${B_METHOD} --accuracy ${B_ACCURACY} --out ${out}
+            --prefix ${name}_ --max-steps ${B_MAX_STEPS} --work ${CMAKE_CURRENT_BINARY_DIR} -- ${options}
+    DEPENDS irkgen ${B_MODEL} ${CMAKE_CURRENT_SOURCE_DIR}/generate_at_fewest_steps.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/find_step_counts.py
+    COMMENT "irkgen ${name} at the fewest steps reaching ${B_ACCURACY}"
+    VERBATIM)
+  add_library(${name} STATIC ${out}/${name}_integrator.c ${out}/${name}_integrator.h)
+  target_include_directories(${name} PUBLIC ${out})
+  target_link_libraries(${name} PUBLIC m)
+  set_target_properties(${name} PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
+  target_compile_options(${name} PRIVATE ${bench_cflags})
+endfunction()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(crane_input "0 0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3 0 0")  # t0 x0 u: model_scenarios.h's crane
+set(pendulum_input "0 1 -5 1 0.1 -0.5 0.1 -1.5 -0.3 -0.3 -3 19 0")  # t0 x0 z0 u
+set(kite_dae_input "0 43.30127018922193 0 25 0 10 0 50 0 0 0.8 0 0.4 0 0 0.8")
+
 irkgen_generate(crane_main MODEL ${PROJECT_SOURCE_DIR}/models/crane.irk PREFIX crane_)
 target_compile_options(crane_main PRIVATE ${bench_cflags})
 add_executable(main_job main_job.cpp)
 target_link_libraries(main_job PRIVATE crane_main irkgen_reference)
 
-# Crane with gl2/gl4/gl6 at the step counts that reach 1e-3 and 1e-6
-# (thesis Table 6.4; checked by tests/accuracy/test_thesis_tables.cpp).
+# Crane with gl2/gl4/gl6 at the fewest steps that reach 1e-3 and 1e-6
+# (thesis Table 6.4).
 set(bench_integrators "")
-foreach(spec gl2:30 gl4:4 gl6:3 gl2:900 gl4:22 gl6:7)
-  string(REPLACE ":" ";" spec "${spec}")
-  list(GET spec 0 method)
-  list(GET spec 1 n)
-  irkgen_generate(bench_crane_${method}_n${n} MODEL ${PROJECT_SOURCE_DIR}/models/crane.irk METHOD ${method} STEPS ${n})
-  target_compile_options(bench_crane_${method}_n${n} PRIVATE ${bench_cflags})
-  list(APPEND bench_integrators bench_crane_${method}_n${n})
+foreach(method gl2 gl4 gl6)
+  foreach(accuracy 1e-3 1e-6)
+    string(REPLACE "1e-" "e" tag ${accuracy})
+    bench_at_fewest_steps(bench_crane_${method}_${tag} MODEL ${PROJECT_SOURCE_DIR}/models/crane.irk METHOD ${method}
+                          ACCURACY ${accuracy} INPUT ${crane_input} HORIZON 0.1)
+    list(APPEND bench_integrators bench_crane_${method}_${tag})
+  endforeach()
 endforeach()
 add_executable(bench_crane bench_crane.cpp)
 target_link_libraries(bench_crane PRIVATE ${bench_integrators} irkgen_reference)
@@ -50,19 +87,19 @@ foreach(spec vanderpol:0.1:0 crane:0.1:0 powerkite:0.1:0 pendulum:1:1 kite_dae:1
 endforeach()
 
 # DAEs (thesis Tables 6.6-6.7 at 1e-3 and 1e-6): pendulum and kite DAE with
-# gl2/gl4/gl6 at the step counts that reach each accuracy with the default
-# iterations (found by bench_dae's own error column against IDAS).
+# gl2/gl4/gl6 at the fewest steps that reach each accuracy with the default
+# iterations (bench_dae prints its own error column against IDAS).
 set(bench_dae_integrators "")
-foreach(spec pendulum:gl2:20 pendulum:gl4:3 pendulum:gl6:2 pendulum:gl2:640 pendulum:gl4:14 pendulum:gl6:8
-             kite_dae:gl2:55 kite_dae:gl4:17 kite_dae:gl6:8 kite_dae:gl2:1700 kite_dae:gl4:75 kite_dae:gl6:27)
-  string(REPLACE ":" ";" spec "${spec}")
-  list(GET spec 0 model)
-  list(GET spec 1 method)
-  list(GET spec 2 n)
-  set(name bench_${model}_${method}_n${n})
-  irkgen_generate(${name} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.irk METHOD ${method} STEPS ${n} HORIZON 1)
-  target_compile_options(${name} PRIVATE ${bench_cflags})
-  list(APPEND bench_dae_integrators ${name})
+foreach(model pendulum kite_dae)
+  foreach(method gl2 gl4 gl6)
+    foreach(accuracy 1e-3 1e-6)
+      string(REPLACE "1e-" "e" tag ${accuracy})
+      set(name bench_${model}_${method}_${tag})
+      bench_at_fewest_steps(${name} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.irk METHOD ${method}
+                            ACCURACY ${accuracy} INPUT ${${model}_input} HORIZON 1)
+      list(APPEND bench_dae_integrators ${name})
+    endforeach()
+  endforeach()
 endforeach()
 add_executable(bench_dae bench_dae.cpp)
 target_link_libraries(bench_dae PRIVATE ${bench_dae_integrators} irkgen_reference)
@@ -70,16 +107,12 @@ target_link_libraries(bench_dae PRIVATE ${bench_dae_integrators} irkgen_referenc
 # Multi-rate measurements (thesis Table 6.9): the kite DAE's position at
 # 1 kHz over 1 s by continuous output. Per method and state accuracy, the
 # fewest steps (default iterations, IFT-R) whose max relative state error at T
-# reaches it, at most 1000 (radau1 reaches 1e-3 nowhere below, gl2 not 1e-6):
-# the bench prints the error it reaches. Found by bench/find_step_counts.py
-# (--model models/kite_dae.irk ... -- --horizon 1). Per method 1000 steps
-# without output give the reference cost.
-set(output_rows radau1:1e-2:758 radau1:1e-3:1000
-                gl2:1e-2:19 gl2:1e-3:53 gl2:1e-4:165 gl2:1e-5:522 gl2:1e-6:1000
-                radau3:1e-2:10 radau3:1e-3:17 radau3:1e-4:32 radau3:1e-5:64 radau3:1e-6:135
-                gl4:1e-2:11 gl4:1e-3:17 gl4:1e-4:26 gl4:1e-5:42 gl4:1e-6:66
-                radau5:1e-2:7 radau5:1e-3:7 radau5:1e-4:11 radau5:1e-5:17 radau5:1e-6:26
-                gl6:1e-2:7 gl6:1e-3:8 gl6:1e-4:12 gl6:1e-5:18 gl6:1e-6:28)
+# reaches it, found while it builds, at most 1000 (radau1 reaches 1e-3
+# nowhere below, gl2 not 1e-6): the bench prints the error it reaches. Per
+# method 1000 steps without output give the reference cost.
+set(output_rows radau1:1e-2 radau1:1e-3 gl2:1e-2 gl2:1e-3 gl2:1e-4 gl2:1e-5 gl2:1e-6
+                radau3:1e-2 radau3:1e-3 radau3:1e-4 radau3:1e-5 radau3:1e-6 gl4:1e-2 gl4:1e-3 gl4:1e-4 gl4:1e-5 gl4:1e-6
+                radau5:1e-2 radau5:1e-3 radau5:1e-4 radau5:1e-5 radau5:1e-6 gl6:1e-2 gl6:1e-3 gl6:1e-4 gl6:1e-5 gl6:1e-6)
 set(output_headers "")
 set(output_entries "")
 set(output_integrators "")
@@ -87,17 +120,14 @@ foreach(row ${output_rows})
   string(REPLACE ":" ";" row "${row}")
   list(GET row 0 method)
   list(GET row 1 accuracy)
-  list(GET row 2 n)
-  set(name bench_out_${method}_n${n})
+  string(REPLACE "1e-" "e" tag ${accuracy})
+  set(name bench_out_${method}_${tag})
   string(TOUPPER "${name}_" macro)
-  if(NOT TARGET ${name})
-    irkgen_generate(${name} MODEL ${PROJECT_SOURCE_DIR}/models/kite_dae.irk METHOD ${method} STEPS ${n} HORIZON 1
-                    OUTPUT position:1000)
-    target_compile_options(${name} PRIVATE ${bench_cflags})
-    list(APPEND output_integrators ${name})
-    string(APPEND output_headers "#include \"${name}_integrator.h\"\n")
-  endif()
-  string(APPEND output_entries "IRKGEN_OUTPUT_ENTRY(${name}_, ${macro}, \"${method}\", ${n}, ${accuracy}),\n")
+  bench_at_fewest_steps(${name} MODEL ${PROJECT_SOURCE_DIR}/models/kite_dae.irk METHOD ${method} ACCURACY ${accuracy}
+                        INPUT ${kite_dae_input} HORIZON 1 OUTPUT position:1000 MAX_STEPS 1000)
+  list(APPEND output_integrators ${name})
+  string(APPEND output_headers "#include \"${name}_integrator.h\"\n")
+  string(APPEND output_entries "IRKGEN_OUTPUT_ENTRY(${name}_, ${macro}, \"${method}\", ${accuracy}),\n")
 endforeach()
 foreach(method radau1 gl2 radau3 gl4 radau5 gl6)
   set(name bench_ref_${method}_n1000)

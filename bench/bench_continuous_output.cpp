@@ -40,10 +40,11 @@ struct Integrator {
 #define IRKGEN_PROBLEM(prefix, MACRO)                                                                                  \
   irkgen_test::DaeProblem { MACRO##NX, MACRO##NZ, MACRO##NU, MACRO##NP, prefix##residual, prefix##residual_jacobian }
 
-// An integrator with the position group.
-#define IRKGEN_OUTPUT_ENTRY(prefix, MACRO, method, steps, accuracy)                                                    \
+// An integrator with the position group, at the step count found when it
+// was built (bench/generate_at_fewest_steps.py).
+#define IRKGEN_OUTPUT_ENTRY(prefix, MACRO, method, accuracy)                                                           \
   Integrator {                                                                                                         \
-    IRKGEN_MEMBERS(MACRO, method, steps, accuracy, MACRO##position_NY),                                               \
+    IRKGEN_MEMBERS(MACRO, method, MACRO##STEPS, accuracy, MACRO##position_NY),                                        \
         [](const Scenario& s, double* x, double* dx, double* z, double* dz, double* y, double* dy) {                   \
           static prefix##memory mem;                                                                                   \
           return prefix##integrate(IRKGEN_CALL_ARGUMENTS, y, dy);                                                      \

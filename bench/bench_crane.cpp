@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "bench_crane_gl2_n30_integrator.h"
-#include "bench_crane_gl2_n900_integrator.h"
-#include "bench_crane_gl4_n22_integrator.h"
-#include "bench_crane_gl4_n4_integrator.h"
-#include "bench_crane_gl6_n3_integrator.h"
-#include "bench_crane_gl6_n7_integrator.h"
+#include "bench_crane_gl2_e3_integrator.h"
+#include "bench_crane_gl2_e6_integrator.h"
+#include "bench_crane_gl4_e3_integrator.h"
+#include "bench_crane_gl4_e6_integrator.h"
+#include "bench_crane_gl6_e3_integrator.h"
+#include "bench_crane_gl6_e6_integrator.h"
 #include "reference.h"
 #include "model_scenarios.h"
 #include "tolerance_sweep.h"
@@ -30,9 +30,10 @@ struct Integrator {
   std::function<int(const double* x0, const double* u, double* x, double* dx)> call;
 };
 
-#define IRKGEN_BENCH_ENTRY(prefix, method, steps, accuracy)                                         \
+// The step count was found when the integrator was built (bench/generate_at_fewest_steps.py).
+#define IRKGEN_BENCH_ENTRY(prefix, MACRO, method, accuracy)                                         \
   Integrator {                                                                                      \
-    method, steps, accuracy, [](const double* x0, const double* u, double* x, double* dx) {         \
+    method, MACRO##STEPS, accuracy, [](const double* x0, const double* u, double* x, double* dx) {  \
       static prefix##memory mem;                                                                    \
       return prefix##integrate(&mem, 0.0, x0, u, nullptr, x, dx);                                   \
     }                                                                                               \
@@ -47,10 +48,10 @@ irkgen_test::OdeProblem crane_problem() {
   p.nx = 8;
   p.nu = 2;
   p.rhs = [](double t, const double* x, const double* u, const double* pp, double* f) {
-    bench_crane_gl4_n4_rhs(t, x, u, pp, f);
+    bench_crane_gl4_e3_rhs(t, x, u, pp, f);
   };
   p.jacobian = [](double t, const double* x, const double* u, const double* pp, double* j) {
-    bench_crane_gl4_n4_rhs_jacobian(t, x, u, pp, j);
+    bench_crane_gl4_e3_rhs_jacobian(t, x, u, pp, j);
   };
   return p;
 }
@@ -66,9 +67,12 @@ irkgen_bench::SweepPoint cvodes_at(double accuracy, const Vector& ref) {
 
 int main() {
   const std::vector<Integrator> integrators{
-      IRKGEN_BENCH_ENTRY(bench_crane_gl2_n30_, "gl2", 30, 1e-3), IRKGEN_BENCH_ENTRY(bench_crane_gl4_n4_, "gl4", 4, 1e-3),
-      IRKGEN_BENCH_ENTRY(bench_crane_gl6_n3_, "gl6", 3, 1e-3),   IRKGEN_BENCH_ENTRY(bench_crane_gl2_n900_, "gl2", 900, 1e-6),
-      IRKGEN_BENCH_ENTRY(bench_crane_gl4_n22_, "gl4", 22, 1e-6), IRKGEN_BENCH_ENTRY(bench_crane_gl6_n7_, "gl6", 7, 1e-6),
+      IRKGEN_BENCH_ENTRY(bench_crane_gl2_e3_, BENCH_CRANE_GL2_E3_, "gl2", 1e-3),
+      IRKGEN_BENCH_ENTRY(bench_crane_gl4_e3_, BENCH_CRANE_GL4_E3_, "gl4", 1e-3),
+      IRKGEN_BENCH_ENTRY(bench_crane_gl6_e3_, BENCH_CRANE_GL6_E3_, "gl6", 1e-3),
+      IRKGEN_BENCH_ENTRY(bench_crane_gl2_e6_, BENCH_CRANE_GL2_E6_, "gl2", 1e-6),
+      IRKGEN_BENCH_ENTRY(bench_crane_gl4_e6_, BENCH_CRANE_GL4_E6_, "gl4", 1e-6),
+      IRKGEN_BENCH_ENTRY(bench_crane_gl6_e6_, BENCH_CRANE_GL6_E6_, "gl6", 1e-6),
   };
   irkgen_test::ReferenceOptions tight;
   tight.rtol = tight.atol = 1e-13;

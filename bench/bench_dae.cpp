@@ -9,18 +9,18 @@
 #include <string>
 #include <vector>
 
-#include "bench_pendulum_gl2_n20_integrator.h"
-#include "bench_pendulum_gl4_n3_integrator.h"
-#include "bench_pendulum_gl6_n2_integrator.h"
-#include "bench_pendulum_gl2_n640_integrator.h"
-#include "bench_pendulum_gl4_n14_integrator.h"
-#include "bench_pendulum_gl6_n8_integrator.h"
-#include "bench_kite_dae_gl2_n55_integrator.h"
-#include "bench_kite_dae_gl4_n17_integrator.h"
-#include "bench_kite_dae_gl6_n8_integrator.h"
-#include "bench_kite_dae_gl2_n1700_integrator.h"
-#include "bench_kite_dae_gl4_n75_integrator.h"
-#include "bench_kite_dae_gl6_n27_integrator.h"
+#include "bench_kite_dae_gl2_e3_integrator.h"
+#include "bench_kite_dae_gl2_e6_integrator.h"
+#include "bench_kite_dae_gl4_e3_integrator.h"
+#include "bench_kite_dae_gl4_e6_integrator.h"
+#include "bench_kite_dae_gl6_e3_integrator.h"
+#include "bench_kite_dae_gl6_e6_integrator.h"
+#include "bench_pendulum_gl2_e3_integrator.h"
+#include "bench_pendulum_gl2_e6_integrator.h"
+#include "bench_pendulum_gl4_e3_integrator.h"
+#include "bench_pendulum_gl4_e6_integrator.h"
+#include "bench_pendulum_gl6_e3_integrator.h"
+#include "bench_pendulum_gl6_e6_integrator.h"
 #include "dae_reference.h"
 #include "model_scenarios.h"
 #include "tolerance_sweep.h"
@@ -40,10 +40,11 @@ struct Integrator {
   irkgen_test::DaeProblem problem;
 };
 
-// The problem's residual functions are those of the integrator itself.
-#define IRKGEN_DAE_ENTRY(prefix, MACRO, model, method, steps, accuracy)                                                     \
+// The problem's residual functions are those of the integrator itself; its
+// step count was found when it was built (bench/generate_at_fewest_steps.py).
+#define IRKGEN_DAE_ENTRY(prefix, MACRO, model, method, accuracy)                                                     \
   Integrator {                                                                                                       \
-    model, method, steps, accuracy, MACRO##NX, MACRO##NZ, MACRO##NW,                                              \
+    model, method, MACRO##STEPS, accuracy, MACRO##NX, MACRO##NZ, MACRO##NW,                                       \
         [](const Scenario& s, double* x, double* dx, double* z, double* dz) {                                        \
           static prefix##memory mem;                                                                                 \
           return prefix##integrate(&mem, 0.0, s.x0.data(), s.z0.data(), s.u.data(), nullptr, x, dx, z, dz);          \
@@ -65,18 +66,18 @@ irkgen_bench::SweepPoint idas_at(const irkgen_test::DaeProblem& problem, const S
 
 int main() {
   const std::vector<Integrator> integrators{
-      IRKGEN_DAE_ENTRY(bench_pendulum_gl2_n20_, BENCH_PENDULUM_GL2_N20_, "pendulum", "gl2", 20, 1e-3),
-      IRKGEN_DAE_ENTRY(bench_pendulum_gl4_n3_, BENCH_PENDULUM_GL4_N3_, "pendulum", "gl4", 3, 1e-3),
-      IRKGEN_DAE_ENTRY(bench_pendulum_gl6_n2_, BENCH_PENDULUM_GL6_N2_, "pendulum", "gl6", 2, 1e-3),
-      IRKGEN_DAE_ENTRY(bench_pendulum_gl2_n640_, BENCH_PENDULUM_GL2_N640_, "pendulum", "gl2", 640, 1e-6),
-      IRKGEN_DAE_ENTRY(bench_pendulum_gl4_n14_, BENCH_PENDULUM_GL4_N14_, "pendulum", "gl4", 14, 1e-6),
-      IRKGEN_DAE_ENTRY(bench_pendulum_gl6_n8_, BENCH_PENDULUM_GL6_N8_, "pendulum", "gl6", 8, 1e-6),
-      IRKGEN_DAE_ENTRY(bench_kite_dae_gl2_n55_, BENCH_KITE_DAE_GL2_N55_, "kite_dae", "gl2", 55, 1e-3),
-      IRKGEN_DAE_ENTRY(bench_kite_dae_gl4_n17_, BENCH_KITE_DAE_GL4_N17_, "kite_dae", "gl4", 17, 1e-3),
-      IRKGEN_DAE_ENTRY(bench_kite_dae_gl6_n8_, BENCH_KITE_DAE_GL6_N8_, "kite_dae", "gl6", 8, 1e-3),
-      IRKGEN_DAE_ENTRY(bench_kite_dae_gl2_n1700_, BENCH_KITE_DAE_GL2_N1700_, "kite_dae", "gl2", 1700, 1e-6),
-      IRKGEN_DAE_ENTRY(bench_kite_dae_gl4_n75_, BENCH_KITE_DAE_GL4_N75_, "kite_dae", "gl4", 75, 1e-6),
-      IRKGEN_DAE_ENTRY(bench_kite_dae_gl6_n27_, BENCH_KITE_DAE_GL6_N27_, "kite_dae", "gl6", 27, 1e-6),
+      IRKGEN_DAE_ENTRY(bench_pendulum_gl2_e3_, BENCH_PENDULUM_GL2_E3_, "pendulum", "gl2", 1e-3),
+      IRKGEN_DAE_ENTRY(bench_pendulum_gl4_e3_, BENCH_PENDULUM_GL4_E3_, "pendulum", "gl4", 1e-3),
+      IRKGEN_DAE_ENTRY(bench_pendulum_gl6_e3_, BENCH_PENDULUM_GL6_E3_, "pendulum", "gl6", 1e-3),
+      IRKGEN_DAE_ENTRY(bench_pendulum_gl2_e6_, BENCH_PENDULUM_GL2_E6_, "pendulum", "gl2", 1e-6),
+      IRKGEN_DAE_ENTRY(bench_pendulum_gl4_e6_, BENCH_PENDULUM_GL4_E6_, "pendulum", "gl4", 1e-6),
+      IRKGEN_DAE_ENTRY(bench_pendulum_gl6_e6_, BENCH_PENDULUM_GL6_E6_, "pendulum", "gl6", 1e-6),
+      IRKGEN_DAE_ENTRY(bench_kite_dae_gl2_e3_, BENCH_KITE_DAE_GL2_E3_, "kite_dae", "gl2", 1e-3),
+      IRKGEN_DAE_ENTRY(bench_kite_dae_gl4_e3_, BENCH_KITE_DAE_GL4_E3_, "kite_dae", "gl4", 1e-3),
+      IRKGEN_DAE_ENTRY(bench_kite_dae_gl6_e3_, BENCH_KITE_DAE_GL6_E3_, "kite_dae", "gl6", 1e-3),
+      IRKGEN_DAE_ENTRY(bench_kite_dae_gl2_e6_, BENCH_KITE_DAE_GL2_E6_, "kite_dae", "gl2", 1e-6),
+      IRKGEN_DAE_ENTRY(bench_kite_dae_gl4_e6_, BENCH_KITE_DAE_GL4_E6_, "kite_dae", "gl4", 1e-6),
+      IRKGEN_DAE_ENTRY(bench_kite_dae_gl6_e6_, BENCH_KITE_DAE_GL6_E6_, "kite_dae", "gl6", 1e-6),
   };
   std::printf("DAEs over 1 s with sensitivities d(x, z)(T)/d(x0, u) (thesis Tables 6.6-6.7); generated code at -O2\n");
   std::printf("%-9s %-8s %-6s %6s %10s %12s %12s\n", "model", "accuracy", "method", "steps", "error", "us/call", "us/step");

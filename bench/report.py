@@ -485,7 +485,8 @@ class Report:
             f.write(out)
         self.heading("Continuous output at 1 kHz (thesis Table 6.9)")
         self.text("`build/bench/bench_continuous_output` (kite DAE over 1 s, the position at 1000 points with its "
-                  "sensitivities; step counts in bench/CMakeLists.txt), verbatim:")
+                  "sensitivities; each at the fewest steps that reach its accuracy, found while it builds), "
+                  "verbatim:")
         self.md.append("```")
         self.md.extend(out.rstrip().splitlines())
         self.md.append("```")

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Work-precision of the diagonally implicit methods (issue 37): per model, the fewest
 steps at which each method, with IFT-R sensitivities and the default iterations, reaches
-a state error of 1e-6 at T, found here at run time (doubling, then bisection; the
-error of a count is that of its generated integrator, compiled at -O0), then the time
+a state error of 1e-6 at T, found here at run time (bench/find_step_counts.py's doubling
+and bisection; the error of a count is that of its generated integrator, compiled at
+-O0), then the time
 of one call of each at its count (-O2, the generated driver's --bench), in interleaved
 rounds: per round, esdirk4's time over the faster of gl4 and radau5.
 
@@ -32,6 +33,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import robustness  # noqa: E402  (its problems, reference runs and error measure)
+import find_step_counts  # noqa: E402  (the search for the fewest steps)
 import structure_report  # noqa: E402  (its Cortex-M4F firmware and measurement)
 
 ROOT = robustness.ROOT
@@ -107,21 +109,8 @@ def fewest_steps(args, name, method, ref):
             cache[n] = float("inf") if x is None else robustness.errors(x, ref)[0]
         return cache[n]
 
-    n = 1
-    while error(n) > ACCURACY:
-        if n >= args.max_steps:
-            return None, error(n)
-        n = min(2 * n, args.max_steps)
-    low, high = n // 2, n  # error(low) > ACCURACY or low = 0
-    while high - low > 1:
-        mid = (low + high) // 2
-        if error(mid) <= ACCURACY:
-            high = mid
-        else:
-            low = mid
-    # The error need not fall monotonically: the count is the first of a run
-    # that reaches it, and the one below does not.
-    return high, error(high)
+    n = find_step_counts.fewest_steps(error, ACCURACY, args.max_steps)
+    return (None, error(args.max_steps)) if n is None else (n, error(n))
 
 
 def time_call(args, d, name, steps):
