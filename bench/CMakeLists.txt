@@ -155,6 +155,11 @@ foreach(model crane chain)
     target_compile_options(${name} PRIVATE ${bench_cflags})
     list(APPEND arkode_integrators ${name})
   endforeach()
+  # ... and IFT-R with the embedded pair's error estimate.
+  irkgen_generate(arkode_${model}_esdirk4_estimate MODEL ${PROJECT_SOURCE_DIR}/models/${model}.irk METHOD esdirk4
+                  STEPS 10 ERROR_ESTIMATE)
+  target_compile_options(arkode_${model}_esdirk4_estimate PRIVATE ${bench_cflags})
+  list(APPEND arkode_integrators arkode_${model}_esdirk4_estimate)
 endforeach()
 add_executable(bench_arkode bench_arkode.cpp)
 target_link_libraries(bench_arkode PRIVATE ${arkode_integrators} irkgen_reference)

@@ -3,7 +3,8 @@
 // with the dense direct linear solver and the model's analytic Jacobian,
 // re-initialised per call: the crane and the chain of 4 masses over 0.1 s in
 // 10 steps. ARKODE has no forward sensitivities, so esdirk4 is timed with
-// --sens none (like with like) and with IFT-R. The variants are timed in
+// --sens none (like with like) and with IFT-R, and IFT-R with the embedded
+// pair's --error-estimate against IFT-R alone. The variants are timed in
 // interleaved rounds; the ratios are those of each round, median and range.
 #include <algorithm>
 #include <cstdio>
@@ -13,8 +14,10 @@
 
 #include <arkode/arkode_butcher_dirk.h>
 
+#include "arkode_chain_esdirk4_estimate_integrator.h"
 #include "arkode_chain_esdirk4_iftr_integrator.h"
 #include "arkode_chain_esdirk4_none_integrator.h"
+#include "arkode_crane_esdirk4_estimate_integrator.h"
 #include "arkode_crane_esdirk4_iftr_integrator.h"
 #include "arkode_crane_esdirk4_none_integrator.h"
 #include "arkode_solver.h"
@@ -41,6 +44,11 @@ constexpr int kRounds = 7;
           static double dx[NX * (NX + NU)];                                                                     \
           return arkode_##model##_esdirk4_iftr_integrate(&mem, 0.0, x0, u, nullptr, x, dx);                     \
         },                                                                                                      \
+        [](const double* x0, const double* u, double* x) {                                                      \
+          static arkode_##model##_esdirk4_estimate_memory mem;                                                  \
+          static double dx[NX * (NX + NU)];                                                                     \
+          return arkode_##model##_esdirk4_estimate_integrate(&mem, 0.0, x0, u, nullptr, x, dx);                 \
+        },                                                                                                      \
         [](double t, const double* x, const double* u, const double* p, double* f) {                            \
           arkode_##model##_esdirk4_none_rhs(t, x, u, p, f);                                                     \
         },                                                                                                      \
@@ -52,7 +60,7 @@ constexpr int kRounds = 7;
 struct Case {
   const char* model;
   int nx, nu;
-  std::function<int(const double*, const double*, double*)> none, iftr;
+  std::function<int(const double*, const double*, double*)> none, iftr, estimate;
   std::function<void(double, const double*, const double*, const double*, double*)> rhs, jacobian;
 };
 
@@ -63,7 +71,7 @@ double median(std::vector<double> v) {
 
 std::string spread(const std::vector<double>& v) {
   char text[64];
-  std::snprintf(text, sizeof text, "%.1fx (%.1f-%.1f)", median(v), *std::min_element(v.begin(), v.end()),
+  std::snprintf(text, sizeof text, "%.2fx (%.2f-%.2f)", median(v), *std::min_element(v.begin(), v.end()),
                 *std::max_element(v.begin(), v.end()));
   return text;
 }
@@ -76,8 +84,8 @@ int main() {
               "ARKStep (dense direct solver, analytic Jacobian, re-initialised per call, rtol = atol = 1e-10);\n"
               "%d interleaved rounds, each the median of 15 batches; ratios per round, median (range)\n\n",
               kSteps, kRounds);
-  std::printf("%-6s %12s %12s %12s %22s %22s %12s\n", "model", "ARKODE us/st", "none us/st", "ift-r us/st",
-              "ARKODE / none", "ARKODE / ift-r", "max rel diff");
+  std::printf("%-6s %12s %12s %12s %22s %22s %22s %12s\n", "model", "ARKODE us/st", "none us/st", "ift-r us/st",
+              "ARKODE / none", "ARKODE / ift-r", "estimate / ift-r", "max rel diff");
   for (const Case& c : cases) {
     const irkgen_test::Scenario s = irkgen_test::scenario(c.model);
     irkgen_test::OdeProblem problem;
@@ -99,7 +107,7 @@ int main() {
     for (std::size_t i = 0; i < x_none.size(); ++i)
       diff = std::max({diff, std::abs(x_none[i] - x_arkode[i]) / std::max(1.0, std::abs(x_arkode[i])),
                        std::abs(x_iftr[i] - x_arkode[i]) / std::max(1.0, std::abs(x_arkode[i]))});
-    std::vector<double> t_arkode, t_none, t_iftr, over_none, over_iftr;
+    std::vector<double> t_arkode, t_none, t_iftr, over_none, over_iftr, estimate_cost;
     Vector x(x_none.size());
     for (int round = 0; round < kRounds; ++round) {
       t_arkode.push_back(irkgen_bench::median_us([&] { arkode.solve(0.0, kHorizon, kSteps, s.x0, s.u, {}); }) / kSteps);
@@ -107,9 +115,12 @@ int main() {
       t_iftr.push_back(irkgen_bench::median_us([&] { c.iftr(s.x0.data(), s.u.data(), x.data()); }) / kSteps);
       over_none.push_back(t_arkode.back() / t_none.back());
       over_iftr.push_back(t_arkode.back() / t_iftr.back());
+      estimate_cost.push_back(irkgen_bench::median_us([&] { c.estimate(s.x0.data(), s.u.data(), x.data()); }) /
+                              kSteps / t_iftr.back());
     }
-    std::printf("%-6s %12.3f %12.3f %12.3f %22s %22s %12.1e\n", c.model, median(t_arkode), median(t_none),
-                median(t_iftr), spread(over_none).c_str(), spread(over_iftr).c_str(), diff);
+    std::printf("%-6s %12.3f %12.3f %12.3f %22s %22s %22s %12.1e\n", c.model, median(t_arkode), median(t_none),
+                median(t_iftr), spread(over_none).c_str(), spread(over_iftr).c_str(), spread(estimate_cost).c_str(),
+                diff);
   }
   return 0;
 }

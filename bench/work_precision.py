@@ -150,6 +150,7 @@ def target_table(args):
             print("| {} | {} | {:.0f} | {:.0f} |".format(name, method, int(text) / 1024.0,
                                                         instructions / structure_report.TARGET_STEPS), flush=True)
             subprocess.run(["rm", "-rf", out])
+    print()
 
 
 def main():

@@ -6,4 +6,4 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/deps.sh"
 irkgen_report report.py irkgen insn_count bench_continuous_output sundials_sweep_vanderpol sundials_sweep_crane \
-  sundials_sweep_powerkite sundials_sweep_pendulum sundials_sweep_kite_dae -- "$@"
+  sundials_sweep_powerkite sundials_sweep_pendulum sundials_sweep_kite_dae bench_arkode -- "$@"

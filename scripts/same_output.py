@@ -28,7 +28,8 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-METHODS = ["erk1", "erk2", "erk3", "erk4", "gl2", "gl4", "gl6", "gl8", "radau1", "radau3", "radau5"]
+METHODS = ["erk1", "erk2", "erk3", "erk4", "gl2", "gl4", "gl6", "gl8", "radau1", "radau3", "radau5", "sdirk2", "esdirk3",
+           "esdirk4"]
 OPTION_SETS = [
     [],
     ["--sens", "ift"],

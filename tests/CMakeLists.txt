@@ -157,6 +157,10 @@ endforeach()
 irkgen_test_integrator(crane_gl4_n100 MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 100)
 # Single precision and --sens none next to the same double integrator.
 irkgen_test_integrator(crane_gl4_n4_single MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 PRECISION single)
+foreach(precision single double)
+  irkgen_test_integrator(crane_esdirk4_n4_${precision} MODEL ${IRKGEN_MODELS}/crane.irk METHOD esdirk4 STEPS 4
+                         PRECISION ${precision})
+endforeach()
 irkgen_test_integrator(crane_gl4_n4_nosens MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 SENS none)
 irkgen_test_integrator(crane_gl4_n4 MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4)
 irkgen_test_integrator(crane_erk4_n5 MODEL ${IRKGEN_MODELS}/crane.irk METHOD erk4 STEPS 5)
@@ -245,6 +249,13 @@ irkgen_test_integrator(rober_radau5_n512_norecover MODEL ${IRKGEN_STIFF_MODELS}/
                        HORIZON 40 SENS none NEWTON_RECOVER 0)
 irkgen_test_integrator(rober_radau5_n512_single MODEL ${IRKGEN_STIFF_MODELS}/rober.irk METHOD radau5 STEPS 512
                        HORIZON 40 SENS none PRECISION single)
+# esdirk4's stiff accuracy against the published Robertson and HIRES solutions.
+# Robertson's first step from K = 0 needs more than the default recoveries
+# with six stages: 4 extra first-step iterations (docs/ROBUSTNESS.md).
+irkgen_test_integrator(rober_esdirk4_n2048 MODEL ${IRKGEN_STIFF_MODELS}/rober.irk METHOD esdirk4 STEPS 2048
+                       HORIZON 40 SENS none NEWTON_INIT 4)
+irkgen_test_integrator(hires_esdirk4_n1024 MODEL ${IRKGEN_STIFF_MODELS}/hires.irk METHOD esdirk4 STEPS 1024
+                       HORIZON 321.8122 SENS none)
 irkgen_test_integrator(crane_gl4_n4_h1 MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 HORIZON 1)
 irkgen_test_integrator(crane_gl4_n4_h1_tight MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 HORIZON 1
                        NEWTON 8 NEWTON_TOL 1e-13)

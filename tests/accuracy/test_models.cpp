@@ -1,6 +1,7 @@
 // Model-level checks: the kite transcription against the published f(x0, u0),
 // the kite against CVODES, single against double precision, and --sens none.
 #include <cmath>
+#include <utility>
 
 #include "scenarios.h"
 
@@ -36,12 +37,16 @@ TEST(Powerkite, ConvergesToCvodesAtFourthOrder) {
 }
 
 TEST(SinglePrecision, CraneAgreesWithDoubleToOneInTenThousand) {
-  const RunResult single = run(integrator("crane_gl4_n4_single"));
-  const RunResult dbl = run(integrator("crane_gl4_n4"));
-  EXPECT_LE(max_relative_error(single.x, dbl.x), 1e-4);
-  double scale = 0;
-  for (double v : dbl.dx) scale = std::fmax(scale, std::fabs(v));
-  for (std::size_t k = 0; k < dbl.dx.size(); ++k) EXPECT_NEAR(single.dx[k], dbl.dx[k], 1e-4 * scale) << "dx[" << k << "]";
+  for (const auto& [single_name, double_name] : {std::pair{"crane_gl4_n4_single", "crane_gl4_n4"},
+                                                 std::pair{"crane_esdirk4_n4_single", "crane_esdirk4_n4_double"}}) {
+    const RunResult single = run(integrator(single_name));
+    const RunResult dbl = run(integrator(double_name));
+    EXPECT_LE(max_relative_error(single.x, dbl.x), 1e-4) << single_name;
+    double scale = 0;
+    for (double v : dbl.dx) scale = std::fmax(scale, std::fabs(v));
+    for (std::size_t k = 0; k < dbl.dx.size(); ++k)
+      EXPECT_NEAR(single.dx[k], dbl.dx[k], 1e-4 * scale) << single_name << " dx[" << k << "]";
+  }
 }
 
 TEST(NoSensitivities, SameStatesAsIftR) {

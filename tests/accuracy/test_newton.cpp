@@ -32,6 +32,18 @@ TEST(NewtonRecovery, RobertsonsFirstStepConvergesAfterARecovery) {
   EXPECT_EQ(run(integrator("rober_radau5_n512_norecover"), scenario("rober"), 0.0, true).status, kStatusNewton);
 }
 
+// L-stable and stiffly accurate: esdirk4 reaches the published solutions of
+// Robertson (T = 40) and HIRES (T = 321.8122, IVP test set) with fixed steps.
+TEST(StiffAccuracy, Esdirk4ReachesThePublishedSolutions) {
+  EXPECT_LE(rober_error(run(integrator("rober_esdirk4_n2048")).x), 1e-6);
+  const std::vector<double> hires = {0.7371312573325668e-3, 0.1442485726316185e-3, 0.5888729740967575e-4,
+                                     0.1175651343283149e-2, 0.2386356198831331e-2, 0.6238968252742796e-2,
+                                     0.2849998395185769e-2, 0.2850001604814231e-2};
+  const RunResult r = run(integrator("hires_esdirk4_n1024"));
+  ASSERT_EQ(r.status, 0);
+  for (std::size_t i = 0; i < hires.size(); ++i) EXPECT_NEAR(r.x[i], hires[i], 1e-4 * hires[i]) << "y" << i + 1;
+}
+
 TEST(NewtonRecovery, SinglePrecisionDoesNotFlagRoundingNoise) {
   const GeneratedIntegrator& g = integrator("rober_radau5_n512_single");
   const RunResult r = run(g);
