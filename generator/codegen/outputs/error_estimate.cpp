@@ -54,8 +54,9 @@ void add_error_estimate_memory(const EmitContext& ctx, std::vector<MemoryMember>
                     true});
   if (uses_embedded_pair(ctx)) {
     memory.push_back({"real", "error_sum", ctx.nx(),
-                      "per state, the sum over the call's steps of |h sum_j (b_j - b^_j) k_j|, the embedded "
-                      "order-" + std::to_string(ctx.tableau.embedded_order) + " method's local error estimate"});
+                      "per state, the sum over the call's steps of |(I - h gamma df/dx)^-1 h sum_j (b_j - b^_j) "
+                      "k_j|, the embedded order-" + std::to_string(ctx.tableau.embedded_order) +
+                          " method's local error estimate filtered by the last stage's factorisation"});
     return;
   }
   memory.push_back({ctx.name("companion_memory"), kCompanionMember, 1,
@@ -72,8 +73,8 @@ void emit_error_estimate_macros(const EmitContext& ctx, CodeWriter& out) {
   out.line("");
   if (uses_embedded_pair(ctx))
     out.comment("The error estimate (--error-estimate): the sum over the steps of the embedded order-" +
-                std::to_string(ctx.tableau.embedded_order) + " method's local error estimate |h sum_j (b_j - b^_j) "
-                "k_j| per state, in units of ATOL + RTOL |x_r| (--atol, --rtol).");
+                std::to_string(ctx.tableau.embedded_order) + " method's local error estimate |(I - h gamma df/dx)^-1 "
+                "h sum_j (b_j - b^_j) k_j| per state, in units of ATOL + RTOL |x_r| (--atol, --rtol).");
   else
     out.comment("The error estimate (--error-estimate): |x_r - x_companion_r| / RICHARDSON_DIVISOR, with "
                 "x_companion the companion's " + std::to_string(companion_steps(ctx.options.steps)) +

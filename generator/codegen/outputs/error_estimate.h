@@ -1,7 +1,8 @@
 // --error-estimate: the error at T. A method with an embedded pair
-// (esdirk4) sums its local error estimates |h sum_j (b_j - b^_j) k_j| over
-// the call's steps, per state, in units of atol + rtol |x(T)| (the errors'
-// growth or damping between the steps is not modelled). The others estimate
+// (esdirk4) sums its local error estimates |h sum_j (b_j - b^_j) k_j|,
+// filtered by the last stage's (I - h gamma df/dx)^-1, over the call's
+// steps, per state, in units of atol + rtol |x(T)| (the errors' growth or
+// damping between the steps is not modelled). The others estimate
 // it by Richardson extrapolation
 // (Hairer, Norsett and Wanner, Solving ODEs I, II.4): the same method from
 // the same x0 in twice the steps, in a companion integrator generated beside
