@@ -250,10 +250,11 @@ irkgen_test_integrator(rober_radau5_n512_norecover MODEL ${IRKGEN_STIFF_MODELS}/
 irkgen_test_integrator(rober_radau5_n512_single MODEL ${IRKGEN_STIFF_MODELS}/rober.irk METHOD radau5 STEPS 512
                        HORIZON 40 SENS none PRECISION single)
 # esdirk4's stiff accuracy against the published Robertson and HIRES solutions.
-# Robertson's first step from K = 0 needs more than the default recoveries
-# with six stages: 4 extra first-step iterations (docs/ROBUSTNESS.md).
+# Robertson's first step from K = 0 does not cross the initial layer in the
+# default recoveries; one more first-step iteration does, as for radau5
+# (docs/ROBUSTNESS.md).
 irkgen_test_integrator(rober_esdirk4_n2048 MODEL ${IRKGEN_STIFF_MODELS}/rober.irk METHOD esdirk4 STEPS 2048
-                       HORIZON 40 SENS none NEWTON_INIT 4)
+                       HORIZON 40 SENS none NEWTON_INIT 2)
 irkgen_test_integrator(hires_esdirk4_n1024 MODEL ${IRKGEN_STIFF_MODELS}/hires.irk METHOD esdirk4 STEPS 1024
                        HORIZON 321.8122 SENS none)
 irkgen_test_integrator(crane_gl4_n4_h1 MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 HORIZON 1)
