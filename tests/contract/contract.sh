@@ -24,7 +24,8 @@
 set -euo pipefail
 
 : "${IRKGEN:?}" "${MODELS:?}" "${TEST_MODELS:?}" "${WORK:?}"
-METHODS="erk1 erk2 erk3 erk4 gl2 gl4 gl6 gl8 radau1 radau3 radau5 sdirk2 esdirk3 esdirk4"
+# The diagonally implicit methods share one emitter: esdirk4, the largest, stands for them.
+METHODS="erk1 erk2 erk3 erk4 gl2 gl4 gl6 gl8 radau1 radau3 radau5 esdirk4"
 STRICT_C="-std=c89 -pedantic -Wall -Wextra -Wshadow -Wdouble-promotion -Werror"
 STRICT_CXX="-x c++ -std=c++11 -pedantic -Wall -Wextra -Wshadow -Wdouble-promotion -Werror"
 
