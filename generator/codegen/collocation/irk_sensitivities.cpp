@@ -70,7 +70,7 @@ struct GroupIndex {
 // blocks go first, then dX_i of their states, which the other rows of their
 // blocks read for dx_n/dw (emit_solve's rhs_folded); `folded` tells whether
 // there are such states, and so a dX array whose block the caller opens.
-std::string SensitivitySchemes::right_hand_sides(int first, int last, bool shared, bool& folded) const {
+std::string SensitivitySchemes::right_hand_sides(int first, int last, bool shared, bool merged, bool& folded) const {
   const int nx = ctx_.nx(), s = ctx_.stages(), nw = ctx_.nw(), ny = ctx_.ny();
   const ModelFunctions& f = ctx_.fns;
   const GroupIndex at{first, last, ctx_.nk()};
@@ -98,7 +98,7 @@ std::string SensitivitySchemes::right_hand_sides(int first, int last, bool share
   std::vector<std::vector<std::string>> eliminated_rhs(static_cast<std::size_t>(ny));  // per state, per stage
   auto row = [&](int i, int q) {
     LinearCombination v(ctx_);
-    for (int c = 0; c < nx; ++c)
+    for (int c = 0; c < nx && !merged; ++c)
       if (f.sens[c][first])
         v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, c, eliminated_in(c, q) ? dX(i, c) : at.sens(c * nw));
     if (first >= nx) v.add_jacobian(-f.sign(q), i * ctx_.varying(), q, first);
@@ -200,9 +200,16 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     const GroupIndex at{groups[g].first, groups[g].second, ctx_.nk()};
     const int first = at.first;
     const bool loop = at.loop();  // then the statements index with w
-    const bool shared = shares_newton_solve(ctx_, first) && !folds;
+    // A DIRK's stage blocks take df/dx dx_n/dw into their couplings (one
+    // product with df/dx per stage instead of two): its own solve, never
+    // P_newton_solve's.
+    const bool merged = stage_equations(ctx_).blocks_per_stage() && !folds;
+    const std::function<std::string(int)> state_sensitivity = [&](int c) {
+      return ctx_.fns.sens[static_cast<std::size_t>(c)][first] ? at.sens(c * nw) : std::string();
+    };
+    const bool shared = shares_newton_solve(ctx_, first) && !folds && !merged;
     bool folded = false;
-    const std::string right = right_hand_sides(first, at.last, shared, folded);
+    const std::string right = right_hand_sides(first, at.last, shared, merged, folded);
     CodeWriter advance;
     if (ctx_.advances_sensitivities_in_solve()) {  // dx_{n+1}/dw = dx_n/dw + h sum_i b_i dk_i/dw
       // The folded solves (not P_newton_solve's) may leave a recovery to it.
@@ -266,7 +273,8 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
         block.line(ctx_.name("newton_solve") + "(mem, " + at.b() + ");  /* " + at.which() + " */");
       } else {
         CodeWriter solve;
-        const NewtonSystem::SolveUses uses = system_.emit_solve(reached(first), solve, true);
+        const NewtonSystem::SolveUses uses =
+            system_.emit_solve(reached(first), solve, true, merged ? &state_sensitivity : nullptr);
         solve_block(uses, solve.str(), block);
       }
       block.block(advance.str());

@@ -420,11 +420,11 @@ void NewtonSystem::emit_block_core(std::size_t b, bool in_function, bool rhs_fol
   }
 }
 
-NewtonSystem::SolveUses NewtonSystem::emit_solve(const std::vector<bool>& active, CodeWriter& out,
-                                                  bool rhs_folded) const {
+NewtonSystem::SolveUses NewtonSystem::emit_solve(const std::vector<bool>& active, CodeWriter& out, bool rhs_folded,
+                                                  const std::function<std::string(int)>* state_sensitivity) const {
   SolveUses uses, none_uses;
   CodeWriter none;
-  emit_solve_parts(active, rhs_folded, newton_.blocks.size(), uses, out, none_uses, none);
+  emit_solve_parts(active, rhs_folded, newton_.blocks.size(), uses, out, none_uses, none, state_sensitivity);
   return uses;
 }
 
@@ -445,7 +445,8 @@ std::size_t NewtonSystem::recovery_left_to_advance(const std::vector<bool>& acti
 }
 
 void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_folded, std::size_t cut,
-                                    SolveUses& uses, CodeWriter& out, SolveUses& after_uses, CodeWriter& after) const {
+                                    SolveUses& uses, CodeWriter& out, SolveUses& after_uses, CodeWriter& after,
+                                    const std::function<std::string(int)>* state_sensitivity) const {
   const int s = ctx_.stages(), ny = ctx_.ny();
   const std::size_t left = rhs_folded ? recovery_left_to_advance(active) : newton_.blocks.size();
   SolveUses* now_uses = &uses;
@@ -455,8 +456,9 @@ void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_fo
     if (!active[static_cast<std::size_t>(block.members.front())]) continue;
     for (int i : block.stages) {
       // A block of one stage reads state c of the earlier stages through
-      // x: d_c = sum_j h a_ij b_jc is formed once for the rows' df/dx_c.
-      const std::vector<int> combined = earlier_stage_combinations(block, i, active);
+      // x: d_c = sum_j h a_ij b_jc (+ dx_n/dw of c in a sensitivity solve)
+      // is formed once for the rows' df/dx_c.
+      const std::vector<int> combined = earlier_stage_combinations(block, i, active, state_sensitivity);
       CodeWriter rows;
       for (int row : block.members) {
         LinearCombination v(ctx_);
@@ -486,11 +488,13 @@ void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_fo
         continue;
       }
       now->open("");
-      now->line(ctx_.pr.real() + " d[" + std::to_string(terms) + "];  /* sum_j h a_ij b_j of the earlier stages */");
+      now->line(ctx_.pr.real() + " d[" + std::to_string(terms) + "];  /* " +
+                (state_sensitivity ? "dx_n/dw + " : "") + "sum_j h a_ij b_j of the earlier stages */");
       for (int c = 0; c < ctx_.nx(); ++c) {
         if (combined[static_cast<std::size_t>(c)] < 0) continue;
         LinearCombination d(ctx_);
-        for (int j = 0; j < s; ++j)
+        if (state_sensitivity && !(*state_sensitivity)(c).empty()) d.add((*state_sensitivity)(c));
+        for (int j = 0; j < s && active[static_cast<std::size_t>(c)]; ++j)
           if (ctx_.tableau.a(i, j) != 0 && !block.holds(j, c)) d.add(ctx_.h * ctx_.tableau.a(i, j), element("b", j * ny + c));
         now->line(element("d", combined[static_cast<std::size_t>(c)]) + " = " + d.str() + ";");
       }
@@ -507,17 +511,20 @@ void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_fo
   }
 }
 
-std::vector<int> NewtonSystem::earlier_stage_combinations(const NewtonBlock& block, int i,
-                                                           const std::vector<bool>& active) const {
+std::vector<int> NewtonSystem::earlier_stage_combinations(
+    const NewtonBlock& block, int i, const std::vector<bool>& active,
+    const std::function<std::string(int)>* state_sensitivity) const {
   std::vector<int> slot(static_cast<std::size_t>(ctx_.ny()), -1);
   if (static_cast<int>(block.stages.size()) == ctx_.stages()) return slot;
   int slots = 0;
   for (int c = 0; c < ctx_.nx(); ++c) {
-    if (!active[static_cast<std::size_t>(c)]) continue;
+    const bool sensitivity = state_sensitivity && !(*state_sensitivity)(c).empty();
+    if (!active[static_cast<std::size_t>(c)] && !sensitivity) continue;
     int stages = 0, rows = 0;
-    for (int j = 0; j < ctx_.stages(); ++j) stages += ctx_.tableau.a(i, j) != 0 && !block.holds(j, c);
+    for (int j = 0; j < ctx_.stages(); ++j)
+      stages += ctx_.tableau.a(i, j) != 0 && !block.holds(j, c) && active[static_cast<std::size_t>(c)];
     for (int row : block.members) rows += ctx_.fns.entry(row, c) != nullptr;
-    if (stages > 1 && rows > 0) slot[static_cast<std::size_t>(c)] = slots++;
+    if (rows > 0 && (state_sensitivity ? stages + sensitivity > 0 : stages > 1)) slot[static_cast<std::size_t>(c)] = slots++;
   }
   return slot;
 }

@@ -5,6 +5,7 @@
 // (irk_step.cpp) and the sensitivity schemes (irk_sensitivities.cpp) call them.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -97,7 +98,12 @@ class NewtonSystem {
   };
   // With rhs_folded, b_R of every block that folds_eliminated_rows already
   // holds b_R - M_RE b_E: the solve skips those couplings.
-  SolveUses emit_solve(const std::vector<bool>& active, CodeWriter& out, bool rhs_folded = false) const;
+  // With `state_sensitivity` (a DIRK's sensitivity solve: the direction's
+  // dx_n/dw of state c, "" outside its pattern), each stage block's rows take
+  // df/dx (dx_n/dw + sum_j h a_ij b_j) in one product: the right-hand side
+  // leaves out its df/dx dx_n/dw (SensitivitySchemes::right_hand_sides).
+  SolveUses emit_solve(const std::vector<bool>& active, CodeWriter& out, bool rhs_folded = false,
+                       const std::function<std::string(int)>* state_sensitivity = nullptr) const;
   // The rhs_folded solve around block b's LU solve, which the caller makes
   // (for several right-hand sides at once): `before` solves up to it, `after`
   // recovers the eliminated rows (but see recovery_left_to_advance) and solves
@@ -132,12 +138,14 @@ class NewtonSystem {
   // emit_solve, its code after block `cut`'s LU solve in `after` (cut past the
   // last block: none).
   void emit_solve_parts(const std::vector<bool>& active, bool rhs_folded, std::size_t cut, SolveUses& uses,
-                        CodeWriter& out, SolveUses& after_uses, CodeWriter& after) const;
+                        CodeWriter& out, SolveUses& after_uses, CodeWriter& after,
+                        const std::function<std::string(int)>* state_sensitivity = nullptr) const;
   void emit_eliminated_couplings(const NewtonBlock& block, SolveUses& uses, CodeWriter& out) const;
   // Per state c: its slot in the d array of stage i's couplings through x to
   // the earlier stages, for a block of one stage when two or more reach it;
   // else -1.
-  std::vector<int> earlier_stage_combinations(const NewtonBlock& block, int i, const std::vector<bool>& active) const;
+  std::vector<int> earlier_stage_combinations(const NewtonBlock& block, int i, const std::vector<bool>& active,
+                                              const std::function<std::string(int)>* state_sensitivity) const;
   void start_or_stage_jacobians(CodeWriter& out) const;
   void copied_jacobian(int from, const std::string& x, CodeWriter& out) const;
   void newton_matrix(CodeWriter& out) const;
