@@ -124,6 +124,41 @@ Tableau explicit_method(int order) {
   return explicit_tableau("erk" + std::to_string(order), order, a, b);
 }
 
+// The continuous extension and the extrapolation D of a diagonally
+// implicit tableau. With an explicit first stage (k_1 = f(t_n, x_n)) and
+// k_s = f(t_{n+1}, x_{n+1}) (stiffly accurate), the cubic Hermite
+// interpolant of x_n, x_{n+1} and both derivatives, of order 3 (the
+// continuous output of order 3 of thesis 2.1.3); otherwise the weights
+// of order s solving sum_j b_j(tau) c_j^m = tau^(m+1)/(m+1), m < s, which
+// are all the order conditions for s <= 2.
+void add_continuous_extension(Tableau& t) {
+  const int s = t.stages();
+  if (t.c(0) == 0) {
+    // x(tau) = x_n + h [h01(tau) sum_j b_j k_j + h10(tau) k_1 + h11(tau) k_s] with
+    // h01 = 3 tau^2 - 2 tau^3, h10 = tau - 2 tau^2 + tau^3, h11 = tau^3 - tau^2.
+    t.dense = Matrix::Zero(s, 3);
+    for (int j = 0; j < s; ++j) t.dense.row(j) << 0, 3 * t.b(j), -2 * t.b(j);
+    t.dense.row(0) += (Matrix(1, 3) << 1, -2, 1).finished();
+    t.dense.row(s - 1) += (Matrix(1, 3) << 0, -1, 1).finished();
+    t.dense_order = 3;
+  } else {
+    if (s > 2) throw std::logic_error("no continuous extension for " + t.name);
+    Matrix vandermonde(s, s);
+    for (int m = 0; m < s; ++m)
+      for (int j = 0; j < s; ++j) vandermonde(m, j) = std::pow(t.c(j), static_cast<Real>(m));
+    const Matrix inverse = vandermonde.inverse();
+    t.dense = Matrix(s, s);
+    for (int j = 0; j < s; ++j)
+      for (int m = 0; m < s; ++m) t.dense(j, m) = inverse(j, m) / (m + 1);
+    t.dense_order = s;
+  }
+  t.extrapolation = Matrix(s, s);
+  for (int i = 0; i < s; ++i) {
+    const DenseOutputWeights w = dense_output_weights(t, 1 + t.c(i));
+    t.extrapolation.row(i) = w.derivative.transpose();
+  }
+}
+
 // Diagonally implicit methods: lower-triangular a with one diagonal value
 // gamma (zero in an ESDIRK's explicit first stage), all stiffly accurate
 // (b = the last row of a) and L-stable.
@@ -135,6 +170,7 @@ Tableau diagonally_implicit(const std::string& name, int order, const Matrix& a)
   t.a = a;
   t.b = a.row(a.rows() - 1).transpose();
   t.c = a.rowwise().sum();
+  add_continuous_extension(t);
   return t;
 }
 
@@ -199,41 +235,6 @@ Tableau esdirk4() {
       q(-3700637, 11593932), q(61727, 225920);
   t.embedded_order = 3;
   return t;
-}
-
-// The continuous extension and the extrapolation D of a diagonally
-// implicit tableau. With an explicit first stage (k_1 = f(t_n, x_n)) and
-// k_s = f(t_{n+1}, x_{n+1}) (stiffly accurate), the cubic Hermite
-// interpolant of x_n, x_{n+1} and both derivatives, of order 3 (the
-// continuous output of order 3 of thesis 2.1.3); otherwise the weights
-// of order s solving sum_j b_j(tau) c_j^m = tau^(m+1)/(m+1), m < s, which
-// are all the order conditions for s <= 2.
-void add_continuous_extension(Tableau& t) {
-  const int s = t.stages();
-  if (t.c(0) == 0) {
-    // x(tau) = x_n + h [h01(tau) sum_j b_j k_j + h10(tau) k_1 + h11(tau) k_s] with
-    // h01 = 3 tau^2 - 2 tau^3, h10 = tau - 2 tau^2 + tau^3, h11 = tau^3 - tau^2.
-    t.dense = Matrix::Zero(s, 3);
-    for (int j = 0; j < s; ++j) t.dense.row(j) << 0, 3 * t.b(j), -2 * t.b(j);
-    t.dense.row(0) += (Matrix(1, 3) << 1, -2, 1).finished();
-    t.dense.row(s - 1) += (Matrix(1, 3) << 0, -1, 1).finished();
-    t.dense_order = 3;
-  } else {
-    if (s > 2) throw std::logic_error("no continuous extension for " + t.name);
-    Matrix vandermonde(s, s);
-    for (int m = 0; m < s; ++m)
-      for (int j = 0; j < s; ++j) vandermonde(m, j) = std::pow(t.c(j), static_cast<Real>(m));
-    const Matrix inverse = vandermonde.inverse();
-    t.dense = Matrix(s, s);
-    for (int j = 0; j < s; ++j)
-      for (int m = 0; m < s; ++m) t.dense(j, m) = inverse(j, m) / (m + 1);
-    t.dense_order = s;
-  }
-  t.extrapolation = Matrix(s, s);
-  for (int i = 0; i < s; ++i) {
-    const DenseOutputWeights w = dense_output_weights(t, 1 + t.c(i));
-    t.extrapolation.row(i) = w.derivative.transpose();
-  }
 }
 
 }  // namespace
@@ -327,6 +328,13 @@ const std::vector<std::string>& method_names() {
   return names;
 }
 
+std::string implicit_method_names() {
+  std::string names;
+  for (const std::string& name : method_names())
+    if (!make_tableau(name).is_explicit()) names += (names.empty() ? "" : " ") + name;
+  return names;
+}
+
 Tableau make_tableau(const std::string& name) {
   for (int order = 1; order <= 4; ++order)
     if (name == "erk" + std::to_string(order)) return explicit_method(order);
@@ -338,9 +346,7 @@ Tableau make_tableau(const std::string& name) {
       return collocation(name, Family::RadauIIA, 2 * s - 1, radau_iia_nodes(s));
   for (Tableau (*make)() : {sdirk2, esdirk3, esdirk4}) {
     Tableau t = make();
-    if (t.name != name) continue;
-    add_continuous_extension(t);
-    return t;
+    if (t.name == name) return t;
   }
   throw std::invalid_argument("unknown method '" + name + "'");
 }

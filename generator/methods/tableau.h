@@ -47,12 +47,17 @@ struct Tableau {
   bool is_explicit() const { return family == Family::Explicit; }
   // c_s = 1 and a_sj = b_j (Radau IIA): the last stage is the step's end
   // point (thesis eq. 4.4).
-  bool stiffly_accurate() const { return family == Family::RadauIIA || family == Family::DiagonallyImplicit; }
+  bool stiffly_accurate() const { return family == Family::RadauIIA || is_diagonally_implicit(); }
   bool is_collocation() const { return family == Family::GaussLegendre || family == Family::RadauIIA; }
+  // a lower triangular: the stages' Newton blocks are one stage's each.
+  bool is_diagonally_implicit() const { return family == Family::DiagonallyImplicit; }
+  bool has_embedded_pair() const { return embedded.size() > 0; }
 };
 
 // Names accepted by --method, in the order --help lists them.
 const std::vector<std::string>& method_names();
+// The implicit ones, space-separated (what refusals of explicit methods name).
+std::string implicit_method_names();
 
 // Throws std::invalid_argument for an unknown name.
 Tableau make_tableau(const std::string& name);

@@ -226,15 +226,11 @@ Pieces count_pieces(const EmitContext& ctx, const NewtonStructure* newton) {
   return p;
 }
 
-}  // namespace
-
-namespace {
-
 // What the refusals advise: a block spans every stage of a collocation
 // method, one stage of a diagonally implicit one.
 std::string unknowns_advice(const methods::Tableau& tableau, long unknowns) {
   return std::string(": fully unrolled code grows with the cube of a block's unknowns. ") +
-         (tableau.family == methods::Family::DiagonallyImplicit ? "Its blocks are one stage's: r"
+         (tableau.is_diagonally_implicit() ? "Its blocks are one stage's: r"
                                                                 : "Use a method with fewer stages, or r") +
          "aise the limit with --max-unknowns " + std::to_string(unknowns);
 }
@@ -242,7 +238,7 @@ std::string unknowns_advice(const methods::Tableau& tableau, long unknowns) {
 }  // namespace
 
 void check_unknowns(const model::Model& model, const methods::Tableau& tableau, const Options& options) {
-  const bool per_stage = tableau.family == methods::Family::DiagonallyImplicit;
+  const bool per_stage = tableau.is_diagonally_implicit();
   const long states = model.nx() + model.nz(), stages = per_stage ? 1 : tableau.stages();
   const long unknowns = stages * states;
   if (unknowns <= kUnanalysedFactor * options.max_unknowns) return;

@@ -203,7 +203,7 @@ void SensitivitySchemes::sensitivities(CodeWriter& out) const {
     // A DIRK's stage blocks take df/dx dx_n/dw into their couplings (one
     // product with df/dx per stage instead of two): its own solve, never
     // P_newton_solve's.
-    const bool merged = stage_equations(ctx_).blocks_per_stage() && !folds;
+    const bool merged = ctx_.tableau.is_diagonally_implicit();  // (its blocks never fold)
     const std::function<std::string(int)> state_sensitivity = [&](int c) {
       return ctx_.fns.sens[static_cast<std::size_t>(c)][first] ? at.sens(c * nw) : std::string();
     };

@@ -482,7 +482,7 @@ void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_fo
           }
         if (coupled) rows.line(element("b", i * ny + row) + " += " + v.str() + ";");
       }
-      const int terms = static_cast<int>(*std::max_element(combined.begin(), combined.end())) + 1;
+      const int terms = *std::max_element(combined.begin(), combined.end()) + 1;
       if (terms == 0) {
         now->block(rows.str());
         continue;
@@ -518,11 +518,11 @@ std::vector<int> NewtonSystem::earlier_stage_combinations(
   if (static_cast<int>(block.stages.size()) == ctx_.stages()) return slot;
   int slots = 0;
   for (int c = 0; c < ctx_.nx(); ++c) {
+    const bool reached = active[static_cast<std::size_t>(c)];
     const bool sensitivity = state_sensitivity && !(*state_sensitivity)(c).empty();
-    if (!active[static_cast<std::size_t>(c)] && !sensitivity) continue;
+    if (!reached && !sensitivity) continue;
     int stages = 0, rows = 0;
-    for (int j = 0; j < ctx_.stages(); ++j)
-      stages += ctx_.tableau.a(i, j) != 0 && !block.holds(j, c) && active[static_cast<std::size_t>(c)];
+    for (int j = 0; j < ctx_.stages() && reached; ++j) stages += ctx_.tableau.a(i, j) != 0 && !block.holds(j, c);
     for (int row : block.members) rows += ctx_.fns.entry(row, c) != nullptr;
     if (rows > 0 && (state_sensitivity ? stages + sensitivity > 0 : stages > 1)) slot[static_cast<std::size_t>(c)] = slots++;
   }

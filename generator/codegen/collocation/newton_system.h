@@ -141,9 +141,9 @@ class NewtonSystem {
                         CodeWriter& out, SolveUses& after_uses, CodeWriter& after,
                         const std::function<std::string(int)>* state_sensitivity = nullptr) const;
   void emit_eliminated_couplings(const NewtonBlock& block, SolveUses& uses, CodeWriter& out) const;
-  // Per state c: its slot in the d array of stage i's couplings through x to
-  // the earlier stages, for a block of one stage when two or more reach it;
-  // else -1.
+  // Per state c: its slot in the d array of stage i's couplings through x,
+  // for a block of one stage when two or more earlier stages reach c, or with
+  // `state_sensitivity` when one does or c has dx_n/dw; else -1.
   std::vector<int> earlier_stage_combinations(const NewtonBlock& block, int i, const std::vector<bool>& active,
                                               const std::function<std::string(int)>* state_sensitivity) const;
   void start_or_stage_jacobians(CodeWriter& out) const;

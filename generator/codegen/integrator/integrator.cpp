@@ -40,7 +40,7 @@ void validate(const Options& o, const methods::Tableau& t) {
     throw std::invalid_argument(std::string("--sens ") + to_string(o.sens) + " chooses how an implicit method " +
                                 "differentiates its Newton iterations; the explicit method " + o.method +
                                 " differentiates its stages exactly: use the default (ift-r) or none");
-  if (o.error_estimate && !uses_embedded_pair(t) && o.steps > 50000000)
+  if (o.error_estimate && !t.has_embedded_pair() && o.steps > 50000000)
     throw std::invalid_argument("--error-estimate doubles --steps in its companion: at most 50000000 steps");
   if (o.error_estimate && !(o.atol >= 0 && o.rtol >= 0 && o.atol + o.rtol > 0 && o.atol < 1e30L && o.rtol < 1e30L))
     throw std::invalid_argument("--atol and --rtol must be non-negative and not both zero");
@@ -85,7 +85,7 @@ class Analysis {
     add_error_estimate_memory(ctx_, b.memory);
     b.nk = ctx_.nk();
     b.steps = options_.steps;
-    if (options_.error_estimate && !uses_embedded_pair(tableau_)) add_companion(b);
+    if (options_.error_estimate && !tableau_.has_embedded_pair()) add_companion(b);
     return b;
   }
 
@@ -118,7 +118,7 @@ class Analysis {
       throw model::ModelError(model.path, model.first_implicit_loc(),
                               "the explicit method " + options.method +
                                   " integrates explicit ODEs only (der(x) = f, no algebraic states); this model "
-                                  "needs an implicit method: gl2 gl4 gl6 gl8 radau1 radau3 radau5 sdirk2 esdirk3 esdirk4");
+                                  "needs an implicit method: " + methods::implicit_method_names());
     check_unknowns(model, tableau, options);
     return tableau;
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <numeric>
 #include <stdexcept>
 
 namespace irkgen::codegen {
@@ -193,12 +194,12 @@ void share_factors(const StageEquations& eq, const NewtonStructure& ns, NewtonBl
 // The blocks of a component: one over all stages, or one per stage.
 std::vector<NewtonBlock> component_blocks(const StageEquations& eq, const std::vector<int>& comp) {
   std::vector<std::vector<int>> stage_sets;
-  std::vector<int> all;
-  for (int i = 0; i < eq.stages(); ++i) {
-    all.push_back(i);
-    if (eq.blocks_per_stage()) stage_sets.push_back({i});
+  if (eq.blocks_per_stage()) {
+    for (int i = 0; i < eq.stages(); ++i) stage_sets.push_back({i});
+  } else {
+    stage_sets.emplace_back(static_cast<std::size_t>(eq.stages()));
+    std::iota(stage_sets.back().begin(), stage_sets.back().end(), 0);
   }
-  if (!eq.blocks_per_stage()) stage_sets.push_back(all);
   std::vector<NewtonBlock> blocks;
   for (const std::vector<int>& stages : stage_sets) {
     NewtonBlock b;

@@ -52,7 +52,7 @@ struct StageEquations {
   int stages() const { return tableau.stages(); }
   int ny() const { return fns.ny(); }
   // a is lower triangular: a component's stages form blocks of their own.
-  bool blocks_per_stage() const { return tableau.family == methods::Family::DiagonallyImplicit; }
+  bool blocks_per_stage() const { return tableau.is_diagonally_implicit(); }
 };
 
 // The rows of a run-time block eliminated at generation time.

@@ -96,8 +96,8 @@ std::vector<OutputGroupPlan> plan_outputs(model::Model& m, const ModelFunctions&
   for (const OutputRequest& r : options.outputs) {
     const std::string arg = "--output '" + r.spec() + "': ";
     if (!implicit)
-      throw std::invalid_argument(arg + "continuous output needs an implicit method (gl2 gl4 gl6 gl8 radau1 "
-                                        "radau3 radau5 sdirk2 esdirk3 esdirk4), not " + options.method);
+      throw std::invalid_argument(arg + "continuous output needs an implicit method (" +
+                                  methods::implicit_method_names() + "), not " + options.method);
     const model::OutputGroup* group = m.output(r.group);
     if (!group)
       throw std::invalid_argument(arg + "the model has no output group '" + r.group + "' (its groups: " +

@@ -5,8 +5,7 @@
 
 namespace irkgen::codegen {
 
-bool uses_embedded_pair(const methods::Tableau& tableau) { return tableau.embedded.size() > 0; }
-bool uses_embedded_pair(const EmitContext& ctx) { return ctx.options.error_estimate && uses_embedded_pair(ctx.tableau); }
+bool uses_embedded_pair(const EmitContext& ctx) { return ctx.options.error_estimate && ctx.tableau.has_embedded_pair(); }
 
 int companion_steps(int steps) { return 2 * steps; }
 

@@ -39,7 +39,6 @@ constexpr const char* kCompanionMember = "companion";
 // Whether the estimate sums the embedded pair's local estimates instead of
 // running a companion.
 bool uses_embedded_pair(const EmitContext& ctx);
-bool uses_embedded_pair(const methods::Tableau& tableau);
 
 // The companion integrator's options; its step count is companion_steps.
 Options companion_options(const Options& main);
