@@ -29,6 +29,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import find_step_counts  # noqa: E402  (the search for the fewest steps)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CFLAGS = ["-O2"]
 ACCURACIES = [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6]
@@ -385,25 +388,13 @@ class Report:
                         ["method", "alg_newton"])
 
     def fewest_steps(self, model, method, accuracy, cache):
-        """The fewest steps (at most 2000) whose state error reaches the accuracy: doubling, then bisection."""
+        """The fewest steps (at most 2048) whose state error reaches the accuracy (find_step_counts.py)."""
         def error(n):
             if (method, n) not in cache:
                 cache[(method, n)] = self.state_error(Build(self, model, ["--method", method, "--steps", str(n)],
                                                             ["-O0"]).compile())
             return cache[(method, n)]
-        hi = 1
-        while error(hi) > accuracy:
-            hi *= 2
-            if hi > 2048:
-                return None
-        lo = hi // 2  # error(lo) > accuracy, or lo == 0
-        while hi - lo > 1:
-            mid = (lo + hi) // 2
-            if error(mid) <= accuracy:
-                hi = mid
-            else:
-                lo = mid
-        return hi
+        return find_step_counts.fewest_steps(error, accuracy, 2048)
 
     def sundials(self):
         """Tables 6.3-6.7: steps and time against CVODES / IDAS with the speed-up."""
