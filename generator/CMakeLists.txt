@@ -34,7 +34,8 @@ irkgen_stage(irkgen_linalg
   DEPENDS irkgen_context)
 irkgen_stage(irkgen_step SOURCES codegen/step/step_code.cpp codegen/step/algebraic.cpp DEPENDS irkgen_linalg)
 irkgen_stage(irkgen_collocation
-  SOURCES codegen/collocation/newton_system.cpp codegen/collocation/newton_convergence.cpp
+  SOURCES codegen/collocation/newton_system.cpp codegen/collocation/newton_stages.cpp
+          codegen/collocation/newton_convergence.cpp
           codegen/collocation/irk_sensitivities.cpp codegen/collocation/irk_step.cpp
   DEPENDS irkgen_step)
 irkgen_stage(irkgen_explicit SOURCES codegen/explicit/erk_step.cpp DEPENDS irkgen_step)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "codegen/collocation/newton_system.h"
+
 namespace irkgen::codegen {
 
 long filled(const Pattern& fill) {
@@ -45,7 +47,7 @@ Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const P
     const long matrix = 2 * stage_states + jacobians * programs.jacobian +
                         la * (p.fill + 2 * p.schur_terms + 2 * p.lu_flops + 2 * p.rows);
     const long rhs = 2 * s * (p.state_entries + ctx.ny());
-    const long extrapolation = ctx.options.init == Init::Extrapolate && s > 1 ? 2 * nk * s : 0;
+    const long extrapolation = extrapolates_stages(ctx) ? 2 * nk * s : 0;
     step = L * iteration + matrix + advance + la * extrapolation;
     // --error-estimate by an embedded pair: its difference, one filtering solve and the sums.
     if (ctx.options.error_estimate && ctx.tableau.has_embedded_pair()) step += la * (2 * nx * s + nk + 2 * nx) + solve;
@@ -68,12 +70,18 @@ Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const P
     // The worst path: every step's NEWTON_RECOVER recoveries, each a matrix
     // and an iteration, and with IFT-R the refactorisation at the initial
     // guess of every step after a recovered one.
+    // With the stages in sequence each implicit stage recovers on its own:
+    // its share of an iteration, and its blocks' matrix, which with one
+    // Jacobian per matrix is the whole matrix.
+    long implicit_stages = 0;
+    for (int i = 0; i < s; ++i) implicit_stages += !explicit_stage(ctx, i);
+    const long recovery_matrices = solves_stages_in_sequence(ctx) && newton->one_jacobian ? implicit_stages : 1;
     if (ctx.newton_check() && ctx.options.newton_recover > 0) {
       const long steps = ctx.options.steps;
-      worst_extra = steps * ctx.options.newton_recover * (matrix + iteration) +
+      worst_extra = steps * ctx.options.newton_recover * (recovery_matrices * matrix + iteration) +
                     (ctx.options.sens == Sensitivities::IftR ? (steps - 1) * matrix : 0);
     }
-    first = std::max(ctx.options.newton_init, 1) * matrix + ctx.options.newton_init * iteration;
+    first = std::max(ctx.options.newton_init, 1) * recovery_matrices * matrix + ctx.options.newton_init * iteration;
     if (p.start_shares_jacobian) first -= (s - 1) * programs.jacobian;  // one stage's Jacobian at the start
     if (nz > 0) {  // Newton iterations on g(z) = 0 with N = dg/dz, then dz/dw once
       const long algebraic_iteration = programs.algebraic_iteration + la * 2 * p.algebraic_lu_flops;

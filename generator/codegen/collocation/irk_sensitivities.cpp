@@ -387,16 +387,6 @@ bool SensitivitySchemes::open_sensitivity_function(const std::string& doc, const
   return false;
 }
 
-// NW copies of a dense solve are most of a dense model's code; below 8 stage
-// unknowns the copy is about as short as the call.
-bool shares_newton_solve(const EmitContext& ctx, int w) {
-  constexpr int kSharedSolveUnknowns = 8;
-  if (ctx.nk() < kSharedSolveUnknowns) return false;
-  for (int q = 0; q < ctx.ny(); ++q)
-    if (!ctx.fns.sens[q][w]) return false;
-  return true;
-}
-
 bool folds_in_direction_solves(const EmitContext& ctx, const NewtonStructure& newton) {
   return std::any_of(newton.blocks.begin(), newton.blocks.end(),
                      [&](const NewtonBlock& block) { return folds_eliminated_rows(ctx, block); });
@@ -526,15 +516,41 @@ void SensitivitySchemes::finite_differences(CodeWriter& out) const {
   const int nx = ctx_.nx(), nu = ctx_.fns.nu, nk = ctx_.nk(), nw = ctx_.nw(), ny = ctx_.ny();
   const ModelFunctions& f = ctx_.fns;
   const std::string r = ctx_.pr.real(), eps = ctx_.macro("FD_EPS");
-  const std::string doc = "IND by finite differences (thesis 3.2.1, eq. 3.8): per direction w, this step's " +
-                          std::to_string(ctx_.options.newton) +
-                          " Newton iterations from K_0 + FD_EPS dK/dw on x_n + FD_EPS dx_n/dw (or u, p + FD_EPS e_w) "
-                          "with the nominal M; dK/dw = (K_w - K) / FD_EPS.";
+  // A step whose stages are solved in sequence iterates otherwise than the
+  // perturbed iterations (which take every stage at once): those start from
+  // its converged stages, and the difference is taken to the same iterations
+  // at the nominal inputs, so that the remaining iteration error cancels.
+  const bool from_converged = solves_stages_in_sequence(ctx_);
+  const std::string iterations_count = std::to_string(ctx_.options.newton) + " Newton iterations";
+  const std::string doc =
+      "IND by finite differences (thesis 3.2.1, eq. 3.8): per direction w, " +
+      (from_converged
+           ? iterations_count + " on every stage at once from K + FD_EPS dK/dw (K the step's converged stages) on "
+                                "x_n + FD_EPS dx_n/dw (or u, p + FD_EPS e_w) with the nominal M; dK/dw = (K_w - K_ref) "
+                                "/ FD_EPS, K_ref the same iterations from K at the nominal x_n, u, p."
+           : "this step's " + iterations_count +
+                 " from K_0 + FD_EPS dK/dw on x_n + FD_EPS dx_n/dw (or u, p + FD_EPS e_w) with the nominal M; dK/dw = "
+                 "(K_w - K) / FD_EPS.");
   if (!any_direction()) {
     open_sensitivity_function(doc, "finite_differences", system_.params(), out);
     return;
   }
   std::vector<std::string> blocks;  // per direction, with its own declarations
+  auto iterations = [&](const std::string& x, const std::string& k, const std::string& u, const std::string& p,
+                        CodeWriter& d) {
+    for (int l = 0; l < ctx_.options.newton; ++l)
+      d.line(ctx_.name("perturbed_iteration") + "(mem, " + x + ", " + k + ", t, " + u + ", " + p + ");");
+  };
+  if (from_converged) {
+    CodeWriter d;
+    d.open("");
+    d.comment("K_ref: the iterations from K at the nominal inputs");
+    d.line(r + "* const k_ref = mem->k_ref;");
+    for (int i = 0; i < nk; ++i) d.line(element("k_ref", i) + " = " + element("mem->k", i) + ";");
+    iterations("mem->x", "k_ref", "u", "p", d);
+    d.close();
+    blocks.push_back(d.str());
+  }
   for (int w = 0; w < nw; ++w) {
     if (!f.direction_used(w)) continue;
     const std::vector<bool> active = reached(w);
@@ -546,7 +562,7 @@ void SensitivitySchemes::finite_differences(CodeWriter& out) const {
     d.comment("direction w = " + std::to_string(w));
     d.line("const " + r + "* const x = mem->x;");
     d.line("const " + r + "* const k = mem->k;");
-    d.line("const " + r + "* const k_guess = mem->k_guess;");
+    d.line("const " + r + "* const " + (from_converged ? "k_ref = mem->k_ref;" : "k_guess = mem->k_guess;"));
     if (reads_sens) d.line("const " + r + "* const sens = mem->sens;");
     d.line(r + "* const dk = mem->dk;");
     d.line(r + " xw[" + std::to_string(nx) + "];");
@@ -561,14 +577,13 @@ void SensitivitySchemes::finite_differences(CodeWriter& out) const {
     for (int j = 0; in_p && j < f.np; ++j)
       d.line(element("pw", j) + " = " + element("p", j) + (j == w - nx - nu ? " + " + eps : "") + ";");
     for (int i = 0; i < nk; ++i)
-      d.line(element("kw", i) + " = " + element("k_guess", i) +
+      d.line(element("kw", i) + " = " + element(from_converged ? "k" : "k_guess", i) +
              (active[static_cast<std::size_t>(i % ny)] ? " + " + eps + " * " + element("dk", w * nk + i) : "") + ";");
-    for (int l = 0; l < ctx_.options.newton; ++l)
-      d.line(ctx_.name("perturbed_iteration") + "(mem, xw, kw, t, " + (in_u ? "uw" : "u") + ", " +
-             (in_p ? "pw" : "p") + ");");
+    iterations("xw", "kw", in_u ? "uw" : "u", in_p ? "pw" : "p", d);
     for (int i = 0; i < nk; ++i)
       if (active[static_cast<std::size_t>(i % ny)])
-        d.line(element("dk", w * nk + i) + " = (" + element("kw", i) + " - " + element("k", i) + ") / " + eps + ";");
+        d.line(element("dk", w * nk + i) + " = (" + element("kw", i) + " - " +
+               element(from_converged ? "k_ref" : "k", i) + ") / " + eps + ";");
     d.close();
     blocks.push_back(d.str());
   }

@@ -15,12 +15,6 @@
 
 namespace irkgen::codegen {
 
-// Whether sensitivity direction w calls the Newton iterations' solve
-// (P_newton_solve) instead of a copy specialised to the unknowns it reaches:
-// when it reaches all of them (the copy would be the same statements) and
-// there are enough of them for a call to be shorter. codegen/budget/size_estimate.cpp
-// counts the same.
-bool shares_newton_solve(const EmitContext& ctx, int w);
 // Whether the IFT and IFT-R directions fold a block's eliminated rows into
 // their right-hand sides (folds_eliminated_rows): then even a direction that
 // reaches every unknown takes a solve of its own, without those couplings.

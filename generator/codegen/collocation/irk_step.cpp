@@ -56,9 +56,15 @@ class IrkEmitter {
     const int extra = ctx_.options.newton_init;
     code.before_loop.comment(std::string("First step only (thesis Alg. 4.1, lines 2-6): ") + guess +
                              (ctx_.nz() > 0 ? ", Z_i = z0" : "") +
-                             (extra > 0 ? ", then " + std::to_string(extra) +
-                                              " extra Newton iteration(s), each with M factorised at the current K."
-                                        : ", and M factorised there (no extra Newton iteration)."));
+                             (solves_stages_in_sequence(ctx_)
+                                  ? (extra > 0 ? "; each stage's " + std::to_string(extra) +
+                                                     " extra Newton iteration(s) are in the first step's iterations."
+                                               : std::string(scheme() == Sensitivities::IftR
+                                                                 ? ", and M factorised there."
+                                                                 : "."))
+                              : extra > 0 ? ", then " + std::to_string(extra) +
+                                                " extra Newton iteration(s), each with M factorised at the current K."
+                                          : ", and M factorised there (no extra Newton iteration)."));
     for (int i = 0; i < ctx_.stages(); ++i)
       for (int q = 0; q < ctx_.ny(); ++q)
         code.before_loop.line(element("mem->k", i * ctx_.ny() + q) + " = " +
@@ -74,11 +80,19 @@ class IrkEmitter {
             code.before_loop.line(element("mem->k", i * ctx_.ny() + q) + " = " + element("f", q) + ";");
       code.before_loop.close();
     }
-    for (int i = 0; i < std::max(ctx_.options.newton_init, 1); ++i) {
-      system_.matrix_call(code.before_loop, "t0", i == 0);
-      if (i < ctx_.options.newton_init)
-        code.before_loop.line(std::string(ctx_.newton_check() ? "(void)" : "") +
-                              (i == 0 ? system_.iteration_call("t0", "1") : system_.later_iteration_call("t0")) + ";");
+    if (solves_stages_in_sequence(ctx_)) {
+      // Each stage's extra iterations factorise its blocks first, and the
+      // other schemes factorise M at every step's start: only IFT-R
+      // without extra iterations needs M here.
+      if (scheme() == Sensitivities::IftR && extra == 0) system_.matrix_call(code.before_loop, "t0", true);
+    } else {
+      for (int i = 0; i < std::max(extra, 1); ++i) {
+        system_.matrix_call(code.before_loop, "t0", i == 0);
+        if (i < extra)
+          code.before_loop.line(std::string(ctx_.newton_check() ? "(void)" : "") +
+                                (i == 0 ? system_.iteration_call("t0", "1") : system_.later_iteration_call("t0")) +
+                                ";");
+      }
     }
     convergence_.emit_first_step_count(code.before_loop);
 
@@ -92,7 +106,7 @@ class IrkEmitter {
       body.comment("Modified Newton (thesis Alg. 2.4): M at the initial guess of this step.");
       system_.matrix_call(body, "t", false);
     }
-    if (scheme() == Sensitivities::Fd)
+    if (scheme() == Sensitivities::Fd && !solves_stages_in_sequence(ctx_))
       for (int i = 0; i < nk; ++i) body.line(element("mem->k_guess", i) + " = " + element("mem->k", i) + ";");
     convergence_.emit_iterations(body);
     switch (scheme()) {
@@ -129,7 +143,7 @@ class IrkEmitter {
   // step's dK/dw, carried over like K (thesis eq. 3.12: dK_0/dw = dh/dw).
   bool uses_step_history() const { return scheme() == Sensitivities::IndAd || scheme() == Sensitivities::Fd; }
 
-  bool extrapolates() const { return ctx_.options.init == Init::Extrapolate && ctx_.stages() > 1; }
+  bool extrapolates() const { return extrapolates_stages(ctx_); }
 
   void advance(CodeWriter& out) const {
     const int nx = ctx_.nx(), s = ctx_.stages(), ny = ctx_.ny(), nz = ctx_.nz();
@@ -170,10 +184,11 @@ class IrkEmitter {
     out.line("");
   }
 
-  // array[offset + i*NY + q] = sum_j D_ij k_old[j*NY + q].
-  void extrapolate(int offset, const std::string& array, CodeWriter& out) const {
+  // array[offset + i*NY + q] = sum_j D_ij k_old[j*NY + q] for the first
+  // `stages` stages.
+  void extrapolate(int offset, const std::string& array, int stages, CodeWriter& out) const {
     const int s = ctx_.stages(), ny = ctx_.ny();
-    for (int i = 0; i < s; ++i)
+    for (int i = 0; i < stages; ++i)
       for (int q = 0; q < ny; ++q) {
         LinearCombination v(ctx_);
         for (int j = 0; j < s; ++j) v.add(ctx_.tableau.extrapolation(i, j), element("k_old", j * ny + q));
@@ -188,8 +203,11 @@ class IrkEmitter {
     const int nk = ctx_.nk();
     const std::string r = ctx_.pr.real();
     const std::string doc =
-        std::string("The next step's stages extrapolated from the collocation polynomial, K_i <- sum_j D_ij K_j "
-                    "(thesis eq. 2.50-2.51)") +
+        std::string(solves_stages_in_sequence(ctx_)
+                        ? "The next step's first stage extrapolated from the continuous extension, K_1 <- sum_j D_1j "
+                          "K_j (thesis eq. 2.50-2.51; the later stages start from the previous stage's)"
+                        : "The next step's stages extrapolated from the collocation polynomial, K_i <- sum_j D_ij K_j "
+                          "(thesis eq. 2.50-2.51)") +
         (uses_step_history() ? ", and so their derivatives dK/dw, the next guess of the sensitivity iterations."
                              : ".");
     std::vector<std::string> blocks;
@@ -198,7 +216,9 @@ class IrkEmitter {
       if (array == "k") b.line(r + "* const k = mem->k;");
       b.line(r + " k_old[" + std::to_string(nk) + "];");
       for (int i = 0; i < nk; ++i) b.line(element("k_old", i) + " = " + element(array, offset + i) + ";");
-      extrapolate(offset, array, b);
+      // (Stages solved in sequence start from the previous stage's: only
+      // the first stage's K is extrapolated, every stage's dK/dw.)
+      extrapolate(offset, array, array == "k" && solves_stages_in_sequence(ctx_) ? 1 : ctx_.stages(), b);
       blocks.push_back(b.str());
     };
     add(0, "k");
@@ -267,7 +287,12 @@ std::vector<MemoryMember> irk_memory(const EmitContext& ctx, const NewtonStructu
     memory.push_back({"real", "jac_sens", ctx.stages() * ctx.varying(),
                       "the varying entries of jac at the converged stages, for the IND-AD iterations"});
   if (ctx.options.sens == Sensitivities::Fd)
-    memory.push_back({"real", "k_guess", nk, "the step's initial guess of K, where the perturbed iterations start"});
+    memory.push_back(solves_stages_in_sequence(ctx)
+                         ? MemoryMember{"real", "k_ref", nk,
+                                        "the perturbed iterations from the converged K at the nominal inputs, from "
+                                        "which the difference quotients are taken"}
+                         : MemoryMember{"real", "k_guess", nk,
+                                        "the step's initial guess of K, where the perturbed iterations start"});
   if (algebraic) algebraic->add_memory(memory);
   add_newton_diagnostics(memory);
   return memory;

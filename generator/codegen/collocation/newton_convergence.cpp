@@ -45,10 +45,16 @@ void emit_newton_macros(const EmitContext& ctx, CodeWriter& out) {
   // schemes' at the initial guess.
   const Sensitivities scheme = ctx.options.sens;
   const int factorisations = scheme == Sensitivities::Ift || scheme == Sensitivities::IftR ? 2 : 1;
-  out.comment("A step that has not converged refactorises M at its current iterate and iterates again, at most "
-              "NEWTON_RECOVER times (--newton-recover); then STATUS_NEWTON. Worst case per step: NEWTON + "
-              "NEWTON_RECOVER iterations and " + std::to_string(factorisations) +
-              " + NEWTON_RECOVER factorisations of M.");
+  if (solves_stages_in_sequence(ctx))
+    out.comment("A stage whose iterations have not converged refactorises its blocks of M at its current iterate "
+                "and iterates again, at most NEWTON_RECOVER times (--newton-recover); then STATUS_NEWTON. Worst case "
+                "per implicit stage of a step: NEWTON + NEWTON_RECOVER iterations and NEWTON_RECOVER "
+                "factorisations, besides the step's " + std::to_string(factorisations) + " of M.");
+  else
+    out.comment("A step that has not converged refactorises M at its current iterate and iterates again, at most "
+                "NEWTON_RECOVER times (--newton-recover); then STATUS_NEWTON. Worst case per step: NEWTON + "
+                "NEWTON_RECOVER iterations and " + std::to_string(factorisations) +
+                " + NEWTON_RECOVER factorisations of M.");
   out.line("#define " + ctx.macro("NEWTON_RECOVER") + " " + std::to_string(ctx.options.newton_recover));
   if (ctx.options.newton_recover < 2) return;
   out.comment("After its first full Newton iteration, a recovery keeps the factors of M and only iterates while "
@@ -87,18 +93,22 @@ void NewtonConvergence::emit_functions(CodeWriter& out) const {
   // convergence or of NEWTON_REUSE until the last.
   const bool worst = ctx_.options.worst_path;
   const int recoveries = ctx_.options.newton_recover;
-  out.comment(worst ? "--worst-path: all NEWTON_RECOVER recoveries of every step, each with M evaluated and factorised "
-                      "at the current iterate and one iteration, whatever the corrections; then the step counts as "
-                      "converged unless its last correction is not finite."
-                    : "Bounded recovery of a step whose iterations have not converged: at most NEWTON_RECOVER times, M "
-                      "evaluated and factorised at the current iterate, then one iteration (full Newton: quadratic "
-                      "convergence near the solution), until " + ctx_.name("newton_converged") +
+  const bool staged = solves_stages_in_sequence(ctx_);
+  const std::string what = staged ? "stage" : "step", matrix = staged ? "its blocks of M" : "M";
+  out.comment(worst ? "--worst-path: all NEWTON_RECOVER recoveries of every " + what + ", each with " + matrix +
+                          " evaluated and factorised at the current iterate and one iteration, whatever the "
+                          "corrections; then the " + what + " counts as converged unless its last correction is not "
+                          "finite."
+                    : "Bounded recovery of a " + what + " whose iterations have not converged: at most NEWTON_RECOVER "
+                          "times, " + matrix + " evaluated and factorised at the current iterate, then one iteration "
+                          "(full Newton: quadratic convergence near the solution), until " +
+                          ctx_.name("newton_converged") +
                           (recoveries > 1 ? "; after the first, the factors are kept while the last full Newton "
                                             "iteration contracted by theta^2 <= NEWTON_REUSE"
                                           : "") +
                           ". Unrolled: the step loop stays the only loop. A non-finite correction is not recovered.");
   out.line("static int " + ctx_.name("newton_recover") + "(" + mem + "* mem, " + r + " t, const " + r +
-           "* u, const " + r + "* p, " + r + " q_last)");
+           "* u, const " + r + "* p, " + r + " q_last" + (staged ? ", int stage)" : ")"));
   out.open("");
   out.line("int status;");
   out.line(r + (recoveries > 1 && !worst ? " q, q_previous;" : " q;"));
@@ -107,9 +117,12 @@ void NewtonConvergence::emit_functions(CodeWriter& out) const {
     out.comment("Recovery " + std::to_string(recovery) + " of " + std::to_string(recoveries) + ".");
     const bool may_reuse = recovery > 1 && !worst;
     if (may_reuse) out.open("if (!(q_last <= " + ctx_.macro("NEWTON_REUSE") + " * q_previous))");
-    system_.matrix_call(out, "t", false);
+    if (staged)
+      system_.stage_matrix_call(out, "t", "stage");
+    else
+      system_.matrix_call(out, "t", false);
     if (may_reuse) out.close();
-    out.line("q = " + system_.later_iteration_call("t") + ";");
+    out.line("q = " + (staged ? system_.stage_iteration_call("t", "stage") : system_.later_iteration_call("t")) + ";");
     out.line("++mem->newton_iterations;");
     if (!worst) {
       out.open("if (" + ctx_.name("newton_converged") + "(mem, q_last, q))");
@@ -145,7 +158,7 @@ void NewtonConvergence::emit_reset(CodeWriter& out) const {
 }
 
 void NewtonConvergence::emit_first_step_count(CodeWriter& out) const {
-  if (ctx_.options.newton_init > 0)
+  if (ctx_.options.newton_init > 0 && !solves_stages_in_sequence(ctx_))
     out.line("mem->newton_iterations += " + std::to_string(ctx_.options.newton_init) + ";");
 }
 
@@ -161,6 +174,10 @@ void NewtonConvergence::emit_iterations(CodeWriter& out) const {
     system_.matrix_call(out, "t", false);
     out.close();
   }
+  if (solves_stages_in_sequence(ctx_)) {
+    for (int i = 0; i < ctx_.stages(); ++i) emit_stage_iterations(i, out);
+    return;
+  }
   for (int i = 0; i < n; ++i) {
     // Without extra first-step iterations, the first step's first one starts from K = 0.
     const std::string call =
@@ -171,6 +188,55 @@ void NewtonConvergence::emit_iterations(CodeWriter& out) const {
                                                                                   : "(void)" + call);
   }
   out.line("mem->newton_iterations += " + std::to_string(n) + ";");
+  emit_test("", out);
+}
+
+void NewtonConvergence::emit_stage_iterations(int i, CodeWriter& out) const {
+  const int n = ctx_.options.newton, extra = ctx_.options.newton_init, ny = ctx_.ny();
+  const std::string stage = std::to_string(i);
+  const std::string call = system_.stage_iteration_call("t", stage) + ";";
+  const std::string unchecked = std::string(checked() ? "(void)" : "") + call;
+  if (explicit_stage(ctx_, i)) {
+    out.line(unchecked + "  /* explicit stage " + stage + " */");
+    return;
+  }
+  // After the first step a later stage starts from the previous stage's
+  // converged unknowns, an O(h) guess that a fast transient does not spoil
+  // as it does the extrapolation from the last step. The first step's
+  // guess stays k_i = 0 after the converged earlier stages (a linearly
+  // implicit predictor): on Robertson's kinetics the previous stage's
+  // unknowns lead the first step into a spurious root of the stage equations.
+  const bool predicts = i > 0;
+  std::string guesses;
+  if (predicts) guesses = " After the first step the stage starts from the previous stage's converged unknowns.";
+  if (extra > 0)
+    guesses += " The call's first step makes " + std::to_string(extra) +
+               " extra iteration(s) first, each with the stage's blocks of M factorised at the current iterate.";
+  out.comment("Stage " + stage + ": its Newton iterations" +
+              (checked() ? ", the convergence test and the recovery." : ".") + guesses);
+  if (predicts) {
+    out.open("if (step > 0)");
+    for (int q = 0; q < ny; ++q)
+      out.line(element("mem->k", i * ny + q) + " = " + element("mem->k", (i - 1) * ny + q) + ";");
+    out.close();
+  }
+  if (extra > 0) {
+    out.open("if (step == 0)");
+    for (int e = 0; e < extra; ++e) {
+      system_.stage_matrix_call(out, "t", stage);
+      out.line(unchecked);
+    }
+    out.line("mem->newton_iterations += " + std::to_string(extra) + ";");
+    out.close();
+  }
+  for (int e = 0; e < n; ++e)
+    out.line(!checked() ? call : e == n - 2 ? "newton_previous = " + call : e == n - 1 ? "newton_last = " + call
+                                                                                  : "(void)" + call);
+  out.line("mem->newton_iterations += " + std::to_string(n) + ";");
+  emit_test(", " + stage, out);
+}
+
+void NewtonConvergence::emit_test(const std::string& stage_argument, CodeWriter& out) const {
   if (!checked()) return;
   const std::string converged = ctx_.name("newton_converged") + "(mem, newton_previous, newton_last)";
   if (!recovers()) {
@@ -185,7 +251,8 @@ void NewtonConvergence::emit_iterations(CodeWriter& out) const {
     out.open("if (!" + converged + ")");
   }
   if (refactorises_after_recovery()) out.line("recovered = 1;");
-  out.line("status = " + ctx_.name("newton_recover") + "(mem, t, u, p, newton_last);");
+  out.line("status = " + ctx_.name("newton_recover") + "(mem, t, u, p, newton_last" +
+           (solves_stages_in_sequence(ctx_) ? stage_argument : "") + ");");
   out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
   if (!worst) out.close();
 }

@@ -35,10 +35,16 @@ class NewtonConvergence {
   void emit_declarations(CodeWriter& out) const;
   void emit_reset(CodeWriter& out) const;
   void emit_first_step_count(CodeWriter& out) const;
-  // A step's Newton iterations, the convergence test and the recovery.
+  // A step's Newton iterations, the convergence test and the recovery
+  // (solves_stages_in_sequence: those of each stage in turn).
   void emit_iterations(CodeWriter& out) const;
 
  private:
+  void emit_stage_iterations(int stage, CodeWriter& out) const;
+  // The convergence test of the last two corrections and the recovery;
+  // `stage_argument` (", i") the recovery's stage when the stages are solved
+  // in sequence.
+  void emit_test(const std::string& stage_argument, CodeWriter& out) const;
   bool checked() const { return ctx_.newton_check(); }
   bool recovers() const { return checked() && ctx_.options.newton_recover > 0; }
   // IFT-R's steps iterate with the last step's M (the others factorise M at

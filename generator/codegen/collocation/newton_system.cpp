@@ -14,7 +14,8 @@ void NewtonSystem::emit_functions(CodeWriter& out) {
   emit_factorizations(out);
   emit_block_solves(out);
   newton_matrix(out);
-  newton_solve(out);
+  if (emits_newton_solve()) newton_solve(out);
+  if (ctx_.estimates_by_embedded_pair()) last_stage_solve(out);
   newton_iteration(out);
 }
 
@@ -124,9 +125,21 @@ std::string NewtonSystem::factorize_name(std::size_t f) const {
   return ctx_.name((qr() ? "qr_factorize_" : "lu_factorize_") + std::to_string(f));
 }
 
+// NW copies of a dense solve are most of a dense model's code; below 8 stage
+// unknowns the copy is about as short as the call.
+bool shares_newton_solve(const EmitContext& ctx, int w) {
+  constexpr int kSharedSolveUnknowns = 8;
+  if (ctx.nk() < kSharedSolveUnknowns) return false;
+  for (int q = 0; q < ctx.ny(); ++q)
+    if (!ctx.fns.sens[q][w]) return false;
+  return true;
+}
+
+// (A step whose stages are solved in sequence has its earlier stages
+// converged when a stage starts: never all stages at x_n.)
 bool start_shares_jacobian(const EmitContext& ctx) {
   return ctx.options.first_guess == FirstGuess::Zero && ctx.stages() > 1 && ctx.varying() > 0 &&
-         !jacobian_reads_time(ctx.model.graph, ctx.fns);
+         !solves_stages_in_sequence(ctx) && !jacobian_reads_time(ctx.model.graph, ctx.fns);
 }
 
 std::vector<bool> linear_subsystem(const EmitContext& ctx) {
@@ -148,11 +161,12 @@ std::vector<bool> linear_subsystem(const EmitContext& ctx) {
 }
 
 bool start_shares_values(const EmitContext& ctx) {
-  return ctx.options.first_guess == FirstGuess::Zero && ctx.stages() > 1 &&
+  return ctx.options.first_guess == FirstGuess::Zero && ctx.stages() > 1 && !solves_stages_in_sequence(ctx) &&
          !values_read_time(ctx.model.graph, ctx.fns);
 }
 
 bool skips_linear_subsystem(const EmitContext& ctx, const NewtonStructure& newton) {
+  if (solves_stages_in_sequence(ctx)) return false;  // (its iterations take one stage)
   const std::vector<bool> in = linear_subsystem(ctx);
   // Some rows are in it and some not.
   if (std::find(in.begin(), in.end(), true) == in.end() || std::find(in.begin(), in.end(), false) == in.end())
@@ -177,6 +191,16 @@ void NewtonSystem::matrix_call(CodeWriter& out, const std::string& t, bool at_st
   const std::string start = !start_shares_jacobian(ctx_) ? "" : at_start ? ", 1" : ", 0";
   out.line("status = " + ctx_.name("newton_matrix") + "(mem, " + t + ", u, p" + start + ");");
   out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
+}
+
+bool NewtonSystem::emits_newton_solve() const {
+  if (!solves_stages_in_sequence(ctx_)) return true;
+  const Sensitivities scheme = ctx_.options.sens;
+  for (int w = 0; w < ctx_.nw(); ++w)
+    if (ctx_.fns.direction_used(w) &&
+        (scheme == Sensitivities::Fd || (scheme == Sensitivities::IndAd && shares_newton_solve(ctx_, w))))
+      return true;
+  return false;
 }
 
 std::string NewtonSystem::params() const {
@@ -265,6 +289,10 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
       assembly[b].push_back(part + "(mem);\n");
     }
   }
+  if (solves_stages_in_sequence(ctx_)) {
+    stage_matrices(assembly, out);
+    return;
+  }
   const bool shares = start_shares_jacobian(ctx_);
   out.comment(std::string("Evaluates the Jacobian at the stages X_i = x_n + h sum_j a_ij k_j, assembles the "
                           "diagonal blocks of ") +
@@ -296,35 +324,37 @@ void NewtonSystem::newton_matrix(CodeWriter& out) const {
   }
   if (ctx_.varying() == 0) out.line("(void)X; (void)t; (void)u; (void)p;");
   if (ctx_.varying() == 0 && newton_.rows == 0) out.line("(void)mem;  /* M is constant: factorised at generation time */");
-  for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
-    const NewtonBlock& block = newton_.blocks[b];
-    if (!block.runtime()) continue;
-    const int m = block.size();
-    if (block.shares_factors_of >= 0) {  // the same matrix as an earlier stage's: its factors
-      const NewtonBlock& owner = newton_.blocks[static_cast<std::size_t>(block.shares_factors_of)];
-      const int shift = block.unknowns.front() - owner.unknowns.front();
-      for (int i = 0; i < m; ++i) {
-        out.line(element("mem->lu_dinv", block.row_offset + i) + " = " + element("mem->lu_dinv", owner.row_offset + i) +
-                 ";");
-        if (!qr())
-          out.line(element("mem->lu_perm", block.row_offset + i) + " = " +
-                   element("mem->lu_perm", owner.row_offset + i) + " + " + std::to_string(shift) + ";");
-      }
-      continue;
-    }
-    for (const std::string& text : assembly[b]) out.block(text);
-    for (int i = 0; i < m && !qr(); ++i)
-      out.line(element("mem->lu_perm", block.row_offset + i) + " = " + std::to_string(block.unknowns[i]) + ";");
-    const std::string perm = qr() ? "" : ", mem->lu_perm + " + std::to_string(block.row_offset);
-    profiled(ctx_, Phase::Factorization, out, [&] {
-      out.line("status = " + factorize_name(factorization_[b]) + "(lu + " + std::to_string(block.lu_offset) +
-               perm + ", mem->lu_dinv + " + std::to_string(block.row_offset) + ");");
-    });
-    out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
-  }
+  for (std::size_t b = 0; b < newton_.blocks.size(); ++b)
+    if (newton_.blocks[b].runtime()) factorize_block(b, assembly[b], out);
   out.line("return " + ctx_.macro("STATUS_OK") + ";");
   out.close();
   out.line("");
+}
+
+void NewtonSystem::factorize_block(std::size_t b, const std::vector<std::string>& assembly, CodeWriter& out) const {
+  const NewtonBlock& block = newton_.blocks[b];
+  const int m = block.size();
+  if (block.shares_factors_of >= 0) {  // the same matrix as an earlier stage's: its factors
+    const NewtonBlock& owner = newton_.blocks[static_cast<std::size_t>(block.shares_factors_of)];
+    const int shift = block.unknowns.front() - owner.unknowns.front();
+    for (int i = 0; i < m; ++i) {
+      out.line(element("mem->lu_dinv", block.row_offset + i) + " = " + element("mem->lu_dinv", owner.row_offset + i) +
+               ";");
+      if (!qr())
+        out.line(element("mem->lu_perm", block.row_offset + i) + " = " +
+                 element("mem->lu_perm", owner.row_offset + i) + " + " + std::to_string(shift) + ";");
+    }
+    return;
+  }
+  for (const std::string& text : assembly) out.block(text);
+  for (int i = 0; i < m && !qr(); ++i)
+    out.line(element("mem->lu_perm", block.row_offset + i) + " = " + std::to_string(block.unknowns[i]) + ";");
+  const std::string perm = qr() ? "" : ", mem->lu_perm + " + std::to_string(block.row_offset);
+  profiled(ctx_, Phase::Factorization, out, [&] {
+    out.line("status = " + factorize_name(factorization_[b]) + "(lu + " + std::to_string(block.lu_offset) + perm +
+             ", mem->lu_dinv + " + std::to_string(block.row_offset) + ");");
+  });
+  out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
 }
 
 // b_R -= M_RE b_E. Through x, M_RE's entries are h a_ij df_r/dx_e at stage
@@ -446,7 +476,7 @@ std::size_t NewtonSystem::recovery_left_to_advance(const std::vector<bool>& acti
 
 void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_folded, std::size_t cut,
                                     SolveUses& uses, CodeWriter& out, SolveUses& after_uses, CodeWriter& after,
-                                    const std::function<std::string(int)>* state_sensitivity) const {
+                                    const std::function<std::string(int)>* state_sensitivity, int stage) const {
   const int s = ctx_.stages(), ny = ctx_.ny();
   const std::size_t left = rhs_folded ? recovery_left_to_advance(active) : newton_.blocks.size();
   SolveUses* now_uses = &uses;
@@ -454,18 +484,19 @@ void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_fo
   for (std::size_t b = 0; b < newton_.blocks.size(); ++b) {
     const NewtonBlock& block = newton_.blocks[b];
     if (!active[static_cast<std::size_t>(block.members.front())]) continue;
+    if (stage >= 0 && block.stages != std::vector<int>{stage}) continue;
     for (int i : block.stages) {
       // A block of one stage reads state c of the earlier stages through
       // x: d_c = sum_j h a_ij b_jc (+ dx_n/dw of c in a sensitivity solve)
       // is formed once for the rows' df/dx_c.
-      const std::vector<int> combined = earlier_stage_combinations(block, i, active, state_sensitivity);
+      const std::vector<int> combined = earlier_stage_combinations(block, i, active, state_sensitivity, stage >= 0);
       CodeWriter rows;
       for (int row : block.members) {
         LinearCombination v(ctx_);
         bool coupled = false;
         for (int j = 0; j < s; ++j)
           for (int c = 0; c < ny; ++c) {
-            if (!active[static_cast<std::size_t>(c)] || block.holds(j, c)) continue;
+            if (!active[static_cast<std::size_t>(c)] || block.holds(j, c) || (stage >= 0 && j != stage)) continue;
             newton_terms(equations_, i, j, row, c, [&](long double coefficient, const ModelFunctions::Entry* e) {
               if (c < ctx_.nx() && e->col == c && combined[static_cast<std::size_t>(c)] >= 0) return;
               coupled = true;
@@ -513,9 +544,10 @@ void NewtonSystem::emit_solve_parts(const std::vector<bool>& active, bool rhs_fo
 
 std::vector<int> NewtonSystem::earlier_stage_combinations(
     const NewtonBlock& block, int i, const std::vector<bool>& active,
-    const std::function<std::string(int)>* state_sensitivity) const {
+    const std::function<std::string(int)>* state_sensitivity, bool stage_only) const {
   std::vector<int> slot(static_cast<std::size_t>(ctx_.ny()), -1);
-  if (static_cast<int>(block.stages.size()) == ctx_.stages()) return slot;
+  // (A stage's own solve reaches no earlier stage.)
+  if (static_cast<int>(block.stages.size()) == ctx_.stages() || stage_only) return slot;
   int slots = 0;
   for (int c = 0; c < ctx_.nx(); ++c) {
     const bool reached = active[static_cast<std::size_t>(c)];
@@ -540,16 +572,22 @@ void NewtonSystem::declare_factors(const SolveUses& uses, CodeWriter& out) const
 }
 
 void NewtonSystem::newton_solve(CodeWriter& out) const {
-  const std::string r = ctx_.pr.real();
   CodeWriter body;
   const SolveUses uses = emit_solve(std::vector<bool>(static_cast<std::size_t>(ctx_.ny()), true), body);
-  out.comment("Solves M y = b in place (thesis Alg. 2.5) by block forward substitution over the components " +
-              newton_.describe(ctx_.model) + ".");
-  out.line("static void " + ctx_.name("newton_solve") + "(const " + ctx_.name("memory") + "* mem, " + r + "* b)");
+  solve_function("newton_solve",
+                 "Solves M y = b in place (thesis Alg. 2.5) by block forward substitution over the components " +
+                     newton_.describe(ctx_.model) + ".",
+                 body, uses, "M is the identity", out);
+}
+
+void NewtonSystem::solve_function(const std::string& name, const std::string& doc, const CodeWriter& body,
+                                  const SolveUses& uses, const std::string& identity, CodeWriter& out) const {
+  out.comment(doc);
+  out.line("static void " + ctx_.name(name) + "(const " + ctx_.name("memory") + "* mem, " + ctx_.pr.real() + "* b)");
   out.open("");
   declare_factors(uses, out);
   if (!uses.factors && !uses.jac) out.line("(void)mem;");
-  if (body.str().empty()) out.line("(void)b;  /* M is the identity */");
+  if (body.str().empty()) out.line("(void)b;  /* " + identity + " */");
   if (!body.str().empty()) profiled(ctx_, Phase::Solve, out, [&] { out.block(body.str()); });
   out.close();
   out.line("");
@@ -560,6 +598,10 @@ StageArguments NewtonSystem::stage_arguments(int i, const std::string& k) const 
 }
 
 void NewtonSystem::newton_iteration(CodeWriter& out) const {
+  if (solves_stages_in_sequence(ctx_)) {
+    stage_iteration(out);
+    return;
+  }
   const bool checked = ctx_.newton_check();
   const std::string r = ctx_.pr.real();
   std::string head = params();

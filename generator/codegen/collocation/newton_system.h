@@ -3,6 +3,7 @@
 // evaluation, the block solve (Alg. 2.5) and the modified Newton iterations
 // (Alg. 2.4), as static functions of the generated source. The step emitter
 // (irk_step.cpp) and the sensitivity schemes (irk_sensitivities.cpp) call them.
+// A DIRK's stage-by-stage iterations are in newton_stages.cpp.
 #pragma once
 
 #include <functional>
@@ -54,6 +55,27 @@ std::vector<bool> linear_subsystem(const EmitContext& ctx);
 // whole blocks).
 bool skips_linear_subsystem(const EmitContext& ctx, const NewtonStructure& newton);
 
+// Whether sensitivity direction w calls the Newton iterations' solve
+// (P_newton_solve) instead of a copy specialised to the unknowns it reaches:
+// when it reaches all of them (the copy would be the same statements) and
+// there are enough of them for a call to be shorter. codegen/budget/size_estimate.cpp
+// counts the same.
+bool shares_newton_solve(const EmitContext& ctx, int w);
+// Whether a step solves its stages one after another (a DIRK: A lower
+// triangular), each by its own Newton iterations, convergence test and
+// recovery with its own block of M (Hairer and Wanner IV.6): the step's
+// P_newton_iteration and P_stage_matrix then take the stage.
+bool solves_stages_in_sequence(const EmitContext& ctx);
+// Whether stage i of such a step is explicit: a_ii = 0 in an ODE, so k_i =
+// f(t_n + c_i h, X_i) of the earlier stages, without an iteration.
+bool explicit_stage(const EmitContext& ctx, int i);
+
+// Whether a step's initial guess of the stages is extrapolated from the
+// last step's (--init extrapolate, thesis eq. 2.50-2.51): with the stages in
+// sequence, a step's later stages start from the previous stage's converged
+// unknowns instead, so only an implicit first stage is.
+bool extrapolates_stages(const EmitContext& ctx);
+
 // The context's stage equations, whose Jacobian the Newton blocks split.
 inline StageEquations stage_equations(const EmitContext& ctx) { return {ctx.model, ctx.fns, ctx.tableau, ctx.h}; }
 
@@ -73,6 +95,16 @@ class NewtonSystem {
   // "status = P_newton_matrix(mem, t, u, p);" and its status check;
   // `at_start`: K is the call's initial guess (start_shares_jacobian).
   void matrix_call(CodeWriter& out, const std::string& t, bool at_start) const;
+  // solves_stages_in_sequence: "status = P_stage_matrix(mem, t, u, p,
+  // stage);", the matrix of stage `stage` (a C expression) at its current
+  // iterate, and its status check.
+  void stage_matrix_call(CodeWriter& out, const std::string& t, const std::string& stage) const;
+  // solves_stages_in_sequence: "P_newton_iteration(mem, t, u, p, stage)".
+  std::string stage_iteration_call(const std::string& t, const std::string& stage) const;
+  // Whether P_newton_solve is emitted: with a step's stages in sequence,
+  // only the schemes whose direction solves (or perturbed iterations) take
+  // every stage at once call it.
+  bool emits_newton_solve() const;
   // The parameter list "(P_memory* mem, real t, const real* u, const real* p)".
   std::string params() const;
   // "P_newton_iteration(mem, t, u, p)" at time `t`, with the C expression
@@ -118,6 +150,9 @@ class NewtonSystem {
   std::size_t recovery_left_to_advance(const std::vector<bool>& active) const;
   // P_block_solve_<b>_lu, the LU solve function of block b (has_lu_solve_function).
   std::string lu_solve_name(std::size_t b) const { return block_solve_name(b) + "_lu"; }
+  // The solve of stage `stage`'s blocks alone, the other stages' entries of
+  // b zero (a stage's Newton correction, the embedded error estimate).
+  SolveUses emit_stage_solve(int stage, CodeWriter& out) const;
   // Pointers to what emit_solve's code reads, declared at the start of a block.
   void declare_factors(const SolveUses& uses, CodeWriter& out) const;
 
@@ -137,19 +172,33 @@ class NewtonSystem {
                        CodeWriter* after = nullptr, bool recover = true) const;
   // emit_solve, its code after block `cut`'s LU solve in `after` (cut past the
   // last block: none).
+  // With `stage` >= 0, only that stage's blocks, the other stages' b zero.
   void emit_solve_parts(const std::vector<bool>& active, bool rhs_folded, std::size_t cut, SolveUses& uses,
                         CodeWriter& out, SolveUses& after_uses, CodeWriter& after,
-                        const std::function<std::string(int)>* state_sensitivity = nullptr) const;
+                        const std::function<std::string(int)>* state_sensitivity = nullptr, int stage = -1) const;
   void emit_eliminated_couplings(const NewtonBlock& block, SolveUses& uses, CodeWriter& out) const;
   // Per state c: its slot in the d array of stage i's couplings through x,
   // for a block of one stage when two or more earlier stages reach c, or with
   // `state_sensitivity` when one does or c has dx_n/dw; else -1.
   std::vector<int> earlier_stage_combinations(const NewtonBlock& block, int i, const std::vector<bool>& active,
-                                              const std::function<std::string(int)>* state_sensitivity) const;
+                                              const std::function<std::string(int)>* state_sensitivity,
+                                              bool stage_only) const;
   void start_or_stage_jacobians(CodeWriter& out) const;
   void copied_jacobian(int from, const std::string& x, CodeWriter& out) const;
   void newton_matrix(CodeWriter& out) const;
+  // The assembly of block b into lu and its factorisation (or, sharing an
+  // earlier stage's factors, their copy); `assembly` its chunks.
+  void factorize_block(std::size_t b, const std::vector<std::string>& assembly, CodeWriter& out) const;
+  // solves_stages_in_sequence: P_stage_matrix, and P_newton_matrix over the stages.
+  void stage_matrices(const std::vector<std::vector<std::string>>& assembly, CodeWriter& out) const;
+  void stage_iteration(CodeWriter& out) const;
   void newton_solve(CodeWriter& out) const;
+  // P_last_stage_solve (estimates_by_embedded_pair).
+  void last_stage_solve(CodeWriter& out) const;
+  // "static void P_<name>(const P_memory* mem, real* b)" around a solve's
+  // body; `identity` says why an empty one is.
+  void solve_function(const std::string& name, const std::string& doc, const CodeWriter& body, const SolveUses& uses,
+                      const std::string& identity, CodeWriter& out) const;
   void newton_iteration(CodeWriter& out) const;
   void newton_iteration(const std::string& doc, const std::string& head, bool nominal, bool checked,
                         const std::vector<bool>& converged, CodeWriter& out) const;

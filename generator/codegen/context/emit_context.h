@@ -48,6 +48,9 @@ struct EmitContext {
   bool advances_sensitivities_in_solve() const {
     return (options.sens == Sensitivities::Ift || options.sens == Sensitivities::IftR) && options.outputs.empty();
   }
+  // --error-estimate sums the embedded pair's local estimates instead of
+  // running a companion integration (outputs/error_estimate.h).
+  bool estimates_by_embedded_pair() const { return options.error_estimate && tableau.has_embedded_pair(); }
   // Implicit methods with two or more Newton iterations check them for divergence.
   bool newton_check() const { return !tableau.is_explicit() && options.newton > 1; }
   // The real type's machine epsilon, and its square root: the tolerance of

@@ -204,7 +204,7 @@ GeneratedIntegrator generate(model::Model& model, Options options) {
   StepCode step = analysis.newton() ? emit_irk(ctx, *analysis.newton()) : emit_erk(ctx);
   add_error_estimate_memory(ctx, step.memory);
   std::unique_ptr<GeneratedIntegrator> companion;
-  if (o.error_estimate && !uses_embedded_pair(ctx))
+  if (o.error_estimate && !ctx.estimates_by_embedded_pair())
     companion = std::make_unique<GeneratedIntegrator>(generate(model, companion_options(o)));
   const ContinuousOutput outputs(ctx, plans);
   const CPrinter& printer = ctx.pr;

@@ -146,7 +146,7 @@ void emit_worst_case(const EmitContext& ctx, const Budget& budget, CodeWriter& o
                : "every step's fixed iterations";
     if (ctx.nz() > 0) path += ", the consistency of z0 with all " + std::to_string(ctx.options.alg_init) + " iterations";
   }
-  if (ctx.options.error_estimate && !uses_embedded_pair(ctx))
+  if (ctx.options.error_estimate && !ctx.estimates_by_embedded_pair())
     path += ", the error estimate's companion on its worst path too";
   out.line("");
   out.comment("The worst case of one call: " + path +

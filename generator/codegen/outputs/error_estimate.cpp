@@ -5,8 +5,6 @@
 
 namespace irkgen::codegen {
 
-bool uses_embedded_pair(const EmitContext& ctx) { return ctx.options.error_estimate && ctx.tableau.has_embedded_pair(); }
-
 int companion_steps(int steps) { return 2 * steps; }
 
 Options companion_options(const Options& main) {
@@ -42,16 +40,16 @@ void emit_scaled_max(const EmitContext& ctx, const std::string& v, const std::st
 
 void add_error_estimate_memory(const EmitContext& ctx, std::vector<MemoryMember>& memory) {
   if (!ctx.options.error_estimate) return;
-  const std::string over_z = ctx.nz() > 0 && !uses_embedded_pair(ctx) ? " (and so over z)" : "";
+  const std::string over_z = ctx.nz() > 0 && !ctx.estimates_by_embedded_pair() ? " (and so over z)" : "";
   memory.push_back({"real", "error_estimate", 1,
                     "the last call's estimated error at T, max_r |x_r - x(T)_r| / (ATOL + RTOL |x_r|)" + over_z +
-                        (uses_embedded_pair(ctx)
+                        (ctx.estimates_by_embedded_pair()
                              ? std::string(" by the sum of the embedded pair's local estimates (error_sum)")
                              : std::string(" by Richardson extrapolation against the companion integrator; 1e30 "
                                            "when the companion failed")) +
                         "; above 1 the call returns STATUS_INACCURATE",
                     true});
-  if (uses_embedded_pair(ctx)) {
+  if (ctx.estimates_by_embedded_pair()) {
     memory.push_back({"real", "error_sum", ctx.nx(),
                       "per state, the sum over the call's steps of |(I - h gamma df/dx)^-1 h sum_j (b_j - b^_j) "
                       "k_j|, the embedded order-" + std::to_string(ctx.tableau.embedded_order) +
@@ -70,7 +68,7 @@ void emit_error_estimate_macros(const EmitContext& ctx, CodeWriter& out) {
            " 6  /* the error estimate (mem->error_estimate) exceeded 1: every output is written, but less "
            "accurate than ATOL and RTOL ask (use more --steps) */");
   out.line("");
-  if (uses_embedded_pair(ctx))
+  if (ctx.estimates_by_embedded_pair())
     out.comment("The error estimate (--error-estimate): the sum over the steps of the embedded order-" +
                 std::to_string(ctx.tableau.embedded_order) + " method's local error estimate |(I - h gamma df/dx)^-1 "
                 "h sum_j (b_j - b^_j) k_j| per state, in units of ATOL + RTOL |x_r| (--atol, --rtol).");
@@ -82,30 +80,30 @@ void emit_error_estimate_macros(const EmitContext& ctx, CodeWriter& out) {
                 "|, the method's order " + std::to_string(ctx.tableau.order) + ".");
   out.line("#define " + ctx.macro("ATOL") + " " + ctx.lit(ctx.options.atol));
   out.line("#define " + ctx.macro("RTOL") + " " + ctx.lit(ctx.options.rtol));
-  if (!uses_embedded_pair(ctx))
+  if (!ctx.estimates_by_embedded_pair())
     out.line("#define " + ctx.macro("RICHARDSON_DIVISOR") + " " + ctx.lit(extrapolation_divisor(ctx)));
 }
 
 void emit_error_estimate_declarations(const EmitContext& ctx, CodeWriter& out) {
   if (!ctx.options.error_estimate) return;
   const std::string r = ctx.pr.real();
-  if (!uses_embedded_pair(ctx)) {
+  if (!ctx.estimates_by_embedded_pair()) {
     out.line(r + " x_companion[" + std::to_string(ctx.nx()) + "];  /* the companion's x(T) */");
     if (ctx.nz() > 0) out.line(r + " z_companion[" + std::to_string(ctx.nz()) + "];");
   }
   out.line(r + " ratio;");
-  if (!uses_embedded_pair(ctx)) out.line("int companion_status;");
+  if (!ctx.estimates_by_embedded_pair()) out.line("int companion_status;");
 }
 
 void emit_error_estimate_reset(const EmitContext& ctx, CodeWriter& out) {
   if (!ctx.options.error_estimate) return;
   out.line("mem->error_estimate = " + ctx.lit(0) + ";");
-  if (uses_embedded_pair(ctx))
+  if (ctx.estimates_by_embedded_pair())
     for (int i = 0; i < ctx.nx(); ++i) out.line(element("mem->error_sum", i) + " = " + ctx.lit(0) + ";");
 }
 
 void emit_error_estimate_start(const EmitContext& ctx, CodeWriter& out) {
-  if (!ctx.options.error_estimate || uses_embedded_pair(ctx)) return;
+  if (!ctx.options.error_estimate || ctx.estimates_by_embedded_pair()) return;
   const bool dae = ctx.nz() > 0;
   out.comment("The error estimate's companion: the same integration in " +
               std::to_string(companion_steps(ctx.options.steps)) + " steps, without sensitivities.");
@@ -114,12 +112,12 @@ void emit_error_estimate_start(const EmitContext& ctx, CodeWriter& out) {
 }
 
 void emit_error_estimate_step(const EmitContext& ctx, CodeWriter& out) {
-  if (!uses_embedded_pair(ctx)) return;
+  if (!ctx.estimates_by_embedded_pair()) return;
   const methods::Tableau& t = ctx.tableau;
   const int last = (t.stages() - 1) * ctx.ny();
   out.comment("The embedded pair's local error estimate, filtered by the last stage's I - h gamma df/dx (Hairer and "
               "Wanner II, IV.8: the raw difference overestimates stiff components by their h |lambda|): the "
-              "Newton solve with it the only right-hand side (generator/codegen/outputs/error_estimate.h).");
+              "solve with the last stage's blocks of M (generator/codegen/outputs/error_estimate.h).");
   out.open("");
   out.line(ctx.pr.real() + " e[" + std::to_string(ctx.nk()) + "];");
   out.line("int i;");
@@ -129,7 +127,7 @@ void emit_error_estimate_step(const EmitContext& ctx, CodeWriter& out) {
     for (int j = 0; j < t.stages(); ++j) v.add(ctx.h * (t.b(j) - t.embedded(j)), element("mem->k", j * ctx.ny() + r));
     out.line(element("e", last + r) + " = " + v.str() + ";");
   }
-  out.line(ctx.name("newton_solve") + "(mem, e);");
+  out.line(ctx.name("last_stage_solve") + "(mem, e);");
   for (int r = 0; r < ctx.nx(); ++r)
     out.line(element("mem->error_sum", r) + " += " + ctx.macro("PIVOT_ABS") + "(" + element("e", last + r) + ");");
   out.close();
@@ -138,7 +136,7 @@ void emit_error_estimate_step(const EmitContext& ctx, CodeWriter& out) {
 void emit_error_estimate_finish(const EmitContext& ctx, CodeWriter& out) {
   if (!ctx.options.error_estimate) return;
   const std::string abs = ctx.macro("PIVOT_ABS");
-  if (uses_embedded_pair(ctx)) {
+  if (ctx.estimates_by_embedded_pair()) {
     out.comment("The summed local estimates in units of ATOL + RTOL |x_r|.");
     for (int i = 0; i < ctx.nx(); ++i) {
       out.line("ratio = " + element("mem->error_sum", i) + " / (" + ctx.macro("ATOL") + " + " + ctx.macro("RTOL") +

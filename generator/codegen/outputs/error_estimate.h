@@ -36,10 +36,6 @@ namespace irkgen::codegen {
 // count the companion's own members instead).
 constexpr const char* kCompanionMember = "companion";
 
-// Whether the estimate sums the embedded pair's local estimates instead of
-// running a companion.
-bool uses_embedded_pair(const EmitContext& ctx);
-
 // The companion integrator's options; its step count is companion_steps.
 Options companion_options(const Options& main);
 int companion_steps(int steps);
