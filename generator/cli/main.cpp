@@ -49,7 +49,7 @@ const char* const kUsage =
     "                    Radau IIA takes z_n+1 = Z_s instead)\n"
     "  --alg-init L      DAEs: Newton iterations making z0 consistent before the first step (default 5)\n"
     "  --init extrapolate|warm   initial guess of a step's stages (default extrapolate; a DIRK's\n"
-    "                            later stages start from the previous stage's)\n"
+    "                            later stages start from its earlier stages')\n"
     "  --first-guess zero|rhs    the first step's guess of the stage derivatives: 0 (default), or\n"
     "                            f(t0, x0, u) of the explicit rows (an explicit Euler predictor)\n"
     "  --sens SCHEME              sensitivities d x(T) / d (x0, u, p) of implicit methods: ift-r (IFT\n"

@@ -205,7 +205,7 @@ class IrkEmitter {
     const std::string doc =
         std::string(solves_stages_in_sequence(ctx_)
                         ? "The next step's first stage extrapolated from the continuous extension, K_1 <- sum_j D_1j "
-                          "K_j (thesis eq. 2.50-2.51; the later stages start from the previous stage's)"
+                          "K_j (thesis eq. 2.50-2.51; the later stages start from the step's earlier stages)"
                         : "The next step's stages extrapolated from the collocation polynomial, K_i <- sum_j D_ij K_j "
                           "(thesis eq. 2.50-2.51)") +
         (uses_step_history() ? ", and so their derivatives dK/dw, the next guess of the sensitivity iterations."
@@ -216,8 +216,8 @@ class IrkEmitter {
       if (array == "k") b.line(r + "* const k = mem->k;");
       b.line(r + " k_old[" + std::to_string(nk) + "];");
       for (int i = 0; i < nk; ++i) b.line(element("k_old", i) + " = " + element(array, offset + i) + ";");
-      // (Stages solved in sequence start from the previous stage's: only
-      // the first stage's K is extrapolated, every stage's dK/dw.)
+      // (Stages solved in sequence start from the step's earlier stages:
+      // only the first stage's K is extrapolated, every stage's dK/dw.)
       extrapolate(offset, array, array == "k" && solves_stages_in_sequence(ctx_) ? 1 : ctx_.stages(), b);
       blocks.push_back(b.str());
     };

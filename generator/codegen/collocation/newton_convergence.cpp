@@ -200,24 +200,41 @@ void NewtonConvergence::emit_stage_iterations(int i, CodeWriter& out) const {
     out.line(unchecked + "  /* explicit stage " + stage + " */");
     return;
   }
-  // After the first step a later stage starts from the previous stage's
-  // converged unknowns, an O(h) guess that a fast transient does not spoil
-  // as it does the extrapolation from the last step. The first step's
+  // After the first step a later stage starts from the line through the
+  // step's last two converged stages of distinct nodes, at c_i: nearer than
+  // the previous stage's unknowns on a smooth solution (an O(h^2) guess, not
+  // O(h), so the iterations that pass the test leave less error: the
+  // pendulum's at 13 steps 2e-7 instead of 9e-6), and not spoilt by a fast
+  // transient as the extrapolation from the last step is (Robertson's step
+  // after the initial layer diverges from it; a parabola through three
+  // stages, with weights up to 6, diverges there too). The first step's
   // guess stays k_i = 0 after the converged earlier stages (a linearly
   // implicit predictor): on Robertson's kinetics the previous stage's
-  // unknowns lead the first step into a spurious root of the stage equations.
-  const bool predicts = i > 0;
+  // unknowns lead it into a spurious root of the stage equations.
+  const methods::Tableau& tableau = ctx_.tableau;
+  std::vector<int> from;
+  for (int j = i - 1; j >= 0 && from.size() < 2; --j)
+    if (std::none_of(from.begin(), from.end(), [&](int m) { return tableau.c(m) == tableau.c(j); })) from.push_back(j);
   std::string guesses;
-  if (predicts) guesses = " After the first step the stage starts from the previous stage's converged unknowns.";
+  if (!from.empty())
+    guesses = from.size() == 1 ? " After the first step the stage starts from the previous stage's converged unknowns."
+                               : " After the first step the stage starts from the line through the last two converged "
+                                 "stages at c_i.";
   if (extra > 0)
     guesses += " The call's first step makes " + std::to_string(extra) +
                " extra iteration(s) first, each with the stage's blocks of M factorised at the current iterate.";
   out.comment("Stage " + stage + ": its Newton iterations" +
               (checked() ? ", the convergence test and the recovery." : ".") + guesses);
-  if (predicts) {
+  if (!from.empty()) {
+    methods::Vector nodes(static_cast<Eigen::Index>(from.size()));
+    for (std::size_t m = 0; m < from.size(); ++m) nodes(static_cast<Eigen::Index>(m)) = tableau.c(from[m]);
     out.open("if (step > 0)");
-    for (int q = 0; q < ny; ++q)
-      out.line(element("mem->k", i * ny + q) + " = " + element("mem->k", (i - 1) * ny + q) + ";");
+    for (int q = 0; q < ny; ++q) {
+      LinearCombination v(ctx_);
+      for (std::size_t m = 0; m < from.size(); ++m)
+        v.add(methods::lagrange(nodes, static_cast<int>(m), tableau.c(i)), element("mem->k", from[m] * ny + q));
+      out.line(element("mem->k", i * ny + q) + " = " + v.str() + ";");
+    }
     out.close();
   }
   if (extra > 0) {

@@ -72,8 +72,8 @@ bool explicit_stage(const EmitContext& ctx, int i);
 
 // Whether a step's initial guess of the stages is extrapolated from the
 // last step's (--init extrapolate, thesis eq. 2.50-2.51): with the stages in
-// sequence, a step's later stages start from the previous stage's converged
-// unknowns instead, so only an implicit first stage is.
+// sequence, a step's later stages start from its earlier converged stages
+// instead (NewtonConvergence), so only an implicit first stage is.
 bool extrapolates_stages(const EmitContext& ctx);
 
 // The context's stage equations, whose Jacobian the Newton blocks split.
