@@ -257,6 +257,11 @@ irkgen_test_integrator(rober_esdirk4_n2048 MODEL ${IRKGEN_STIFF_MODELS}/rober.ir
                        HORIZON 40 SENS none NEWTON_INIT 2)
 irkgen_test_integrator(hires_esdirk4_n1024 MODEL ${IRKGEN_STIFF_MODELS}/hires.irk METHOD esdirk4 STEPS 1024
                        HORIZON 321.8122 SENS none)
+# The stage guesses of a DIRK step: at the default Newton tolerance the
+# pendulum at 13 steps (where esdirk4 reaches 1e-6) against tight iterations.
+irkgen_test_integrator(pendulum_esdirk4_n13_h1 MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD esdirk4 STEPS 13 HORIZON 1)
+irkgen_test_integrator(pendulum_esdirk4_n13_h1_tight MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD esdirk4 STEPS 13
+                       HORIZON 1 NEWTON 6 NEWTON_TOL 1e-12)
 irkgen_test_integrator(crane_gl4_n4_h1 MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 HORIZON 1)
 irkgen_test_integrator(crane_gl4_n4_h1_tight MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 4 HORIZON 1
                        NEWTON 8 NEWTON_TOL 1e-13)

@@ -44,6 +44,19 @@ TEST(StiffAccuracy, Esdirk4ReachesThePublishedSolutions) {
   for (std::size_t i = 0; i < hires.size(); ++i) EXPECT_NEAR(r.x[i], hires[i], 1e-4 * hires[i]) << "y" << i + 1;
 }
 
+// A DIRK's stages start from the line through the step's last two converged
+// stages: at the default tolerance its iterations leave the pendulum (13
+// steps, where esdirk4's error reaches 1e-6) within 1e-6 of the tightly
+// iterated states, relative to 1 + |x| as the convergence test measures.
+// (From the previous stage's unknowns they left 4e-6.)
+TEST(StageGuesses, DirkIterationsLeaveLessThanTheMethodsError) {
+  const RunResult r = run(integrator("pendulum_esdirk4_n13_h1")), tight = run(integrator("pendulum_esdirk4_n13_h1_tight"));
+  std::vector<double> a = r.x, b = tight.x;
+  a.insert(a.end(), r.z.begin(), r.z.end());
+  b.insert(b.end(), tight.z.begin(), tight.z.end());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LE(std::fabs(a[i] - b[i]), 1e-6 * (1 + std::fabs(b[i]))) << i;
+}
+
 TEST(NewtonRecovery, SinglePrecisionDoesNotFlagRoundingNoise) {
   const GeneratedIntegrator& g = integrator("rober_radau5_n512_single");
   const RunResult r = run(g);
