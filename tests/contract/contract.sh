@@ -87,6 +87,13 @@ cmd_compile() {
     $cc $flags $optimise -c "$dir/${name}_integrator.c" -o "$dir/obj/$name.o" ||
       fail "$cc $precision $name (continuous output) does not compile cleanly"
   done
+  # Householder QR (--linear-solver qr): run-time blocks of one unknown (the crane's with gl2 and esdirk4,
+  # whose solves read no factor but the reciprocal) and larger ones (gl4).
+  for method in gl2 gl4 esdirk4; do
+    generate crane "$dir" "crane_${method}_qr_" --method "$method" --steps 3 --precision "$precision" --linear-solver qr
+    $cc $flags $optimise -c "$dir/crane_${method}_qr_integrator.c" -o "$dir/obj/crane-$method-qr.o" ||
+      fail "$cc $precision crane $method --linear-solver qr does not compile cleanly"
+  done
   # Profiling builds (--profile) declare the hooks they call; they link only with hooks, so not into "all".
   generate crane "$dir" crane_prof_ --method gl4 --steps 3 --precision "$precision" --profile
   generate pendulum "$dir" pendulum_prof_ --method radau5 --steps 3 --precision "$precision" --sens fd --profile

@@ -431,7 +431,7 @@ void NewtonSystem::emit_block_core(std::size_t b, bool in_function, bool rhs_fol
   if (block.constant) emit_lu_solve(constant_factors(block.constant_lu, block.unknowns, ctx_.pr), block.unknowns, ctx_.pr, out);
   if (block.runtime() && !after) {  // with `after`, the caller's
     uses.factors = true;
-    uses.lu = uses.lu || qr() || block.size() > 1;
+    uses.lu = uses.lu || block.size() > 1;  // (a 1 x 1 block's solve reads its reciprocal only, with QR too)
     if (has_lu_solve_function(block))
       out.line(block_solve_name(b) + "_lu(lu, perm, dinv, b);");
     else if (qr())
