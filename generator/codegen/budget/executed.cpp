@@ -50,7 +50,7 @@ Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const P
     const long extrapolation = extrapolates_stages(ctx) ? 2 * nk * s : 0;
     step = L * iteration + matrix + advance + la * extrapolation;
     // --error-estimate by an embedded pair: its difference, one filtering solve and the sums.
-    if (ctx.options.error_estimate && ctx.tableau.has_embedded_pair()) step += la * (2 * nx * s + nk + 2 * nx) + solve;
+    if (ctx.estimates_by_embedded_pair()) step += la * (2 * nx * s + nk + 2 * nx) + solve;
     switch (ctx.options.sens) {
       case Sensitivities::IftR: step += per_direction(rhs + solve_flops - 2 * p.folded_saving); break;
       case Sensitivities::Ift: step += matrix + per_direction(rhs + solve_flops - 2 * p.folded_saving); break;

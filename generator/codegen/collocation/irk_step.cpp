@@ -294,7 +294,7 @@ std::vector<MemoryMember> irk_memory(const EmitContext& ctx, const NewtonStructu
                          : MemoryMember{"real", "k_guess", nk,
                                         "the step's initial guess of K, where the perturbed iterations start"});
   if (algebraic) algebraic->add_memory(memory);
-  add_newton_diagnostics(memory);
+  add_newton_diagnostics(ctx, memory);
   return memory;
 }
 

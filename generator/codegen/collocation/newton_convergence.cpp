@@ -12,13 +12,17 @@ long double newton_tolerance(const EmitContext& ctx) {
   return ctx.pr.precision() == Precision::Single ? 1e-3L : 1e-5L;
 }
 
-void add_newton_diagnostics(std::vector<MemoryMember>& memory) {
+void add_newton_diagnostics(const EmitContext& ctx, std::vector<MemoryMember>& memory) {
+  const bool staged = solves_stages_in_sequence(ctx);
   memory.push_back({"long", "newton_iterations", 1,
-                    "Newton iterations of the last call, the first step's extra ones and the recoveries' included",
+                    std::string(staged ? "Newton iterations of the last call's stages (each on one stage)"
+                                       : "Newton iterations of the last call") +
+                        ", the first step's extra ones and the recoveries' included",
                     true});
   memory.push_back({"long", "newton_recovered", 1,
-                    "steps of the last call whose iterations had not converged (NEWTON_TOL) and converged after a "
-                    "recovery (NEWTON_RECOVER)",
+                    std::string(staged ? "stages" : "steps") +
+                        " of the last call whose iterations had not converged (NEWTON_TOL) and converged after a "
+                        "recovery (NEWTON_RECOVER)",
                     true});
   memory.push_back({"real", "newton_theta2_max", 1,
                     "the square of the largest contraction rate theta = |delta_k| / |delta_k-1| of the last call's "
@@ -163,7 +167,6 @@ void NewtonConvergence::emit_first_step_count(CodeWriter& out) const {
 }
 
 void NewtonConvergence::emit_iterations(CodeWriter& out) const {
-  const int n = ctx_.options.newton;
   if (refactorises_after_recovery()) {
     out.comment("After a step that needed a recovery, its M, from its converged stages, is likely too far from "
                 "this step's for the modified Newton iterations to contract (Hairer and Wanner IV.8: a new Jacobian "
@@ -178,24 +181,28 @@ void NewtonConvergence::emit_iterations(CodeWriter& out) const {
     for (int i = 0; i < ctx_.stages(); ++i) emit_stage_iterations(i, out);
     return;
   }
+  // Without extra first-step iterations, the first step's first one starts from K = 0.
+  emit_tested_iterations(system_.iteration_call("t", ctx_.options.newton_init == 0 ? "step == 0" : "0"),
+                         system_.later_iteration_call("t"), "", out);
+}
+
+void NewtonConvergence::emit_tested_iterations(const std::string& first, const std::string& later,
+                                               const std::string& stage_argument, CodeWriter& out) const {
+  const int n = ctx_.options.newton;
   for (int i = 0; i < n; ++i) {
-    // Without extra first-step iterations, the first step's first one starts from K = 0.
-    const std::string call =
-        (i == 0 ? system_.iteration_call("t", ctx_.options.newton_init == 0 ? "step == 0" : "0")
-                : system_.later_iteration_call("t")) +
-        ";";
+    const std::string call = (i == 0 ? first : later) + ";";
     out.line(!checked() ? call : i == n - 2 ? "newton_previous = " + call : i == n - 1 ? "newton_last = " + call
                                                                                   : "(void)" + call);
   }
   out.line("mem->newton_iterations += " + std::to_string(n) + ";");
-  emit_test("", out);
+  emit_test(stage_argument, out);
 }
 
 void NewtonConvergence::emit_stage_iterations(int i, CodeWriter& out) const {
-  const int n = ctx_.options.newton, extra = ctx_.options.newton_init, ny = ctx_.ny();
+  const int extra = ctx_.options.newton_init, ny = ctx_.ny();
   const std::string stage = std::to_string(i);
-  const std::string call = system_.stage_iteration_call("t", stage) + ";";
-  const std::string unchecked = std::string(checked() ? "(void)" : "") + call;
+  const std::string unchecked =
+      std::string(checked() ? "(void)" : "") + system_.stage_iteration_call("t", stage) + ";";
   if (explicit_stage(ctx_, i)) {
     out.line(unchecked + "  /* explicit stage " + stage + " */");
     return;
@@ -238,7 +245,7 @@ void NewtonConvergence::emit_stage_iterations(int i, CodeWriter& out) const {
     out.close();
   }
   if (extra > 0) {
-    out.open("if (step == 0)");
+    out.open(from.empty() ? "if (step == 0)" : "else");
     for (int e = 0; e < extra; ++e) {
       system_.stage_matrix_call(out, "t", stage);
       out.line(unchecked);
@@ -246,11 +253,8 @@ void NewtonConvergence::emit_stage_iterations(int i, CodeWriter& out) const {
     out.line("mem->newton_iterations += " + std::to_string(extra) + ";");
     out.close();
   }
-  for (int e = 0; e < n; ++e)
-    out.line(!checked() ? call : e == n - 2 ? "newton_previous = " + call : e == n - 1 ? "newton_last = " + call
-                                                                                  : "(void)" + call);
-  out.line("mem->newton_iterations += " + std::to_string(n) + ";");
-  emit_test(", " + stage, out);
+  const std::string call = system_.stage_iteration_call("t", stage);
+  emit_tested_iterations(call, call, ", " + stage, out);
 }
 
 void NewtonConvergence::emit_test(const std::string& stage_argument, CodeWriter& out) const {
@@ -268,8 +272,7 @@ void NewtonConvergence::emit_test(const std::string& stage_argument, CodeWriter&
     out.open("if (!" + converged + ")");
   }
   if (refactorises_after_recovery()) out.line("recovered = 1;");
-  out.line("status = " + ctx_.name("newton_recover") + "(mem, t, u, p, newton_last" +
-           (solves_stages_in_sequence(ctx_) ? stage_argument : "") + ");");
+  out.line("status = " + ctx_.name("newton_recover") + "(mem, t, u, p, newton_last" + stage_argument + ");");
   out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
   if (!worst) out.close();
 }

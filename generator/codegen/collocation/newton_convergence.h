@@ -19,7 +19,7 @@ class NewtonSystem;
 // default).
 long double newton_tolerance(const EmitContext& ctx);
 // The diagnostics members of the memory struct (implicit methods).
-void add_newton_diagnostics(std::vector<MemoryMember>& memory);
+void add_newton_diagnostics(const EmitContext& ctx, std::vector<MemoryMember>& memory);
 // NEWTON_TOL, NEWTON_FLOOR and NEWTON_RECOVER with their documentation.
 void emit_newton_macros(const EmitContext& ctx, CodeWriter& out);
 
@@ -41,6 +41,10 @@ class NewtonConvergence {
 
  private:
   void emit_stage_iterations(int stage, CodeWriter& out) const;
+  // NEWTON iterations, `first` the first call and `later` the others, their
+  // count, and emit_test.
+  void emit_tested_iterations(const std::string& first, const std::string& later,
+                              const std::string& stage_argument, CodeWriter& out) const;
   // The convergence test of the last two corrections and the recovery;
   // `stage_argument` (", i") the recovery's stage when the stages are solved
   // in sequence.

@@ -30,12 +30,15 @@ void NewtonSystem::stage_matrices(const std::vector<std::vector<std::string>>& a
   const std::string r = ctx_.pr.real();
   const int s = ctx_.stages();
   const bool one = newton_.one_jacobian;
+  // The run-time blocks a stage's matrix factorises: with one Jacobian all
+  // of them (after the Jacobian's switch), else the stage's own.
   auto stage_blocks = [&](int i) {
     std::vector<std::size_t> blocks;
     for (std::size_t b = 0; b < newton_.blocks.size(); ++b)
       if (newton_.blocks[b].runtime() && (one || newton_.blocks[b].stages.front() == i)) blocks.push_back(b);
     return blocks;
   };
+  const std::vector<std::size_t> every_block = stage_blocks(-1);  // with one Jacobian
   // The stages P_stage_matrix takes: those iterated (their recoveries), and
   // without one Jacobian every stage (P_newton_matrix's).
   std::vector<int> stages;
@@ -81,7 +84,7 @@ void NewtonSystem::stage_matrices(const std::vector<std::vector<std::string>>& a
   }
   out.close();
   if (one)
-    for (std::size_t b : stage_blocks(0)) factorize_block(b, assembly[b], out);
+    for (std::size_t b : every_block) factorize_block(b, assembly[b], out);
   out.line("return " + ctx_.macro("STATUS_OK") + ";");
   out.close();
   out.line("");

@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "codegen/collocation/newton_convergence.h"
+#include "codegen/collocation/newton_system.h"
 #include "codegen/integrator/version.h"
 #include "codegen/outputs/error_estimate.h"
 #include "codegen/print/function_split.h"
@@ -142,7 +143,9 @@ void emit_worst_case(const EmitContext& ctx, const Budget& budget, CodeWriter& o
     path = "an explicit method's calls all take the same path";
   } else {
     path = ctx.newton_check() && ctx.options.newton_recover > 0
-               ? "every step with all NEWTON_RECOVER recoveries, M refactorised in each"
+               ? (solves_stages_in_sequence(ctx)
+                      ? "every stage with all NEWTON_RECOVER recoveries, its blocks of M refactorised in each"
+                      : "every step with all NEWTON_RECOVER recoveries, M refactorised in each")
                : "every step's fixed iterations";
     if (ctx.nz() > 0) path += ", the consistency of z0 with all " + std::to_string(ctx.options.alg_init) + " iterations";
   }

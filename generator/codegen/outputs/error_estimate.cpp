@@ -119,9 +119,9 @@ void emit_error_estimate_step(const EmitContext& ctx, CodeWriter& out) {
               "Wanner II, IV.8: the raw difference overestimates stiff components by their h |lambda|): the "
               "solve with the last stage's blocks of M (generator/codegen/outputs/error_estimate.h).");
   out.open("");
+  // (The solve reads the last stage's entries only: its z rows are zero.)
   out.line(ctx.pr.real() + " e[" + std::to_string(ctx.nk()) + "];");
-  out.line("int i;");
-  out.line("for (i = 0; i < " + std::to_string(ctx.nk()) + "; ++i) e[i] = " + ctx.lit(0) + ";");
+  for (int c = 0; c < ctx.nz(); ++c) out.line(element("e", last + ctx.nx() + c) + " = " + ctx.lit(0) + ";");
   for (int r = 0; r < ctx.nx(); ++r) {
     LinearCombination v(ctx);
     for (int j = 0; j < t.stages(); ++j) v.add(ctx.h * (t.b(j) - t.embedded(j)), element("mem->k", j * ctx.ny() + r));
