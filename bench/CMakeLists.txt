@@ -164,6 +164,28 @@ endforeach()
 add_executable(bench_arkode bench_arkode.cpp)
 target_link_libraries(bench_arkode PRIVATE ${arkode_integrators} irkgen_reference)
 
+# The discrete adjoint against IFT-R (bench_adjoint.cpp): gl4 over 0.1 s in
+# 10 steps on the crane and the chains of 4 and 6 masses.
+set(adjoint_integrators "")
+foreach(name crane chain chain6)
+  set(model ${name})
+  set(consts "")
+  if(name STREQUAL "chain6")
+    set(model chain)
+    set(consts CONST N=6)
+  endif()
+  foreach(sens ift-r adjoint)
+    string(REPLACE "-" "" tag ${sens})
+    set(target adjoint_${name}_gl4_${tag})
+    irkgen_generate(${target} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.irk METHOD gl4 STEPS 10 SENS ${sens}
+                    ${consts})
+    target_compile_options(${target} PRIVATE ${bench_cflags})
+    list(APPEND adjoint_integrators ${target})
+  endforeach()
+endforeach()
+add_executable(bench_adjoint bench_adjoint.cpp)
+target_link_libraries(bench_adjoint PRIVATE ${adjoint_integrators} irkgen_reference)
+
 # Code size and Cortex-M compile time against the unknowns per step
 # (docs/GENERATED_CODE.md, "Size limits").
 find_program(IRKGEN_ARM_GCC_PATH arm-none-eabi-gcc)
@@ -179,7 +201,8 @@ if(IRKGEN_ARM_GCC_PATH AND IRKGEN_ARM_SIZE_PATH)
 endif()
 
 # Every program above: cmake --build build --target benchmarks.
-set(bench_programs main_job bench_crane reference_crane reference_vanderpol bench_dae bench_continuous_output bench_arkode)
+set(bench_programs main_job bench_crane reference_crane reference_vanderpol bench_dae bench_continuous_output bench_arkode
+    bench_adjoint)
 foreach(model vanderpol crane powerkite pendulum kite_dae)
   list(APPEND bench_programs sundials_sweep_${model})
 endforeach()

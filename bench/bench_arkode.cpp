@@ -64,17 +64,8 @@ struct Case {
   std::function<void(double, const double*, const double*, const double*, double*)> rhs, jacobian;
 };
 
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
-std::string spread(const std::vector<double>& v) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.2fx (%.2f-%.2f)", median(v), *std::min_element(v.begin(), v.end()),
-                *std::max_element(v.begin(), v.end()));
-  return text;
-}
+using irkgen_bench::median;
+using irkgen_bench::spread;
 
 }  // namespace
 

@@ -526,10 +526,7 @@ class Report:
         wp = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "work_precision.py"), "--irkgen",
                              os.path.join(self.args.build, "generator", "irkgen"), "--rounds", "5", "--plugin", plugin,
                              "--work", self.args.work], check=True, capture_output=True, text=True).stdout
-        subprocess.run(["cmake", "--build", self.args.build, "--target", "bench_arkode"], check=True,
-                       capture_output=True)
-        arkode = subprocess.run([os.path.join(self.args.build, "bench", "bench_arkode")], check=True,
-                                capture_output=True, text=True).stdout
+        arkode = self.bench_program("bench_arkode")
         self.heading("Diagonally implicit methods (issue 37)")
         self.text("esdirk4 (the implicit ARK4(3)6L[2]SA) with its blocks of one stage, next to gl4 and radau5: the "
                   "fewest steps that reach a state error of 1e-6 at T and the time of a call there "
@@ -538,10 +535,29 @@ class Report:
                   "(`build/bench/bench_arkode`).")
         self.md.extend(wp.rstrip().splitlines())
         self.md.append("")
+        self.code_block(arkode)
+
+    def bench_program(self, target):
+        """Builds build/bench/<target> and returns what it prints."""
+        subprocess.run(["cmake", "--build", self.args.build, "--target", target], check=True, capture_output=True)
+        return subprocess.run([os.path.join(self.args.build, "bench", target)], check=True, capture_output=True,
+                              text=True).stdout
+
+    def code_block(self, text):
         self.md.append("```")
-        self.md.extend(arkode.rstrip().splitlines())
+        self.md.extend(text.rstrip().splitlines())
         self.md.append("```")
         self.md.append("")
+
+    def adjoint(self):
+        """The adjoint gradient call against the IFT-R call."""
+        out = self.bench_program("bench_adjoint")
+        self.heading("Adjoint sensitivities (issue 34)")
+        self.text("The discrete adjoint (`--sens adjoint`: mem->adj = lambda^T dx(T)/dw in a backward sweep over the "
+                  "kept factors) against the IFT-R call, which computes all of dx(T)/dw "
+                  "(`build/bench/bench_adjoint`). The memory columns are `sizeof` the memory struct: the adjoint "
+                  "keeps every step's factors of M and stage Jacobians.")
+        self.code_block(out)
 
     def machine(self):
         cpu = "unknown CPU"
@@ -578,7 +594,8 @@ def sundials_version():
 
 
 SCENARIOS = scenarios()
-SECTIONS = ["schemes", "profile", "precision", "init", "dae", "sundials", "output", "solvers", "structure", "dirk"]
+SECTIONS = ["schemes", "profile", "precision", "init", "dae", "sundials", "output", "solvers", "structure", "dirk",
+            "adjoint"]
 
 
 def main():

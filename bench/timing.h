@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 namespace irkgen_bench {
@@ -28,6 +30,19 @@ double median_us(F&& f, int batches = 15, double min_batch_us = 20000) {
   }
   std::nth_element(per_call.begin(), per_call.begin() + batches / 2, per_call.end());
   return per_call[static_cast<std::size_t>(batches / 2)];
+}
+
+// The median of per-round figures, and "median (min-max)" for a table.
+inline double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+inline std::string spread(const std::vector<double>& v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2fx (%.2f-%.2f)", median(v), *std::min_element(v.begin(), v.end()),
+                *std::max_element(v.begin(), v.end()));
+  return text;
 }
 
 }  // namespace irkgen_bench

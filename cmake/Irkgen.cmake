@@ -1,5 +1,6 @@
 # irkgen_generate(<name> MODEL <file.irk> [METHOD m] [STEPS n] [HORIZON T]
-#                 [PRECISION double|single] [PREFIX p] [SENS ift-r|none]
+#                 [PRECISION double|single] [PREFIX p]
+#                 [SENS ift-r|ift|ind-ad|fd|none|adjoint]
 #                 [LINEAR_SOLVER lu|qr] [STRUCTURE eliminate|none]
 #                 [NEWTON L] [NEWTON_INIT L0] [NEWTON_RECOVER R] [NEWTON_TOL TOL]
 #                 [ALG_NEWTON L] [ALG_INIT L0] [INIT extrapolate|warm] [FIRST_GUESS zero|rhs]

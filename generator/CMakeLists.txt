@@ -42,10 +42,12 @@ irkgen_stage(irkgen_explicit SOURCES codegen/explicit/erk_step.cpp DEPENDS irkge
 irkgen_stage(irkgen_outputs
   SOURCES codegen/outputs/continuous_output.cpp codegen/outputs/error_estimate.cpp
   DEPENDS irkgen_step)
+irkgen_stage(irkgen_adjoint SOURCES codegen/adjoint/adjoint_sweep.cpp codegen/adjoint/transposed_solve.cpp
+  DEPENDS irkgen_step)
 irkgen_stage(irkgen_budget
   SOURCES codegen/budget/budget.cpp codegen/budget/executed.cpp
           codegen/budget/size_estimate.cpp
-  DEPENDS irkgen_collocation irkgen_outputs)
+  DEPENDS irkgen_collocation irkgen_outputs irkgen_adjoint)
 irkgen_stage(irkgen_integrator
   SOURCES codegen/integrator/constant_check.cpp codegen/integrator/driver.cpp
           codegen/integrator/integrator_files.cpp codegen/integrator/integrator.cpp

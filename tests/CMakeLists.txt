@@ -143,6 +143,47 @@ foreach(scheme ind-ad fd none)
   irkgen_test_integrator(pendulum_esdirk4_n5_newton6_${suffix} MODEL ${IRKGEN_MODELS}/pendulum.irk METHOD esdirk4
                          STEPS 5 HORIZON 1 NEWTON 6 NEWTON_INIT 3 SENS ${scheme})
 endforeach()
+# The discrete adjoint (--sens adjoint) against the forward sensitivities of
+# the same forward pass (test_adjoint.cpp): IFT-R's, whose Newton iterations
+# and factorisations at the converged stages the adjoint's forward pass
+# repeats, and the explicit methods' exact variational equations. Every
+# method on the crane, four on the other ODEs (but erk4 on the stiff Van der
+# Pol, where it diverges at these steps), among them a model whose Jacobian
+# is constant: no stage Jacobian evaluated.
+set(IRKGEN_EVERY_METHOD erk1 erk2 erk3 erk4 gl2 gl4 gl6 gl8 radau1 radau3 radau5 sdirk2 esdirk3 esdirk4)
+foreach(model crane vanderpol powerkite chain quadrotor constant_linear)
+  set(file ${IRKGEN_MODELS}/${model}.irk)
+  if(NOT EXISTS ${file})
+    set(file ${IRKGEN_TEST_MODELS}/${model}.irk)
+  endif()
+  set(methods erk4 gl4 radau5 esdirk4)
+  if(model STREQUAL "crane")
+    set(methods ${IRKGEN_EVERY_METHOD})
+  elseif(model STREQUAL "vanderpol")
+    set(methods gl4 radau5 esdirk4)
+  endif()
+  foreach(method ${methods})
+    set(base ${model}_${method}_n5_newton6)
+    irkgen_test_integrator(${base}_adjoint MODEL ${file} METHOD ${method} STEPS 5 HORIZON 0.1 NEWTON 6 SENS adjoint)
+    irkgen_test_integrator(${base} MODEL ${file} METHOD ${method} STEPS 5 HORIZON 0.1 NEWTON 6)
+  endforeach()
+endforeach()
+# ... and against CVODES' adjoint module over 1 s at three step counts, Newton
+# iterated to convergence: the discrete adjoint converges at the method's order
+# (esdirk4 from 16 steps on: below, the crane's fast actuator modes cut its
+# sensitivities' order to about its stage order 2, forward as well).
+foreach(spec crane:gl4:4 crane:esdirk4:16 chain:gl4:4 chain:radau3:4)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 model)
+  list(GET spec 1 method)
+  list(GET spec 2 first)
+  math(EXPR second "2 * ${first}")
+  math(EXPR third "4 * ${first}")
+  foreach(n ${first} ${second} ${third})
+    irkgen_test_integrator(${model}_${method}_n${n}_h1_adjoint MODEL ${IRKGEN_MODELS}/${model}.irk METHOD ${method}
+                           STEPS ${n} HORIZON 1 NEWTON 6 NEWTON_INIT 3 SENS adjoint)
+  endforeach()
+endforeach()
 # Householder QR (--linear-solver qr) next to the LU integrators above.
 irkgen_test_integrator(crane_gl4_n5_newton6_qr MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 5 HORIZON 0.1
                        NEWTON 6 LINEAR_SOLVER qr)
@@ -431,7 +472,8 @@ target_link_libraries(test_lu_growth PRIVATE irkgen_lu_cases irkgen_core)
 
 irkgen_gtest(test_accuracy accuracy/test_orders.cpp accuracy/test_thesis_tables.cpp
              accuracy/test_sensitivities.cpp accuracy/test_models.cpp accuracy/test_newton.cpp accuracy/test_dae.cpp
-             accuracy/test_continuous_output.cpp accuracy/test_linear_solvers.cpp accuracy/test_structure.cpp)
+             accuracy/test_continuous_output.cpp accuracy/test_linear_solvers.cpp accuracy/test_structure.cpp
+             accuracy/test_adjoint.cpp)
 target_link_libraries(test_accuracy PRIVATE irkgen_test_catalog)
 
 # The crane NMPC example (examples/nmpc_crane) built against the installed

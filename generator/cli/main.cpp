@@ -53,7 +53,9 @@ const char* const kUsage =
     "  --first-guess zero|rhs    the first step's guess of the stage derivatives: 0 (default), or\n"
     "                            f(t0, x0, u) of the explicit rows (an explicit Euler predictor)\n"
     "  --sens SCHEME              sensitivities d x(T) / d (x0, u, p) of implicit methods: ift-r (IFT\n"
-    "                             reusing the Newton matrix, default), ift, ind-ad, fd, or none\n"
+    "                             reusing the Newton matrix, default), ift, ind-ad, fd, or none;\n"
+    "                             or adjoint: mem->adj = lambda^T d x(T) / d (x0, u, p) for the\n"
+    "                             seed mem->lambda, by a backward sweep (ODEs, any method)\n"
     "  --linear-solver lu|qr      factorisation of the Newton matrix: LU with partial pivoting\n"
     "                             (default) or Householder QR\n"
     "  --structure eliminate|none eliminate the rows linear in their own unknowns with constant\n"
@@ -158,7 +160,7 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
       const std::string& v = value();
       const auto& names = irkgen::codegen::sensitivity_names();
       const auto it = std::find_if(names.begin(), names.end(), [&v](const char* n) { return v == n; });
-      if (it == names.end()) throw UsageError{"--sens expects ift-r, ift, ind-ad, fd or none, got '" + v + "'"};
+      if (it == names.end()) throw UsageError{"--sens expects ift-r, ift, ind-ad, fd, none or adjoint, got '" + v + "'"};
       inv.options.sens = static_cast<irkgen::codegen::Sensitivities>(it - names.begin());
     } else if (a == "--linear-solver") {
       const std::string& v = value();

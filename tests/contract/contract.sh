@@ -63,10 +63,15 @@ cmd_compile() {
     for method in $METHODS; do
       # Explicit methods refuse DAEs (cmd_cli checks the message).
       [[ $method == erk* && $name =~ ^(pendulum|kite_dae|mass_matrix|fully_implicit)$ ]] && continue
-      for sens in ift-r ift ind-ad fd none; do
+      for sens in ift-r ift ind-ad fd none adjoint; do
         # --sens none for the small edge-case models only: the shipped ones take long enough. The other
-        # implicit schemes there too, and on the crane and the pendulum with gl4.
+        # implicit schemes there too, and on the crane and the pendulum with gl4. The adjoint on
+        # the ODEs among them and on the crane (DAEs are refused).
         [[ $sens == none && $model != "$TEST_MODELS"/* ]] && continue
+        if [[ $sens == adjoint ]]; then
+          [[ $name =~ ^(pendulum|kite_dae|mass_matrix)$ ]] && continue
+          [[ $model != "$TEST_MODELS"/* && $name != crane ]] && continue
+        fi
         if [[ $sens =~ ^(ift|ind-ad|fd)$ ]]; then
           [[ $method == erk* ]] && continue
           [[ $model != "$TEST_MODELS"/* && ! ($method == gl4 && $name =~ ^(crane|pendulum)$) ]] && continue
@@ -248,6 +253,18 @@ cmd_cli() {
   grep -q "pendulum.irk:10:11: error: the explicit method erk4 integrates explicit ODEs only" "$dir/err" ||
     fail "erk on a DAE message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --alg-init 0 2> "$dir/err"; [[ $? == 1 ]] || fail "--alg-init 0 exit code"
+  # --sens adjoint: what it does not take yet is refused, naming what to use instead.
+  "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --sens adjoint 2> "$dir/err"; [[ $? == 1 ]] || fail "adjoint DAE exit code"
+  grep -q "sens adjoint differentiates ODEs only so far; model 'pendulum' has algebraic states" "$dir/err" ||
+    fail "adjoint DAE message: $(cat "$dir/err")"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --sens adjoint --linear-solver qr 2> "$dir/err"; [[ $? == 1 ]] ||
+    fail "adjoint QR exit code"
+  grep -q "use --linear-solver lu (the default) with it" "$dir/err" || fail "adjoint QR message: $(cat "$dir/err")"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --sens adjoint --output load:4 2> "$dir/err"; [[ $? == 1 ]] ||
+    fail "adjoint output exit code"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --sens adjoint --steps 100000000 2> "$dir/err"; [[ $? == 1 ]] ||
+    fail "adjoint trajectory exit code"
+  grep -q "use fewer steps per call" "$dir/err" || fail "adjoint trajectory message: $(cat "$dir/err")"
   # Size limits: a malformed limit is a usage error, a model above it an error naming the option.
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --max-unknowns many 2> "$dir/err"; [[ $? == 2 ]] || fail "--max-unknowns many"
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --method gl8 --max-unknowns 3 2> "$dir/err"; [[ $? == 1 ]] ||
@@ -305,6 +322,24 @@ cmd_driver() {
   [[ $(sed -n 3p <<< "$out" | awk '$1 == "dx" {print NF - 1}') == 42 ]] || fail "DAE dx line"
   [[ $(sed -n 4p <<< "$out" | awk '$1 == "z" {print NF - 1}') == 5 ]] || fail "DAE z line"
   [[ $(sed -n 5p <<< "$out" | awk '$1 == "dz" {print NF - 1}') == 35 ]] || fail "DAE dz line"
+  # --sens adjoint: the seed after the inputs, an 'adj' line of NW numbers instead of 'dx'; the seed e_1
+  # gives row 1 of dx.
+  generate crane "$dir" crane_adj_ --emit-driver --steps 2 --sens adjoint
+  gcc -std=c89 -O2 "$dir/crane_adj_integrator.c" "$dir/crane_adj_driver.c" -lm -o "$dir/adj_driver"
+  local adj
+  adj=$(echo "0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0.1 -0.2  1 0 0 0 0 0 0 0" | "$dir/adj_driver")
+  [[ $(sed -n 1p <<< "$adj") == "status 0" ]] || fail "adjoint status line: $adj"
+  [[ $(sed -n 3p <<< "$adj" | awk '$1 == "adj" {print NF - 1}') == 10 ]] || fail "adj line: $adj"
+  out=$(echo "0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0.1 -0.2" | "$dir/driver")
+  paste <(sed -n 3p <<< "$out" | tr ' ' '\n' | sed -n 2,11p) <(sed -n 3p <<< "$adj" | tr ' ' '\n' | sed -n 2,11p) |
+    awk '{ d = $1 - $2; if (d < 0) d = -d; if (d > 1e-12 * (1 + ($1 < 0 ? -$1 : $1))) exit 1 }' ||
+    fail "adj with the seed e_1 is not row 1 of dx: $adj"
+  set +e
+  echo "0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0.1 -0.2" | "$dir/adj_driver" 2> "$dir/err"; [[ $? == 2 ]] ||
+    fail "adjoint short input exit code"
+  set -e
+  grep -q "expected 19 numbers on stdin: t0, x0\[8\], u\[2\], p\[0\], lambda\[8\]" "$dir/err" ||
+    fail "adjoint short input message: $(cat "$dir/err")"
   # Continuous output: 'y NAME' and 'dy NAME' per group after the rest.
   generate crane "$dir" crane_out_ --emit-driver --steps 2 --output load:7 --output rates:0.01,0.1
   gcc -std=c89 -O2 "$dir/crane_out_integrator.c" "$dir/crane_out_driver.c" -lm -o "$dir/out_driver"

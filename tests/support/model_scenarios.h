@@ -33,6 +33,7 @@ inline Scenario scenario(const std::string& model) {
     return {{43.30127018922193, 0.0, 25.0, 0.0, 10.0, 0.0, 50.0, 0.0, 0.0, 0.8, 0.0}, {0.0, 0.0, 0.8}, {}, {0.4}};
   if (model == "rober") return {{1.0, 0.0, 0.0}, {}, {}};
   if (model == "hires") return {{1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0057}, {}, {}};
+  if (model == "constant_linear") return {{1.0}, {}, {}};
   if (model == "no_consistent_z") return {{1.0}, {}, {}, {0.7}};
   if (model == "quadrotor")
     return {{0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.1, -0.05, 0.02}, {1.3, 1.2, 1.25, 1.22}, {}};

@@ -37,6 +37,8 @@ Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const P
   if (!newton) {
     const long stage_flops = 2 * stage_states + s * (ctx.sensitivities() ? programs.jacobian : programs.values);
     step = stage_flops + advance + per_direction(2 * stage_terms + 2 * s * p.state_entries);
+    // --sens adjoint: the sweep's stage states, Jacobians and transposed products per stage.
+    if (ctx.adjoint()) step += 2 * stage_states + s * programs.jacobian + la * 2 * s * (p.state_entries + 2 * nx);
   } else {
     const long L = ctx.options.newton;
     const long solve_flops = 2 * p.solve_terms + p.rows;  // one solve with M
@@ -65,6 +67,9 @@ Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const P
         step += used * (L * iteration + la * (3 * nk + extrapolation));
         break;
       }
+      case Sensitivities::Adjoint:  // the sweep's transposed solve and lambda^T dF/dw, and the kept factors
+        step += solve_flops + la * (2 * s * p.state_entries + 2 * nk + p.fill + 2 * p.rows);
+        break;
       case Sensitivities::None: break;
     }
     // The worst path: every step's NEWTON_RECOVER recoveries, each a matrix
@@ -79,7 +84,7 @@ Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const P
     if (ctx.newton_check() && ctx.options.newton_recover > 0) {
       const long steps = ctx.options.steps;
       worst_extra = steps * ctx.options.newton_recover * (recovery_matrices * matrix + iteration) +
-                    (ctx.options.sens == Sensitivities::IftR ? (steps - 1) * matrix : 0);
+                    (ctx.factorises_converged_stages() ? (steps - 1) * matrix : 0);
     }
     first = std::max(ctx.options.newton_init, 1) * recovery_matrices * matrix + ctx.options.newton_init * iteration;
     if (p.start_shares_jacobian) first -= (s - 1) * programs.jacobian;  // one stage's Jacobian at the start

@@ -326,6 +326,9 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
       // (its terms, with 17-digit coefficients, print twice as long)
       sensitivity_terms = nw * (nx + 3 * nk + 2 * s * nk);
       break;
+    case Sensitivities::Adjoint:  // the sweep: a transposed solve (implicit methods) and lambda^T dF/dw per stage
+      sensitivity_terms = (newton ? p.solve_terms + nk : 0) + s * (p.state_entries + nx + nw);
+      break;
     case Sensitivities::None: break;
   }
   if (newton && ctx.sensitivities()) sensitivity_terms += p.advanced_rows * s;  // dx/dw += h sum_i b_i dk_i/dw

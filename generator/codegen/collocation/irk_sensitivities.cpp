@@ -24,7 +24,8 @@ void SensitivitySchemes::emit_functions(CodeWriter& out) const {
       if (any_direction()) system_.perturbed_iteration(out);
       finite_differences(out);
       break;
-    case Sensitivities::None: break;
+    case Sensitivities::None:
+    case Sensitivities::Adjoint: break;
   }
 }
 

@@ -59,7 +59,7 @@ class IrkEmitter {
                              (solves_stages_in_sequence(ctx_)
                                   ? (extra > 0 ? "; each stage's " + std::to_string(extra) +
                                                      " extra Newton iteration(s) are in the first step's iterations."
-                                               : std::string(scheme() == Sensitivities::IftR
+                                               : std::string(ctx_.factorises_converged_stages()
                                                                  ? ", and M factorised there."
                                                                  : "."))
                               : extra > 0 ? ", then " + std::to_string(extra) +
@@ -84,7 +84,7 @@ class IrkEmitter {
       // Each stage's extra iterations factorise its blocks first, and the
       // other schemes factorise M at every step's start: only IFT-R
       // without extra iterations needs M here.
-      if (scheme() == Sensitivities::IftR && extra == 0) system_.matrix_call(code.before_loop, "t0", true);
+      if (ctx_.factorises_converged_stages() && extra == 0) system_.matrix_call(code.before_loop, "t0", true);
     } else {
       for (int i = 0; i < std::max(extra, 1); ++i) {
         system_.matrix_call(code.before_loop, "t0", i == 0);
@@ -102,7 +102,7 @@ class IrkEmitter {
           "; ++i) mem->dk[i] = " + ctx_.lit(0) + "; }  /* the first guess K does not depend on w */");
 
     CodeWriter& body = code.solve;
-    if (scheme() != Sensitivities::IftR) {
+    if (!ctx_.factorises_converged_stages()) {
       body.comment("Modified Newton (thesis Alg. 2.4): M at the initial guess of this step.");
       system_.matrix_call(body, "t", false);
     }
@@ -127,6 +127,11 @@ class IrkEmitter {
         for (int i = 0; i < ctx_.options.newton; ++i) body.line(ctx_.name("sensitivity_iteration") + "(mem);");
         break;
       case Sensitivities::Fd: body.line(ctx_.name("finite_differences") + "(mem, t, u, p);"); break;
+      case Sensitivities::Adjoint:
+        body.comment("--sens adjoint: M at the converged stages, kept for the backward sweep, serves the next "
+                     "step's Newton iterations, unless this step needed a recovery (as IFT-R's).");
+        system_.matrix_call(body, "t", false);
+        break;
       case Sensitivities::None: break;
     }
     code.advance.line("status = " + ctx_.name("advance") + "(mem);");

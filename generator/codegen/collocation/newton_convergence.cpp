@@ -43,12 +43,12 @@ void emit_newton_macros(const EmitContext& ctx, CodeWriter& out) {
               "1, counts as converged.");
   out.line("#define " + ctx.macro("NEWTON_TOL") + " " + ctx.lit(newton_tolerance(ctx)));
   out.line("#define " + ctx.macro("NEWTON_FLOOR") + " " + ctx.lit(floor * floor));
-  // A step's own factorisations: IFT-R's at the converged stages (which the
-  // next step's iterations reuse) and, after a recovered step, at its initial
-  // guess; IFT's at the initial guess and at the converged stages; the other
+  // A step's own factorisations: IFT-R's and the adjoint's at the converged
+  // stages (which the next step's iterations reuse) and, after a recovered
+  // step, at its initial guess; IFT's at the initial guess and at the converged stages; the other
   // schemes' at the initial guess.
   const Sensitivities scheme = ctx.options.sens;
-  const int factorisations = scheme == Sensitivities::Ift || scheme == Sensitivities::IftR ? 2 : 1;
+  const int factorisations = scheme == Sensitivities::Ift || ctx.factorises_converged_stages() ? 2 : 1;
   if (solves_stages_in_sequence(ctx))
     out.comment("A stage whose iterations have not converged refactorises its blocks of M at its current iterate "
                 "and iterates again, at most NEWTON_RECOVER times (--newton-recover); then STATUS_NEWTON. Worst case "

@@ -54,7 +54,7 @@ class NewtonConvergence {
   // IFT-R's steps iterate with the last step's M (the others factorise M at
   // their initial guess): after a step that needed a recovery, the next one
   // factorises M at its initial guess first.
-  bool refactorises_after_recovery() const { return recovers() && ctx_.options.sens == Sensitivities::IftR; }
+  bool refactorises_after_recovery() const { return recovers() && ctx_.factorises_converged_stages(); }
 
   const EmitContext& ctx_;
   const NewtonSystem& system_;

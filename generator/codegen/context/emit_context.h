@@ -33,7 +33,17 @@ struct EmitContext {
   int stages() const { return tableau.stages(); }
   int nk() const { return stages() * ny(); }
   int varying() const { return fns.varying; }  // computed df/dw entries per stage
-  bool sensitivities() const { return options.sens != Sensitivities::None; }
+  // Forward sensitivities dx/dw (the schemes but none and adjoint).
+  bool sensitivities() const { return options.sens != Sensitivities::None && !adjoint(); }
+  // --sens adjoint: a forward pass without sensitivities, then the backward sweep.
+  bool adjoint() const { return options.sens == Sensitivities::Adjoint; }
+  // Whether an implicit step factorises M at its converged stages after its
+  // iterations, which then serves the next step's Newton iterations: IFT-R,
+  // whose sensitivities solve with it, and the adjoint, whose sweep keeps it.
+  // The other schemes factorise M at each step's initial guess.
+  bool factorises_converged_stages() const {
+    return options.sens == Sensitivities::IftR || adjoint();
+  }
   // Above kUnrolledEntries entries in dx/dw (NX x NW), the sensitivity arrays
   // are started, advanced, checked and stored by loops, and directions that
   // share their statements are solved in one loop (irk_sensitivities.h,

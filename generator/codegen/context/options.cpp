@@ -11,7 +11,7 @@ namespace irkgen::codegen {
 
 const char* to_string(Init init) { return init == Init::Extrapolate ? "extrapolate" : "warm"; }
 const std::vector<const char*>& sensitivity_names() {
-  static const std::vector<const char*> names{"ift-r", "ift", "ind-ad", "fd", "none"};
+  static const std::vector<const char*> names{"ift-r", "ift", "ind-ad", "fd", "none", "adjoint"};
   return names;
 }
 const char* to_string(Sensitivities sens) { return sensitivity_names()[static_cast<std::size_t>(sens)]; }

@@ -25,8 +25,10 @@ enum class Structure { Eliminate, None };
 // Forward sensitivities of the collocation stages (thesis chapter 3): IFT with
 // reuse of the factorised Jacobian (3.1.1), IFT with a second factorisation
 // per step (3.1), IND by AD (3.2.2, eq. 3.12) and IND by finite differences
-// (3.2.1), or none.
-enum class Sensitivities { IftR, Ift, IndAd, Fd, None };
+// (3.2.1), or none; or the discrete adjoint lambda^T dx(T)/dw of a seed
+// lambda (thesis 3.4, codegen/adjoint/adjoint_sweep.h), whose forward pass
+// iterates as IFT-R's does and keeps what the sweep reads.
+enum class Sensitivities { IftR, Ift, IndAd, Fd, None, Adjoint };
 
 // Every value of Sensitivities as --sens spells it, in the enum's order.
 const std::vector<const char*>& sensitivity_names();

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "codegen/adjoint/adjoint_sweep.h"
 #include "codegen/budget/size_estimate.h"
 #include "codegen/collocation/irk_step.h"
 #include "codegen/collocation/newton_system.h"
@@ -36,16 +37,41 @@ void validate(const Options& o, const methods::Tableau& t) {
       throw std::invalid_argument("--first-guess rhs depends on w, and --sens ind-ad differentiates the iterations "
                                   "from a first guess that does not: use --sens ift-r, ift or fd with it");
   }
-  if (t.is_explicit() && o.sens != Sensitivities::IftR && o.sens != Sensitivities::None)
+  if (t.is_explicit() && o.sens != Sensitivities::IftR && o.sens != Sensitivities::None &&
+      o.sens != Sensitivities::Adjoint)
     throw std::invalid_argument(std::string("--sens ") + to_string(o.sens) + " chooses how an implicit method " +
                                 "differentiates its Newton iterations; the explicit method " + o.method +
-                                " differentiates its stages exactly: use the default (ift-r) or none");
+                                " differentiates its stages exactly: use the default (ift-r), adjoint or none");
+  if (o.sens == Sensitivities::Adjoint) {
+    if (!o.outputs.empty())
+      throw std::invalid_argument("--sens adjoint does not take --output groups yet (their seeds are not part of "
+                                  "the sweep): use a forward scheme (ift-r) with outputs");
+    if (o.error_estimate)
+      throw std::invalid_argument("--sens adjoint does not take --error-estimate yet: use a forward scheme with it");
+  }
   if (o.error_estimate && !t.has_embedded_pair() && o.steps > 50000000)
     throw std::invalid_argument("--error-estimate doubles --steps in its companion: at most 50000000 steps");
   if (o.error_estimate && !(o.atol >= 0 && o.rtol >= 0 && o.atol + o.rtol > 0 && o.atol < 1e30L && o.rtol < 1e30L))
     throw std::invalid_argument("--atol and --rtol must be non-negative and not both zero");
   if (o.max_unknowns < 1) throw std::invalid_argument("--max-unknowns must be positive");
   if (o.max_code_kb < 1) throw std::invalid_argument("--max-code-kb must be positive");
+}
+
+// The limits of --sens adjoint: ODEs, LU, and a kept trajectory the memory
+// struct can hold.
+void check_adjoint(const EmitContext& ctx, const NewtonStructure* newton) {
+  if (ctx.nz() > 0)
+    throw std::invalid_argument("--sens adjoint differentiates ODEs only so far; model '" + ctx.model.name +
+                                "' has algebraic states: use a forward scheme (ift-r) for it");
+  if (ctx.options.linear_solver == LinearSolver::Qr && newton)
+    throw std::invalid_argument("--sens adjoint solves with the transposed LU factors of the Newton matrix: use "
+                                "--linear-solver lu (the default) with it");
+  constexpr long kMaxKept = 1L << 24;  // reals and ints the forward pass keeps
+  const long kept = adjoint_kept_values(ctx, newton);
+  if (kept > kMaxKept)
+    throw std::invalid_argument("--sens adjoint keeps every step's factors or stages for its sweep: " +
+                                std::to_string(kept) + " values for --steps " + std::to_string(ctx.options.steps) +
+                                ", above the limit of " + std::to_string(kMaxKept) + ": use fewer steps per call");
 }
 
 // The analysis generate() and estimate() share: options checked against the
@@ -60,12 +86,14 @@ class Analysis {
         fns_(analyse(model)),
         plans_(plan_outputs(model, fns_, options_, !tableau_.is_explicit())),
         ctx_{model, fns_, tableau_, options_, printer_, options_.horizon / options_.steps,
-             options_.sens != Sensitivities::None && reads_algebraic(plans_, fns_)} {
+             options_.sens != Sensitivities::None && options_.sens != Sensitivities::Adjoint &&
+                 reads_algebraic(plans_, fns_)} {
     check_constants(model, fns_, plans_, options_.precision);
     if (!tableau_.is_explicit()) {
       newton_ = std::make_unique<NewtonStructure>(analyse_newton(stage_equations(ctx_), options_));
       check_largest_block(tableau_, *newton_, options_);
     }
+    if (ctx_.adjoint()) check_adjoint(ctx_, newton_.get());
   }
 
   const EmitContext& ctx() const { return ctx_; }
@@ -83,6 +111,7 @@ class Analysis {
       b.memory = erk_memory(ctx_);
     }
     add_error_estimate_memory(ctx_, b.memory);
+    add_adjoint_memory(ctx_, newton_.get(), b.memory);
     b.nk = ctx_.nk();
     b.steps = options_.steps;
     if (options_.error_estimate && !tableau_.has_embedded_pair()) add_companion(b);
@@ -203,6 +232,7 @@ GeneratedIntegrator generate(model::Model& model, Options options) {
   if (kilobytes(budget.code.source_bytes) > o.max_code_kb) refuse_above_limit(model, o, budget.code.source_bytes);
   StepCode step = analysis.newton() ? emit_irk(ctx, *analysis.newton()) : emit_erk(ctx);
   add_error_estimate_memory(ctx, step.memory);
+  add_adjoint(ctx, analysis.newton(), step);
   std::unique_ptr<GeneratedIntegrator> companion;
   if (o.error_estimate && !ctx.estimates_by_embedded_pair())
     companion = std::make_unique<GeneratedIntegrator>(generate(model, companion_options(o)));

@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "codegen/adjoint/adjoint_sweep.h"
 #include "codegen/collocation/newton_convergence.h"
 #include "codegen/collocation/newton_system.h"
 #include "codegen/integrator/version.h"
@@ -33,6 +34,7 @@ std::vector<std::pair<std::string, int>> checked_inputs(const EmitContext& ctx) 
   if (ctx.nz() > 0) inputs.push_back({"z0", ctx.nz()});
   if (ctx.model.nu() > 0) inputs.push_back({"u", ctx.model.nu()});
   if (ctx.model.np() > 0) inputs.push_back({"p", ctx.model.np()});
+  if (ctx.adjoint()) inputs.push_back({"mem->lambda", ctx.nx()});
   return inputs;
 }
 
@@ -128,6 +130,7 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
     if (!varying.empty()) emit_finite_check(ctx, varying, "STATUS_NONFINITE", out);
   }
   if (ctx.sensitivities() && nz > 0) emit_finite_check(ctx, "mem->sens_z", nz * nw, out);
+  emit_adjoint_call(ctx, out);
   for (int i = 0; i < nx; ++i) out.line(element("x_end", i) + " = " + element("mem->x", i) + ";");
   for (int i = 0; i < nz; ++i) out.line(element("z_end", i) + " = " + element("mem->z", i) + ";");
   if (ctx.sensitivities())
@@ -208,6 +211,9 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
   out.line("#define " + ctx.macro("STEP_SIZE") + " " + ctx.lit(ctx.h) + "  /* HORIZON / STEPS */");
   out.line("#define " + ctx.macro("SENSITIVITIES") + " " + (ctx.sensitivities() ? "1" : "0") + "  /* --sens " +
            to_string(ctx.options.sens) + " */");
+  if (ctx.adjoint())
+    out.line("#define " + ctx.macro("ADJOINT") +
+             " 1  /* --sens adjoint: mem->lambda seeds the backward sweep, mem->adj = lambda^T dx(T)/dw */");
   out.line("");
   if (ctx.options.profile) {
     out.comment("Profiling build (--profile): " + ctx.name("integrate") + " calls " + ctx.name("profile_enter") +
@@ -288,7 +294,11 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
   if (ctx.sensitivities())
     doc += " and dx_end[NX*NW], row-major: dx_end[i*NW + j] = d x_end[i] / d w[j] with w = (x0, u, p)";
   else
-    doc += "; dx_end is not written (generated with --sens none) and may be NULL";
+    doc += std::string("; dx_end is not written (generated with --sens ") + to_string(ctx.options.sens) +
+           ") and may be NULL";
+  if (ctx.adjoint())
+    doc += "; with the seed mem->lambda[NX] set before the call, mem->adj[NW] = lambda^T dx_end/dw (the discrete "
+           "adjoint, by a backward sweep over the steps kept in mem)";
   if (ctx.nz() > 0)
     doc += std::string("; z_end[NZ] = z(t0 + HORIZON), consistent with x_end") +
            (ctx.sensitivities() ? ", and dz_end[NZ*NW] laid out like dx_end" : ", dz_end as dx_end");

@@ -216,7 +216,9 @@ std::vector<NewtonBlock> component_blocks(const StageEquations& eq, const std::v
 
 NewtonStructure analyse_newton(const StageEquations& eq, const Options& options) {
   NewtonStructure ns;
-  ns.one_jacobian = eq.blocks_per_stage() && options.sens != Sensitivities::IftR && options.sens != Sensitivities::Ift;
+  // (The adjoint's sweep reads each stage's exact block, as IFT's directions do.)
+  ns.one_jacobian = eq.blocks_per_stage() && options.sens != Sensitivities::IftR && options.sens != Sensitivities::Ift &&
+                    options.sens != Sensitivities::Adjoint;
   for (const std::vector<int>& comp : components(eq.fns))
     for (NewtonBlock& b : component_blocks(eq, comp)) {
       // Whether the block is the identity or constant, with its values then.

@@ -103,7 +103,7 @@ struct NewtonStructure {
   // A diagonally implicit method whose M serves only the Newton iterations
   // (--sens none, ind-ad, fd): df/dx is evaluated once per matrix, at the
   // last stage, so the stages' blocks I - h gamma df/dx are one matrix,
-  // factorised once (the IFT schemes need each stage's own).
+  // factorised once (the IFT schemes and the adjoint need each stage's own).
   bool one_jacobian = false;
   int lu_size = 0;
   int rows = 0;  // sum of the run-time blocks' sizes

@@ -1,0 +1,107 @@
+// The discrete adjoint (--sens adjoint) against IFT-R forward sensitivities:
+// the gradient lambda^T dx(T)/dw of one call against the call that computes
+// all of dx(T)/dw, gl4 over 0.1 s in 10 steps on the crane and the chains of
+// 4 and 6 masses (issue 34's bar: the chain of 6 at most 0.5x). The two
+// calls are timed in interleaved rounds; the ratio is each round's, median
+// and range. Also: the memory struct's size, and the largest difference of
+// adj from lambda^T dx over the directions.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <vector>
+
+#include "adjoint_chain6_gl4_adjoint_integrator.h"
+#include "adjoint_chain6_gl4_iftr_integrator.h"
+#include "adjoint_chain_gl4_adjoint_integrator.h"
+#include "adjoint_chain_gl4_iftr_integrator.h"
+#include "adjoint_crane_gl4_adjoint_integrator.h"
+#include "adjoint_crane_gl4_iftr_integrator.h"
+#include "model_scenarios.h"
+#include "timing.h"
+
+namespace {
+
+using Vector = std::vector<double>;
+constexpr int kRounds = 7;
+
+// forward(x0, u, x, dx) and adjoint(x0, u, lambda, x, adj).
+#define IRKGEN_ADJOINT_CASE(name, label, NX, NU)                                                                   \
+  Case {                                                                                                           \
+    label, NX, NU, sizeof(adjoint_##name##_gl4_iftr_memory), sizeof(adjoint_##name##_gl4_adjoint_memory),         \
+        [](const double* x0, const double* u, double* x, double* dx) {                                             \
+          static adjoint_##name##_gl4_iftr_memory mem;                                                             \
+          return adjoint_##name##_gl4_iftr_integrate(&mem, 0.0, x0, u, nullptr, x, dx);                            \
+        },                                                                                                         \
+        [](const double* x0, const double* u, const double* lambda, double* x, double* adj) {                     \
+          static adjoint_##name##_gl4_adjoint_memory mem;                                                          \
+          std::copy(lambda, lambda + NX, mem.lambda);                                                              \
+          const int status = adjoint_##name##_gl4_adjoint_integrate(&mem, 0.0, x0, u, nullptr, x, nullptr);        \
+          std::copy(mem.adj, mem.adj + NX + NU, adj);                                                              \
+          return status;                                                                                           \
+        }                                                                                                          \
+  }
+
+struct Case {
+  const char* label;
+  int nx, nu;
+  std::size_t forward_memory, adjoint_memory;
+  std::function<int(const double*, const double*, double*, double*)> forward;
+  std::function<int(const double*, const double*, const double*, double*, double*)> adjoint;
+};
+
+// The chain of masses at rest on the line from the origin to the end at (1, 0, 0).
+irkgen_test::Scenario chain_at_rest(int masses) {
+  const int free = masses - 2;
+  irkgen_test::Scenario s;
+  s.x0.assign(static_cast<std::size_t>(6 * free + 3), 0.0);
+  for (int i = 0; i < free; ++i) s.x0[static_cast<std::size_t>(i)] = (i + 1.0) / (masses - 1);
+  s.x0[static_cast<std::size_t>(6 * free)] = 1;
+  s.u = {0.1, -0.1, 0.2};
+  return s;
+}
+
+}  // namespace
+
+int main() {
+  const std::vector<Case> cases{IRKGEN_ADJOINT_CASE(crane, "crane", 8, 2),
+                                IRKGEN_ADJOINT_CASE(chain, "chain N=4", 15, 3),
+                                IRKGEN_ADJOINT_CASE(chain6, "chain N=6", 27, 3)};
+  std::printf("gl4 over 0.1 s in 10 steps, -O2: the adjoint gradient call (--sens adjoint) against the IFT-R call\n"
+              "(all of dx/dw); %d interleaved rounds, each the median of 15 batches; ratio per round, median (range)\n\n",
+              kRounds);
+  std::printf("%-10s %4s %12s %12s %22s %14s %14s %12s\n", "model", "NW", "ift-r us", "adjoint us", "adjoint / ift-r",
+              "ift-r mem B", "adjoint mem B", "max rel diff");
+  for (const Case& c : cases) {
+    const irkgen_test::Scenario s = c.nx == 8 ? irkgen_test::scenario("crane") : chain_at_rest(c.nx == 15 ? 4 : 6);
+    const int nw = c.nx + c.nu;
+    Vector x(static_cast<std::size_t>(c.nx)), dx(static_cast<std::size_t>(c.nx * nw)), adj(static_cast<std::size_t>(nw));
+    Vector lambda(static_cast<std::size_t>(c.nx));
+    for (int i = 0; i < c.nx; ++i) lambda[static_cast<std::size_t>(i)] = std::sin(1.0 + i);
+    if (c.forward(s.x0.data(), s.u.data(), x.data(), dx.data()) != 0 ||
+        c.adjoint(s.x0.data(), s.u.data(), lambda.data(), x.data(), adj.data()) != 0) {
+      std::printf("%s: a nonzero status\n", c.label);
+      return 1;
+    }
+    double diff = 0;
+    for (int w = 0; w < nw; ++w) {
+      double expected = 0, scale = 0;
+      for (int i = 0; i < c.nx; ++i) {
+        expected += lambda[static_cast<std::size_t>(i)] * dx[static_cast<std::size_t>(i * nw + w)];
+        scale += std::fabs(lambda[static_cast<std::size_t>(i)] * dx[static_cast<std::size_t>(i * nw + w)]);
+      }
+      diff = std::max(diff, std::fabs(adj[static_cast<std::size_t>(w)] - expected) / std::max(scale, 1e-300));
+    }
+    std::vector<double> t_forward, t_adjoint, ratio;
+    for (int round = 0; round < kRounds; ++round) {
+      t_forward.push_back(irkgen_bench::median_us([&] { c.forward(s.x0.data(), s.u.data(), x.data(), dx.data()); }));
+      t_adjoint.push_back(irkgen_bench::median_us(
+          [&] { c.adjoint(s.x0.data(), s.u.data(), lambda.data(), x.data(), adj.data()); }));
+      ratio.push_back(t_adjoint.back() / t_forward.back());
+    }
+    std::printf("%-10s %4d %12.2f %12.2f %22s %14zu %14zu %12.1e\n", c.label, nw, irkgen_bench::median(t_forward),
+                irkgen_bench::median(t_adjoint), irkgen_bench::spread(ratio).c_str(), c.forward_memory,
+                c.adjoint_memory, diff);
+  }
+  return 0;
+}

@@ -1,0 +1,234 @@
+#include "codegen/adjoint/adjoint_sweep.h"
+
+#include <algorithm>
+#include <string>
+
+#include "codegen/adjoint/transposed_solve.h"
+
+namespace irkgen::codegen {
+namespace {
+
+// An array the forward pass keeps per step for the sweep: mem->adjoint_<name>
+// holds step n's copy of mem-><from> at n * size.
+struct Kept {
+  std::string type, name, from;
+  int size;
+  std::string doc;
+};
+
+std::vector<Kept> kept_arrays(const EmitContext& ctx, const NewtonStructure* newton) {
+  if (!newton)
+    return {{"real", "x", "x", ctx.nx(), "x_n of every step: adjoint_x[n*NX + r]"},
+            {"real", "k", "k", ctx.nk(), "the stages k_i of every step: adjoint_k[n*NK + i*NX + r]"}};
+  std::vector<Kept> kept;
+  if (newton->lu_size > 0)
+    kept.push_back({"real", "lu", "lu", newton->lu_size,
+                    "every step's LU factors of M's run-time blocks at its converged stages (mem->lu)"});
+  if (newton->rows > 0) {
+    kept.push_back({"int", "perm", "lu_perm", newton->rows, "their row permutations (mem->lu_perm)"});
+    kept.push_back({"real", "dinv", "lu_dinv", newton->rows, "their reciprocals of U's diagonal (mem->lu_dinv)"});
+  }
+  if (ctx.varying() > 0)
+    kept.push_back({"real", "jac", "jac", ctx.stages() * ctx.varying(),
+                    "every step's stage Jacobians at its converged stages (mem->jac)"});
+  return kept;
+}
+
+std::string memory_type(const EmitContext& ctx) { return ctx.name("memory"); }
+
+void explicit_step(const EmitContext& ctx, CodeWriter& out) {
+  const int nx = ctx.nx(), nw = ctx.nw(), s = ctx.stages(), v = ctx.varying();
+  const std::string r = ctx.pr.real();
+  out.comment("Discrete adjoint of one explicit step (thesis eq. 2.4) from its kept x_n and k_i, stages in reverse: "
+              "kbar_i = h b_i lambda + sum_{j>i} h a_ji sigma_j, sigma_i = df/dx(X_i)^T kbar_i, adj_(u,p) += "
+              "df/d(u,p)(X_i)^T kbar_i; then lambda += sum_i sigma_i. adj holds (lambda, adj_(u,p)).");
+  out.line("static void " + ctx.name("adjoint_step") + "(" + r + " t, const " + r + "* u, const " + r + "* p, const " +
+           r + "* x, const " + r + "* k, " + r + "* adj)");
+  out.open("");
+  if (v > 0) {
+    out.line(r + " X[" + std::to_string(nx) + "];");
+    out.line(r + " jac[" + std::to_string(v) + "];");
+  }
+  // kbar_q is read only through row q's entries of df/d(x, u, p).
+  std::vector<bool> row_read(static_cast<std::size_t>(nx), false);
+  for (const ModelFunctions::Entry& e : ctx.fns.jac)
+    if (e.col < nw) row_read[static_cast<std::size_t>(e.row)] = true;
+  const bool any_read = std::find(row_read.begin(), row_read.end(), true) != row_read.end();
+  if (any_read) out.line(r + " kbar[" + std::to_string(nx) + "];");
+  out.line(r + " sigma[" + std::to_string(s * nx) + "];");
+  bool reads_stages = false;  // X_i reads k_j (not for one stage)
+  for (int i = 0; i < s; ++i)
+    for (int j = 0; j < i; ++j) reads_stages = reads_stages || ctx.tableau.a(i, j) != 0;
+  if (v == 0)
+    out.line("(void)t; (void)u; (void)p; (void)x; (void)k;");
+  else if (!reads_stages)
+    out.line("(void)k;");
+  for (int i = s - 1; i >= 0; --i) {
+    for (int q = 0; q < nx; ++q) {
+      if (!row_read[static_cast<std::size_t>(q)]) continue;
+      LinearCombination kbar(ctx);
+      kbar.add(ctx.h * ctx.tableau.b(i), element("adj", q));
+      for (int j = i + 1; j < s; ++j) kbar.add(ctx.h * ctx.tableau.a(j, i), element("sigma", j * nx + q));
+      out.line(element("kbar", q) + " = " + kbar.str() + ";");
+    }
+    if (v > 0) {
+      emit_stage_state(ctx, i, "x", "k", out);
+      profiled(ctx, Phase::Jacobian, out, [&] {
+        emit_jacobian_at(ctx.model, ctx.fns, ctx.pr, {stage_time(ctx, i), "t", "X", "k", i * ctx.ny()}, "jac", 0, out);
+      });
+    }
+    for (int c = 0; c < nw; ++c) {
+      LinearCombination sum(ctx);
+      if (c >= nx) sum.add(element("adj", c));
+      for (int q = 0; q < nx; ++q) sum.add_jacobian(1, 0, q, c, element("kbar", q));
+      out.line((c < nx ? element("sigma", i * nx + c) : element("adj", c)) + " = " + sum.str() + ";");
+    }
+  }
+  for (int c = 0; c < nx; ++c) {
+    LinearCombination sum(ctx);
+    sum.add(element("adj", c));
+    for (int i = 0; i < s; ++i) sum.add(element("sigma", i * nx + c));
+    out.line(element("adj", c) + " = " + sum.str() + ";");
+  }
+  out.close();
+  out.line("");
+}
+
+void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, CodeWriter& out) {
+  const int nx = ctx.nx(), nw = ctx.nw(), ny = ctx.ny(), nk = ctx.nk(), s = ctx.stages(), v = ctx.varying();
+  const std::string r = ctx.pr.real();
+  CodeWriter solve;
+  const TransposedSolveUses uses = emit_transposed_solve(ctx, newton, solve);
+  CodeWriter update;  // lambda -= (dF/dx_n)^T mu, adj_(u,p) -= (dF/d(u,p))^T mu
+  bool update_reads_jac = false;
+  for (int c = 0; c < nw; ++c) {
+    LinearCombination sum(ctx);
+    sum.add(element("adj", c));
+    for (int i = 0; i < s; ++i)
+      for (int q = 0; q < ny; ++q) {
+        const ModelFunctions::Entry* e = ctx.fns.entry(q, c);
+        update_reads_jac = update_reads_jac || (e && !e->constant);
+        sum.add_jacobian(-ctx.fns.sign(q), i * v, q, c, element("b", i * ny + q));
+      }
+    update.line(element("adj", c) + " = " + sum.str() + ";");
+  }
+  std::string params, unused;
+  auto param = [&](const std::string& type, const std::string& name, bool exists, bool read) {
+    if (!exists) return;
+    params += "const " + type + "* " + name + ", ";
+    if (!read) unused += "(void)" + name + "; ";
+  };
+  param(r, "lu", newton.lu_size > 0, uses.lu);
+  param("int", "perm", newton.rows > 0, uses.factors);
+  param(r, "dinv", newton.rows > 0, uses.factors);
+  param(r, "jac", v > 0, uses.jac || update_reads_jac);
+  out.comment("Discrete adjoint of one implicit step (thesis 3.4) from the factors of M = dF/dK and the stage "
+              "Jacobians its forward pass kept at its converged stages: M^T mu = h (b (x) lambda) in b, then lambda "
+              "-= (dF/dx_n)^T mu and adj_(u,p) -= (dF/d(u,p))^T mu. adj holds (lambda, adj_(u,p)).");
+  out.line("static void " + ctx.name("adjoint_step") + "(" + params + r + "* adj)");
+  out.open("");
+  bool depends = false;  // whether F depends on (x_n, u, p) at all
+  for (const ModelFunctions::Entry& e : ctx.fns.jac) depends = depends || e.col < nw;
+  if (!depends) {
+    out.line(unused + "(void)adj;  /* F does not depend on (x_n, u, p): lambda stays */");
+    out.close();
+    out.line("");
+    return;
+  }
+  out.line(r + " b[" + std::to_string(nk) + "];");
+  if (!unused.empty()) out.line(unused.substr(0, unused.size() - 1));
+  for (int j = 0; j < s; ++j)
+    for (int c = 0; c < ny; ++c) {
+      LinearCombination rhs(ctx);
+      if (c < nx) rhs.add(ctx.h * ctx.tableau.b(j), element("adj", c));
+      out.line(element("b", j * ny + c) + " = " + rhs.str() + ";");
+    }
+  profiled(ctx, Phase::Solve, out, [&] { out.block(solve.str()); });
+  out.block(update.str());
+  out.close();
+  out.line("");
+}
+
+void sweep(const EmitContext& ctx, const NewtonStructure* newton, CodeWriter& out) {
+  const std::string r = ctx.pr.real();
+  const std::string nx = ctx.macro("NX"), nw = ctx.macro("NW");
+  out.comment("The backward sweep of --sens adjoint: from adj = (mem->lambda, 0), the steps' adjoints in reverse "
+              "order leave mem->adj = lambda^T dx(T)/d(x0, u, p). Returns STATUS_NONFINITE, mem->adj unchanged, if "
+              "that is not finite.");
+  out.line("static int " + ctx.name("adjoint") + "(" + memory_type(ctx) + "* mem, " + r + " t0, const " + r +
+           "* u, const " + r + "* p)");
+  out.open("");
+  out.line(r + " adj[" + std::to_string(ctx.nw()) + "];");
+  out.line("int step;");
+  out.line("int i;");
+  if (newton) out.line("(void)t0; (void)u; (void)p;");
+  out.line("for (i = 0; i < " + nx + "; ++i) adj[i] = mem->lambda[i];");
+  if (ctx.nw() > ctx.nx()) out.line("for (i = " + nx + "; i < " + nw + "; ++i) adj[i] = " + ctx.lit(0) + ";");
+  out.open("for (step = " + ctx.macro("STEPS") + " - 1; step >= 0; --step)");
+  std::string args;
+  for (const Kept& k : kept_arrays(ctx, newton))
+    args += "mem->adjoint_" + k.name + " + step * " + std::to_string(k.size) + ", ";
+  if (newton) {
+    out.line(ctx.name("adjoint_step") + "(" + args + "adj);");
+  } else {
+    out.line(ctx.name("adjoint_step") + "(t0 + (" + r + ")step * " + ctx.macro("STEP_SIZE") + ", u, p, " + args +
+             "adj);");
+  }
+  out.close();
+  emit_finite_check(ctx, "adj", ctx.nw(), out);
+  out.line("for (i = 0; i < " + nw + "; ++i) mem->adj[i] = adj[i];");
+  out.line("return " + ctx.macro("STATUS_OK") + ";");
+  out.close();
+  out.line("");
+}
+
+void keep(const Kept& k, CodeWriter& out) {
+  out.line("{ int i; for (i = 0; i < " + std::to_string(k.size) + "; ++i) mem->adjoint_" + k.name + "[step * " +
+           std::to_string(k.size) + " + i] = mem->" + k.from + "[i]; }");
+}
+
+}  // namespace
+
+long adjoint_kept_values(const EmitContext& ctx, const NewtonStructure* newton) {
+  long per_step = 0;
+  for (const Kept& k : kept_arrays(ctx, newton)) per_step += k.size;
+  return per_step * ctx.options.steps;
+}
+
+void add_adjoint_memory(const EmitContext& ctx, const NewtonStructure* newton, std::vector<MemoryMember>& memory) {
+  if (!ctx.adjoint()) return;
+  memory.push_back({"real", "lambda", ctx.nx(),
+                    "--sens adjoint: the seed lambda of x(T), set by the caller before a call"});
+  memory.push_back({"real", "adj", ctx.nw(),
+                    "lambda^T dx(T)/dw, w = (x0, u, p), written by a call that returns STATUS_OK"});
+  for (const Kept& k : kept_arrays(ctx, newton))
+    memory.push_back({k.type, "adjoint_" + k.name, ctx.options.steps * k.size, k.doc + ", for the sweep"});
+}
+
+void add_adjoint(const EmitContext& ctx, const NewtonStructure* newton, StepCode& step) {
+  if (!ctx.adjoint()) return;
+  add_adjoint_memory(ctx, newton, step.memory);
+  if (newton)
+    implicit_step(ctx, *newton, step.functions);
+  else
+    explicit_step(ctx, step.functions);
+  sweep(ctx, newton, step.functions);
+  const std::vector<Kept> kept = kept_arrays(ctx, newton);
+  std::size_t first = 0;
+  if (!newton) {  // x_n, before the step advances it
+    CodeWriter solve;
+    keep(kept[first++], solve);
+    solve.block(step.solve.str());
+    step.solve = solve;
+  }
+  for (std::size_t i = first; i < kept.size(); ++i) keep(kept[i], step.advance);
+}
+
+void emit_adjoint_call(const EmitContext& ctx, CodeWriter& out) {
+  if (!ctx.adjoint()) return;
+  out.comment("The discrete adjoint (--sens adjoint): the sweep back over the kept steps.");
+  out.line("status = " + ctx.name("adjoint") + "(mem, t0, u, p);");
+  out.line("if (status != " + ctx.macro("STATUS_OK") + ") return status;");
+}
+
+}  // namespace irkgen::codegen

@@ -1,0 +1,119 @@
+// The discrete adjoint (--sens adjoint): lambda^T dx(T)/dw of one backward
+// sweep against the forward sensitivities of the same forward pass, for
+// random seeds (tests/CMakeLists.txt pairs each <base>_adjoint with <base>,
+// IFT-R or an explicit method's variational equations).
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "adjoint_reference.h"
+#include "scenarios.h"
+
+namespace irkgen_test {
+namespace {
+
+// The adjoint integrators that have a forward partner: <model>_<method>_n5_newton6_adjoint.
+std::vector<std::string> adjoint_integrators() {
+  const std::string suffix = "_n5_newton6_adjoint";
+  std::vector<std::string> names;
+  for (const GeneratedIntegrator* g : all_integrators()) {
+    const std::string name = g->name;
+    if (g->integrate_adjoint && name.size() > suffix.size() &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+      names.push_back(name);
+  }
+  return names;
+}
+
+// The forward partner of <base>_adjoint.
+const GeneratedIntegrator& forward_partner(const GeneratedIntegrator& adjoint) {
+  const std::string name = adjoint.name;
+  const std::string base = name.substr(0, name.size() - std::string("_adjoint").size());
+  return integrator(base);
+}
+
+class Adjoint : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Adjoint, IsTheSeedTimesTheForwardSensitivities) {
+  const GeneratedIntegrator& a = integrator(GetParam());
+  const GeneratedIntegrator& f = forward_partner(a);
+  const Scenario s = scenario(a.model);
+  const RunResult forward = run(f, s);
+  const int nx = a.nx, nw = a.nw();
+  std::mt19937 rng(20261225);
+  std::uniform_real_distribution<double> seed(-1.0, 1.0);
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<double> lambda(static_cast<std::size_t>(nx)), x(static_cast<std::size_t>(nx)),
+        adj(static_cast<std::size_t>(nw));
+    for (double& l : lambda) l = seed(rng);
+    ASSERT_EQ(a.integrate_adjoint(0.0, s.x0.data(), s.u.data(), s.p.data(), lambda.data(), x.data(), adj.data()), 0)
+        << a.name;
+    // The same forward pass but for rounding: an explicit method's forward
+    // sensitivities evaluate f together with its Jacobian.
+    for (int i = 0; i < nx; ++i)
+      EXPECT_NEAR(x[i], forward.x[i], 1e-13 * (1 + std::fabs(forward.x[i]))) << a.name << " x[" << i << "]";
+    for (int w = 0; w < nw; ++w) {
+      // Relative to the sum of the products' sizes: what rounding scales with.
+      double expected = 0, scale = 0;
+      for (int i = 0; i < nx; ++i) {
+        const double term = lambda[i] * forward.dx[static_cast<std::size_t>(i * nw + w)];
+        expected += term;
+        scale += std::fabs(term);
+      }
+      EXPECT_NEAR(adj[w], expected, 1e-12 * std::fmax(scale, 1e-300)) << a.name << " w = " << w;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, Adjoint, ::testing::ValuesIn(adjoint_integrators()),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
+
+// The discrete adjoint against the continuous one (CVODEA at 1e-12) at N, 2N
+// and 4N steps over 1 s: the errors fall at the method's order, within 0.5
+// (from 2N to 4N).
+struct AdjointOrder {
+  const char* model;
+  const char* method;
+  int order;
+  int n;  // the smallest step count generated (tests/CMakeLists.txt)
+};
+
+class AdjointConvergence : public ::testing::TestWithParam<AdjointOrder> {};
+
+TEST_P(AdjointConvergence, ToCvodesAdjointAtTheMethodsOrder) {
+  const AdjointOrder& c = GetParam();
+  const std::string base = std::string(c.model) + "_" + c.method + "_n";
+  const Scenario s = scenario(c.model);
+  const GeneratedIntegrator& first = integrator(base + std::to_string(c.n) + "_h1_adjoint");
+  std::vector<double> seed(static_cast<std::size_t>(first.nx));
+  for (std::size_t i = 0; i < seed.size(); ++i) seed[i] = std::sin(1.0 + static_cast<double>(i));
+  const AdjointReferenceResult ref = cvodes_adjoint(first.problem(), 0.0, first.horizon, s.x0, s.u, s.p, seed);
+  double scale = 0;
+  for (double a : ref.adj) scale = std::fmax(scale, std::fabs(a));
+  std::vector<double> errors;
+  for (int n : {c.n, 2 * c.n, 4 * c.n}) {
+    const GeneratedIntegrator& g = integrator(base + std::to_string(n) + "_h1_adjoint");
+    std::vector<double> x(static_cast<std::size_t>(g.nx)), adj(static_cast<std::size_t>(g.nw()));
+    ASSERT_EQ(g.integrate_adjoint(0.0, s.x0.data(), s.u.data(), s.p.data(), seed.data(), x.data(), adj.data()), 0)
+        << g.name;
+    double e = 0;
+    for (std::size_t w = 0; w < adj.size(); ++w) e = std::fmax(e, std::fabs(adj[w] - ref.adj[w]) / scale);
+    errors.push_back(e);
+  }
+  ASSERT_GT(errors.back(), 1e-9) << "errors near the reference's accuracy: the test cannot measure the order";
+  const double order = std::log2(errors[1] / errors[2]);
+  RecordProperty("order", std::to_string(order));
+  EXPECT_NEAR(order, c.order, 0.5) << c.method << ": relative errors " << errors[0] << ", " << errors[1] << ", "
+                                   << errors[2];
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, AdjointConvergence,
+                         ::testing::Values(AdjointOrder{"crane", "gl4", 4, 4}, AdjointOrder{"crane", "esdirk4", 4, 16},
+                                           AdjointOrder{"chain", "gl4", 4, 4}, AdjointOrder{"chain", "radau3", 3, 4}),
+                         [](const ::testing::TestParamInfo<AdjointOrder>& i) {
+                           return std::string(i.param.model) + "_" + i.param.method;
+                         });
+
+}  // namespace
+}  // namespace irkgen_test
