@@ -87,7 +87,7 @@ def parse(output, double):
         f = line.split()
         if not f:
             continue
-        if f[0] in ("x", "dx", "z", "dz", "error_x", "error_dx"):
+        if f[0] in ("x", "dx", "z", "dz", "adj", "error_x", "error_dx"):
             result[f[0]] = decode(f[1:], 8 if double else 4)
         elif f[0] in ("status", "ticks", "stack_bytes"):
             result[f[0]] = int(f[1])

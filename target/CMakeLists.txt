@@ -33,6 +33,7 @@ foreach(fw ${IRKGEN_FIRMWARE})
        "#define TEST_INIT ${fw}_init\n#define TEST_INTEGRATE ${fw}_integrate\n#define TEST_NX ${MACRO}NX\n"
        "#define TEST_NZ ${MACRO}NZ\n"
        "#define TEST_NW ${MACRO}NW\n#define TEST_SENSITIVITIES ${MACRO}SENSITIVITIES\n"
+       "#ifdef ${MACRO}ADJOINT\n#define TEST_ADJOINT\n#endif\n"
        "#include \"${F_VECTORS}\"\n")
   add_executable(${fw}.elf firmware.c)
   target_compile_options(${fw}.elf PRIVATE ${target_flags})

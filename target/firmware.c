@@ -41,7 +41,7 @@ static TEST_REAL max_relative_difference(const TEST_REAL* a, const TEST_REAL* b,
     return worst;
 }
 
-#if TEST_SENSITIVITIES
+#if TEST_SENSITIVITIES || defined(TEST_ADJOINT)
 /* ... relative to the largest |b_j|: sensitivities, whose structural zeros stay zero */
 static TEST_REAL difference_to_largest(const TEST_REAL* a, const TEST_REAL* b, int n)
 {
@@ -67,6 +67,12 @@ int main(void)
 
     semihost_write("firmware " TEST_NAME "\n");
     TEST_INIT(&memory);
+#ifdef TEST_ADJOINT
+    {   /* the seed of --sens adjoint */
+        int i;
+        for (i = 0; i < TEST_NX; ++i) memory.lambda[i] = test_lambda[i];
+    }
+#endif
     /* An empty region first: its count is the markers' own overhead. */
     irkgen_marker_begin();
     irkgen_marker_end();
@@ -87,6 +93,9 @@ int main(void)
     write_reals("z", z_end, TEST_NZ);
     write_reals("dz", dz_end, TEST_NZ * TEST_NW);
 #endif
+#ifdef TEST_ADJOINT
+    write_reals("adj", memory.adj, TEST_NW);
+#endif
     semihost_write_count("ticks", ticks);
     semihost_write_count("stack_bytes", irkgen_stack_high_water());
 
@@ -99,6 +108,9 @@ int main(void)
 #if TEST_NZ > 0
     error_dx = larger(error_dx, difference_to_largest(dz_end, test_expected_dz, TEST_NZ * TEST_NW));
 #endif
+#endif
+#ifdef TEST_ADJOINT
+    error_dx = difference_to_largest(memory.adj, test_expected_adj, TEST_NW);
 #endif
     write_reals("error_x", &error_x, 1);
     write_reals("error_dx", &error_dx, 1);

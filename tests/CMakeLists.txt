@@ -58,6 +58,15 @@ function(irkgen_test_integrator name)
   set_property(GLOBAL APPEND PROPERTY IRKGEN_CATALOG ${name})
 endfunction()
 
+# The file of a model: models/<model>.irk, else tests/models/<model>.irk.
+function(irkgen_model_file model out)
+  set(file ${IRKGEN_MODELS}/${model}.irk)
+  if(NOT EXISTS ${file})
+    set(file ${IRKGEN_TEST_MODELS}/${model}.irk)
+  endif()
+  set(${out} ${file} PARENT_SCOPE)
+endfunction()
+
 # Convergence orders: every method on the smooth problem over T = 1, at three
 # step counts chosen so the errors stay well above the reference's accuracy.
 # Newton iterations are raised so the orders are those of the methods.
@@ -152,10 +161,7 @@ endforeach()
 # is constant: no stage Jacobian evaluated.
 set(IRKGEN_EVERY_METHOD erk1 erk2 erk3 erk4 gl2 gl4 gl6 gl8 radau1 radau3 radau5 sdirk2 esdirk3 esdirk4)
 foreach(model crane vanderpol powerkite chain quadrotor constant_linear)
-  set(file ${IRKGEN_MODELS}/${model}.irk)
-  if(NOT EXISTS ${file})
-    set(file ${IRKGEN_TEST_MODELS}/${model}.irk)
-  endif()
+  irkgen_model_file(${model} file)
   set(methods erk4 gl4 radau5 esdirk4)
   if(model STREQUAL "crane")
     set(methods ${IRKGEN_EVERY_METHOD})
@@ -167,6 +173,37 @@ foreach(model crane vanderpol powerkite chain quadrotor constant_linear)
     irkgen_test_integrator(${base}_adjoint MODEL ${file} METHOD ${method} STEPS 5 HORIZON 0.1 NEWTON 6 SENS adjoint)
     irkgen_test_integrator(${base} MODEL ${file} METHOD ${method} STEPS 5 HORIZON 0.1 NEWTON 6)
   endforeach()
+endforeach()
+# DAEs with stiffly accurate methods (z(T) the last stage's), and models in
+# DAE form without algebraic states, with the DAE tests' iterations.
+foreach(spec pendulum:radau5 pendulum:esdirk4 mass_matrix:radau3 fully_implicit:gl4 fully_implicit:radau5)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 model)
+  list(GET spec 1 method)
+  irkgen_model_file(${model} file)
+  foreach(sens ift-r adjoint)
+    set(name ${model}_${method}_n5_newton6)
+    if(sens STREQUAL "adjoint")
+      set(name ${name}_adjoint)
+    endif()
+    irkgen_test_integrator(${name} MODEL ${file} METHOD ${method} STEPS 5 HORIZON 1 NEWTON 6 NEWTON_INIT 3
+                           SENS ${sens})
+  endforeach()
+endforeach()
+# Single precision next to the double adjoints above.
+foreach(spec crane:gl4 crane:erk4 chain:gl4 pendulum:radau5)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 model)
+  list(GET spec 1 method)
+  set(horizon 0.1)
+  set(init 1)
+  if(model STREQUAL "pendulum")
+    set(horizon 1)
+    set(init 3)
+  endif()
+  irkgen_test_integrator(${model}_${method}_n5_newton6_adjoint_single MODEL ${IRKGEN_MODELS}/${model}.irk
+                         METHOD ${method} STEPS 5 HORIZON ${horizon} NEWTON 6 NEWTON_INIT ${init} SENS adjoint
+                         PRECISION single)
 endforeach()
 # ... and against CVODES' adjoint module over 1 s at three step counts, Newton
 # iterated to convergence: the discrete adjoint converges at the method's order
@@ -268,10 +305,7 @@ foreach(spec pendulum:gl4:50:5 pendulum:gl6:10:5 pendulum:radau5:50:5 mass_matri
   list(GET spec 1 method)
   list(GET spec 2 n)
   list(GET spec 3 n_fd)
-  set(file ${IRKGEN_MODELS}/${model}.irk)
-  if(NOT EXISTS ${file})
-    set(file ${IRKGEN_TEST_MODELS}/${model}.irk)
-  endif()
+  irkgen_model_file(${model} file)
   foreach(steps ${n} ${n_fd})
     irkgen_test_integrator(${model}_${method}_n${steps}_newton6 MODEL ${file} METHOD ${method} STEPS ${steps}
                            HORIZON 1 NEWTON 6 NEWTON_INIT 3)

@@ -1,8 +1,11 @@
 // The discrete adjoint (--sens adjoint): lambda^T dx(T)/dw of one backward
 // sweep against the forward sensitivities of the same forward pass, for
-// random seeds (tests/CMakeLists.txt pairs each <base>_adjoint with <base>,
-// IFT-R or an explicit method's variational equations).
+// random seeds of (x(T), z(T)) (tests/CMakeLists.txt pairs each
+// <base>_adjoint with <base>, IFT-R or an explicit method's variational
+// equations).
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -40,14 +43,16 @@ TEST_P(Adjoint, IsTheSeedTimesTheForwardSensitivities) {
   const GeneratedIntegrator& f = forward_partner(a);
   const Scenario s = scenario(a.model);
   const RunResult forward = run(f, s);
-  const int nx = a.nx, nw = a.nw();
+  const int nx = a.nx, nz = a.nz, nw = a.nw();
   std::mt19937 rng(20261225);
   std::uniform_real_distribution<double> seed(-1.0, 1.0);
   for (int trial = 0; trial < 3; ++trial) {
-    std::vector<double> lambda(static_cast<std::size_t>(nx)), x(static_cast<std::size_t>(nx)),
-        adj(static_cast<std::size_t>(nw));
+    std::vector<double> lambda(static_cast<std::size_t>(nx + nz)), x(static_cast<std::size_t>(nx)),
+        z(static_cast<std::size_t>(nz + 1)), adj(static_cast<std::size_t>(nw));
     for (double& l : lambda) l = seed(rng);
-    ASSERT_EQ(a.integrate_adjoint(0.0, s.x0.data(), s.u.data(), s.p.data(), lambda.data(), x.data(), adj.data()), 0)
+    ASSERT_EQ(a.integrate_adjoint(0.0, s.x0.data(), s.z0.data(), s.u.data(), s.p.data(), lambda.data(), x.data(),
+                                  z.data(), adj.data()),
+              0)
         << a.name;
     // The same forward pass but for rounding: an explicit method's forward
     // sensitivities evaluate f together with its Jacobian.
@@ -56,10 +61,11 @@ TEST_P(Adjoint, IsTheSeedTimesTheForwardSensitivities) {
     for (int w = 0; w < nw; ++w) {
       // Relative to the sum of the products' sizes: what rounding scales with.
       double expected = 0, scale = 0;
-      for (int i = 0; i < nx; ++i) {
-        const double term = lambda[i] * forward.dx[static_cast<std::size_t>(i * nw + w)];
-        expected += term;
-        scale += std::fabs(term);
+      for (int i = 0; i < nx + nz; ++i) {
+        const double d = i < nx ? forward.dx[static_cast<std::size_t>(i * nw + w)]
+                                : forward.dz[static_cast<std::size_t>((i - nx) * nw + w)];
+        expected += lambda[static_cast<std::size_t>(i)] * d;
+        scale += std::fabs(lambda[static_cast<std::size_t>(i)] * d);
       }
       EXPECT_NEAR(adj[w], expected, 1e-12 * std::fmax(scale, 1e-300)) << a.name << " w = " << w;
     }
@@ -67,6 +73,49 @@ TEST_P(Adjoint, IsTheSeedTimesTheForwardSensitivities) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Integrators, Adjoint, ::testing::ValuesIn(adjoint_integrators()),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
+
+// Single precision against the double adjoint of the same options: within
+// 64 eps_f STEPS of the largest sum_i |lambda_i dx_i/dw_j| (the bound the
+// firmware tests' single vectors use, tests/qemu/make_vectors.c.in, with the
+// forward sensitivities' scale in place of their condition number).
+class AdjointSingle : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(AdjointSingle, WithinItsRoundingOfDouble) {
+  const std::string name = GetParam();
+  const GeneratedIntegrator& single = integrator(name + "_adjoint_single");
+  const GeneratedIntegrator& twin = integrator(name + "_adjoint");
+  const RunResult forward = run(integrator(name), scenario(single.model));
+  const Scenario s = scenario(single.model);
+  const int nx = single.nx, nz = single.nz, nw = single.nw();
+  std::vector<double> lambda(static_cast<std::size_t>(nx + nz)), x(static_cast<std::size_t>(nx)),
+      z(static_cast<std::size_t>(nz + 1)), adj_single(static_cast<std::size_t>(nw)), adj_double(adj_single);
+  for (std::size_t i = 0; i < lambda.size(); ++i) lambda[i] = std::cos(1.0 + static_cast<double>(i));
+  ASSERT_EQ(single.integrate_adjoint(0.0, s.x0.data(), s.z0.data(), s.u.data(), s.p.data(), lambda.data(), x.data(),
+                                     z.data(), adj_single.data()),
+            0);
+  ASSERT_EQ(twin.integrate_adjoint(0.0, s.x0.data(), s.z0.data(), s.u.data(), s.p.data(), lambda.data(), x.data(),
+                                   z.data(), adj_double.data()),
+            0);
+  double scale = 0, worst = 0;
+  for (int w = 0; w < nw; ++w) {
+    double sum = 0;
+    for (int i = 0; i < nx + nz; ++i)
+      sum += std::fabs(lambda[static_cast<std::size_t>(i)] *
+                       (i < nx ? forward.dx[static_cast<std::size_t>(i * nw + w)]
+                               : forward.dz[static_cast<std::size_t>((i - nx) * nw + w)]));
+    scale = std::fmax(scale, sum);
+    worst = std::fmax(worst, std::fabs(adj_single[static_cast<std::size_t>(w)] - adj_double[static_cast<std::size_t>(w)]));
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", worst / scale);
+  RecordProperty("relative_difference", text);
+  EXPECT_LE(worst, 64 * FLT_EPSILON * single.steps * scale) << name << ": " << worst / scale << " of the scale";
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, AdjointSingle,
+                         ::testing::Values("crane_gl4_n5_newton6", "crane_erk4_n5_newton6", "chain_gl4_n5_newton6",
+                                           "pendulum_radau5_n5_newton6"),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
 // The discrete adjoint against the continuous one (CVODEA at 1e-12) at N, 2N
@@ -95,7 +144,10 @@ TEST_P(AdjointConvergence, ToCvodesAdjointAtTheMethodsOrder) {
   for (int n : {c.n, 2 * c.n, 4 * c.n}) {
     const GeneratedIntegrator& g = integrator(base + std::to_string(n) + "_h1_adjoint");
     std::vector<double> x(static_cast<std::size_t>(g.nx)), adj(static_cast<std::size_t>(g.nw()));
-    ASSERT_EQ(g.integrate_adjoint(0.0, s.x0.data(), s.u.data(), s.p.data(), seed.data(), x.data(), adj.data()), 0)
+    std::vector<double> z(1);
+    ASSERT_EQ(g.integrate_adjoint(0.0, s.x0.data(), nullptr, s.u.data(), s.p.data(), seed.data(), x.data(), z.data(),
+                                  adj.data()),
+              0)
         << g.name;
     double e = 0;
     for (std::size_t w = 0; w < adj.size(); ++w) e = std::fmax(e, std::fabs(adj[w] - ref.adj[w]) / scale);

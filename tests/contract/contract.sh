@@ -66,11 +66,11 @@ cmd_compile() {
       for sens in ift-r ift ind-ad fd none adjoint; do
         # --sens none for the small edge-case models only: the shipped ones take long enough. The other
         # implicit schemes there too, and on the crane and the pendulum with gl4. The adjoint on
-        # the ODEs among them and on the crane (DAEs are refused).
+        # the crane, the pendulum and the test models (DAEs with the stiffly accurate methods only).
         [[ $sens == none && $model != "$TEST_MODELS"/* ]] && continue
         if [[ $sens == adjoint ]]; then
-          [[ $name =~ ^(pendulum|kite_dae|mass_matrix)$ ]] && continue
-          [[ $model != "$TEST_MODELS"/* && $name != crane ]] && continue
+          [[ $name =~ ^(pendulum|kite_dae|mass_matrix)$ && ! $method =~ ^(radau|esdirk) ]] && continue
+          [[ $model != "$TEST_MODELS"/* && ! $name =~ ^(crane|pendulum)$ ]] && continue
         fi
         if [[ $sens =~ ^(ift|ind-ad|fd)$ ]]; then
           [[ $method == erk* ]] && continue
@@ -255,7 +255,7 @@ cmd_cli() {
   "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --alg-init 0 2> "$dir/err"; [[ $? == 1 ]] || fail "--alg-init 0 exit code"
   # --sens adjoint: what it does not take yet is refused, naming what to use instead.
   "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --sens adjoint 2> "$dir/err"; [[ $? == 1 ]] || fail "adjoint DAE exit code"
-  grep -q "sens adjoint differentiates ODEs only so far; model 'pendulum' has algebraic states" "$dir/err" ||
+  grep -q "sens adjoint differentiates DAEs with stiffly accurate methods only so far" "$dir/err" ||
     fail "adjoint DAE message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --sens adjoint --linear-solver qr 2> "$dir/err"; [[ $? == 1 ]] ||
     fail "adjoint QR exit code"

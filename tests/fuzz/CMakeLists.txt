@@ -99,14 +99,18 @@ irkgen_fuzz_tests(generator TIMEOUT 20 MAX_LEN 4096 DICT ${CMAKE_CURRENT_SOURCE_
 # Generated-code harnesses: one integrator generated in double and single
 # precision, compiled with the sanitizers and fuzzed through
 # fuzz_integrator.cpp (inputs from the fuzz bytes; see its comment).
-#   irkgen_fuzz_integrator(<name> MODEL <model> <irkgen_generate options> [GROUP <group>])
+#   irkgen_fuzz_integrator(<name> MODEL <model> <irkgen_generate options> [GROUP <group>] [ADJOINT])
 # The generated C compiles at -O0: the sanitizers instrument the same code,
 # and unrolled integrators compile five times faster than at -O1.
 set(integrator_flags -gline-tables-only -fsanitize=address,undefined -fno-sanitize-recover=all)
 function(irkgen_fuzz_integrator name)
-  cmake_parse_arguments(F "" "MODEL;GROUP;METHOD" "" ${ARGN})
+  cmake_parse_arguments(F "ADJOINT" "MODEL;GROUP;METHOD" "" ${ARGN})
   set(objects "")
   set(defines "")
+  if(F_ADJOINT)
+    list(APPEND defines -DIRKGEN_ADJOINT)
+    list(APPEND F_UNPARSED_ARGUMENTS SENS adjoint)
+  endif()
   if(NOT F_METHOD MATCHES "^erk")
     list(APPEND defines -DIRKGEN_NEWTON_CHECK)
   endif()
@@ -145,5 +149,6 @@ endfunction()
 find_program(IRKGEN_CLANG NAMES clang-14 clang)
 irkgen_fuzz_integrator(crane_gl4 MODEL crane METHOD gl4 STEPS 4)
 irkgen_fuzz_integrator(crane_erk4 MODEL crane METHOD erk4 STEPS 5)
+irkgen_fuzz_integrator(crane_gl4_adjoint MODEL crane METHOD gl4 STEPS 4 ADJOINT)
 irkgen_fuzz_integrator(pendulum_radau5 MODEL pendulum METHOD radau5 STEPS 4 HORIZON 1 OUTPUT forces:8 GROUP forces)
 irkgen_fuzz_integrator(pendulum_esdirk4 MODEL pendulum METHOD esdirk4 STEPS 4 HORIZON 1 OUTPUT forces:8 GROUP forces)

@@ -1,10 +1,11 @@
 // libFuzzer harness of one generated integrator, built twice (double and
 // single precision) with ASan + UBSan. The fuzz bytes choose every input
-// (t0, x0, z0, u, p): NaN, +-Inf, denormals, huge values or the model's
-// scenario perturbed by up to 10% of (1 + |value|). Checked for every input:
+// (t0, x0, z0, u, p, and with --sens adjoint the seed mem->lambda): NaN,
+// +-Inf, denormals, huge values or the model's scenario perturbed by up to
+// 10% of (1 + |value|). Checked for every input:
 //  - a non-finite input returns STATUS_BAD_INPUT and a finite one never does;
 //  - the status is one the header defines; on a nonzero status x_end,
-//    dx_end, z_end and dz_end are unchanged;
+//    dx_end, z_end, dz_end (and mem->adj) are unchanged;
 //  - on STATUS_OK every output (and continuous-output value) is finite;
 //  - for well-scaled inputs where both builds succeed without a Newton
 //    recovery, the single build agrees with the double one within the bound
@@ -20,7 +21,8 @@
 // (macro prefixes), their headers, IRKGEN_SCENARIO (the model's name in
 // tests/support/model_scenarios.h) and, for an output group, IRKGEN_GROUP
 // (its name) and IRKGEN_GROUP_MACRO (its part of the macro names, e.g. forces_);
-// IRKGEN_NEWTON_CHECK when the integrator has STATUS_NEWTON (implicit methods).
+// IRKGEN_NEWTON_CHECK when the integrator has STATUS_NEWTON (implicit methods),
+// IRKGEN_ADJOINT when it is generated with --sens adjoint.
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -41,7 +43,12 @@
 namespace {
 
 constexpr int nx = DM(NX), nz = DM(NZ), nu = DM(NU), np = DM(NP), nw = DM(NW);
-constexpr int n_inputs = 1 + nx + nz + nu + np;  // t0, x0, z0, u, p
+#ifdef IRKGEN_ADJOINT
+constexpr int n_seeds = nx;  // mem->lambda
+#else
+constexpr int n_seeds = 0;
+#endif
+constexpr int n_inputs = 1 + nx + nz + nu + np + n_seeds;  // t0, x0, z0, u, p, the seed
 #ifdef IRKGEN_GROUP
 constexpr int n_y = IRKGEN_CAT(DM(IRKGEN_GROUP_MACRO), POINTS) * IRKGEN_CAT(DM(IRKGEN_GROUP_MACRO), NY);
 #else
@@ -59,15 +66,16 @@ struct Outputs {
   std::vector<Real> x = std::vector<Real>(nx, kSentinel), dx = std::vector<Real>(nx * nw, kSentinel);
   std::vector<Real> z = std::vector<Real>(nz + 1, kSentinel), dz = std::vector<Real>(nz * nw + 1, kSentinel);
   std::vector<Real> y = std::vector<Real>(n_y + 1), dy = std::vector<Real>(n_y * nw + 1);
+  std::vector<Real> adj = std::vector<Real>(n_seeds > 0 ? nw : 0, kSentinel);  // mem->adj after the call
 
   bool unchanged() const {
-    for (const std::vector<Real>* v : {&x, &dx, &z, &dz})
+    for (const std::vector<Real>* v : {&x, &dx, &z, &dz, &adj})
       for (Real e : *v)
         if (e != static_cast<Real>(kSentinel)) return false;
     return true;
   }
   bool finite() const {
-    for (const std::vector<Real>* v : {&x, &z, &y})
+    for (const std::vector<Real>* v : {&x, &z, &y, &adj})
       for (Real e : *v)
         if (!std::isfinite(e)) return false;
     if (DM(SENSITIVITIES))
@@ -100,6 +108,10 @@ int run(Integrate integrate, const std::vector<double>& w, Outputs<Real>& out, l
                                           : static_cast<Real>(v);
   }
   static Memory mem;
+#ifdef IRKGEN_ADJOINT
+  for (int i = 0; i < nx; ++i) mem.lambda[i] = in[static_cast<std::size_t>(n_inputs - nx + i)];
+  for (int i = 0; i < nw; ++i) mem.adj[i] = static_cast<Real>(kSentinel);
+#endif
   const Real* x0 = in.data() + 1;
   const Real* u = x0 + nx + nz;
   const Real* p = u + nu;
@@ -115,6 +127,9 @@ int run(Integrate integrate, const std::vector<double>& w, Outputs<Real>& out, l
 #endif
   );
   recoveries = recovered(mem);
+#ifdef IRKGEN_ADJOINT
+  out.adj.assign(mem.adj, mem.adj + nw);
+#endif
   return status;
 }
 
@@ -122,7 +137,9 @@ int run(Integrate integrate, const std::vector<double>& w, Outputs<Real>& out, l
 std::vector<double> decode(const std::uint8_t* data, std::size_t size, bool& well_scaled) {
   const irkgen_test::Scenario sc = irkgen_test::scenario(IRKGEN_SCENARIO);
   std::vector<double> w = {0.0};
-  for (const std::vector<double>* part : {&sc.x0, &sc.z0, &sc.u, &sc.p}) w.insert(w.end(), part->begin(), part->end());
+  const std::vector<double> seed(static_cast<std::size_t>(n_seeds), 1.0);
+  for (const std::vector<double>* part : {&sc.x0, &sc.z0, &sc.u, &sc.p, &seed})
+    w.insert(w.end(), part->begin(), part->end());
   well_scaled = true;
   for (int i = 0; i < n_inputs && 3 * static_cast<std::size_t>(i) + 2 < size; ++i) {
     const std::uint8_t* b = data + 3 * i;

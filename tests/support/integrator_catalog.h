@@ -54,10 +54,10 @@ struct GeneratedIntegrator {
                  double* y);
   // Of the last call on this integrator.
   Diagnostics (*diagnostics)();
-  // --sens adjoint (null otherwise): one call with the seed lambda[nx]; x[nx]
-  // the end state, adj[nw] = lambda^T dx(T)/dw.
-  int (*integrate_adjoint)(double t0, const double* x0, const double* u, const double* p, const double* lambda,
-                           double* x, double* adj);
+  // --sens adjoint (null otherwise): one call with the seed lambda[nx + nz];
+  // x[nx] and z[nz] the end state, adj[nw] = lambda^T d(x, z)(T)/dw.
+  int (*integrate_adjoint)(double t0, const double* x0, const double* z0, const double* u, const double* p,
+                           const double* lambda, double* x, double* z, double* adj);
 
   int nw() const { return nx + nu + np; }
   // The model as a problem for cvodes_solve (explicit ODEs) or idas_solve.

@@ -123,14 +123,19 @@ void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, CodeWr
   param(r, "dinv", newton.rows > 0, uses.factors);
   param(r, "jac", v > 0, uses.jac || update_reads_jac);
   out.comment("Discrete adjoint of one implicit step (thesis 3.4) from the factors of M = dF/dK and the stage "
-              "Jacobians its forward pass kept at its converged stages: M^T mu = h (b (x) lambda) in b, then lambda "
-              "-= (dF/dx_n)^T mu and adj_(u,p) -= (dF/d(u,p))^T mu. adj holds (lambda, adj_(u,p)).");
+              "Jacobians its forward pass kept at its converged stages: M^T mu = h (b (x) lambda) in b" +
+              std::string(ctx.nz() > 0 ? ", plus the seed of z_{n+1} = Z_s in the last stage's z rows (seed_z: "
+                                         "lambda_z for the call's last step, 0 before)"
+                                       : "") +
+              ", then lambda -= (dF/dx_n)^T mu and adj_(u,p) -= (dF/d(u,p))^T mu. adj holds (lambda, adj_(u,p)).");
+  const int nz = ctx.nz();
+  if (nz > 0) params += "const " + r + "* seed_z, ";
   out.line("static void " + ctx.name("adjoint_step") + "(" + params + r + "* adj)");
   out.open("");
   bool depends = false;  // whether F depends on (x_n, u, p) at all
   for (const ModelFunctions::Entry& e : ctx.fns.jac) depends = depends || e.col < nw;
   if (!depends) {
-    out.line(unused + "(void)adj;  /* F does not depend on (x_n, u, p): lambda stays */");
+    out.line(unused + (nz > 0 ? "(void)seed_z; " : "") + "(void)adj;  /* F does not depend on (x_n, u, p): lambda stays */");
     out.close();
     out.line("");
     return;
@@ -141,6 +146,7 @@ void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, CodeWr
     for (int c = 0; c < ny; ++c) {
       LinearCombination rhs(ctx);
       if (c < nx) rhs.add(ctx.h * ctx.tableau.b(j), element("adj", c));
+      if (c >= nx && j == s - 1) rhs.add(element("seed_z", c - nx));  // z_{n+1} = Z_s (stiffly accurate)
       out.line(element("b", j * ny + c) + " = " + rhs.str() + ";");
     }
   profiled(ctx, Phase::Solve, out, [&] { out.block(solve.str()); });
@@ -152,24 +158,29 @@ void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, CodeWr
 void sweep(const EmitContext& ctx, const NewtonStructure* newton, CodeWriter& out) {
   const std::string r = ctx.pr.real();
   const std::string nx = ctx.macro("NX"), nw = ctx.macro("NW");
-  out.comment("The backward sweep of --sens adjoint: from adj = (mem->lambda, 0), the steps' adjoints in reverse "
-              "order leave mem->adj = lambda^T dx(T)/d(x0, u, p). Returns STATUS_NONFINITE, mem->adj unchanged, if "
-              "that is not finite.");
+  out.comment(std::string("The backward sweep of --sens adjoint: from adj = (mem->lambda, 0), the steps' adjoints "
+                          "in reverse order leave mem->adj = lambda^T d") +
+              (ctx.nz() > 0 ? "(x(T), z(T))" : "x(T)") +
+              "/d(x0, u, p). Returns STATUS_NONFINITE, mem->adj unchanged, if that is not finite.");
   out.line("static int " + ctx.name("adjoint") + "(" + memory_type(ctx) + "* mem, " + r + " t0, const " + r +
            "* u, const " + r + "* p)");
   out.open("");
   out.line(r + " adj[" + std::to_string(ctx.nw()) + "];");
+  if (ctx.nz() > 0) out.line(r + " seed_z[" + std::to_string(ctx.nz()) + "];  /* of z(T) = the last step's Z_s */");
   out.line("int step;");
   out.line("int i;");
   if (newton) out.line("(void)t0; (void)u; (void)p;");
   out.line("for (i = 0; i < " + nx + "; ++i) adj[i] = mem->lambda[i];");
   if (ctx.nw() > ctx.nx()) out.line("for (i = " + nx + "; i < " + nw + "; ++i) adj[i] = " + ctx.lit(0) + ";");
+  if (ctx.nz() > 0)
+    out.line("for (i = 0; i < " + ctx.macro("NZ") + "; ++i) seed_z[i] = mem->lambda[" + nx + " + i];");
   out.open("for (step = " + ctx.macro("STEPS") + " - 1; step >= 0; --step)");
   std::string args;
   for (const Kept& k : kept_arrays(ctx, newton))
     args += "mem->adjoint_" + k.name + " + step * " + std::to_string(k.size) + ", ";
   if (newton) {
-    out.line(ctx.name("adjoint_step") + "(" + args + "adj);");
+    out.line(ctx.name("adjoint_step") + "(" + args + (ctx.nz() > 0 ? "seed_z, " : "") + "adj);");
+    if (ctx.nz() > 0) out.line("for (i = 0; i < " + ctx.macro("NZ") + "; ++i) seed_z[i] = " + ctx.lit(0) + ";");
   } else {
     out.line(ctx.name("adjoint_step") + "(t0 + (" + r + ")step * " + ctx.macro("STEP_SIZE") + ", u, p, " + args +
              "adj);");
@@ -197,10 +208,13 @@ long adjoint_kept_values(const EmitContext& ctx, const NewtonStructure* newton) 
 
 void add_adjoint_memory(const EmitContext& ctx, const NewtonStructure* newton, std::vector<MemoryMember>& memory) {
   if (!ctx.adjoint()) return;
-  memory.push_back({"real", "lambda", ctx.nx(),
-                    "--sens adjoint: the seed lambda of x(T), set by the caller before a call"});
+  const bool dae = ctx.nz() > 0;
+  memory.push_back({"real", "lambda", ctx.ny(),
+                    std::string("--sens adjoint: the seed lambda of ") + (dae ? "(x(T), z(T))" : "x(T)") +
+                        ", set by the caller before a call"});
   memory.push_back({"real", "adj", ctx.nw(),
-                    "lambda^T dx(T)/dw, w = (x0, u, p), written by a call that returns STATUS_OK"});
+                    std::string("lambda^T d") + (dae ? "(x(T), z(T))" : "x(T)") +
+                        "/dw, w = (x0, u, p), written by a call that returns STATUS_OK"});
   for (const Kept& k : kept_arrays(ctx, newton))
     memory.push_back({k.type, "adjoint_" + k.name, ctx.options.steps * k.size, k.doc + ", for the sweep"});
 }

@@ -34,7 +34,7 @@ std::vector<std::pair<std::string, int>> checked_inputs(const EmitContext& ctx) 
   if (ctx.nz() > 0) inputs.push_back({"z0", ctx.nz()});
   if (ctx.model.nu() > 0) inputs.push_back({"u", ctx.model.nu()});
   if (ctx.model.np() > 0) inputs.push_back({"p", ctx.model.np()});
-  if (ctx.adjoint()) inputs.push_back({"mem->lambda", ctx.nx()});
+  if (ctx.adjoint()) inputs.push_back({"mem->lambda", ctx.ny()});
   return inputs;
 }
 
@@ -297,8 +297,9 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
     doc += std::string("; dx_end is not written (generated with --sens ") + to_string(ctx.options.sens) +
            ") and may be NULL";
   if (ctx.adjoint())
-    doc += "; with the seed mem->lambda[NX] set before the call, mem->adj[NW] = lambda^T dx_end/dw (the discrete "
-           "adjoint, by a backward sweep over the steps kept in mem)";
+    doc += std::string("; with the seed mem->lambda[") + (ctx.nz() > 0 ? "NX + NZ" : "NX") +
+           "] set before the call, mem->adj[NW] = lambda^T d" + (ctx.nz() > 0 ? "(x_end, z_end)" : "x_end") +
+           "/dw (the discrete adjoint, by a backward sweep over the steps kept in mem)";
   if (ctx.nz() > 0)
     doc += std::string("; z_end[NZ] = z(t0 + HORIZON), consistent with x_end") +
            (ctx.sensitivities() ? ", and dz_end[NZ*NW] laid out like dx_end" : ", dz_end as dx_end");
