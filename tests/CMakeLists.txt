@@ -174,9 +174,11 @@ foreach(model crane vanderpol powerkite chain quadrotor constant_linear)
     irkgen_test_integrator(${base} MODEL ${file} METHOD ${method} STEPS 5 HORIZON 0.1 NEWTON 6)
   endforeach()
 endforeach()
-# DAEs with stiffly accurate methods (z(T) the last stage's), and models in
-# DAE form without algebraic states, with the DAE tests' iterations.
-foreach(spec pendulum:radau5 pendulum:esdirk4 mass_matrix:radau3 fully_implicit:gl4 fully_implicit:radau5)
+# DAEs: stiffly accurate methods (z(T) the last stage's) and Gauss methods
+# (z(T) from the end-point correction), and models in DAE form without
+# algebraic states, with the DAE tests' iterations.
+foreach(spec pendulum:radau5 pendulum:esdirk4 pendulum:gl4 mass_matrix:radau3 mass_matrix:gl2 fully_implicit:gl4
+             fully_implicit:radau5)
   string(REPLACE ":" ";" spec "${spec}")
   list(GET spec 0 model)
   list(GET spec 1 method)

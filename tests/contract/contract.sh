@@ -66,12 +66,9 @@ cmd_compile() {
       for sens in ift-r ift ind-ad fd none adjoint; do
         # --sens none for the small edge-case models only: the shipped ones take long enough. The other
         # implicit schemes there too, and on the crane and the pendulum with gl4. The adjoint on
-        # the crane, the pendulum and the test models (DAEs with the stiffly accurate methods only).
+        # the crane, the pendulum and the test models.
         [[ $sens == none && $model != "$TEST_MODELS"/* ]] && continue
-        if [[ $sens == adjoint ]]; then
-          [[ $name =~ ^(pendulum|kite_dae|mass_matrix)$ && ! $method =~ ^(radau|esdirk) ]] && continue
-          [[ $model != "$TEST_MODELS"/* && ! $name =~ ^(crane|pendulum)$ ]] && continue
-        fi
+        [[ $sens == adjoint && $model != "$TEST_MODELS"/* && ! $name =~ ^(crane|pendulum)$ ]] && continue
         if [[ $sens =~ ^(ift|ind-ad|fd)$ ]]; then
           [[ $method == erk* ]] && continue
           [[ $model != "$TEST_MODELS"/* && ! ($method == gl4 && $name =~ ^(crane|pendulum)$) ]] && continue
@@ -254,9 +251,6 @@ cmd_cli() {
     fail "erk on a DAE message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --alg-init 0 2> "$dir/err"; [[ $? == 1 ]] || fail "--alg-init 0 exit code"
   # --sens adjoint: what it does not take yet is refused, naming what to use instead.
-  "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --sens adjoint 2> "$dir/err"; [[ $? == 1 ]] || fail "adjoint DAE exit code"
-  grep -q "sens adjoint differentiates DAEs with stiffly accurate methods only so far" "$dir/err" ||
-    fail "adjoint DAE message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --sens adjoint --linear-solver qr 2> "$dir/err"; [[ $? == 1 ]] ||
     fail "adjoint QR exit code"
   grep -q "use --linear-solver lu (the default) with it" "$dir/err" || fail "adjoint QR message: $(cat "$dir/err")"

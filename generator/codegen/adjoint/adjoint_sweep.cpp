@@ -36,6 +36,11 @@ std::vector<Kept> kept_arrays(const EmitContext& ctx, const NewtonStructure* new
 
 std::string memory_type(const EmitContext& ctx) { return ctx.name("memory"); }
 
+// A DAE whose z(T) is the last stage's Z_s (stiffly accurate): its seed
+// enters the last step's right-hand side; otherwise P_alg_adjoint takes it
+// through the end-point correction.
+bool seeds_last_stage(const EmitContext& ctx) { return ctx.nz() > 0 && ctx.tableau.stiffly_accurate(); }
+
 void explicit_step(const EmitContext& ctx, CodeWriter& out) {
   const int nx = ctx.nx(), nw = ctx.nw(), s = ctx.stages(), v = ctx.varying();
   const std::string r = ctx.pr.real();
@@ -124,11 +129,11 @@ void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, CodeWr
   param(r, "jac", v > 0, uses.jac || update_reads_jac);
   out.comment("Discrete adjoint of one implicit step (thesis 3.4) from the factors of M = dF/dK and the stage "
               "Jacobians its forward pass kept at its converged stages: M^T mu = h (b (x) lambda) in b" +
-              std::string(ctx.nz() > 0 ? ", plus the seed of z_{n+1} = Z_s in the last stage's z rows (seed_z: "
+              std::string(seeds_last_stage(ctx) ? ", plus the seed of z_{n+1} = Z_s in the last stage's z rows (seed_z: "
                                          "lambda_z for the call's last step, 0 before)"
                                        : "") +
               ", then lambda -= (dF/dx_n)^T mu and adj_(u,p) -= (dF/d(u,p))^T mu. adj holds (lambda, adj_(u,p)).");
-  const int nz = ctx.nz();
+  const int nz = seeds_last_stage(ctx) ? ctx.nz() : 0;
   if (nz > 0) params += "const " + r + "* seed_z, ";
   out.line("static void " + ctx.name("adjoint_step") + "(" + params + r + "* adj)");
   out.open("");
@@ -146,7 +151,7 @@ void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, CodeWr
     for (int c = 0; c < ny; ++c) {
       LinearCombination rhs(ctx);
       if (c < nx) rhs.add(ctx.h * ctx.tableau.b(j), element("adj", c));
-      if (c >= nx && j == s - 1) rhs.add(element("seed_z", c - nx));  // z_{n+1} = Z_s (stiffly accurate)
+      if (c >= nx && j == s - 1 && nz > 0) rhs.add(element("seed_z", c - nx));  // z_{n+1} = Z_s
       out.line(element("b", j * ny + c) + " = " + rhs.str() + ";");
     }
   profiled(ctx, Phase::Solve, out, [&] { out.block(solve.str()); });
@@ -166,21 +171,25 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, CodeWriter& ou
            "* u, const " + r + "* p)");
   out.open("");
   out.line(r + " adj[" + std::to_string(ctx.nw()) + "];");
-  if (ctx.nz() > 0) out.line(r + " seed_z[" + std::to_string(ctx.nz()) + "];  /* of z(T) = the last step's Z_s */");
+  if (seeds_last_stage(ctx))
+    out.line(r + " seed_z[" + std::to_string(ctx.nz()) + "];  /* of z(T) = the last step's Z_s */");
   out.line("int step;");
   out.line("int i;");
   if (newton) out.line("(void)t0; (void)u; (void)p;");
   out.line("for (i = 0; i < " + nx + "; ++i) adj[i] = mem->lambda[i];");
   if (ctx.nw() > ctx.nx()) out.line("for (i = " + nx + "; i < " + nw + "; ++i) adj[i] = " + ctx.lit(0) + ";");
-  if (ctx.nz() > 0)
+  if (seeds_last_stage(ctx))
     out.line("for (i = 0; i < " + ctx.macro("NZ") + "; ++i) seed_z[i] = mem->lambda[" + nx + " + i];");
+  else if (ctx.nz() > 0)  // z(T) from the end-point correction
+    out.line(ctx.name("alg_adjoint") + "(mem, adj);");
   out.open("for (step = " + ctx.macro("STEPS") + " - 1; step >= 0; --step)");
   std::string args;
   for (const Kept& k : kept_arrays(ctx, newton))
     args += "mem->adjoint_" + k.name + " + step * " + std::to_string(k.size) + ", ";
   if (newton) {
-    out.line(ctx.name("adjoint_step") + "(" + args + (ctx.nz() > 0 ? "seed_z, " : "") + "adj);");
-    if (ctx.nz() > 0) out.line("for (i = 0; i < " + ctx.macro("NZ") + "; ++i) seed_z[i] = " + ctx.lit(0) + ";");
+    out.line(ctx.name("adjoint_step") + "(" + args + (seeds_last_stage(ctx) ? "seed_z, " : "") + "adj);");
+    if (seeds_last_stage(ctx))
+      out.line("for (i = 0; i < " + ctx.macro("NZ") + "; ++i) seed_z[i] = " + ctx.lit(0) + ";");
   } else {
     out.line(ctx.name("adjoint_step") + "(t0 + (" + r + ")step * " + ctx.macro("STEP_SIZE") + ", u, p, " + args +
              "adj);");

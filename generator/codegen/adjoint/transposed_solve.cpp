@@ -56,7 +56,7 @@ class TransposedSolve {
   void diagonal(const NewtonBlock& block, CodeWriter& out) {
     if (block.identity) return;
     if (block.constant) {
-      constant_transposed(block.constant_lu, block.unknowns, out);
+      emit_constant_transposed_solve(block.constant_lu, block.unknowns, ctx_.pr, out);
       return;
     }
     const Elimination& el = block.eliminated;
@@ -66,7 +66,9 @@ class TransposedSolve {
       for (std::size_t k = 0; k < el.unknowns.size(); ++k) v.add(-el.recovery[k][c], element("b", el.unknowns[k]));
       out.line(element("b", block.unknowns[c]) + " = " + v.str() + ";");
     }
-    runtime_transposed(block, out);
+    uses_.factors = true;
+    uses_.lu = uses_.lu || block.plan.m > 1;
+    emit_lu_transposed_solve(block.plan, block.lu_offset, block.row_offset, block.unknowns, ctx_.pr, out);
     if (el.empty()) return;
     for (int e : el.unknowns) {  // b_E -= M_RE^T y_R
       LinearCombination v(ctx_);
@@ -75,60 +77,7 @@ class TransposedSolve {
       for (int rr : block.unknowns) any = subtract_entry(rr, e, v) || any;
       if (any) out.line(element("b", e) + " = " + v.str() + ";");
     }
-    if (!el.identity) constant_transposed(el.lu, el.unknowns, out);
-  }
-
-  // b_labels := D^-T b_labels, D^-1 from its generation-time factors.
-  void constant_transposed(const ConstantLu& lu, const std::vector<int>& labels, CodeWriter& out) const {
-    const std::size_t n = labels.size();
-    std::vector<std::vector<long double>> inverse(n, std::vector<long double>(n));  // inverse[row][col] of D^-1
-    for (std::size_t k = 0; k < n; ++k) {
-      std::vector<long double> unit(n, 0);
-      unit[k] = 1;
-      const std::vector<long double> column = lu.solve(unit);
-      for (std::size_t row = 0; row < n; ++row) inverse[row][k] = column[row];
-    }
-    out.open("");
-    out.line(ctx_.pr.real() + " y[" + std::to_string(n) + "];");
-    for (std::size_t l = 0; l < n; ++l) {
-      LinearCombination v(ctx_);
-      for (std::size_t k = 0; k < n; ++k) v.add(inverse[k][l], element("b", labels[k]));
-      out.line(element("y", static_cast<int>(l)) + " = " + v.str() + ";");
-    }
-    for (std::size_t l = 0; l < n; ++l) out.line(element("b", labels[l]) + " = " + element("y", static_cast<int>(l)) + ";");
-    out.close();
-  }
-
-  // P D = L U at run time (lu.h): U^T w = b in column order, L^T v = w
-  // backwards, and row i of the factors, the unknown perm[i], takes v_i.
-  void runtime_transposed(const NewtonBlock& block, CodeWriter& out) {
-    const LuPlan& plan = block.plan;
-    const int m = plan.m;
-    const auto lu = [&](int i, int j) { return element("lu", block.lu_offset + i * m + j); };
-    uses_.factors = true;
-    uses_.lu = uses_.lu || m > 1;
-    out.open("");
-    out.line(ctx_.pr.real() + " y[" + std::to_string(m) + "];");
-    for (int j = 0; j < m; ++j) {
-      std::string sum = element("b", block.unknowns[static_cast<std::size_t>(j)]);
-      bool terms = false;
-      for (int i = 0; i < j; ++i)
-        if (plan.fill[i][j]) {
-          sum += " - " + lu(i, j) + " * " + element("y", i);
-          terms = true;
-        }
-      out.line(element("y", j) + " = " + (terms ? "(" + sum + ")" : sum) + " * " +
-               element("dinv", block.row_offset + j) + ";");
-    }
-    for (int i = m - 1; i-- > 0;) {
-      std::string sum;
-      for (int j = i + 1; j < m; ++j)
-        if (plan.fill[j][i]) sum += " - " + lu(j, i) + " * " + element("y", j);
-      if (!sum.empty()) out.line(element("y", i) + " = " + element("y", i) + sum + ";");
-    }
-    for (int i = 0; i < m; ++i)
-      out.line("b[" + element("perm", block.row_offset + i) + "] = " + element("y", i) + ";");
-    out.close();
+    if (!el.identity) emit_constant_transposed_solve(el.lu, el.unknowns, ctx_.pr, out);
   }
 
   const EmitContext& ctx_;

@@ -57,14 +57,9 @@ void validate(const Options& o, const methods::Tableau& t) {
   if (o.max_code_kb < 1) throw std::invalid_argument("--max-code-kb must be positive");
 }
 
-// The limits of --sens adjoint: ODEs, or DAEs with a stiffly accurate method;
-// LU; and a kept trajectory the memory struct can hold.
+// The limits of --sens adjoint: LU, and a kept trajectory the memory struct
+// can hold.
 void check_adjoint(const EmitContext& ctx, const NewtonStructure* newton) {
-  if (ctx.nz() > 0 && !ctx.tableau.stiffly_accurate())
-    throw std::invalid_argument("--sens adjoint differentiates DAEs with stiffly accurate methods only so far (z(T) "
-                                "the last stage's, not " + ctx.tableau.name + "'s end-point correction); model '" +
-                                ctx.model.name + "' has algebraic states: use radau3, radau5, sdirk2, esdirk3 or "
-                                "esdirk4, or a forward scheme (ift-r)");
   if (ctx.options.linear_solver == LinearSolver::Qr && newton)
     throw std::invalid_argument("--sens adjoint solves with the transposed LU factors of the Newton matrix: use "
                                 "--linear-solver lu (the default) with it");

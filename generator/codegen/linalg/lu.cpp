@@ -419,6 +419,58 @@ void emit_lu_solve_function(const LuFactors& f, const std::vector<int>& labels, 
   out.line("");
 }
 
+void emit_lu_transposed_solve(const LuPlan& plan, int lu_offset, int row_offset, const std::vector<int>& labels,
+                              const CPrinter& pr, CodeWriter& out) {
+  const int m = plan.m;
+  const auto lu = [&](int i, int j) { return element("lu", lu_offset + i * m + j); };
+  out.open("");
+  out.line(pr.real() + " y[" + std::to_string(m) + "];");
+  for (int j = 0; j < m; ++j) {
+    std::string sum = element("b", labels[static_cast<std::size_t>(j)]);
+    bool terms = false;
+    for (int i = 0; i < j; ++i)
+      if (plan.fill[i][j]) {
+        sum += " - " + lu(i, j) + " * " + element("y", i);
+        terms = true;
+      }
+    out.line(element("y", j) + " = " + (terms ? "(" + sum + ")" : sum) + " * " + element("dinv", row_offset + j) + ";");
+  }
+  for (int i = m - 1; i-- > 0;) {
+    std::string sum;
+    for (int j = i + 1; j < m; ++j)
+      if (plan.fill[j][i]) sum += " - " + lu(j, i) + " * " + element("y", j);
+    if (!sum.empty()) out.line(element("y", i) + " = " + element("y", i) + sum + ";");
+  }
+  for (int i = 0; i < m; ++i) out.line("b[" + element("perm", row_offset + i) + "] = " + element("y", i) + ";");
+  out.close();
+}
+
+void emit_constant_transposed_solve(const ConstantLu& lu, const std::vector<int>& labels, const CPrinter& pr,
+                                    CodeWriter& out) {
+  const std::size_t n = labels.size();
+  std::vector<std::vector<long double>> inverse(n, std::vector<long double>(n));  // inverse[row][col] of A^-1
+  for (std::size_t k = 0; k < n; ++k) {
+    std::vector<long double> unit(n, 0);
+    unit[k] = 1;
+    const std::vector<long double> column = lu.solve(unit);
+    for (std::size_t row = 0; row < n; ++row) inverse[row][k] = column[row];
+  }
+  out.open("");
+  out.line(pr.real() + " y[" + std::to_string(n) + "];");
+  for (std::size_t l = 0; l < n; ++l) {  // y_l = sum_k (A^-1)_kl b_k
+    std::string sum;
+    for (std::size_t k = 0; k < n; ++k) {
+      const long double c = inverse[k][l];
+      if (c == 0) continue;
+      const std::string term = (c == 1 || c == -1 ? "" : pr.operand(std::fabs(c)) + " * ") + element("b", labels[k]);
+      sum += sum.empty() ? (c < 0 ? "-" : "") + term : (c < 0 ? " - " : " + ") + term;
+    }
+    out.line(element("y", static_cast<int>(l)) + " = " + (sum.empty() ? pr.literal(0) : sum) + ";");
+  }
+  for (std::size_t l = 0; l < n; ++l) out.line(element("b", labels[l]) + " = " + element("y", static_cast<int>(l)) + ";");
+  out.close();
+}
+
 bool emit_lu_multi_solve_function(const LuFactors& f, const std::vector<int>& labels, int rhs, int stride,
                                   const CPrinter& pr, const std::string& name, const std::string& doc, int max_lines,
                                   CodeWriter& out) {

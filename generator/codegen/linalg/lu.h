@@ -110,6 +110,15 @@ bool emit_lu_multi_solve_function(const LuFactors& factors, const std::vector<in
                                   const CPrinter& pr, const std::string& name, const std::string& doc, int max_lines,
                                   CodeWriter& out);
 
+// A C block (in braces) that solves A^T y = b in place with the factors of a
+// run-time factorisation P A = L U (emit_lu_factorize) at lu[lu_offset...],
+// perm[row_offset...] and dinv[row_offset...]: U^T w = b in column order,
+// column j reading b[labels[j]] (the labels the rows were factorised with);
+// L^T v = w backwards; then factor row i, the unknown perm[row_offset + i],
+// takes v_i. (The adjoint's transposed solves.)
+void emit_lu_transposed_solve(const LuPlan& plan, int lu_offset, int row_offset, const std::vector<int>& labels,
+                              const CPrinter& pr, CodeWriter& out);
+
 // LU with partial pivoting of a constant matrix at generation time. Returns
 // false if a pivot column is zero.
 struct ConstantLu {
@@ -119,6 +128,11 @@ struct ConstantLu {
   // A^-1 b, with the factors of A.
   std::vector<long double> solve(const std::vector<long double>& b) const;
 };
+
+// A C block that makes b[labels] := A^-T b[labels] for a constant A, from A^-1
+// computed here with its factors.
+void emit_constant_transposed_solve(const ConstantLu& lu, const std::vector<int>& labels, const CPrinter& pr,
+                                    CodeWriter& out);
 
 // The factors of a constant factorisation, as literals; row i reads b[labels[perm[i]]].
 LuFactors constant_factors(const ConstantLu& lu, const std::vector<int>& labels, const CPrinter& pr);

@@ -110,12 +110,18 @@ void AlgebraicSystem::emit_matrix(CodeWriter& out) const {
 }
 
 void AlgebraicSystem::emit_solve(CodeWriter& out) const {
-  const std::string r = ctx_.pr.real();
   if (constant_) {
     profiled(ctx_, Phase::Solve, out,
              [&] { emit_lu_solve(constant_factors(constant_lu_, labels_, ctx_.pr), labels_, ctx_.pr, out); });
     return;
   }
+  open_factors(out);
+  profiled(ctx_, Phase::Solve, out, [&] { emit_lu_solve(runtime_factors(plan_, 0, 0), labels_, ctx_.pr, out); });
+  out.close();
+}
+
+void AlgebraicSystem::open_factors(CodeWriter& out) const {
+  const std::string r = ctx_.pr.real();
   bool off_diagonal = false;
   for (int q = 0; q < plan_.m; ++q)
     for (int c = 0; c < plan_.m; ++c) off_diagonal = off_diagonal || (q != c && plan_.fill[q][c]);
@@ -123,8 +129,6 @@ void AlgebraicSystem::emit_solve(CodeWriter& out) const {
   if (off_diagonal) out.line("const " + r + "* const lu = mem->alg_lu;");
   out.line("const int* const perm = mem->alg_perm;");
   out.line("const " + r + "* const dinv = mem->alg_dinv;");
-  profiled(ctx_, Phase::Solve, out, [&] { emit_lu_solve(runtime_factors(plan_, 0, 0), labels_, ctx_.pr, out); });
-  out.close();
 }
 
 void AlgebraicSystem::emit_newton(CodeWriter& out) const {
@@ -212,6 +216,35 @@ void AlgebraicSystem::emit_functions(CodeWriter& out) const {
   out.close();
   out.line("");
   if (ctx_.sensitivities() && (corrects_end_point() || ctx_.z0_sensitivities)) emit_sensitivities(out);
+  if (ctx_.adjoint() && corrects_end_point()) emit_adjoint(out);
+}
+
+void AlgebraicSystem::emit_adjoint(CodeWriter& out) const {
+  const int nx = ctx_.nx(), nz = ctx_.nz(), nw = ctx_.nw();
+  const std::string r = ctx_.pr.real();
+  out.comment("The adjoint of z(T), corrected on 0 = g(T, x(T), z) (thesis eq. 4.17 transposed): N^T nu = lambda_z, "
+              "then adj -= dg/d(x, u, p)^T nu, with N and dg where alg_matrix evaluated them last: the call's last "
+              "corrected point.");
+  out.line("static void " + ctx_.name("alg_adjoint") + "(const " + ctx_.name("memory") + "* mem, " + r + "* adj)");
+  out.open("");
+  if (varying_ > 0) out.line("const " + r + "* const jac = mem->alg_jac;");
+  out.line(r + " b[" + std::to_string(nz) + "];");
+  for (int q = 0; q < nz; ++q) out.line(element("b", q) + " = " + element("mem->lambda", nx + q) + ";");
+  if (constant_) {
+    emit_constant_transposed_solve(constant_lu_, labels_, ctx_.pr, out);
+  } else {
+    open_factors(out);
+    emit_lu_transposed_solve(plan_, 0, 0, labels_, ctx_.pr, out);
+    out.close();
+  }
+  for (int c = 0; c < nw; ++c) {
+    LinearCombination v(ctx_);
+    v.add(element("adj", c));
+    for (int q = 0; q < nz; ++q) v.add_jacobian(-1, -ctx_.fns.algebraic_slots_begin, nx + q, c, element("b", q));
+    out.line(element("adj", c) + " = " + v.str() + ";");
+  }
+  out.close();
+  out.line("");
 }
 
 void AlgebraicSystem::emit_consistency(CodeWriter& out) const {
@@ -238,6 +271,12 @@ void AlgebraicSystem::emit_end_point(CodeWriter& out) const {
   if (ctx_.sensitivities()) {
     matrix_call(out, t_end, true);
     out.line(ctx_.name("alg_sensitivities") + "(mem);");
+  }
+  if (ctx_.adjoint() && varying_ > 0) {
+    out.comment("--sens adjoint: N and dg at the call's last corrected point, for " + ctx_.name("alg_adjoint") + ".");
+    out.open("if (step == " + ctx_.macro("STEPS") + " - 1)");
+    matrix_call(out, t_end, true);
+    out.close();
   }
 }
 

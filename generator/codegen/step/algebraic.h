@@ -22,7 +22,8 @@ class AlgebraicSystem {
 
   void add_memory(std::vector<MemoryMember>& memory) const;
   // static P_alg_matrix, P_alg_newton, P_consistent_z and, with
-  // sensitivities and an end-point correction, P_alg_sensitivities.
+  // sensitivities and an end-point correction, P_alg_sensitivities (with
+  // --sens adjoint P_alg_adjoint).
   void emit_functions(CodeWriter& out) const;
   // Statements making mem->z consistent at t0 (a status on failure).
   void emit_consistency(CodeWriter& out) const;
@@ -37,6 +38,11 @@ class AlgebraicSystem {
   void emit_newton(CodeWriter& out) const;
   void emit_sensitivities(CodeWriter& out) const;
   void emit_solve(CodeWriter& out) const;  // N b = b in place
+  // "{" and pointers to N's run-time factors, as a solve of them reads them.
+  void open_factors(CodeWriter& out) const;
+  // --sens adjoint with the end-point correction: P_alg_adjoint(mem, adj),
+  // the seed of z(T) through N^T and dg at the last corrected point.
+  void emit_adjoint(CodeWriter& out) const;
   // With `full`, dg/d(x, u, p) too (what the sensitivities read), else N's
   // entries only (a Newton iteration's): nothing when N is constant.
   void matrix_call(CodeWriter& out, const std::string& t, bool full) const;
