@@ -165,14 +165,18 @@ add_executable(bench_arkode bench_arkode.cpp)
 target_link_libraries(bench_arkode PRIVATE ${arkode_integrators} irkgen_reference)
 
 # The discrete adjoint against IFT-R (bench_adjoint.cpp): gl4 over 0.1 s in
-# 10 steps on the crane and the chains of 4 and 6 masses.
+# 10 steps on the crane and the chains of 4 and 6 masses, and on the crane
+# with its load group at 10 and 100 points.
 set(adjoint_integrators "")
-foreach(name crane chain chain6)
+foreach(name crane chain chain6 crane10 crane100)
   set(model ${name})
   set(consts "")
   if(name STREQUAL "chain6")
     set(model chain)
     set(consts CONST N=6)
+  elseif(name MATCHES "^crane([0-9]+)$")  # with the load group at that many points
+    set(model crane)
+    set(consts OUTPUT load:${CMAKE_MATCH_1})
   endif()
   foreach(sens ift-r adjoint)
     string(REPLACE "-" "" tag ${sens})

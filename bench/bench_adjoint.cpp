@@ -1,10 +1,12 @@
 // The discrete adjoint (--sens adjoint) against IFT-R forward sensitivities:
 // the gradient lambda^T dx(T)/dw of one call against the call that computes
 // all of dx(T)/dw, gl4 over 0.1 s in 10 steps on the crane and the chains of
-// 4 and 6 masses (issue 34's bar: the chain of 6 at most 0.5x). The two
-// calls are timed in interleaved rounds; the ratio is each round's, median
-// and range. Also: the memory struct's size, and the largest difference of
-// adj from lambda^T dx over the directions.
+// 4 and 6 masses (issue 34's bar: the chain of 6 at most 0.5x), and on the
+// crane with its load group at 10 and 100 points, seeded too (thesis 3.4
+// advises against adjoints with intermediate outputs). The two calls are
+// timed in interleaved rounds; the ratio is each round's, median and range.
+// Also: the memory struct's size, and the largest difference of adj from
+// lambda^T (dx, dy) over the directions.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +19,10 @@
 #include "adjoint_chain_gl4_iftr_integrator.h"
 #include "adjoint_crane_gl4_adjoint_integrator.h"
 #include "adjoint_crane_gl4_iftr_integrator.h"
+#include "adjoint_crane10_gl4_adjoint_integrator.h"
+#include "adjoint_crane10_gl4_iftr_integrator.h"
+#include "adjoint_crane100_gl4_adjoint_integrator.h"
+#include "adjoint_crane100_gl4_iftr_integrator.h"
 #include "model_scenarios.h"
 #include "timing.h"
 
@@ -25,29 +31,46 @@ namespace {
 using Vector = std::vector<double>;
 constexpr int kRounds = 7;
 
-// forward(x0, u, x, dx) and adjoint(x0, u, lambda, x, adj).
-#define IRKGEN_ADJOINT_CASE(name, label, NX, NU)                                                                   \
+// forward(x0, u, x, dx) and adjoint(x0, u, lambda, x, adj); `outputs` is
+// ", y, dy" for a case with an output group (seeded after x(T)), else empty,
+// and NY its values over all points.
+#define IRKGEN_ADJOINT_CASE(name, label, NX, NU, NY, outputs)                                                     \
   Case {                                                                                                           \
-    label, NX, NU, sizeof(adjoint_##name##_gl4_iftr_memory), sizeof(adjoint_##name##_gl4_adjoint_memory),         \
+    label, NX, NU, NY, sizeof(adjoint_##name##_gl4_iftr_memory), sizeof(adjoint_##name##_gl4_adjoint_memory),     \
         [](const double* x0, const double* u, double* x, double* dx) {                                             \
           static adjoint_##name##_gl4_iftr_memory mem;                                                             \
-          return adjoint_##name##_gl4_iftr_integrate(&mem, 0.0, x0, u, nullptr, x, dx);                            \
+          static double y[NY + 1], dy[(NY + 1) * (NX + NU)];                                                       \
+          (void)y;                                                                                                 \
+          (void)dy;                                                                                                \
+          return adjoint_##name##_gl4_iftr_integrate(&mem, 0.0, x0, u, nullptr, x, dx outputs);                    \
         },                                                                                                         \
         [](const double* x0, const double* u, const double* lambda, double* x, double* adj) {                     \
           static adjoint_##name##_gl4_adjoint_memory mem;                                                          \
-          std::copy(lambda, lambda + NX, mem.lambda);                                                              \
-          const int status = adjoint_##name##_gl4_adjoint_integrate(&mem, 0.0, x0, u, nullptr, x, nullptr);        \
+          static double y[NY + 1], dy[1];                                                                          \
+          (void)y;                                                                                                 \
+          (void)dy;                                                                                                \
+          std::copy(lambda, lambda + NX + NY, mem.lambda);                                                         \
+          const int status = adjoint_##name##_gl4_adjoint_integrate(&mem, 0.0, x0, u, nullptr, x, nullptr outputs); \
           std::copy(mem.adj, mem.adj + NX + NU, adj);                                                              \
+          return status;                                                                                           \
+        },                                                                                                         \
+        [](const double* x0, const double* u, double* x, double* dx, double* dy_out) {                             \
+          static adjoint_##name##_gl4_iftr_memory mem;                                                             \
+          static double y[NY + 1], dy[(NY + 1) * (NX + NU)];                                                       \
+          (void)y;                                                                                                 \
+          const int status = adjoint_##name##_gl4_iftr_integrate(&mem, 0.0, x0, u, nullptr, x, dx outputs);        \
+          std::copy(dy, dy + NY * (NX + NU), dy_out);                                                              \
           return status;                                                                                           \
         }                                                                                                          \
   }
 
 struct Case {
   const char* label;
-  int nx, nu;
+  int nx, nu, ny;
   std::size_t forward_memory, adjoint_memory;
   std::function<int(const double*, const double*, double*, double*)> forward;
   std::function<int(const double*, const double*, const double*, double*, double*)> adjoint;
+  std::function<int(const double*, const double*, double*, double*, double*)> forward_outputs;  // dy too
 };
 
 // The chain of masses at rest on the line from the origin to the end at (1, 0, 0).
@@ -64,21 +87,27 @@ irkgen_test::Scenario chain_at_rest(int masses) {
 }  // namespace
 
 int main() {
-  const std::vector<Case> cases{IRKGEN_ADJOINT_CASE(crane, "crane", 8, 2),
-                                IRKGEN_ADJOINT_CASE(chain, "chain N=4", 15, 3),
-                                IRKGEN_ADJOINT_CASE(chain6, "chain N=6", 27, 3)};
+#define IRKGEN_NO_OUTPUTS
+#define IRKGEN_LOAD , y, dy
+  const std::vector<Case> cases{IRKGEN_ADJOINT_CASE(crane, "crane", 8, 2, 0, IRKGEN_NO_OUTPUTS),
+                                IRKGEN_ADJOINT_CASE(chain, "chain N=4", 15, 3, 0, IRKGEN_NO_OUTPUTS),
+                                IRKGEN_ADJOINT_CASE(chain6, "chain N=6", 27, 3, 0, IRKGEN_NO_OUTPUTS),
+                                IRKGEN_ADJOINT_CASE(crane10, "crane y:10", 8, 2, 20, IRKGEN_LOAD),
+                                IRKGEN_ADJOINT_CASE(crane100, "crane y:100", 8, 2, 200, IRKGEN_LOAD)};
   std::printf("gl4 over 0.1 s in 10 steps, -O2: the adjoint gradient call (--sens adjoint) against the IFT-R call\n"
-              "(all of dx/dw); %d interleaved rounds, each the median of 15 batches; ratio per round, median (range)\n\n",
+              "(all of dx/dw, and dy/dw of the load group at 10 or 100 points, y:N, whose values the adjoint seeds\n"
+              "too); %d interleaved rounds, each the median of 15 batches; ratio per round, median (range)\n\n",
               kRounds);
-  std::printf("%-10s %4s %12s %12s %22s %14s %14s %12s\n", "model", "NW", "ift-r us", "adjoint us", "adjoint / ift-r",
+  std::printf("%-12s %4s %12s %12s %22s %14s %14s %12s\n", "model", "NW", "ift-r us", "adjoint us", "adjoint / ift-r",
               "ift-r mem B", "adjoint mem B", "max rel diff");
   for (const Case& c : cases) {
     const irkgen_test::Scenario s = c.nx == 8 ? irkgen_test::scenario("crane") : chain_at_rest(c.nx == 15 ? 4 : 6);
-    const int nw = c.nx + c.nu;
+    const int nw = c.nx + c.nu, seeds = c.nx + c.ny;
     Vector x(static_cast<std::size_t>(c.nx)), dx(static_cast<std::size_t>(c.nx * nw)), adj(static_cast<std::size_t>(nw));
-    Vector lambda(static_cast<std::size_t>(c.nx));
-    for (int i = 0; i < c.nx; ++i) lambda[static_cast<std::size_t>(i)] = std::sin(1.0 + i);
-    if (c.forward(s.x0.data(), s.u.data(), x.data(), dx.data()) != 0 ||
+    Vector dy(static_cast<std::size_t>(c.ny * nw + 1));
+    Vector lambda(static_cast<std::size_t>(seeds));
+    for (int i = 0; i < seeds; ++i) lambda[static_cast<std::size_t>(i)] = std::sin(1.0 + i);
+    if (c.forward_outputs(s.x0.data(), s.u.data(), x.data(), dx.data(), dy.data()) != 0 ||
         c.adjoint(s.x0.data(), s.u.data(), lambda.data(), x.data(), adj.data()) != 0) {
       std::printf("%s: a nonzero status\n", c.label);
       return 1;
@@ -86,9 +115,11 @@ int main() {
     double diff = 0;
     for (int w = 0; w < nw; ++w) {
       double expected = 0, scale = 0;
-      for (int i = 0; i < c.nx; ++i) {
-        expected += lambda[static_cast<std::size_t>(i)] * dx[static_cast<std::size_t>(i * nw + w)];
-        scale += std::fabs(lambda[static_cast<std::size_t>(i)] * dx[static_cast<std::size_t>(i * nw + w)]);
+      for (int i = 0; i < seeds; ++i) {
+        const double d = i < c.nx ? dx[static_cast<std::size_t>(i * nw + w)]
+                                  : dy[static_cast<std::size_t>((i - c.nx) * nw + w)];
+        expected += lambda[static_cast<std::size_t>(i)] * d;
+        scale += std::fabs(lambda[static_cast<std::size_t>(i)] * d);
       }
       diff = std::max(diff, std::fabs(adj[static_cast<std::size_t>(w)] - expected) / std::max(scale, 1e-300));
     }
@@ -99,7 +130,7 @@ int main() {
           [&] { c.adjoint(s.x0.data(), s.u.data(), lambda.data(), x.data(), adj.data()); }));
       ratio.push_back(t_adjoint.back() / t_forward.back());
     }
-    std::printf("%-10s %4d %12.2f %12.2f %22s %14zu %14zu %12.1e\n", c.label, nw, irkgen_bench::median(t_forward),
+    std::printf("%-12s %4d %12.2f %12.2f %22s %14zu %14zu %12.1e\n", c.label, nw, irkgen_bench::median(t_forward),
                 irkgen_bench::median(t_adjoint), irkgen_bench::spread(ratio).c_str(), c.forward_memory,
                 c.adjoint_memory, diff);
   }

@@ -556,7 +556,7 @@ class Report:
         self.text("The discrete adjoint (`--sens adjoint`: mem->adj = lambda^T dx(T)/dw in a backward sweep over the "
                   "kept factors) against the IFT-R call, which computes all of dx(T)/dw "
                   "(`build/bench/bench_adjoint`). The memory columns are `sizeof` the memory struct: the adjoint "
-                  "keeps every step's factors of M and stage Jacobians.")
+                  "keeps every step's factors of M and stage Jacobians, and each output point's Jacobian entries.")
         self.code_block(out)
 
     def machine(self):

@@ -43,7 +43,7 @@ irkgen_stage(irkgen_outputs
   SOURCES codegen/outputs/continuous_output.cpp codegen/outputs/error_estimate.cpp
   DEPENDS irkgen_step)
 irkgen_stage(irkgen_adjoint SOURCES codegen/adjoint/adjoint_sweep.cpp codegen/adjoint/transposed_solve.cpp
-  DEPENDS irkgen_step)
+  DEPENDS irkgen_outputs)
 irkgen_stage(irkgen_budget
   SOURCES codegen/budget/budget.cpp codegen/budget/executed.cpp
           codegen/budget/size_estimate.cpp

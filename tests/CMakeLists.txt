@@ -192,6 +192,25 @@ foreach(spec pendulum:radau5 pendulum:esdirk4 pendulum:gl4 mass_matrix:radau3 ma
                            SENS ${sens})
   endforeach()
 endforeach()
+# Output groups' seeds: the crane's load inside steps, the pendulum's
+# position inside steps and at their ends.
+foreach(spec crane:gl4:load:7:0.1:1 pendulum:radau5:position:8:1:3 pendulum:gl4:position:8:1:3)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 model)
+  list(GET spec 1 method)
+  list(GET spec 2 group)
+  list(GET spec 3 points)
+  list(GET spec 4 horizon)
+  list(GET spec 5 init)
+  foreach(sens ift-r adjoint)
+    set(name ${model}_${method}_n5_${group}_newton6)
+    if(sens STREQUAL "adjoint")
+      set(name ${name}_adjoint)
+    endif()
+    irkgen_test_integrator(${name} MODEL ${IRKGEN_MODELS}/${model}.irk METHOD ${method} STEPS 5 HORIZON ${horizon}
+                           NEWTON 6 NEWTON_INIT ${init} SENS ${sens} OUTPUT ${group}:${points})
+  endforeach()
+endforeach()
 # Single precision next to the double adjoints above.
 foreach(spec crane:gl4 crane:erk4 chain:gl4 pendulum:radau5)
   string(REPLACE ":" ";" spec "${spec}")

@@ -1,6 +1,6 @@
 // The discrete adjoint (--sens adjoint): lambda^T dx(T)/dw of one backward
 // sweep against the forward sensitivities of the same forward pass, for
-// random seeds of (x(T), z(T)) (tests/CMakeLists.txt pairs each
+// random seeds of (x(T), z(T)) and the output group's points (tests/CMakeLists.txt pairs each
 // <base>_adjoint with <base>, IFT-R or an explicit method's variational
 // equations).
 #include <cfloat>
@@ -16,9 +16,9 @@
 namespace irkgen_test {
 namespace {
 
-// The adjoint integrators that have a forward partner: <model>_<method>_n5_newton6_adjoint.
+// The adjoint integrators that have a forward partner: <base>_newton6_adjoint.
 std::vector<std::string> adjoint_integrators() {
-  const std::string suffix = "_n5_newton6_adjoint";
+  const std::string suffix = "_newton6_adjoint";
   std::vector<std::string> names;
   for (const GeneratedIntegrator* g : all_integrators()) {
     const std::string name = g->name;
@@ -43,11 +43,19 @@ TEST_P(Adjoint, IsTheSeedTimesTheForwardSensitivities) {
   const GeneratedIntegrator& f = forward_partner(a);
   const Scenario s = scenario(a.model);
   const RunResult forward = run(f, s);
-  const int nx = a.nx, nz = a.nz, nw = a.nw();
+  const int nx = a.nx, nz = a.nz, nw = a.nw(), ny = f.output_points * f.output_ny;
+  std::vector<double> y(static_cast<std::size_t>(ny + 1)), dy(static_cast<std::size_t>(ny * nw + 1));
+  if (ny > 0) {  // the output group's dy
+    std::vector<double> x(static_cast<std::size_t>(nx)), dx(static_cast<std::size_t>(nx * nw)),
+        z(static_cast<std::size_t>(nz + 1)), dz(static_cast<std::size_t>(nz * nw + 1));
+    ASSERT_EQ(f.integrate_output(0.0, s.x0.data(), s.z0.data(), s.u.data(), s.p.data(), x.data(), dx.data(), z.data(),
+                                 dz.data(), y.data(), dy.data()),
+              0);
+  }
   std::mt19937 rng(20261225);
   std::uniform_real_distribution<double> seed(-1.0, 1.0);
   for (int trial = 0; trial < 3; ++trial) {
-    std::vector<double> lambda(static_cast<std::size_t>(nx + nz)), x(static_cast<std::size_t>(nx)),
+    std::vector<double> lambda(static_cast<std::size_t>(nx + nz + ny)), x(static_cast<std::size_t>(nx)),
         z(static_cast<std::size_t>(nz + 1)), adj(static_cast<std::size_t>(nw));
     for (double& l : lambda) l = seed(rng);
     ASSERT_EQ(a.integrate_adjoint(0.0, s.x0.data(), s.z0.data(), s.u.data(), s.p.data(), lambda.data(), x.data(),
@@ -61,9 +69,10 @@ TEST_P(Adjoint, IsTheSeedTimesTheForwardSensitivities) {
     for (int w = 0; w < nw; ++w) {
       // Relative to the sum of the products' sizes: what rounding scales with.
       double expected = 0, scale = 0;
-      for (int i = 0; i < nx + nz; ++i) {
-        const double d = i < nx ? forward.dx[static_cast<std::size_t>(i * nw + w)]
-                                : forward.dz[static_cast<std::size_t>((i - nx) * nw + w)];
+      for (int i = 0; i < nx + nz + ny; ++i) {
+        const double d = i < nx        ? forward.dx[static_cast<std::size_t>(i * nw + w)]
+                         : i < nx + nz ? forward.dz[static_cast<std::size_t>((i - nx) * nw + w)]
+                                       : dy[static_cast<std::size_t>((i - nx - nz) * nw + w)];
         expected += lambda[static_cast<std::size_t>(i)] * d;
         scale += std::fabs(lambda[static_cast<std::size_t>(i)] * d);
       }

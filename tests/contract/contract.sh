@@ -85,7 +85,12 @@ cmd_compile() {
     --output rates:0.01,0.1
   generate pendulum "$dir" pendulum_out_ --method radau5 --steps 3 --precision "$precision" --output forces:4 \
     --output position:0.05
-  for name in crane_out pendulum_out; do
+  # ... with the adjoint: the groups' seeds in the sweep (pendulum: a group that reads no z).
+  generate crane "$dir" crane_out_adj_ --method gl4 --steps 3 --precision "$precision" --sens adjoint --output load:7 \
+    --output rates:0.01,0.1
+  generate pendulum "$dir" pendulum_out_adj_ --method radau5 --steps 3 --precision "$precision" --sens adjoint \
+    --output position:4
+  for name in crane_out pendulum_out crane_out_adj pendulum_out_adj; do
     $cc $flags $optimise -c "$dir/${name}_integrator.c" -o "$dir/obj/$name.o" ||
       fail "$cc $precision $name (continuous output) does not compile cleanly"
   done
@@ -254,8 +259,10 @@ cmd_cli() {
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --sens adjoint --linear-solver qr 2> "$dir/err"; [[ $? == 1 ]] ||
     fail "adjoint QR exit code"
   grep -q "use --linear-solver lu (the default) with it" "$dir/err" || fail "adjoint QR message: $(cat "$dir/err")"
-  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --sens adjoint --output load:4 2> "$dir/err"; [[ $? == 1 ]] ||
-    fail "adjoint output exit code"
+  "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --sens adjoint --output forces:4 2> "$dir/err"; [[ $? == 1 ]] ||
+    fail "adjoint output of z exit code"
+  grep -q "does not take a group that reads algebraic states yet" "$dir/err" ||
+    fail "adjoint output of z message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --sens adjoint --steps 100000000 2> "$dir/err"; [[ $? == 1 ]] ||
     fail "adjoint trajectory exit code"
   grep -q "use fewer steps per call" "$dir/err" || fail "adjoint trajectory message: $(cat "$dir/err")"

@@ -54,8 +54,9 @@ struct GeneratedIntegrator {
                  double* y);
   // Of the last call on this integrator.
   Diagnostics (*diagnostics)();
-  // --sens adjoint (null otherwise): one call with the seed lambda[nx + nz];
-  // x[nx] and z[nz] the end state, adj[nw] = lambda^T d(x, z)(T)/dw.
+  // --sens adjoint (null otherwise): one call with the seed lambda[nx + nz +
+  // output_points*output_ny]; x[nx] and z[nz] the end state, adj[nw] =
+  // lambda^T d(x, z, y)/dw.
   int (*integrate_adjoint)(double t0, const double* x0, const double* z0, const double* u, const double* p,
                            const double* lambda, double* x, double* z, double* adj);
 

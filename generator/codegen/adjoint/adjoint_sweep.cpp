@@ -99,7 +99,7 @@ void explicit_step(const EmitContext& ctx, CodeWriter& out) {
   out.line("");
 }
 
-void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, CodeWriter& out) {
+void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, bool outputs, CodeWriter& out) {
   const int nx = ctx.nx(), nw = ctx.nw(), ny = ctx.ny(), nk = ctx.nk(), s = ctx.stages(), v = ctx.varying();
   const std::string r = ctx.pr.real();
   CodeWriter solve;
@@ -135,12 +135,14 @@ void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, CodeWr
               ", then lambda -= (dF/dx_n)^T mu and adj_(u,p) -= (dF/d(u,p))^T mu. adj holds (lambda, adj_(u,p)).");
   const int nz = seeds_last_stage(ctx) ? ctx.nz() : 0;
   if (nz > 0) params += "const " + r + "* seed_z, ";
+  if (outputs) params += "const " + r + "* extra, ";
   out.line("static void " + ctx.name("adjoint_step") + "(" + params + r + "* adj)");
   out.open("");
   bool depends = false;  // whether F depends on (x_n, u, p) at all
   for (const ModelFunctions::Entry& e : ctx.fns.jac) depends = depends || e.col < nw;
   if (!depends) {
-    out.line(unused + (nz > 0 ? "(void)seed_z; " : "") + "(void)adj;  /* F does not depend on (x_n, u, p): lambda stays */");
+    out.line(unused + (nz > 0 ? "(void)seed_z; " : "") + (outputs ? "(void)extra; " : "") +
+             "(void)adj;  /* F does not depend on (x_n, u, p): lambda stays */");
     out.close();
     out.line("");
     return;
@@ -152,6 +154,7 @@ void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, CodeWr
       LinearCombination rhs(ctx);
       if (c < nx) rhs.add(ctx.h * ctx.tableau.b(j), element("adj", c));
       if (c >= nx && j == s - 1 && nz > 0) rhs.add(element("seed_z", c - nx));  // z_{n+1} = Z_s
+      if (outputs) rhs.add(element("extra", j * ny + c));
       out.line(element("b", j * ny + c) + " = " + rhs.str() + ";");
     }
   profiled(ctx, Phase::Solve, out, [&] { out.block(solve.str()); });
@@ -160,7 +163,7 @@ void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, CodeWr
   out.line("");
 }
 
-void sweep(const EmitContext& ctx, const NewtonStructure* newton, CodeWriter& out) {
+void sweep(const EmitContext& ctx, const NewtonStructure* newton, const ContinuousOutput& outputs, CodeWriter& out) {
   const std::string r = ctx.pr.real();
   const std::string nx = ctx.macro("NX"), nw = ctx.macro("NW");
   out.comment(std::string("The backward sweep of --sens adjoint: from adj = (mem->lambda, 0), the steps' adjoints "
@@ -173,6 +176,11 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, CodeWriter& ou
   out.line(r + " adj[" + std::to_string(ctx.nw()) + "];");
   if (seeds_last_stage(ctx))
     out.line(r + " seed_z[" + std::to_string(ctx.nz()) + "];  /* of z(T) = the last step's Z_s */");
+  if (!outputs.empty()) {
+    out.line(r + " xbar[" + std::to_string(ctx.nx()) + "];  /* the step's output seeds' share of lambda_n */");
+    out.line(r + " extra[" + std::to_string(ctx.nk()) + "];  /* ... of its stages' right-hand side */");
+    outputs.emit_adjoint_declarations(out);
+  }
   out.line("int step;");
   out.line("int i;");
   if (newton) out.line("(void)t0; (void)u; (void)p;");
@@ -186,8 +194,15 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, CodeWriter& ou
   std::string args;
   for (const Kept& k : kept_arrays(ctx, newton))
     args += "mem->adjoint_" + k.name + " + step * " + std::to_string(k.size) + ", ";
+  if (!outputs.empty()) {
+    out.line("for (i = 0; i < " + nx + "; ++i) xbar[i] = " + ctx.lit(0) + ";");
+    out.line("for (i = 0; i < " + ctx.macro("NK") + "; ++i) extra[i] = " + ctx.lit(0) + ";");
+    outputs.emit_adjoint_points(out);
+  }
   if (newton) {
-    out.line(ctx.name("adjoint_step") + "(" + args + (seeds_last_stage(ctx) ? "seed_z, " : "") + "adj);");
+    out.line(ctx.name("adjoint_step") + "(" + args + (seeds_last_stage(ctx) ? "seed_z, " : "") +
+             (outputs.empty() ? "" : "extra, ") + "adj);");
+    if (!outputs.empty()) out.line("for (i = 0; i < " + nx + "; ++i) adj[i] += xbar[i];");
     if (seeds_last_stage(ctx))
       out.line("for (i = 0; i < " + ctx.macro("NZ") + "; ++i) seed_z[i] = " + ctx.lit(0) + ";");
   } else {
@@ -215,27 +230,32 @@ long adjoint_kept_values(const EmitContext& ctx, const NewtonStructure* newton) 
   return per_step * ctx.options.steps;
 }
 
-void add_adjoint_memory(const EmitContext& ctx, const NewtonStructure* newton, std::vector<MemoryMember>& memory) {
+void add_adjoint_memory(const EmitContext& ctx, const NewtonStructure* newton, const ContinuousOutput& outputs,
+                        std::vector<MemoryMember>& memory) {
   if (!ctx.adjoint()) return;
   const bool dae = ctx.nz() > 0;
-  memory.push_back({"real", "lambda", ctx.ny(),
+  memory.push_back({"real", "lambda", ctx.ny() + outputs.seeds(),
                     std::string("--sens adjoint: the seed lambda of ") + (dae ? "(x(T), z(T))" : "x(T)") +
+                        (outputs.empty() ? "" : ", then of each output group's points, group by group") +
                         ", set by the caller before a call"});
   memory.push_back({"real", "adj", ctx.nw(),
                     std::string("lambda^T d") + (dae ? "(x(T), z(T))" : "x(T)") +
                         "/dw, w = (x0, u, p), written by a call that returns STATUS_OK"});
   for (const Kept& k : kept_arrays(ctx, newton))
     memory.push_back({k.type, "adjoint_" + k.name, ctx.options.steps * k.size, k.doc + ", for the sweep"});
+  outputs.add_adjoint_memory(memory);
 }
 
-void add_adjoint(const EmitContext& ctx, const NewtonStructure* newton, StepCode& step) {
+void add_adjoint(const EmitContext& ctx, const NewtonStructure* newton, const ContinuousOutput& outputs,
+                 StepCode& step) {
   if (!ctx.adjoint()) return;
-  add_adjoint_memory(ctx, newton, step.memory);
+  add_adjoint_memory(ctx, newton, outputs, step.memory);
+  outputs.emit_adjoint_functions(step.after_outputs);
   if (newton)
-    implicit_step(ctx, *newton, step.functions);
+    implicit_step(ctx, *newton, !outputs.empty(), step.after_outputs);
   else
-    explicit_step(ctx, step.functions);
-  sweep(ctx, newton, step.functions);
+    explicit_step(ctx, step.after_outputs);
+  sweep(ctx, newton, outputs, step.after_outputs);
   const std::vector<Kept> kept = kept_arrays(ctx, newton);
   std::size_t first = 0;
   if (!newton) {  // x_n, before the step advances it
@@ -245,13 +265,9 @@ void add_adjoint(const EmitContext& ctx, const NewtonStructure* newton, StepCode
     step.solve = solve;
   }
   for (std::size_t i = first; i < kept.size(); ++i) keep(kept[i], step.advance);
-}
-
-void emit_adjoint_call(const EmitContext& ctx, CodeWriter& out) {
-  if (!ctx.adjoint()) return;
-  out.comment("The discrete adjoint (--sens adjoint): the sweep back over the kept steps.");
-  out.line("status = " + ctx.name("adjoint") + "(mem, t0, u, p);");
-  out.line("if (status != " + ctx.macro("STATUS_OK") + ") return status;");
+  step.after_loop.comment("The discrete adjoint (--sens adjoint): the sweep back over the kept steps.");
+  step.after_loop.line("status = " + ctx.name("adjoint") + "(mem, t0, u, p);");
+  step.after_loop.line("if (status != " + ctx.macro("STATUS_OK") + ") return status;");
 }
 
 }  // namespace irkgen::codegen

@@ -26,6 +26,7 @@
 
 #include "codegen/context/emit_context.h"
 #include "codegen/linalg/newton_blocks.h"
+#include "codegen/outputs/continuous_output.h"
 #include "codegen/print/code_writer.h"
 #include "codegen/step/step_code.h"
 
@@ -33,20 +34,21 @@ namespace irkgen::codegen {
 
 // mem->lambda (the seed), mem->adj (the result) and what the forward pass
 // keeps for the sweep; `newton` is null for explicit methods.
-void add_adjoint_memory(const EmitContext& ctx, const NewtonStructure* newton, std::vector<MemoryMember>& memory);
+void add_adjoint_memory(const EmitContext& ctx, const NewtonStructure* newton, const ContinuousOutput& outputs,
+                        std::vector<MemoryMember>& memory);
 
 // The values (reals and ints) the forward pass keeps for the sweep, over
 // all steps.
 long adjoint_kept_values(const EmitContext& ctx, const NewtonStructure* newton);
 
 // The adjoint's part of a step (StepCode): its memory, P_adjoint_step and
-// P_adjoint (the sweep) among the functions, and the statements that keep
-// what the sweep reads: an explicit method's x_n before the step's solve and
+// P_adjoint (the sweep) among the functions, its call after the loop, and
+// the statements that keep what the sweep reads: an explicit method's x_n before the step's solve and
 // its stages K after its advance, or after it an implicit method's factors of
 // M and stage Jacobians.
-void add_adjoint(const EmitContext& ctx, const NewtonStructure* newton, StepCode& step);
-
-// "status = P_adjoint(mem, t0, u, p);" and its check, after the loop.
-void emit_adjoint_call(const EmitContext& ctx, CodeWriter& out);
+// The output groups' seeds enter the sweep at their points' steps
+// (ContinuousOutput::emit_adjoint_points).
+void add_adjoint(const EmitContext& ctx, const NewtonStructure* newton, const ContinuousOutput& outputs,
+                 StepCode& step);
 
 }  // namespace irkgen::codegen

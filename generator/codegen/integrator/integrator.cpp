@@ -43,9 +43,6 @@ void validate(const Options& o, const methods::Tableau& t) {
                                 "differentiates its Newton iterations; the explicit method " + o.method +
                                 " differentiates its stages exactly: use the default (ift-r), adjoint or none");
   if (o.sens == Sensitivities::Adjoint) {
-    if (!o.outputs.empty())
-      throw std::invalid_argument("--sens adjoint does not take --output groups yet (their seeds are not part of "
-                                  "the sweep): use a forward scheme (ift-r) with outputs");
     if (o.error_estimate)
       throw std::invalid_argument("--sens adjoint does not take --error-estimate yet: use a forward scheme with it");
   }
@@ -108,7 +105,7 @@ class Analysis {
       b.memory = erk_memory(ctx_);
     }
     add_error_estimate_memory(ctx_, b.memory);
-    add_adjoint_memory(ctx_, newton_.get(), b.memory);
+    add_adjoint_memory(ctx_, newton_.get(), ContinuousOutput(ctx_, plans_), b.memory);
     b.nk = ctx_.nk();
     b.steps = options_.steps;
     if (options_.error_estimate && !tableau_.has_embedded_pair()) add_companion(b);
@@ -229,11 +226,11 @@ GeneratedIntegrator generate(model::Model& model, Options options) {
   if (kilobytes(budget.code.source_bytes) > o.max_code_kb) refuse_above_limit(model, o, budget.code.source_bytes);
   StepCode step = analysis.newton() ? emit_irk(ctx, *analysis.newton()) : emit_erk(ctx);
   add_error_estimate_memory(ctx, step.memory);
-  add_adjoint(ctx, analysis.newton(), step);
+  const ContinuousOutput outputs(ctx, plans);
+  add_adjoint(ctx, analysis.newton(), outputs, step);
   std::unique_ptr<GeneratedIntegrator> companion;
   if (o.error_estimate && !ctx.estimates_by_embedded_pair())
     companion = std::make_unique<GeneratedIntegrator>(generate(model, companion_options(o)));
-  const ContinuousOutput outputs(ctx, plans);
   const CPrinter& printer = ctx.pr;
 
   GeneratedIntegrator out;

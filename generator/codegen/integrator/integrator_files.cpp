@@ -2,7 +2,6 @@
 
 #include <utility>
 
-#include "codegen/adjoint/adjoint_sweep.h"
 #include "codegen/collocation/newton_convergence.h"
 #include "codegen/collocation/newton_system.h"
 #include "codegen/integrator/version.h"
@@ -29,12 +28,12 @@ std::string integrate_signature(const EmitContext& ctx, const ContinuousOutput& 
 
 // The input arrays checked for finiteness, besides t0, before anything is
 // computed: x0, and z0, u, p where the model has them, with their sizes.
-std::vector<std::pair<std::string, int>> checked_inputs(const EmitContext& ctx) {
+std::vector<std::pair<std::string, int>> checked_inputs(const EmitContext& ctx, const ContinuousOutput& outputs) {
   std::vector<std::pair<std::string, int>> inputs = {{"x0", ctx.nx()}};
   if (ctx.nz() > 0) inputs.push_back({"z0", ctx.nz()});
   if (ctx.model.nu() > 0) inputs.push_back({"u", ctx.model.nu()});
   if (ctx.model.np() > 0) inputs.push_back({"p", ctx.model.np()});
-  if (ctx.adjoint()) inputs.push_back({"mem->lambda", ctx.ny()});
+  if (ctx.adjoint()) inputs.push_back({"mem->lambda", ctx.ny() + outputs.seeds()});
   return inputs;
 }
 
@@ -101,7 +100,7 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
   out.block(step.call_start.str());
   emit_error_estimate_reset(ctx, out);
   std::vector<std::string> inputs = {"t0"};
-  for (const auto& [name, size] : checked_inputs(ctx))
+  for (const auto& [name, size] : checked_inputs(ctx, outputs))
     for (int i = 0; i < size; ++i) inputs.push_back(element(name, i));
   out.comment("Nothing is computed from an infinite or NaN input.");
   emit_finite_check(ctx, inputs, "STATUS_BAD_INPUT", out);
@@ -130,7 +129,7 @@ void emit_integrate(const EmitContext& ctx, const StepCode& step, const Continuo
     if (!varying.empty()) emit_finite_check(ctx, varying, "STATUS_NONFINITE", out);
   }
   if (ctx.sensitivities() && nz > 0) emit_finite_check(ctx, "mem->sens_z", nz * nw, out);
-  emit_adjoint_call(ctx, out);
+  out.block(step.after_loop.str());
   for (int i = 0; i < nx; ++i) out.line(element("x_end", i) + " = " + element("mem->x", i) + ";");
   for (int i = 0; i < nz; ++i) out.line(element("z_end", i) + " = " + element("mem->z", i) + ";");
   if (ctx.sensitivities())
@@ -242,7 +241,7 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
   if (ctx.nz() > 0)
     out.line("#define " + ctx.macro("STATUS_INCONSISTENT") + " 3  /* z0 could not be made consistent: the last of " +
              std::to_string(ctx.options.alg_init) + " Newton corrections was above CONSISTENCY_TOL */");
-  const auto inputs = checked_inputs(ctx);
+  const auto inputs = checked_inputs(ctx, outputs);
   std::string listed = "t0";
   for (std::size_t i = 0; i < inputs.size(); ++i) listed += (i + 1 == inputs.size() ? " or " : ", ") + inputs[i].first;
   out.line("#define " + ctx.macro("STATUS_BAD_INPUT") + " 4  /* " + listed +
@@ -298,8 +297,9 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
            ") and may be NULL";
   if (ctx.adjoint())
     doc += std::string("; with the seed mem->lambda[") + (ctx.nz() > 0 ? "NX + NZ" : "NX") +
-           "] set before the call, mem->adj[NW] = lambda^T d" + (ctx.nz() > 0 ? "(x_end, z_end)" : "x_end") +
-           "/dw (the discrete adjoint, by a backward sweep over the steps kept in mem)";
+           (outputs.empty() ? "" : " + the groups' POINTS*NY") + "] set before the call, mem->adj[NW] = lambda^T d" +
+           (ctx.nz() > 0 ? "(x_end, z_end" : "(x_end") + (outputs.empty() ? "" : ", y_NAME...") +
+           ")/dw (the discrete adjoint, by a backward sweep over the steps kept in mem)";
   if (ctx.nz() > 0)
     doc += std::string("; z_end[NZ] = z(t0 + HORIZON), consistent with x_end") +
            (ctx.sensitivities() ? ", and dz_end[NZ*NW] laid out like dx_end" : ", dz_end as dx_end");
@@ -354,6 +354,7 @@ void emit_source(const EmitContext& ctx, const StepCode& step, const ContinuousO
                        ctx.nz() > 0 && !ctx.tableau.is_explicit(), ctx.pr, out);
   out.block(step.functions.str());
   outputs.emit_functions(out);
+  out.block(step.after_outputs.str());
   emit_integrate(ctx, step, outputs, plans, out);
 }
 

@@ -1,5 +1,6 @@
 #include "codegen/outputs/continuous_output.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -102,6 +103,7 @@ std::vector<OutputGroupPlan> plan_outputs(model::Model& m, const ModelFunctions&
     if (!group)
       throw std::invalid_argument(arg + "the model has no output group '" + r.group + "' (its groups: " +
                                   group_names(m) + ")");
+    const bool adjoint = options.sens == Sensitivities::Adjoint;
     for (const OutputGroupPlan& p : plans)
       if (p.group == group) throw std::invalid_argument(arg + "the group '" + r.group + "' is requested twice");
     OutputGroupPlan plan;
@@ -124,6 +126,11 @@ std::vector<OutputGroupPlan> plan_outputs(model::Model& m, const ModelFunctions&
       for (std::size_t c = 0; c < columns.size(); ++c)
         if (&m.graph.node(columns[c]) == n) plan.reads[c] = true;
     }
+    for (int c = 0; c < fns.nz && adjoint; ++c)
+      if (plan.reads[static_cast<std::size_t>(fns.z_column(c))])
+        throw std::invalid_argument(arg + "--sens adjoint does not take a group that reads algebraic states yet (z "
+                                          "inside a step interpolates z_n of the previous step): use a forward "
+                                          "scheme (ift-r) with it");
     const auto jac = graph::jacobian(m.graph, group->values, columns);
     for (int i = 0; i < plan.ny(); ++i)
       for (int c = 0; c < fns.columns(); ++c) {
@@ -250,7 +257,7 @@ void ContinuousOutput::emit_values_function(const OutputGroupPlan& g, CodeWriter
   std::vector<Assignment> assignments;
   for (int i = 0; i < g.ny(); ++i) assignments.push_back({element("y", i), g.group->values[static_cast<std::size_t>(i)]});
   std::string layout;
-  const bool jac = ctx_.sensitivities() && g.varying > 0;
+  const bool jac = (ctx_.sensitivities() || ctx_.adjoint()) && g.varying > 0;
   if (jac)
     for (const ModelFunctions::Entry& e : g.jac)
       if (!e.constant) {
@@ -380,7 +387,7 @@ void ContinuousOutput::emit_point_function(const OutputGroupPlan& g, bool end, C
     }
     body.line(element("z", c) + " = " + v.str() + ";");
   }
-  const bool jac = sens && g.varying > 0;
+  const bool jac = (sens || ctx_.adjoint()) && g.varying > 0;
   body.line(ctx_.name(g.group->name + "_values") + "(" + (end ? "t" : "t + c[0]") + ", " +
             (reads.xdot.empty() ? "0" : "xdot") + ", " + (reads.x.empty() ? "0" : "x") + ", " +
             (ctx_.nz() > 0 ? std::string(reads.z.empty() ? "0" : "z") + ", " : "") + "u, p, y" +
@@ -453,12 +460,13 @@ void ContinuousOutput::emit_point_function(const OutputGroupPlan& g, bool end, C
                         std::string(sens ? ", Alg. 5.2 lines 4-7" : "") + "), c the point's row of " +
                         ctx_.name(g.group->name + "_weights") + "; only what the group reads is computed.");
   out.line("static int " + name + "(const " + ctx_.name("memory") + "* mem, " + r + " t, const " + r + "* u, const " + r +
-           "* p, " + (end ? "" : "const " + r + "* c, ") + r + "* y" + (sens ? ", " + r + "* dy" : "") + ")");
+           "* p, " + (end ? "" : "const " + r + "* c, ") + r + "* y" + (sens ? ", " + r + "* dy" : "") +
+           (ctx_.adjoint() && jac ? ", " + r + "* jac" : "") + ")");
   out.open("");
   if (!reads.xdot.empty()) out.line(r + " xdot[" + std::to_string(nx) + "];");
   if (!reads.x.empty()) out.line(r + " x[" + std::to_string(nx) + "];");
   if (!reads.z.empty()) out.line(r + " z[" + std::to_string(ctx_.nz()) + "];");
-  if (jac) out.line(r + " jac[" + std::to_string(g.varying) + "];");
+  if (jac && !ctx_.adjoint()) out.line(r + " jac[" + std::to_string(g.varying) + "];");
   if (slots > 0) out.line(r + " d[" + std::to_string(slots) + "];");
   if (reads.xdot.empty() && reads.x.empty() && reads.z.empty() && slots == 0) out.line("(void)mem;");
   out.block(body.str());
@@ -491,6 +499,9 @@ void ContinuousOutput::emit_point_call(const OutputGroupPlan& g, bool end, CodeW
            n + " + " + next + " * " + ctx_.macro(n + "_NY") +
            (ctx_.sensitivities() ? ", dy_" + n + " + " + next + " * " + ctx_.macro(n + "_NY") + " * " + ctx_.macro("NW")
                                  : "") +
+           (ctx_.adjoint() && g.varying > 0
+                ? ", mem->adjoint_" + n + "_jac + " + next + " * " + std::to_string(g.varying)
+                : "") +
            ");");
   out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
   out.line("++" + next + ";");
@@ -521,6 +532,127 @@ void ContinuousOutput::emit_step_end(CodeWriter& out) const {
              "] == step)");
     emit_point_call(g, true, out);
     out.close();
+  }
+}
+
+int ContinuousOutput::seeds() const {
+  int n = 0;
+  for (const OutputGroupPlan& g : plans_) n += static_cast<int>(g.points.size()) * g.ny();
+  return n;
+}
+
+void ContinuousOutput::add_adjoint_memory(std::vector<MemoryMember>& memory) const {
+  for (const OutputGroupPlan& g : plans_)
+    if (g.varying > 0)
+      memory.push_back({"real", "adjoint_" + g.group->name + "_jac", static_cast<int>(g.points.size()) * g.varying,
+                        "the varying entries of group " + g.group->name + "'s dpsi/d(x, u, p, xdot) at each point, "
+                        "for the sweep"});
+}
+
+void ContinuousOutput::emit_adjoint_functions(CodeWriter& out) const {
+  const ModelFunctions& f = ctx_.fns;
+  const int nx = f.nx, nw = f.nw(), ny = f.ny(), s = ctx_.stages();
+  const std::string r = ctx_.pr.real();
+  const methods::DenseOutputWeights at_end = methods::dense_output_weights(ctx_.tableau, 1);
+  for (const OutputGroupPlan& g : plans_) {
+    const WeightLayout wl = layout_of(reads_of(g, f), s);
+    std::vector<int> columns;  // the columns psi depends on, in order
+    for (const ModelFunctions::Entry& e : g.jac)
+      if (std::find(columns.begin(), columns.end(), e.col) == columns.end()) columns.push_back(e.col);
+    std::sort(columns.begin(), columns.end());
+    for (bool end : {false, true}) {
+      if (end ? !g.has_end : g.taus.empty()) continue;
+      CodeWriter body;
+      bool reads_adj = false, reads_extra = false, reads_xbar = false;
+      for (std::size_t k = 0; k < columns.size(); ++k) {  // bar_k = sum_i dpsi_i/dcol_k seed_i
+        LinearCombination v(ctx_);
+        for (const ModelFunctions::Entry& e : g.jac) {
+          if (e.col != columns[k]) continue;
+          if (e.constant)
+            v.add(e.value, element("seed", e.row));
+          else
+            v.add(element("jac", e.slot) + " * " + element("seed", e.row));
+        }
+        body.line(element("bar", static_cast<int>(k)) + " = " + v.str() + ";");
+      }
+      for (std::size_t k = 0; k < columns.size(); ++k) {
+        const int col = columns[k];
+        const std::string bar = element("bar", static_cast<int>(k));
+        if (col < nw && (col >= nx || end)) {  // (u, p), or x_{n+1}
+          body.line(element("adj", col) + " += " + bar + ";");
+          reads_adj = true;
+          continue;
+        }
+        reads_extra = true;
+        if (col < nx) {  // x(tau) = x_n + sum_m c_m k_m
+          reads_xbar = true;
+          body.line(element("xbar", col) + " += " + bar + ";");
+          for (int m = 0; m < s; ++m)
+            body.line(element("extra", m * ny + col) + " += " + weight(wl.x + m, bar) + ";");
+          continue;
+        }
+        const int c = col - nw;  // xdot(tau) = sum_m l_m(tau) k_m
+        for (int m = 0; m < s; ++m) {
+          if (end && at_end.derivative(m) == 0) continue;
+          body.line(element("extra", m * ny + c) + " += " +
+                    (end ? ctx_.lit(at_end.derivative(m)) + " * " + bar : weight(wl.xdot + m, bar)) + ";");
+        }
+      }
+      const std::string& n = g.group->name;
+      out.comment("--sens adjoint: a seed of group '" + n + "' at a point " +
+                  (end ? std::string("at a step's end: x_{n+1} into adj (lambda_{n+1}), der(x) = sum_m l_m(1) k_m "
+                                     "into extra")
+                       : std::string("inside a step, c its row of ") + ctx_.name(n + "_weights") +
+                             ": x_n into xbar, the stages through the polynomial's weights into extra") +
+                  ", (u, p) into adj; jac the point's kept entries.");
+      out.line("static void " + ctx_.name(n + (end ? "_adjoint_at_end" : "_adjoint_inside")) + "(" +
+               (g.varying > 0 ? "const " + r + "* jac, " : "") + (end ? "" : "const " + r + "* c, ") + "const " + r +
+               "* seed, " + (end ? "" : r + "* xbar, ") + r + "* extra, " + r + "* adj)");
+      out.open("");
+      if (!columns.empty()) out.line(r + " bar[" + std::to_string(columns.size()) + "];");
+      std::string unused = std::string(columns.empty() ? "(void)seed; " : "") +
+                           (!end && !reads_extra ? "(void)c; " : "") + (!end && !reads_xbar ? "(void)xbar; " : "") +
+                           (!reads_extra ? "(void)extra; " : "") + (!reads_adj ? "(void)adj; " : "");
+      if (!unused.empty()) out.line(unused.substr(0, unused.size() - 1));
+      out.block(body.str());
+      out.close();
+      out.line("");
+    }
+  }
+}
+
+void ContinuousOutput::emit_adjoint_declarations(CodeWriter& out) const {
+  for (const OutputGroupPlan& g : plans_)
+    out.line("long point_" + g.group->name + " = " + ctx_.macro(g.group->name + "_POINTS") + " - 1;  /* the sweep's "
+             "next point of " + g.group->name + " */");
+}
+
+void ContinuousOutput::emit_adjoint_points(CodeWriter& out) const {
+  int offset = ctx_.ny();  // the group's seeds in mem->lambda
+  for (const OutputGroupPlan& g : plans_) {
+    const std::string& n = g.group->name;
+    const std::string point = "point_" + n;
+    const std::string jac = g.varying > 0 ? "mem->adjoint_" + n + "_jac + " + point + " * " + std::to_string(g.varying) + ", " : "";
+    const std::string seed = "mem->lambda + " + std::to_string(offset) + " + " + point + " * " + ctx_.macro(n + "_NY");
+    const std::string inside = ctx_.name(n + "_adjoint_inside") + "(" + jac + ctx_.name(n + "_weights") + "[" +
+                               ctx_.name(n + "_point_row") + "[" + point + "]], " + seed + ", xbar, extra, adj);";
+    const std::string at_end = ctx_.name(n + "_adjoint_at_end") + "(" + jac + seed + ", extra, adj);";
+    out.open("while (" + point + " >= 0 && (long)" + ctx_.name(n + "_point_step") + "[" + point + "] == step)");
+    if (g.taus.empty()) {
+      out.line(at_end);
+    } else if (!g.has_end) {
+      out.line(inside);
+    } else {
+      out.open("if (" + ctx_.name(n + "_point_row") + "[" + point + "] == " + std::to_string(g.taus.size()) + ")");
+      out.line(at_end);
+      out.close();
+      out.open("else");
+      out.line(inside);
+      out.close();
+    }
+    out.line("--" + point + ";");
+    out.close();
+    offset += static_cast<int>(g.points.size()) * g.ny();
   }
 }
 

@@ -11,6 +11,7 @@
 
 #include "codegen/context/emit_context.h"
 #include "codegen/model_code/model_functions.h"
+#include "codegen/step/step_code.h"
 
 namespace irkgen::codegen {
 
@@ -70,6 +71,23 @@ class ContinuousOutput {
   void emit_declarations(CodeWriter& out) const;
   void emit_inside_step(CodeWriter& out) const;
   void emit_step_end(CodeWriter& out) const;
+
+  // --sens adjoint (codegen/adjoint/adjoint_sweep.h). The seeds of the
+  // groups' values, sum of POINTS*NY, after those of (x(T), z(T)) in
+  // mem->lambda, group by group, point by point.
+  int seeds() const;
+  // What the forward pass keeps: each point's varying entries of dpsi/d(x,
+  // u, p, xdot), mem->adjoint_<NAME>_jac.
+  void add_adjoint_memory(std::vector<MemoryMember>& memory) const;
+  // P_<NAME>_adjoint_inside and _at_end: a point's seed ybar through
+  // dpsi^T into xbar (x_n, inside a step) or adj (x_{n+1}, at its end), into
+  // `extra` (the step's stages, through the polynomial's weights) and into
+  // adj's (u, p).
+  void emit_adjoint_functions(CodeWriter& out) const;
+  // The sweep's cursors, and its statements for the points of step `step`
+  // before the step's own adjoint (arrays xbar[NX], extra[NK] and adj).
+  void emit_adjoint_declarations(CodeWriter& out) const;
+  void emit_adjoint_points(CodeWriter& out) const;
 
  private:
   void emit_values_function(const OutputGroupPlan& g, CodeWriter& out) const;

@@ -25,6 +25,7 @@ struct MemoryMember {
 struct StepCode {
   std::vector<MemoryMember> memory;  // arrays the step functions need in the memory struct
   CodeWriter functions;              // static helper functions
+  CodeWriter after_outputs;          // ... that read the output groups' tables (the adjoint's sweep)
   CodeWriter declarations;           // locals of <prefix>integrate the step code uses
   CodeWriter call_start;             // statements at the start of every call, before its inputs are checked
   CodeWriter before_loop;            // statements before the step loop
@@ -33,6 +34,7 @@ struct StepCode {
   CodeWriter solve;    // the stages K (and dK/dw); x_n, z_n and their sensitivities unchanged
   CodeWriter advance;  // x_{n+1}, z_{n+1} and their sensitivities
   CodeWriter next;     // the next step's initial stages
+  CodeWriter after_loop;  // statements after the last step, before the outputs are written (the adjoint's sweep)
   std::vector<graph::Op> math;  // math functions the step's own code calls (QR's sqrt)
 };
 
