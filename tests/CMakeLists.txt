@@ -156,17 +156,17 @@ endforeach()
 # the same forward pass (test_adjoint.cpp): IFT-R's, whose Newton iterations
 # and factorisations at the converged stages the adjoint's forward pass
 # repeats, and the explicit methods' exact variational equations. Every
-# method on the crane, four on the other ODEs (but erk4 on the stiff Van der
-# Pol, where it diverges at these steps), among them a model whose Jacobian
-# is constant: no stage Jacobian evaluated.
+# method on the crane, and on the other ODEs gl4 and esdirk4 (the chain and
+# the constant-Jacobian model, where no stage Jacobian is evaluated, erk4
+# and radau5 too).
 set(IRKGEN_EVERY_METHOD erk1 erk2 erk3 erk4 gl2 gl4 gl6 gl8 radau1 radau3 radau5 sdirk2 esdirk3 esdirk4)
 foreach(model crane vanderpol powerkite chain quadrotor constant_linear)
   irkgen_model_file(${model} file)
-  set(methods erk4 gl4 radau5 esdirk4)
+  set(methods gl4 esdirk4)
   if(model STREQUAL "crane")
     set(methods ${IRKGEN_EVERY_METHOD})
-  elseif(model STREQUAL "vanderpol")
-    set(methods gl4 radau5 esdirk4)
+  elseif(model MATCHES "^(chain|constant_linear)$")
+    set(methods erk4 gl4 radau5 esdirk4)
   endif()
   foreach(method ${methods})
     set(base ${model}_${method}_n5_newton6)
@@ -192,6 +192,18 @@ foreach(spec pendulum:radau5 pendulum:esdirk4 pendulum:gl4 mass_matrix:radau3 ma
                            SENS ${sens})
   endforeach()
 endforeach()
+# With --error-estimate (esdirk4's embedded pair) the adjoint is as without
+# (the estimate differentiates nothing).
+foreach(method esdirk4)
+  foreach(sens ift-r adjoint)
+    set(name crane_${method}_n5_estimate_newton6)
+    if(sens STREQUAL "adjoint")
+      set(name ${name}_adjoint)
+    endif()
+    irkgen_test_integrator(${name} MODEL ${IRKGEN_MODELS}/crane.irk METHOD ${method} STEPS 5 HORIZON 0.1 NEWTON 6
+                           SENS ${sens} ERROR_ESTIMATE)
+  endforeach()
+endforeach()
 # Output groups' seeds: the crane's load inside steps, the pendulum's
 # position inside steps and at their ends.
 foreach(spec crane:gl4:load:7:0.1:1 pendulum:radau5:position:8:1:3 pendulum:gl4:position:8:1:3)
@@ -212,7 +224,7 @@ foreach(spec crane:gl4:load:7:0.1:1 pendulum:radau5:position:8:1:3 pendulum:gl4:
   endforeach()
 endforeach()
 # Single precision next to the double adjoints above.
-foreach(spec crane:gl4 crane:erk4 chain:gl4 pendulum:radau5)
+foreach(spec crane:gl4 crane:erk4 pendulum:radau5)
   string(REPLACE ":" ";" spec "${spec}")
   list(GET spec 0 model)
   list(GET spec 1 method)

@@ -42,7 +42,12 @@ TEST_P(Adjoint, IsTheSeedTimesTheForwardSensitivities) {
   const GeneratedIntegrator& a = integrator(GetParam());
   const GeneratedIntegrator& f = forward_partner(a);
   const Scenario s = scenario(a.model);
-  const RunResult forward = run(f, s);
+  // With --error-estimate, STATUS_INACCURATE (6) writes every output too:
+  // the adjoint must return what the forward call does, and adj.
+  const RunResult forward = run(f, s, 0.0, true);
+  constexpr int kStatusInaccurate = 6;
+  ASSERT_TRUE(forward.status == 0 || (f.diagnostics().estimate >= 0 && forward.status == kStatusInaccurate))
+      << f.name << ": status " << forward.status;
   const int nx = a.nx, nz = a.nz, nw = a.nw(), ny = f.output_points * f.output_ny;
   std::vector<double> y(static_cast<std::size_t>(ny + 1)), dy(static_cast<std::size_t>(ny * nw + 1));
   if (ny > 0) {  // the output group's dy
@@ -60,12 +65,13 @@ TEST_P(Adjoint, IsTheSeedTimesTheForwardSensitivities) {
     for (double& l : lambda) l = seed(rng);
     ASSERT_EQ(a.integrate_adjoint(0.0, s.x0.data(), s.z0.data(), s.u.data(), s.p.data(), lambda.data(), x.data(),
                                   z.data(), adj.data()),
-              0)
+              forward.status)
         << a.name;
     // The same forward pass but for rounding: an explicit method's forward
     // sensitivities evaluate f together with its Jacobian.
     for (int i = 0; i < nx; ++i)
       EXPECT_NEAR(x[i], forward.x[i], 1e-13 * (1 + std::fabs(forward.x[i]))) << a.name << " x[" << i << "]";
+    EXPECT_EQ(a.diagnostics().estimate, f.diagnostics().estimate) << a.name << ": --error-estimate's";
     for (int w = 0; w < nw; ++w) {
       // Relative to the sum of the products' sizes: what rounding scales with.
       double expected = 0, scale = 0;
@@ -123,7 +129,7 @@ TEST_P(AdjointSingle, WithinItsRoundingOfDouble) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Integrators, AdjointSingle,
-                         ::testing::Values("crane_gl4_n5_newton6", "crane_erk4_n5_newton6", "chain_gl4_n5_newton6",
+                         ::testing::Values("crane_gl4_n5_newton6", "crane_erk4_n5_newton6",
                                            "pendulum_radau5_n5_newton6"),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 

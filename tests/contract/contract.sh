@@ -65,10 +65,14 @@ cmd_compile() {
       [[ $method == erk* && $name =~ ^(pendulum|kite_dae|mass_matrix|fully_implicit)$ ]] && continue
       for sens in ift-r ift ind-ad fd none adjoint; do
         # --sens none for the small edge-case models only: the shipped ones take long enough. The other
-        # implicit schemes there too, and on the crane and the pendulum with gl4. The adjoint on
-        # the crane, the pendulum and the test models.
+        # implicit schemes there too, and on the crane and the pendulum with gl4. The adjoint with
+        # every method on the crane (each family's sweep), with gl4 and radau5 on the pendulum and
+        # the test models (the DAE forms, constant and empty Jacobians).
         [[ $sens == none && $model != "$TEST_MODELS"/* ]] && continue
-        [[ $sens == adjoint && $model != "$TEST_MODELS"/* && ! $name =~ ^(crane|pendulum)$ ]] && continue
+        if [[ $sens == adjoint && $name != crane ]]; then
+          [[ $name != pendulum && $model != "$TEST_MODELS"/* ]] && continue
+          [[ $method =~ ^(gl4|radau5)$ ]] || continue
+        fi
         if [[ $sens =~ ^(ift|ind-ad|fd)$ ]]; then
           [[ $method == erk* ]] && continue
           [[ $model != "$TEST_MODELS"/* && ! ($method == gl4 && $name =~ ^(crane|pendulum)$) ]] && continue

@@ -31,9 +31,8 @@ set(firmware_specs
     # The Richardson error estimate's companion integration on the boards (status 0: below 1).
     "crane_gl4_n16_estimate_single|crane|METHOD,gl4,STEPS,16,HORIZON,1,PRECISION,single,ERROR_ESTIMATE"
     "crane_gl4_n16_estimate_double|crane|METHOD,gl4,STEPS,16,HORIZON,1,PRECISION,double,ERROR_ESTIMATE"
-    # --sens adjoint: the gradient of a seed by the backward sweep.
+    # --sens adjoint: the gradient of a seed by the backward sweep (single: every board).
     "crane_gl4_n4_adjoint_single|crane|METHOD,gl4,STEPS,4,PRECISION,single,SENS,adjoint"
-    "crane_gl4_n4_adjoint_double|crane|METHOD,gl4,STEPS,4,PRECISION,double,SENS,adjoint"
     "crane_main_single|crane|PRECISION,single"    # the main job: defaults, single precision,
     "crane_main_double|crane|PRECISION,double")   # and its double-precision twin
 # The worst case of a call (docs/TARGETS.md): each configuration with

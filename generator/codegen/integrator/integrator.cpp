@@ -42,10 +42,6 @@ void validate(const Options& o, const methods::Tableau& t) {
     throw std::invalid_argument(std::string("--sens ") + to_string(o.sens) + " chooses how an implicit method " +
                                 "differentiates its Newton iterations; the explicit method " + o.method +
                                 " differentiates its stages exactly: use the default (ift-r), adjoint or none");
-  if (o.sens == Sensitivities::Adjoint) {
-    if (o.error_estimate)
-      throw std::invalid_argument("--sens adjoint does not take --error-estimate yet: use a forward scheme with it");
-  }
   if (o.error_estimate && !t.has_embedded_pair() && o.steps > 50000000)
     throw std::invalid_argument("--error-estimate doubles --steps in its companion: at most 50000000 steps");
   if (o.error_estimate && !(o.atol >= 0 && o.rtol >= 0 && o.atol + o.rtol > 0 && o.atol < 1e30L && o.rtol < 1e30L))
