@@ -192,6 +192,23 @@ foreach(spec pendulum:radau5 pendulum:esdirk4 pendulum:gl4 mass_matrix:radau3 ma
                            SENS ${sens})
   endforeach()
 endforeach()
+# Householder QR: the sweep's solves with R^T and Q (blocks of one unknown,
+# eliminated rows, a DAE).
+foreach(spec crane:gl4:0.1:1 chain:radau5:0.1:1 pendulum:radau5:1:3)
+  string(REPLACE ":" ";" spec "${spec}")
+  list(GET spec 0 model)
+  list(GET spec 1 method)
+  list(GET spec 2 horizon)
+  list(GET spec 3 init)
+  foreach(sens ift-r adjoint)
+    set(name ${model}_${method}_n5_qr_newton6)
+    if(sens STREQUAL "adjoint")
+      set(name ${name}_adjoint)
+    endif()
+    irkgen_test_integrator(${name} MODEL ${IRKGEN_MODELS}/${model}.irk METHOD ${method} STEPS 5 HORIZON ${horizon}
+                           NEWTON 6 NEWTON_INIT ${init} SENS ${sens} LINEAR_SOLVER qr)
+  endforeach()
+endforeach()
 # With --error-estimate (esdirk4's embedded pair) the adjoint is as without
 # (the estimate differentiates nothing).
 foreach(method esdirk4)

@@ -104,6 +104,10 @@ cmd_compile() {
     generate crane "$dir" "crane_${method}_qr_" --method "$method" --steps 3 --precision "$precision" --linear-solver qr
     $cc $flags $optimise -c "$dir/crane_${method}_qr_integrator.c" -o "$dir/obj/crane-$method-qr.o" ||
       fail "$cc $precision crane $method --linear-solver qr does not compile cleanly"
+    generate crane "$dir" "crane_${method}_qr_adj_" --method "$method" --steps 3 --precision "$precision" \
+      --linear-solver qr --sens adjoint
+    $cc $flags $optimise -c "$dir/crane_${method}_qr_adj_integrator.c" -o "$dir/obj/crane-$method-qr-adj.o" ||
+      fail "$cc $precision crane $method --linear-solver qr --sens adjoint does not compile cleanly"
   done
   # Profiling builds (--profile) declare the hooks they call; they link only with hooks, so not into "all".
   generate crane "$dir" crane_prof_ --method gl4 --steps 3 --precision "$precision" --profile
@@ -260,9 +264,6 @@ cmd_cli() {
     fail "erk on a DAE message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --alg-init 0 2> "$dir/err"; [[ $? == 1 ]] || fail "--alg-init 0 exit code"
   # --sens adjoint: what it does not take yet is refused, naming what to use instead.
-  "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --sens adjoint --linear-solver qr 2> "$dir/err"; [[ $? == 1 ]] ||
-    fail "adjoint QR exit code"
-  grep -q "use --linear-solver lu (the default) with it" "$dir/err" || fail "adjoint QR message: $(cat "$dir/err")"
   "$IRKGEN" "$MODELS/pendulum.irk" -o "$dir" --sens adjoint --output forces:4 2> "$dir/err"; [[ $? == 1 ]] ||
     fail "adjoint output of z exit code"
   grep -q "does not take a group that reads algebraic states yet" "$dir/err" ||

@@ -21,13 +21,16 @@ std::vector<Kept> kept_arrays(const EmitContext& ctx, const NewtonStructure* new
     return {{"real", "x", "x", ctx.nx(), "x_n of every step: adjoint_x[n*NX + r]"},
             {"real", "k", "k", ctx.nk(), "the stages k_i of every step: adjoint_k[n*NK + i*NX + r]"}};
   std::vector<Kept> kept;
+  const bool qr = ctx.options.linear_solver == LinearSolver::Qr;
   if (newton->lu_size > 0)
     kept.push_back({"real", "lu", "lu", newton->lu_size,
-                    "every step's LU factors of M's run-time blocks at its converged stages (mem->lu)"});
-  if (newton->rows > 0) {
+                    std::string("every step's ") + (qr ? "QR" : "LU") +
+                        " factors of M's run-time blocks at its converged stages (mem->lu)"});
+  if (newton->rows > 0 && !qr)
     kept.push_back({"int", "perm", "lu_perm", newton->rows, "their row permutations (mem->lu_perm)"});
-    kept.push_back({"real", "dinv", "lu_dinv", newton->rows, "their reciprocals of U's diagonal (mem->lu_dinv)"});
-  }
+  if (newton->rows > 0)
+    kept.push_back({"real", "dinv", "lu_dinv", newton->rows,
+                    std::string("their reciprocals of ") + (qr ? "R" : "U") + "'s diagonal (mem->lu_dinv)"});
   if (ctx.varying() > 0)
     kept.push_back({"real", "jac", "jac", ctx.stages() * ctx.varying(),
                     "every step's stage Jacobians at its converged stages (mem->jac)"});
@@ -124,7 +127,7 @@ void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, bool o
     if (!read) unused += "(void)" + name + "; ";
   };
   param(r, "lu", newton.lu_size > 0, uses.lu);
-  param("int", "perm", newton.rows > 0, uses.factors);
+  param("int", "perm", newton.rows > 0 && ctx.options.linear_solver == LinearSolver::Lu, uses.factors);
   param(r, "dinv", newton.rows > 0, uses.factors);
   param(r, "jac", v > 0, uses.jac || update_reads_jac);
   out.comment("Discrete adjoint of one implicit step (thesis 3.4) from the factors of M = dF/dK and the stage "

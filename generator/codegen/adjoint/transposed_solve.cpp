@@ -19,8 +19,8 @@ class TransposedSolve {
         for (int q : newton_.blocks[b].members) owner[static_cast<std::size_t>(i * ctx_.ny() + q)] = b;
     for (std::size_t b = newton_.blocks.size(); b-- > 0;) {
       const NewtonBlock& block = newton_.blocks[b];
-      if (block.householder || block.shares_factors_of >= 0)
-        throw std::logic_error("the adjoint's transposed solve takes LU blocks with factors of their own");
+      if (block.shares_factors_of >= 0)
+        throw std::logic_error("the adjoint's transposed solve takes blocks with factors of their own");
       for (int i : block.stages)
         for (int q : block.members) {  // b_r -= sum over the later blocks' rows s of M(s, r) y_s
           const int r = i * ctx_.ny() + q;
@@ -67,8 +67,11 @@ class TransposedSolve {
       out.line(element("b", block.unknowns[c]) + " = " + v.str() + ";");
     }
     uses_.factors = true;
-    uses_.lu = uses_.lu || block.plan.m > 1;
-    emit_lu_transposed_solve(block.plan, block.lu_offset, block.row_offset, block.unknowns, ctx_.pr, out);
+    uses_.lu = uses_.lu || block.size() > 1;
+    if (block.householder)
+      emit_qr_transposed_solve(block.qr, block.lu_offset, block.row_offset, block.unknowns, ctx_.pr, out);
+    else
+      emit_lu_transposed_solve(block.plan, block.lu_offset, block.row_offset, block.unknowns, ctx_.pr, out);
     if (el.empty()) return;
     for (int e : el.unknowns) {  // b_E -= M_RE^T y_R
       LinearCombination v(ctx_);

@@ -4,10 +4,10 @@
 // after the couplings to the blocks solved before it (M_CB^T y_C for the
 // later blocks C), with its diagonal block transposed:
 //   identity: nothing;  constant: D^-T b, its inverse computed here;
-//   run time: U^T w = b, L^T v = w, y = P^T v with the LU factors of P D = L U;
+//   run time: U^T w = b, L^T v = w, y = P^T v with the LU factors of P D = L U
+//     (with --linear-solver qr: R^T w = b, y = Q w);
 //   with eliminated rows E (newton_blocks.h: S = M_RR - M_RE C),
 //     b_R -= C^T b_E,  S^T y_R = b_R,  b_E -= M_RE^T y_R,  y_E = M_EE^-T b_E.
-// Householder QR blocks are not transposed (the adjoint takes LU).
 #pragma once
 
 #include "codegen/context/emit_context.h"

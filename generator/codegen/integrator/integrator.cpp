@@ -50,12 +50,8 @@ void validate(const Options& o, const methods::Tableau& t) {
   if (o.max_code_kb < 1) throw std::invalid_argument("--max-code-kb must be positive");
 }
 
-// The limits of --sens adjoint: LU, and a kept trajectory the memory struct
-// can hold.
+// The limit of --sens adjoint: a kept trajectory the memory struct can hold.
 void check_adjoint(const EmitContext& ctx, const NewtonStructure* newton) {
-  if (ctx.options.linear_solver == LinearSolver::Qr && newton)
-    throw std::invalid_argument("--sens adjoint solves with the transposed LU factors of the Newton matrix: use "
-                                "--linear-solver lu (the default) with it");
   constexpr long kMaxKept = 1L << 24;  // reals and ints the forward pass keeps
   const long kept = adjoint_kept_values(ctx, newton);
   if (kept > kMaxKept)

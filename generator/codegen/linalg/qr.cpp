@@ -1,5 +1,7 @@
 #include "codegen/linalg/qr.h"
 
+#include <functional>
+
 #include <stdexcept>
 
 #include "codegen/linalg/reciprocal_check.h"
@@ -98,39 +100,76 @@ void emit_qr_factorize(const QrPlan& plan, const CPrinter& pr, const std::string
   out.line("");
 }
 
-void emit_qr_solve(const QrPlan& plan, int lu_offset, int row_offset, const std::vector<int>& labels,
-                   const CPrinter& pr, CodeWriter& out) {
+namespace {
+
+// b := H_k b with the reflector H_k = I - tau v v^T of column k (v_k = 1,
+// tau on the diagonal, v below it), which is its own transpose.
+void reflect(const QrPlan& plan, int k, const std::function<std::string(int)>& b,
+             const std::function<std::string(int, int)>& lu, CodeWriter& out) {
+  const std::vector<int>& below = plan.reflected[static_cast<std::size_t>(k)];
+  if (below.empty()) return;
+  std::string dot = b(k);
+  for (int i : below) dot += " + " + lu(i, k) + " * " + b(i);
+  out.line("s = " + lu(k, k) + " * (" + dot + ");");
+  out.line(b(k) + " -= s;");
+  for (int i : below) out.line(b(i) + " -= s * " + lu(i, k) + ";");
+}
+
+bool reflects(const QrPlan& plan) {
+  for (const auto& below : plan.reflected)
+    if (!below.empty()) return true;
+  return false;
+}
+
+// A x = b (Q^T b, then R x by back substitution) or, `transposed`, A^T x = b
+// (R^T y = b by forward substitution, then x = Q y).
+void emit_qr_block(const QrPlan& plan, int lu_offset, int row_offset, const std::vector<int>& labels,
+                   const CPrinter& pr, bool transposed, CodeWriter& out) {
   const int m = plan.m;
   auto b = [&](int i) { return "b[" + std::to_string(labels[static_cast<std::size_t>(i)]) + "]"; };
   auto lu = [&](int i, int j) { return "lu[" + std::to_string(lu_offset + i * m + j) + "]"; };
-  out.open("");
-  bool reflects = false;
-  for (const auto& below : plan.reflected) reflects = reflects || !below.empty();
-  if (reflects) out.line(pr.real() + " s;");
-  // Q^T b, reflector by reflector.
-  for (int k = 0; k < m; ++k) {
-    const std::vector<int>& below = plan.reflected[k];
-    if (below.empty()) continue;
-    std::string dot = b(k);
-    for (int i : below) dot += " + " + lu(i, k) + " * " + b(i);
-    out.line("s = " + lu(k, k) + " * (" + dot + ");");
-    out.line(b(k) + " -= s;");
-    for (int i : below) out.line(b(i) + " -= s * " + lu(i, k) + ";");
-  }
-  // R x = Q^T b by back substitution, each row from its last column to the
-  // diagonal so that x_k+1, finished last, is subtracted last (as in lu.cpp).
-  for (int k = m - 1; k >= 0; --k) {
+  // b_k = (b_k - sum over the entries (k, j) of R, or (j, k) of R^T, times b_j) / R(k, k).
+  auto substitute = [&](int k, const std::vector<int>& others) {
     std::string v = b(k);
-    bool coupled = false;
-    for (int j = m - 1; j > k; --j)
-      if (plan.fill[k][j]) {
-        v += " - " + lu(k, j) + " * " + b(j);
-        coupled = true;
-      }
+    for (int j : others) v += " - " + (transposed ? lu(j, k) : lu(k, j)) + " * " + b(j);
     const std::string d = "dinv[" + std::to_string(row_offset + k) + "]";
-    out.line(b(k) + " = " + (coupled ? "(" + v + ")" : v) + " * " + d + ";");
+    out.line(b(k) + " = " + (others.empty() ? v : "(" + v + ")") + " * " + d + ";");
+  };
+  out.open("");
+  if (reflects(plan)) out.line(pr.real() + " s;");
+  if (!transposed) {
+    // Q^T b, reflector by reflector; then R x = Q^T b, each row from its last
+    // column to the diagonal so that x_k+1, finished last, is subtracted last
+    // (as in lu.cpp).
+    for (int k = 0; k < m; ++k) reflect(plan, k, b, lu, out);
+    for (int k = m - 1; k >= 0; --k) {
+      std::vector<int> others;
+      for (int j = m - 1; j > k; --j)
+        if (plan.fill[k][j]) others.push_back(j);
+      substitute(k, others);
+    }
+  } else {
+    for (int k = 0; k < m; ++k) {  // row k of R^T is column k of R
+      std::vector<int> others;
+      for (int j = 0; j < k; ++j)
+        if (plan.fill[j][k]) others.push_back(j);
+      substitute(k, others);
+    }
+    for (int k = m; k-- > 0;) reflect(plan, k, b, lu, out);  // x = H_0 ... H_{m-1} y
   }
   out.close();
+}
+
+}  // namespace
+
+void emit_qr_solve(const QrPlan& plan, int lu_offset, int row_offset, const std::vector<int>& labels,
+                   const CPrinter& pr, CodeWriter& out) {
+  emit_qr_block(plan, lu_offset, row_offset, labels, pr, false, out);
+}
+
+void emit_qr_transposed_solve(const QrPlan& plan, int lu_offset, int row_offset, const std::vector<int>& labels,
+                              const CPrinter& pr, CodeWriter& out) {
+  emit_qr_block(plan, lu_offset, row_offset, labels, pr, true, out);
 }
 
 }  // namespace irkgen::codegen

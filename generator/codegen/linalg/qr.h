@@ -46,4 +46,9 @@ void emit_qr_factorize(const QrPlan& plan, const CPrinter& pr, const std::string
 void emit_qr_solve(const QrPlan& plan, int lu_offset, int row_offset, const std::vector<int>& labels,
                    const CPrinter& pr, CodeWriter& out);
 
+// The same factors' solve of A^T x = b (the adjoint's): R^T y = b by
+// forward substitution, then x = Q y, the reflectors in reverse order.
+void emit_qr_transposed_solve(const QrPlan& plan, int lu_offset, int row_offset, const std::vector<int>& labels,
+                              const CPrinter& pr, CodeWriter& out);
+
 }  // namespace irkgen::codegen
