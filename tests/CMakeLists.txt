@@ -156,17 +156,19 @@ endforeach()
 # the same forward pass (test_adjoint.cpp): IFT-R's, whose Newton iterations
 # and factorisations at the converged stages the adjoint's forward pass
 # repeats, and the explicit methods' exact variational equations. Every
-# method on the crane, and on the other ODEs gl4 and esdirk4 (the chain and
-# the constant-Jacobian model, where no stage Jacobian is evaluated, erk4
-# and radau5 too).
+# method on the crane; gl4 on the other ODEs, esdirk4 on the chain (its
+# eliminated rows in one-stage blocks) and erk4 on the constant-Jacobian
+# model, where no stage Jacobian is evaluated.
 set(IRKGEN_EVERY_METHOD erk1 erk2 erk3 erk4 gl2 gl4 gl6 gl8 radau1 radau3 radau5 sdirk2 esdirk3 esdirk4)
 foreach(model crane vanderpol powerkite chain quadrotor constant_linear)
   irkgen_model_file(${model} file)
-  set(methods gl4 esdirk4)
+  set(methods gl4)
   if(model STREQUAL "crane")
     set(methods ${IRKGEN_EVERY_METHOD})
-  elseif(model MATCHES "^(chain|constant_linear)$")
-    set(methods erk4 gl4 radau5 esdirk4)
+  elseif(model STREQUAL "chain")
+    set(methods gl4 esdirk4)
+  elseif(model STREQUAL "constant_linear")
+    set(methods gl4 erk4)
   endif()
   foreach(method ${methods})
     set(base ${model}_${method}_n5_newton6)

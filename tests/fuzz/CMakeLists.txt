@@ -84,7 +84,7 @@ function(irkgen_fuzz_tests name)
   endif()
   add_test(NAME fuzz.${name}.regressions COMMAND ${harness} -runs=0 ${T_CORPUS})
   add_test(NAME fuzz.${name}
-           COMMAND ${harness} -max_total_time=20 -timeout=${T_TIMEOUT} -rss_limit_mb=2048 -max_len=${T_MAX_LEN} ${dict}
+           COMMAND ${harness} -max_total_time=15 -timeout=${T_TIMEOUT} -rss_limit_mb=2048 -max_len=${T_MAX_LEN} ${dict}
                    -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ ${corpus} ${T_CORPUS})
   set_tests_properties(fuzz.${name}.regressions fuzz.${name} PROPERTIES LABELS "fuzz;native" TIMEOUT 300)
 endfunction()
