@@ -31,18 +31,19 @@ namespace {
 using Vector = std::vector<double>;
 constexpr int kRounds = 7;
 
-// forward(x0, u, x, dx) and adjoint(x0, u, lambda, x, adj); `outputs` is
+// forward(x0, u, x, dx, dy or null) and adjoint(x0, u, lambda, x, adj); `outputs` is
 // ", y, dy" for a case with an output group (seeded after x(T)), else empty,
 // and NY its values over all points.
 #define IRKGEN_ADJOINT_CASE(name, label, NX, NU, NY, outputs)                                                     \
   Case {                                                                                                           \
     label, NX, NU, NY, sizeof(adjoint_##name##_gl4_iftr_memory), sizeof(adjoint_##name##_gl4_adjoint_memory),     \
-        [](const double* x0, const double* u, double* x, double* dx) {                                             \
+        [](const double* x0, const double* u, double* x, double* dx, double* dy_out) {                             \
           static adjoint_##name##_gl4_iftr_memory mem;                                                             \
           static double y[NY + 1], dy[(NY + 1) * (NX + NU)];                                                       \
           (void)y;                                                                                                 \
-          (void)dy;                                                                                                \
-          return adjoint_##name##_gl4_iftr_integrate(&mem, 0.0, x0, u, nullptr, x, dx outputs);                    \
+          const int status = adjoint_##name##_gl4_iftr_integrate(&mem, 0.0, x0, u, nullptr, x, dx outputs);        \
+          if (dy_out) std::copy(dy, dy + NY * (NX + NU), dy_out);                                                  \
+          return status;                                                                                           \
         },                                                                                                         \
         [](const double* x0, const double* u, const double* lambda, double* x, double* adj) {                     \
           static adjoint_##name##_gl4_adjoint_memory mem;                                                          \
@@ -53,14 +54,6 @@ constexpr int kRounds = 7;
           const int status = adjoint_##name##_gl4_adjoint_integrate(&mem, 0.0, x0, u, nullptr, x, nullptr outputs); \
           std::copy(mem.adj, mem.adj + NX + NU, adj);                                                              \
           return status;                                                                                           \
-        },                                                                                                         \
-        [](const double* x0, const double* u, double* x, double* dx, double* dy_out) {                             \
-          static adjoint_##name##_gl4_iftr_memory mem;                                                             \
-          static double y[NY + 1], dy[(NY + 1) * (NX + NU)];                                                       \
-          (void)y;                                                                                                 \
-          const int status = adjoint_##name##_gl4_iftr_integrate(&mem, 0.0, x0, u, nullptr, x, dx outputs);        \
-          std::copy(dy, dy + NY * (NX + NU), dy_out);                                                              \
-          return status;                                                                                           \
         }                                                                                                          \
   }
 
@@ -68,9 +61,8 @@ struct Case {
   const char* label;
   int nx, nu, ny;
   std::size_t forward_memory, adjoint_memory;
-  std::function<int(const double*, const double*, double*, double*)> forward;
+  std::function<int(const double*, const double*, double*, double*, double*)> forward;  // dy may be null
   std::function<int(const double*, const double*, const double*, double*, double*)> adjoint;
-  std::function<int(const double*, const double*, double*, double*, double*)> forward_outputs;  // dy too
 };
 
 // The chain of masses at rest on the line from the origin to the end at (1, 0, 0).
@@ -107,7 +99,7 @@ int main() {
     Vector dy(static_cast<std::size_t>(c.ny * nw + 1));
     Vector lambda(static_cast<std::size_t>(seeds));
     for (int i = 0; i < seeds; ++i) lambda[static_cast<std::size_t>(i)] = std::sin(1.0 + i);
-    if (c.forward_outputs(s.x0.data(), s.u.data(), x.data(), dx.data(), dy.data()) != 0 ||
+    if (c.forward(s.x0.data(), s.u.data(), x.data(), dx.data(), dy.data()) != 0 ||
         c.adjoint(s.x0.data(), s.u.data(), lambda.data(), x.data(), adj.data()) != 0) {
       std::printf("%s: a nonzero status\n", c.label);
       return 1;
@@ -125,7 +117,8 @@ int main() {
     }
     std::vector<double> t_forward, t_adjoint, ratio;
     for (int round = 0; round < kRounds; ++round) {
-      t_forward.push_back(irkgen_bench::median_us([&] { c.forward(s.x0.data(), s.u.data(), x.data(), dx.data()); }));
+      t_forward.push_back(
+          irkgen_bench::median_us([&] { c.forward(s.x0.data(), s.u.data(), x.data(), dx.data(), nullptr); }));
       t_adjoint.push_back(irkgen_bench::median_us(
           [&] { c.adjoint(s.x0.data(), s.u.data(), lambda.data(), x.data(), adj.data()); }));
       ratio.push_back(t_adjoint.back() / t_forward.back());

@@ -112,24 +112,25 @@ void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, bool o
   for (int c = 0; c < nw; ++c) {
     LinearCombination sum(ctx);
     sum.add(element("adj", c));
+    bool depends_on_c = false;  // no row reads w_c: adj_c stays
     for (int i = 0; i < s; ++i)
       for (int q = 0; q < ny; ++q) {
         const ModelFunctions::Entry* e = ctx.fns.entry(q, c);
-        update_reads_jac = update_reads_jac || (e && !e->constant);
+        if (!e) continue;
+        depends_on_c = true;
+        update_reads_jac = update_reads_jac || !e->constant;
         sum.add_jacobian(-ctx.fns.sign(q), i * v, q, c, element("b", i * ny + q));
       }
-    update.line(element("adj", c) + " = " + sum.str() + ";");
+    if (depends_on_c) update.line(element("adj", c) + " = " + sum.str() + ";");
   }
+  // The kept arrays of one step, as parameters: lu, perm and dinv (the
+  // factors), jac (the stage Jacobians).
   std::string params, unused;
-  auto param = [&](const std::string& type, const std::string& name, bool exists, bool read) {
-    if (!exists) return;
-    params += "const " + type + "* " + name + ", ";
-    if (!read) unused += "(void)" + name + "; ";
-  };
-  param(r, "lu", newton.lu_size > 0, uses.lu);
-  param("int", "perm", newton.rows > 0 && ctx.options.linear_solver == LinearSolver::Lu, uses.factors);
-  param(r, "dinv", newton.rows > 0, uses.factors);
-  param(r, "jac", v > 0, uses.jac || update_reads_jac);
+  for (const Kept& k : kept_arrays(ctx, &newton)) {
+    const bool read = k.name == "lu" ? uses.lu : k.name == "jac" ? uses.jac || update_reads_jac : uses.factors;
+    params += "const " + (k.type == "real" ? r : k.type) + "* " + k.name + ", ";
+    if (!read) unused += "(void)" + k.name + "; ";
+  }
   out.comment("Discrete adjoint of one implicit step (thesis 3.4) from the factors of M = dF/dK and the stage "
               "Jacobians its forward pass kept at its converged stages: M^T mu = h (b (x) lambda) in b" +
               std::string(seeds_last_stage(ctx) ? ", plus the seed of z_{n+1} = Z_s in the last stage's z rows (seed_z: "
