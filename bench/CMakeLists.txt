@@ -189,6 +189,17 @@ foreach(name crane chain chain6 crane10 crane100)
 endforeach()
 add_executable(bench_adjoint bench_adjoint.cpp)
 target_link_libraries(bench_adjoint PRIVATE ${adjoint_integrators} irkgen_reference)
+# --hessian next to them (bench_hessian.cpp): the crane and the chain of 4.
+set(hessian_integrators adjoint_crane_gl4_iftr adjoint_crane_gl4_adjoint adjoint_chain_gl4_iftr
+    adjoint_chain_gl4_adjoint)
+foreach(model crane chain)
+  irkgen_generate(hessian_${model}_gl4 MODEL ${PROJECT_SOURCE_DIR}/models/${model}.irk METHOD gl4 STEPS 10
+                  SENS adjoint HESSIAN)
+  target_compile_options(hessian_${model}_gl4 PRIVATE ${bench_cflags})
+  list(APPEND hessian_integrators hessian_${model}_gl4)
+endforeach()
+add_executable(bench_hessian bench_hessian.cpp)
+target_link_libraries(bench_hessian PRIVATE ${hessian_integrators} irkgen_reference)
 
 # Code size and Cortex-M compile time against the unknowns per step
 # (docs/GENERATED_CODE.md, "Size limits").
@@ -206,7 +217,7 @@ endif()
 
 # Every program above: cmake --build build --target benchmarks.
 set(bench_programs main_job bench_crane reference_crane reference_vanderpol bench_dae bench_continuous_output bench_arkode
-    bench_adjoint)
+    bench_adjoint bench_hessian)
 foreach(model vanderpol crane powerkite pendulum kite_dae)
   list(APPEND bench_programs sundials_sweep_${model})
 endforeach()

@@ -1,6 +1,6 @@
 # irkgen_generate(<name> MODEL <file.irk> [METHOD m] [STEPS n] [HORIZON T]
 #                 [PRECISION double|single] [PREFIX p]
-#                 [SENS ift-r|ift|ind-ad|fd|none|adjoint]
+#                 [SENS ift-r|ift|ind-ad|fd|none|adjoint] [HESSIAN]
 #                 [LINEAR_SOLVER lu|qr] [STRUCTURE eliminate|none]
 #                 [NEWTON L] [NEWTON_INIT L0] [NEWTON_RECOVER R] [NEWTON_TOL TOL]
 #                 [ALG_NEWTON L] [ALG_INIT L0] [INIT extrapolate|warm] [FIRST_GUESS zero|rhs]
@@ -14,7 +14,7 @@
 function(irkgen_generate name)
   set(options METHOD STEPS HORIZON PRECISION SENS LINEAR_SOLVER STRUCTURE NEWTON NEWTON_INIT NEWTON_RECOVER NEWTON_TOL
       ALG_NEWTON ALG_INIT INIT FIRST_GUESS ATOL RTOL)
-  cmake_parse_arguments(G "DRIVER;ERROR_ESTIMATE;WORST_PATH" "MODEL;PREFIX;${options}" "OUTPUT;CONST" ${ARGN})
+  cmake_parse_arguments(G "DRIVER;ERROR_ESTIMATE;WORST_PATH;HESSIAN" "MODEL;PREFIX;${options}" "OUTPUT;CONST" ${ARGN})
   if(NOT G_MODEL)
     message(FATAL_ERROR "irkgen_generate(${name}): MODEL is required")
   endif()
@@ -36,6 +36,9 @@ function(irkgen_generate name)
   endif()
   if(G_WORST_PATH)
     list(APPEND args --worst-path)
+  endif()
+  if(G_HESSIAN)
+    list(APPEND args --hessian)
   endif()
   foreach(spec ${G_OUTPUT})
     list(APPEND args --output "${spec}")

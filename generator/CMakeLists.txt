@@ -24,7 +24,9 @@ irkgen_stage(irkgen_print
   SOURCES codegen/print/code_writer.cpp codegen/print/c_printer.cpp codegen/print/straight_line.cpp
           codegen/print/function_split.cpp
   DEPENDS irkgen_graph)
-irkgen_stage(irkgen_model_code SOURCES codegen/model_code/model_functions.cpp DEPENDS irkgen_print irkgen_model)
+irkgen_stage(irkgen_model_code
+  SOURCES codegen/model_code/model_functions.cpp codegen/model_code/second_derivatives.cpp
+  DEPENDS irkgen_print irkgen_model)
 irkgen_stage(irkgen_context
   SOURCES codegen/context/options.cpp codegen/context/emit_context.cpp
   DEPENDS irkgen_model_code irkgen_methods)
@@ -42,7 +44,8 @@ irkgen_stage(irkgen_explicit SOURCES codegen/explicit/erk_step.cpp DEPENDS irkge
 irkgen_stage(irkgen_outputs
   SOURCES codegen/outputs/continuous_output.cpp codegen/outputs/error_estimate.cpp
   DEPENDS irkgen_step)
-irkgen_stage(irkgen_adjoint SOURCES codegen/adjoint/adjoint_sweep.cpp codegen/adjoint/transposed_solve.cpp
+irkgen_stage(irkgen_adjoint
+  SOURCES codegen/adjoint/adjoint_sweep.cpp codegen/adjoint/transposed_solve.cpp codegen/adjoint/hessian.cpp
   DEPENDS irkgen_outputs)
 irkgen_stage(irkgen_budget
   SOURCES codegen/budget/budget.cpp codegen/budget/executed.cpp

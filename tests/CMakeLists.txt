@@ -67,6 +67,17 @@ function(irkgen_model_file model out)
   set(${out} ${file} PARENT_SCOPE)
 endfunction()
 
+# The fields of a "a:b:c" spec into the variables named after it.
+function(irkgen_spec_fields spec)
+  string(REPLACE ":" ";" fields "${spec}")
+  set(i 0)
+  foreach(var ${ARGN})
+    list(GET fields ${i} value)
+    set(${var} ${value} PARENT_SCOPE)
+    math(EXPR i "${i} + 1")
+  endforeach()
+endfunction()
+
 # Convergence orders: every method on the smooth problem over T = 1, at three
 # step counts chosen so the errors stay well above the reference's accuracy.
 # Newton iterations are raised so the orders are those of the methods.
@@ -242,6 +253,24 @@ foreach(spec crane:gl4:load:7:0.1:1 pendulum:radau5:position:8:1:3 pendulum:gl4:
                            NEWTON 6 NEWTON_INIT ${init} SENS ${sens} OUTPUT ${group}:${points})
   endforeach()
 endforeach()
+# --hessian next to the same forward partners (test_hessian.cpp): against
+# central differences of their sensitivities. The crane with the methods of
+# each family, the ODEs whose second derivatives read u (quadrotor,
+# powerkite) or couple many states (chain), a model without any (the
+# constant Jacobian's), DAEs (stiffly accurate methods only: z(T) = Z_s),
+# implicit equations (second derivatives in der(x)) and QR.
+foreach(spec crane:gl2:0.1:1 crane:gl4:0.1:1 crane:radau5:0.1:1 crane:sdirk2:0.1:1 crane:esdirk4:0.1:1
+             chain:gl4:0.1:1 quadrotor:gl4:0.1:1 powerkite:gl4:0.1:1 constant_linear:gl4:0.1:1
+             pendulum:radau5:1:3 pendulum:esdirk4:1:3 mass_matrix:radau3:1:3 fully_implicit:radau5:1:3)
+  irkgen_spec_fields(${spec} model method horizon init)
+  irkgen_model_file(${model} file)
+  irkgen_test_integrator(${model}_${method}_n5_newton6_hessian MODEL ${file} METHOD ${method} STEPS 5
+                         HORIZON ${horizon} NEWTON 6 NEWTON_INIT ${init} SENS adjoint HESSIAN)
+endforeach()
+irkgen_test_integrator(crane_gl4_n5_qr_newton6_hessian MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 5
+                       HORIZON 0.1 NEWTON 6 LINEAR_SOLVER qr SENS ift-r HESSIAN)
+irkgen_test_integrator(crane_gl4_n5_newton6_hessian_single MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 5
+                       HORIZON 0.1 NEWTON 6 SENS adjoint HESSIAN PRECISION single)
 # Single precision next to the double adjoints above.
 foreach(spec crane:gl4 crane:erk4 pendulum:radau5)
   string(REPLACE ":" ";" spec "${spec}")
@@ -352,11 +381,7 @@ endforeach()
 foreach(spec pendulum:gl4:50:5 pendulum:gl6:10:5 pendulum:radau5:50:5 mass_matrix:gl4:20:5 mass_matrix:radau3:40:5
              fully_implicit:gl4:20:5 fully_implicit:radau5:20:5 kite_dae:gl4:100:20 kite_dae:radau5:100:20
              pendulum:esdirk4:50:5 kite_dae:esdirk4:100:20)
-  string(REPLACE ":" ";" spec "${spec}")
-  list(GET spec 0 model)
-  list(GET spec 1 method)
-  list(GET spec 2 n)
-  list(GET spec 3 n_fd)
+  irkgen_spec_fields(${spec} model method n n_fd)
   irkgen_model_file(${model} file)
   foreach(steps ${n} ${n_fd})
     irkgen_test_integrator(${model}_${method}_n${steps}_newton6 MODEL ${file} METHOD ${method} STEPS ${steps}
@@ -559,7 +584,7 @@ target_link_libraries(test_lu_growth PRIVATE irkgen_lu_cases irkgen_core)
 irkgen_gtest(test_accuracy accuracy/test_orders.cpp accuracy/test_thesis_tables.cpp
              accuracy/test_sensitivities.cpp accuracy/test_models.cpp accuracy/test_newton.cpp accuracy/test_dae.cpp
              accuracy/test_continuous_output.cpp accuracy/test_linear_solvers.cpp accuracy/test_structure.cpp
-             accuracy/test_adjoint.cpp)
+             accuracy/test_adjoint.cpp accuracy/test_hessian.cpp)
 target_link_libraries(test_accuracy PRIVATE irkgen_test_catalog)
 
 # The crane NMPC example (examples/nmpc_crane) built against the installed

@@ -56,6 +56,9 @@ const char* const kUsage =
     "                             reusing the Newton matrix, default), ift, ind-ad, fd, or none;\n"
     "                             or adjoint: mem->adj = lambda^T d x(T) / d (x0, u, p) for the\n"
     "                             seed mem->lambda, by a backward sweep\n"
+    "  --hessian                  with --sens ift-r or adjoint (the same integrator): also\n"
+    "                             mem->hess = lambda^T d^2 x(T) / d w^2, the packed lower triangle,\n"
+    "                             from the kept forward sensitivities and the backward sweep\n"
     "  --linear-solver lu|qr      factorisation of the Newton matrix: LU with partial pivoting\n"
     "                             (default) or Householder QR\n"
     "  --structure eliminate|none eliminate the rows linear in their own unknowns with constant\n"
@@ -135,6 +138,7 @@ Invocation parse_arguments(const std::vector<std::string>& args) {
     else if (a == "--newton-recover") inv.options.newton_recover = static_cast<int>(parse_integer(a, value()));
     else if (a == "--newton-tol") inv.options.newton_tol = parse_real(a, value());
     else if (a == "--error-estimate") inv.options.error_estimate = true;
+    else if (a == "--hessian") inv.options.hessian = true;
     else if (a == "--atol") inv.options.atol = parse_real(a, value());
     else if (a == "--rtol") inv.options.rtol = parse_real(a, value());
     else if (a == "--alg-newton") inv.options.alg_newton = static_cast<int>(parse_integer(a, value()));

@@ -59,6 +59,10 @@ struct GeneratedIntegrator {
   // lambda^T d(x, z, y)/dw.
   int (*integrate_adjoint)(double t0, const double* x0, const double* z0, const double* u, const double* p,
                            const double* lambda, double* x, double* z, double* adj);
+  // --hessian (null otherwise): the same, and hess[nw*(nw+1)/2] = lambda^T
+  // d^2(x, z)/dw^2, row by row of the lower triangle.
+  int (*integrate_hessian)(double t0, const double* x0, const double* z0, const double* u, const double* p,
+                           const double* lambda, double* x, double* z, double* adj, double* hess);
 
   int nw() const { return nx + nu + np; }
   // The model as a problem for cvodes_solve (explicit ODEs) or idas_solve.

@@ -102,7 +102,8 @@ void explicit_step(const EmitContext& ctx, CodeWriter& out) {
   out.line("");
 }
 
-void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, bool outputs, CodeWriter& out) {
+void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, bool outputs, const HessianCode* hessian,
+                   CodeWriter& out) {
   const int nx = ctx.nx(), nw = ctx.nw(), ny = ctx.ny(), nk = ctx.nk(), s = ctx.stages(), v = ctx.varying();
   const std::string r = ctx.pr.real();
   CodeWriter solve;
@@ -140,13 +141,14 @@ void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, bool o
   const int nz = seeds_last_stage(ctx) ? ctx.nz() : 0;
   if (nz > 0) params += "const " + r + "* seed_z, ";
   if (outputs) params += "const " + r + "* extra, ";
+  if (hessian) params += hessian->step_parameters();
   out.line("static void " + ctx.name("adjoint_step") + "(" + params + r + "* adj)");
   out.open("");
   bool depends = false;  // whether F depends on (x_n, u, p) at all
   for (const ModelFunctions::Entry& e : ctx.fns.jac) depends = depends || e.col < nw;
   if (!depends) {
     out.line(unused + (nz > 0 ? "(void)seed_z; " : "") + (outputs ? "(void)extra; " : "") +
-             "(void)adj;  /* F does not depend on (x_n, u, p): lambda stays */");
+             (hessian ? hessian->unused_parameters() : "") + "(void)adj;  /* F does not depend on (x_n, u, p): lambda stays */");
     out.close();
     out.line("");
     return;
@@ -163,21 +165,27 @@ void implicit_step(const EmitContext& ctx, const NewtonStructure& newton, bool o
     }
   profiled(ctx, Phase::Solve, out, [&] { out.block(solve.str()); });
   out.block(update.str());
+  if (hessian) hessian->emit_step("b", out);
   out.close();
   out.line("");
 }
 
-void sweep(const EmitContext& ctx, const NewtonStructure* newton, const ContinuousOutput& outputs, CodeWriter& out) {
+void sweep(const EmitContext& ctx, const NewtonStructure* newton, const ContinuousOutput& outputs,
+           const HessianCode* hessian, CodeWriter& out) {
   const std::string r = ctx.pr.real();
   const std::string nx = ctx.macro("NX"), nw = ctx.macro("NW");
   out.comment(std::string("The backward sweep of --sens adjoint: from adj = (mem->lambda, 0), the steps' adjoints "
                           "in reverse order leave mem->adj = lambda^T d") +
               (ctx.nz() > 0 ? "(x(T), z(T))" : "x(T)") +
-              "/d(x0, u, p). Returns STATUS_NONFINITE, mem->adj unchanged, if that is not finite.");
+              "/d(x0, u, p)" + (hessian ? " and mem->hess its derivative, the step's terms added from hess = 0" : "") +
+              ". Returns STATUS_NONFINITE, mem->adj" + (hessian ? " and mem->hess" : "") +
+              " unchanged, if that is not finite.");
   out.line("static int " + ctx.name("adjoint") + "(" + memory_type(ctx) + "* mem, " + r + " t0, const " + r +
            "* u, const " + r + "* p)");
   out.open("");
   out.line(r + " adj[" + std::to_string(ctx.nw()) + "];");
+  const int packed = ctx.nw() * (ctx.nw() + 1) / 2;
+  if (hessian) out.line(r + " hess[" + std::to_string(packed) + "];");
   if (seeds_last_stage(ctx))
     out.line(r + " seed_z[" + std::to_string(ctx.nz()) + "];  /* of z(T) = the last step's Z_s */");
   if (!outputs.empty()) {
@@ -190,6 +198,7 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, const Continuo
   if (newton) out.line("(void)t0; (void)u; (void)p;");
   out.line("for (i = 0; i < " + nx + "; ++i) adj[i] = mem->lambda[i];");
   if (ctx.nw() > ctx.nx()) out.line("for (i = " + nx + "; i < " + nw + "; ++i) adj[i] = " + ctx.lit(0) + ";");
+  if (hessian) out.line("for (i = 0; i < " + std::to_string(packed) + "; ++i) hess[i] = " + ctx.lit(0) + ";");
   if (seeds_last_stage(ctx))
     out.line("for (i = 0; i < " + ctx.macro("NZ") + "; ++i) seed_z[i] = mem->lambda[" + nx + " + i];");
   else if (ctx.nz() > 0)  // z(T) from the end-point correction
@@ -205,7 +214,7 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, const Continuo
   }
   if (newton) {
     out.line(ctx.name("adjoint_step") + "(" + args + (seeds_last_stage(ctx) ? "seed_z, " : "") +
-             (outputs.empty() ? "" : "extra, ") + "adj);");
+             (outputs.empty() ? "" : "extra, ") + (hessian ? hessian->step_arguments() : "") + "adj);");
     if (!outputs.empty()) out.line("for (i = 0; i < " + nx + "; ++i) adj[i] += xbar[i];");
     if (seeds_last_stage(ctx))
       out.line("for (i = 0; i < " + ctx.macro("NZ") + "; ++i) seed_z[i] = " + ctx.lit(0) + ";");
@@ -215,7 +224,9 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, const Continuo
   }
   out.close();
   emit_finite_check(ctx, "adj", ctx.nw(), out);
+  if (hessian) emit_finite_check(ctx, "hess", packed, out);
   out.line("for (i = 0; i < " + nw + "; ++i) mem->adj[i] = adj[i];");
+  if (hessian) out.line("for (i = 0; i < " + std::to_string(packed) + "; ++i) mem->hess[i] = hess[i];");
   out.line("return " + ctx.macro("STATUS_OK") + ";");
   out.close();
   out.line("");
@@ -228,14 +239,14 @@ void keep(const Kept& k, CodeWriter& out) {
 
 }  // namespace
 
-long adjoint_kept_values(const EmitContext& ctx, const NewtonStructure* newton) {
+long adjoint_kept_values(const EmitContext& ctx, const NewtonStructure* newton, const HessianCode* hessian) {
   long per_step = 0;
   for (const Kept& k : kept_arrays(ctx, newton)) per_step += k.size;
-  return per_step * ctx.options.steps;
+  return per_step * ctx.options.steps + (hessian ? hessian->kept_values() : 0);
 }
 
 void add_adjoint_memory(const EmitContext& ctx, const NewtonStructure* newton, const ContinuousOutput& outputs,
-                        std::vector<MemoryMember>& memory) {
+                        const HessianCode* hessian, std::vector<MemoryMember>& memory) {
   if (!ctx.adjoint()) return;
   const bool dae = ctx.nz() > 0;
   memory.push_back({"real", "lambda", ctx.ny() + outputs.seeds(),
@@ -248,18 +259,20 @@ void add_adjoint_memory(const EmitContext& ctx, const NewtonStructure* newton, c
   for (const Kept& k : kept_arrays(ctx, newton))
     memory.push_back({k.type, "adjoint_" + k.name, ctx.options.steps * k.size, k.doc + ", for the sweep"});
   outputs.add_adjoint_memory(memory);
+  if (hessian) hessian->add_memory(memory);
 }
 
 void add_adjoint(const EmitContext& ctx, const NewtonStructure* newton, const ContinuousOutput& outputs,
-                 StepCode& step) {
+                 const HessianCode* hessian, StepCode& step) {
   if (!ctx.adjoint()) return;
-  add_adjoint_memory(ctx, newton, outputs, step.memory);
+  add_adjoint_memory(ctx, newton, outputs, hessian, step.memory);
   outputs.emit_adjoint_functions(step.after_outputs);
+  if (hessian) hessian->add_forward(step);
   if (newton)
-    implicit_step(ctx, *newton, !outputs.empty(), step.after_outputs);
+    implicit_step(ctx, *newton, !outputs.empty(), hessian, step.after_outputs);
   else
     explicit_step(ctx, step.after_outputs);
-  sweep(ctx, newton, outputs, step.after_outputs);
+  sweep(ctx, newton, outputs, hessian, step.after_outputs);
   const std::vector<Kept> kept = kept_arrays(ctx, newton);
   std::size_t first = 0;
   if (!newton) {  // x_n, before the step advances it

@@ -24,6 +24,7 @@
 
 #include <vector>
 
+#include "codegen/adjoint/hessian.h"
 #include "codegen/context/emit_context.h"
 #include "codegen/linalg/newton_blocks.h"
 #include "codegen/outputs/continuous_output.h"
@@ -33,13 +34,14 @@
 namespace irkgen::codegen {
 
 // mem->lambda (the seed), mem->adj (the result) and what the forward pass
-// keeps for the sweep; `newton` is null for explicit methods.
+// keeps for the sweep (with --hessian, `hessian`'s too); `newton` is null for
+// explicit methods, `hessian` without --hessian.
 void add_adjoint_memory(const EmitContext& ctx, const NewtonStructure* newton, const ContinuousOutput& outputs,
-                        std::vector<MemoryMember>& memory);
+                        const HessianCode* hessian, std::vector<MemoryMember>& memory);
 
 // The values (reals and ints) the forward pass keeps for the sweep, over
 // all steps.
-long adjoint_kept_values(const EmitContext& ctx, const NewtonStructure* newton);
+long adjoint_kept_values(const EmitContext& ctx, const NewtonStructure* newton, const HessianCode* hessian);
 
 // The adjoint's part of a step (StepCode): its memory, P_adjoint_step and
 // P_adjoint (the sweep) among the functions, its call after the loop, and
@@ -47,8 +49,9 @@ long adjoint_kept_values(const EmitContext& ctx, const NewtonStructure* newton);
 // its stages K after its advance, or after it an implicit method's factors of
 // M and stage Jacobians.
 // The output groups' seeds enter the sweep at their points' steps
-// (ContinuousOutput::emit_adjoint_points).
+// (ContinuousOutput::emit_adjoint_points). With --hessian the step also
+// keeps what HessianCode reads, and the sweep adds its terms into mem->hess.
 void add_adjoint(const EmitContext& ctx, const NewtonStructure* newton, const ContinuousOutput& outputs,
-                 StepCode& step);
+                 const HessianCode* hessian, StepCode& step);
 
 }  // namespace irkgen::codegen

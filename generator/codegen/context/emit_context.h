@@ -34,9 +34,11 @@ struct EmitContext {
   int nk() const { return stages() * ny(); }
   int varying() const { return fns.varying; }  // computed df/dw entries per stage
   // Forward sensitivities dx/dw (the schemes but none and adjoint).
-  bool sensitivities() const { return options.sens != Sensitivities::None && !adjoint(); }
-  // --sens adjoint: a forward pass without sensitivities, then the backward sweep.
-  bool adjoint() const { return options.sens == Sensitivities::Adjoint; }
+  bool sensitivities() const { return options.sens != Sensitivities::None && options.sens != Sensitivities::Adjoint; }
+  // The backward sweep: --sens adjoint, whose forward pass has no
+  // sensitivities, or --hessian, whose forward pass is IFT-R's.
+  bool adjoint() const { return options.sens == Sensitivities::Adjoint || options.hessian; }
+  bool hessian() const { return options.hessian; }
   // Whether an implicit step factorises M at its converged stages after its
   // iterations, which then serves the next step's Newton iterations: IFT-R,
   // whose sensitivities solve with it, and the adjoint, whose sweep keeps it.
@@ -54,9 +56,11 @@ struct EmitContext {
   bool loops_over_directions() const { return nx() * nw() > kUnrolledEntries; }
   // IFT and IFT-R advance dx/dw right after each direction's solve, which
   // leaves dK/dw in registers, instead of in advance(); the continuous
-  // output reads dx_n/dw between the two, so with outputs advance() does it.
+  // output reads dx_n/dw between the two, so with outputs advance() does it,
+  // and with --hessian, which keeps dK/dw.
   bool advances_sensitivities_in_solve() const {
-    return (options.sens == Sensitivities::Ift || options.sens == Sensitivities::IftR) && options.outputs.empty();
+    return (options.sens == Sensitivities::Ift || options.sens == Sensitivities::IftR) && options.outputs.empty() &&
+           !options.hessian;
   }
   // --error-estimate sums the embedded pair's local estimates instead of
   // running a companion integration (outputs/error_estimate.h).

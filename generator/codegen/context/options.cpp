@@ -89,7 +89,7 @@ std::string Options::describe() const {
          (newton_tol > 0 ? " --newton-tol " + shortest(newton_tol) : std::string()) +
          (error_estimate ? " --error-estimate --atol " + shortest(atol) + " --rtol " + shortest(rtol) : std::string()) +
          " --alg-newton " + std::to_string(alg_newton) + " --alg-init " + std::to_string(alg_init) +
-         " --init " + to_string(init) + (first_guess == FirstGuess::Rhs ? " --first-guess rhs" : "") + " --sens " + to_string(sens) + " --linear-solver " + to_string(linear_solver) +
+         " --init " + to_string(init) + (first_guess == FirstGuess::Rhs ? " --first-guess rhs" : "") + " --sens " + to_string(sens) + (hessian ? " --hessian" : "") + " --linear-solver " + to_string(linear_solver) +
          " --structure " + to_string(structure) + " --precision " +
          to_string(precision) + " --prefix " + prefix + (emit_driver ? " --emit-driver" : "") + (profile ? " --profile" : "") + (worst_path ? " --worst-path" : "") +
          (max_function_lines != Options().max_function_lines

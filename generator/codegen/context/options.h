@@ -69,6 +69,10 @@ struct Options {
   Init init = Init::Extrapolate;
   FirstGuess first_guess = FirstGuess::Zero;
   Sensitivities sens = Sensitivities::IftR;
+  // --hessian: also mem->hess = lambda^T d^2 (x(T), z(T))/dw^2 (adjoint/hessian.h);
+  // it needs the forward sensitivities, so it takes --sens ift-r or adjoint
+  // and the integrator is the same for both.
+  bool hessian = false;
   LinearSolver linear_solver = LinearSolver::Lu;
   Structure structure = Structure::Eliminate;
   Precision precision = Precision::Double;

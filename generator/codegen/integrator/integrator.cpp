@@ -42,6 +42,15 @@ void validate(const Options& o, const methods::Tableau& t) {
     throw std::invalid_argument(std::string("--sens ") + to_string(o.sens) + " chooses how an implicit method " +
                                 "differentiates its Newton iterations; the explicit method " + o.method +
                                 " differentiates its stages exactly: use the default (ift-r), adjoint or none");
+  if (o.hessian && o.sens != Sensitivities::IftR && o.sens != Sensitivities::Adjoint)
+    throw std::invalid_argument("--hessian needs the forward sensitivities at the converged stages and the backward "
+                                "sweep: use it with --sens ift-r or adjoint, not " + std::string(to_string(o.sens)));
+  if (o.hessian && t.is_explicit())
+    throw std::invalid_argument("--hessian is implemented for the implicit methods (" + methods::implicit_method_names() +
+                                "), not for the explicit method " + o.method);
+  if (o.hessian && !o.outputs.empty())
+    throw std::invalid_argument("--hessian does not take --output groups: their seeds' second-order term is not "
+                                "implemented; seed x(T) (and z(T)) only");
   if (o.error_estimate && !t.has_embedded_pair() && o.steps > 50000000)
     throw std::invalid_argument("--error-estimate doubles --steps in its companion: at most 50000000 steps");
   if (o.error_estimate && !(o.atol >= 0 && o.rtol >= 0 && o.atol + o.rtol > 0 && o.atol < 1e30L && o.rtol < 1e30L))
@@ -51,11 +60,12 @@ void validate(const Options& o, const methods::Tableau& t) {
 }
 
 // The limit of --sens adjoint: a kept trajectory the memory struct can hold.
-void check_adjoint(const EmitContext& ctx, const NewtonStructure* newton) {
+void check_adjoint(const EmitContext& ctx, const NewtonStructure* newton, const HessianCode* hessian) {
   constexpr long kMaxKept = 1L << 24;  // reals and ints the forward pass keeps
-  const long kept = adjoint_kept_values(ctx, newton);
+  const long kept = adjoint_kept_values(ctx, newton, hessian);
   if (kept > kMaxKept)
-    throw std::invalid_argument("--sens adjoint keeps every step's factors or stages for its sweep: " +
+    throw std::invalid_argument(std::string(hessian ? "--hessian" : "--sens adjoint") +
+                                " keeps every step's factors or stages for its sweep: " +
                                 std::to_string(kept) + " values for --steps " + std::to_string(ctx.options.steps) +
                                 ", above the limit of " + std::to_string(kMaxKept) + ": use fewer steps per call");
 }
@@ -73,17 +83,20 @@ class Analysis {
         plans_(plan_outputs(model, fns_, options_, !tableau_.is_explicit())),
         ctx_{model, fns_, tableau_, options_, printer_, options_.horizon / options_.steps,
              options_.sens != Sensitivities::None && options_.sens != Sensitivities::Adjoint &&
-                 reads_algebraic(plans_, fns_)} {
+                 reads_algebraic(plans_, fns_)},
+        d2_(options_.hessian ? second_derivatives(model, fns_) : SecondDerivatives{}) {
     check_constants(model, fns_, plans_, options_.precision);
     if (!tableau_.is_explicit()) {
       newton_ = std::make_unique<NewtonStructure>(analyse_newton(stage_equations(ctx_), options_));
       check_largest_block(tableau_, *newton_, options_);
     }
-    if (ctx_.adjoint()) check_adjoint(ctx_, newton_.get());
+    if (ctx_.hessian()) hessian_ = std::make_unique<HessianCode>(ctx_, d2_);
+    if (ctx_.adjoint()) check_adjoint(ctx_, newton_.get(), hessian_.get());
   }
 
   const EmitContext& ctx() const { return ctx_; }
   const NewtonStructure* newton() const { return newton_.get(); }
+  const HessianCode* hessian() const { return hessian_.get(); }
   const std::vector<OutputGroupPlan>& plans() const { return plans_; }
 
   Budget budget() const {
@@ -97,7 +110,7 @@ class Analysis {
       b.memory = erk_memory(ctx_);
     }
     add_error_estimate_memory(ctx_, b.memory);
-    add_adjoint_memory(ctx_, newton_.get(), ContinuousOutput(ctx_, plans_), b.memory);
+    add_adjoint_memory(ctx_, newton_.get(), ContinuousOutput(ctx_, plans_), hessian_.get(), b.memory);
     b.nk = ctx_.nk();
     b.steps = options_.steps;
     if (options_.error_estimate && !tableau_.has_embedded_pair()) add_companion(b);
@@ -122,8 +135,11 @@ class Analysis {
     memory.insert(memory.end(), c.memory.begin(), c.memory.end());
     b.memory = memory;
   }
+  // The prefix defaults to the model's name; --sens adjoint --hessian is
+  // --sens ift-r --hessian, since the Hessian reads the forward sensitivities.
   static Options with_prefix(const model::Model& model, Options options) {
     if (options.prefix.empty()) options.prefix = model.name + "_";
+    if (options.hessian && options.sens == Sensitivities::Adjoint) options.sens = Sensitivities::IftR;
     return options;
   }
   static methods::Tableau checked_tableau(const model::Model& model, const Options& options) {
@@ -134,6 +150,13 @@ class Analysis {
                               "the explicit method " + options.method +
                                   " integrates explicit ODEs only (der(x) = f, no algebraic states); this model "
                                   "needs an implicit method: " + methods::implicit_method_names());
+    if (options.hessian && model.nz() > 0 && !tableau.stiffly_accurate()) {
+      std::string accurate;
+      for (const std::string& name : methods::method_names())
+        if (methods::make_tableau(name).stiffly_accurate()) accurate += (accurate.empty() ? "" : ", ") + name;
+      throw std::invalid_argument("--hessian on a DAE takes z(T) as the last stage's Z_s: use a stiffly accurate "
+                                  "method (" + accurate + "), not " + options.method);
+    }
     check_unknowns(model, tableau, options);
     return tableau;
   }
@@ -145,7 +168,9 @@ class Analysis {
   const ModelFunctions fns_;
   const std::vector<OutputGroupPlan> plans_;
   const EmitContext ctx_;
+  const SecondDerivatives d2_;  // with --hessian
   std::unique_ptr<NewtonStructure> newton_;
+  std::unique_ptr<HessianCode> hessian_;
 };
 
 long kilobytes(long bytes) { return (bytes + 1023) / 1024; }
@@ -219,7 +244,7 @@ GeneratedIntegrator generate(model::Model& model, Options options) {
   StepCode step = analysis.newton() ? emit_irk(ctx, *analysis.newton()) : emit_erk(ctx);
   add_error_estimate_memory(ctx, step.memory);
   const ContinuousOutput outputs(ctx, plans);
-  add_adjoint(ctx, analysis.newton(), outputs, step);
+  add_adjoint(ctx, analysis.newton(), outputs, analysis.hessian(), step);
   std::unique_ptr<GeneratedIntegrator> companion;
   if (o.error_estimate && !ctx.estimates_by_embedded_pair())
     companion = std::make_unique<GeneratedIntegrator>(generate(model, companion_options(o)));

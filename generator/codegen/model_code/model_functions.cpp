@@ -80,8 +80,9 @@ ModelFunctions analyse(model::Model& m) {
 
 namespace {
 
-// The inputs of the model functions, in argument order.
-std::vector<FunctionInput> inputs(const ModelFunctions& fns, bool algebraic_rows) {
+}  // namespace
+
+std::vector<FunctionInput> model_function_inputs(const ModelFunctions& fns, bool algebraic_rows) {
   if (fns.ode_form) return {{InputKind::Time, "t"}, {InputKind::State, "x"}, {InputKind::Control, "u"}, {InputKind::Parameter, "p"}};
   std::vector<FunctionInput> in = {{InputKind::Time, "t"}};
   if (!algebraic_rows) in.push_back({InputKind::StateDerivative, "xdot"});
@@ -90,6 +91,8 @@ std::vector<FunctionInput> inputs(const ModelFunctions& fns, bool algebraic_rows
     in.push_back(i);
   return in;
 }
+
+namespace {
 
 std::string input_spelling(const graph::Node& n) {
   const std::string i = std::to_string(n.input_index);
@@ -148,7 +151,7 @@ std::string entry_layout(const ModelFunctions& fns, int first_row, int slot_offs
 
 void emit_public_ode(const ModelFunctions& fns, bool jac_with_f, const CPrinter& pr, CodeWriter& out) {
   const std::string r = pr.real();
-  const auto in = inputs(fns, false);
+  const auto in = model_function_inputs(fns, false);
   out.line("void " + function_signature(pr, in, pr.name("rhs"), r + "* f"));
   out.open("");
   out.line(pr.name("ode") + "(t, x, u, p, f);");
@@ -178,7 +181,7 @@ void emit_public_ode(const ModelFunctions& fns, bool jac_with_f, const CPrinter&
 // implicit rows, xdot - f for explicit ones; its Jacobian by the same signs.
 void emit_public_dae(const model::Model& m, const ModelFunctions& fns, const CPrinter& pr, CodeWriter& out) {
   const std::string r = pr.real();
-  const auto in = inputs(fns, false);
+  const auto in = model_function_inputs(fns, false);
   const int ny = fns.ny(), nv = 2 * fns.nx + fns.nz + fns.nu + fns.np;
   out.line("void " + function_signature(pr, in, pr.name("residual"), r + "* res"));
   out.open("");
@@ -343,7 +346,7 @@ void emit_model_functions(const model::Model& m, const ModelFunctions& fns, bool
   std::vector<Assignment> jac;
   for (const auto& e : fns.jac)
     if (!e.constant) jac.push_back({element("jac", e.slot), e.node});
-  const auto in = inputs(fns, false);
+  const auto in = model_function_inputs(fns, false);
 
   if (fns.ode_form) {
     out.comment("Right-hand side f(t, x, u, p) of der(x) = f.");
@@ -370,7 +373,7 @@ void emit_model_functions(const model::Model& m, const ModelFunctions& fns, bool
   }
 
   if (algebraic) {
-    const auto alg_in = inputs(fns, true);
+    const auto alg_in = model_function_inputs(fns, true);
     std::vector<Assignment> g, g_jac, n_jac;
     for (int q = fns.nx; q < ny; ++q)
       g.push_back({element("g", q - fns.nx), fns.values[static_cast<std::size_t>(q)]});
@@ -401,7 +404,7 @@ void emit_model_functions(const model::Model& m, const ModelFunctions& fns, bool
 
 void declare_public_model_functions(const ModelFunctions& fns, const CPrinter& pr, CodeWriter& out) {
   const std::string r = pr.real();
-  const auto in = inputs(fns, false);
+  const auto in = model_function_inputs(fns, false);
   const auto declare = [&](const std::string& doc, const std::string& name, const std::string& result) {
     out.comment(doc);
     out.line("void " + function_signature(pr, in, pr.name(name), r + "* " + result) + ";");

@@ -84,6 +84,10 @@ struct FunctionInput {
   const char* name;
 };
 
+// The inputs of the model functions, in argument order: (t, x, u, p), or
+// (t, xdot, x, z, u, p) in DAE form, without xdot for the algebraic rows alone.
+std::vector<FunctionInput> model_function_inputs(const ModelFunctions& fns, bool algebraic_rows);
+
 // "NAME(real t, const real* x, ..., OUTPUTS)" for the inputs given.
 std::string function_signature(const CPrinter& printer, const std::vector<FunctionInput>& inputs,
                                const std::string& name, const std::string& outputs);

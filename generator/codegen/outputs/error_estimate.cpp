@@ -12,6 +12,7 @@ Options companion_options(const Options& main) {
   o.prefix = main.prefix + "companion_";
   o.steps = companion_steps(main.steps);
   o.sens = Sensitivities::None;
+  o.hessian = false;
   o.outputs.clear();
   o.error_estimate = false;
   o.emit_driver = false;

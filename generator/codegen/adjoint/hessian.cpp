@@ -1,0 +1,198 @@
+#include "codegen/adjoint/hessian.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace irkgen::codegen {
+
+HessianCode::HessianCode(const EmitContext& ctx, const SecondDerivatives& d2) : ctx_(ctx), d2_(d2) {
+  for (int c : d2.columns)
+    if (c < ctx.nx() || c >= ctx.nw()) stored_.push_back(c);
+}
+
+int HessianCode::kept_per_step() const {
+  return ctx_.stages() * static_cast<int>(stored_.size()) * ctx_.nw();
+}
+
+long HessianCode::kept_values() const {
+  return static_cast<long>(kept_per_step() + d2_per_step()) * ctx_.options.steps;
+}
+
+int HessianCode::stored_index(int column) const {
+  for (std::size_t i = 0; i < stored_.size(); ++i)
+    if (stored_[i] == column) return static_cast<int>(i);
+  return -1;
+}
+
+// dK/dw is computed only for the directions some stage residual reads
+// (ModelFunctions::direction_used); for the others it is 0.
+bool HessianCode::nonzero_derivative(int column, int w) const {
+  if (!ctx_.fns.reaches(column, w)) return false;
+  return column < ctx_.nw() || ctx_.fns.direction_used(w);
+}
+
+std::string HessianCode::forward_derivative(int stage, int column, int w) const {
+  const int nw = ctx_.nw(), nk = ctx_.nk(), ny = ctx_.ny();
+  if (column >= nw) return element("mem->dk", w * nk + stage * ny + (column - nw));  // k_i or Z_i
+  LinearCombination sum(ctx_);  // dX_i/dw = dx_n/dw + h sum_j a_ij dk_j/dw
+  sum.add(element("mem->sens", column * nw + w));
+  if (ctx_.fns.direction_used(w))
+    for (int j = 0; j < ctx_.stages(); ++j)
+      sum.add(ctx_.h * ctx_.tableau.a(stage, j), element("mem->dk", w * nk + j * ny + column));
+  return sum.str();
+}
+
+std::string HessianCode::argument_derivative(int stage, int column, int w) const {
+  if (!nonzero_derivative(column, w)) return "";
+  const int i = stored_index(column);
+  if (i < 0) return "1";  // u or p: its own direction
+  return element("v", (stage * static_cast<int>(stored_.size()) + i) * ctx_.nw() + w);
+}
+
+void HessianCode::add_memory(std::vector<MemoryMember>& memory) const {
+  const int nw = ctx_.nw();
+  memory.push_back({"real", "hess", nw * (nw + 1) / 2,
+                    std::string("--hessian: lambda^T d^2") + (ctx_.nz() > 0 ? "(x(T), z(T))" : "x(T)") +
+                        "/dw^2, the packed lower triangle hess[w1*(w1+1)/2 + w2] for w2 <= w1, written by a call "
+                        "that returns STATUS_OK"});
+  if (kept_per_step() > 0) {
+    std::string columns;
+    for (int c : stored_) columns += " " + std::to_string(c);
+    memory.push_back({"real", "hessian_v", ctx_.options.steps * kept_per_step(),
+                      "every step's derivatives of its stage arguments that the second derivatives read (columns" +
+                          columns + " of (x, u, p, xdot, z)): hessian_v[((n*STAGES + i)*" +
+                          std::to_string(stored_.size()) + " + a)*NW + w], only the entries of their structural "
+                          "pattern written, for the sweep"});
+  }
+  if (d2_per_step() > 0)
+    memory.push_back({"real", "hessian_d2", ctx_.options.steps * d2_per_step(),
+                      "every step's varying second derivatives at its converged stages: hessian_d2[(n*STAGES + i)*" +
+                          std::to_string(d2_.varying) + " + slot], for the sweep"});
+}
+
+void HessianCode::add_forward(StepCode& step) const {
+  if (d2_.entries.empty()) return;
+  const int s = ctx_.stages(), nw = ctx_.nw(), ny = ctx_.ny();
+  const std::string r = ctx_.pr.real();
+  CodeWriter& out = step.after_outputs;
+  emit_second_derivatives_function(ctx_.model, ctx_.fns, d2_, ctx_.pr, out);
+  out.comment("--hessian: what the sweep reads of step `step`, at its converged stages: the model's varying second "
+              "derivatives and the derivatives d(X_i, xdot_i, Z_i)/dw they are taken along, dX_i/dw = dx_n/dw + "
+              "h sum_j a_ij dk_j/dw (from mem->sens and mem->dk).");
+  out.line("static void " + ctx_.name("hessian_keep") + "(" + ctx_.name("memory") + "* mem, " + r + " t, const " + r +
+           "* u, const " + r + "* p, int step)");
+  out.open("");
+  if (d2_.varying > 0) out.line(r + " X[" + std::to_string(ctx_.nx()) + "];");
+  if (kept_per_step() > 0)
+    out.line(r + "* const v = mem->hessian_v + step * " + std::to_string(kept_per_step()) + ";");
+  if (d2_.varying > 0)
+    out.line(r + "* const d2 = mem->hessian_d2 + step * " + std::to_string(d2_per_step()) + ";");
+  else
+    out.line("(void)t; (void)u; (void)p;");
+  if (kept_per_step() == 0) out.line("(void)mem; (void)step;");
+  for (int i = 0; i < s; ++i) {
+    if (d2_.varying > 0) {
+      emit_stage_state(ctx_, i, "mem->x", "mem->k", out);
+      const std::string k = "mem->k + " + std::to_string(i * ny);
+      out.line(second_derivatives_function(ctx_.fns, ctx_.pr) + "(" +
+               model_arguments(ctx_.fns, stage_time(ctx_, i), k, "X", k + " + " + std::to_string(ctx_.nx())) +
+               ", d2 + " + std::to_string(i * d2_.varying) + ");");
+    }
+    for (std::size_t a = 0; a < stored_.size(); ++a)
+      for (int w = 0; w < nw; ++w)
+        if (nonzero_derivative(stored_[a], w))
+          out.line(element("v", (i * static_cast<int>(stored_.size()) + static_cast<int>(a)) * nw + w) + " = " +
+                   forward_derivative(i, stored_[a], w) + ";");
+  }
+  out.close();
+  out.line("");
+  step.solve.line(ctx_.name("hessian_keep") + "(mem, t, u, p, step);");
+}
+
+std::string HessianCode::step_parameters() const {
+  if (d2_.entries.empty()) return "";
+  const std::string r = ctx_.pr.real();
+  return (kept_per_step() > 0 ? "const " + r + "* v, " : "") + (d2_.varying > 0 ? "const " + r + "* d2, " : "") + r +
+         "* hess, ";
+}
+
+std::string HessianCode::step_arguments() const {
+  if (d2_.entries.empty()) return "";
+  return (kept_per_step() > 0 ? "mem->hessian_v + step * " + std::to_string(kept_per_step()) + ", " : "") +
+         (d2_.varying > 0 ? "mem->hessian_d2 + step * " + std::to_string(d2_per_step()) + ", " : "") + "hess, ";
+}
+
+std::string HessianCode::unused_parameters() const {
+  if (d2_.entries.empty()) return "";
+  return std::string(kept_per_step() > 0 ? "(void)v; " : "") + (d2_.varying > 0 ? "(void)d2; " : "") + "(void)hess; ";
+}
+
+void HessianCode::emit_step(const std::string& mu, CodeWriter& out) const {
+  if (d2_.entries.empty()) return;
+  const int s = ctx_.stages(), nw = ctx_.nw(), ny = ctx_.ny();
+  // S's distinct entries (a, b), a >= b, in the order of their first row.
+  std::vector<std::pair<int, int>> pairs;
+  for (const SecondDerivatives::Entry& e : d2_.entries)
+    if (std::find(pairs.begin(), pairs.end(), std::make_pair(e.a, e.b)) == pairs.end()) pairs.push_back({e.a, e.b});
+  const int columns = static_cast<int>(d2_.columns.size());
+  auto column_index = [&](int c) {
+    return static_cast<int>(std::find(d2_.columns.begin(), d2_.columns.end(), c) - d2_.columns.begin());
+  };
+  const std::string r = ctx_.pr.real();
+  out.comment("--hessian: this step's term V_i^T S_i V_i of each stage, S_i = -sum_q mu_iq sign_q d^2 f_q at its "
+              "converged stage (S[k] its distinct entries), P = S_i V_i, and hess += V_i^T P in the lower triangle.");
+  out.open("");
+  out.line(r + " S[" + std::to_string(pairs.size()) + "];");
+  out.line(r + " P[" + std::to_string(columns * nw) + "];");
+  for (int i = 0; i < s; ++i) {
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      LinearCombination sum(ctx_);
+      for (const SecondDerivatives::Entry& e : d2_.entries) {
+        if (std::make_pair(e.a, e.b) != pairs[k]) continue;
+        const std::string m = element(mu, i * ny + e.row);
+        const long double sign = -ctx_.fns.sign(e.row);
+        if (e.constant)
+          sum.add(sign * e.value, m);
+        else
+          sum.add(sign, element("d2", i * d2_.varying + e.slot) + " * " + m);
+      }
+      out.line(element("S", static_cast<int>(k)) + " = " + sum.str() + ";");
+    }
+    // P_a = sum_b S_ab V_b over S's entries (a, b) and (b, a).
+    std::vector<std::vector<bool>> p_nonzero(static_cast<std::size_t>(columns), std::vector<bool>(nw, false));
+    for (int a = 0; a < columns; ++a)
+      for (int w = 0; w < nw; ++w) {
+        LinearCombination sum(ctx_);
+        bool any = false;
+        for (std::size_t k = 0; k < pairs.size(); ++k) {
+          const auto [pa, pb] = pairs[k];
+          const int c = d2_.columns[static_cast<std::size_t>(a)];
+          if (pa != c && pb != c) continue;
+          const std::string v = argument_derivative(i, pa == c ? pb : pa, w);
+          if (v.empty()) continue;
+          sum.add(v == "1" ? element("S", static_cast<int>(k)) : element("S", static_cast<int>(k)) + " * " + v);
+          any = true;
+        }
+        if (!any) continue;
+        p_nonzero[static_cast<std::size_t>(a)][static_cast<std::size_t>(w)] = true;
+        out.line(element("P", a * nw + w) + " = " + sum.str() + ";");
+      }
+    for (int w1 = 0; w1 < nw; ++w1)
+      for (int w2 = 0; w2 <= w1; ++w2) {
+        LinearCombination sum(ctx_);
+        bool any = false;
+        for (int c : d2_.columns) {
+          const int a = column_index(c);
+          if (!p_nonzero[static_cast<std::size_t>(a)][static_cast<std::size_t>(w2)]) continue;
+          const std::string v = argument_derivative(i, c, w1);
+          if (v.empty()) continue;
+          sum.add(v == "1" ? element("P", a * nw + w2) : v + " * " + element("P", a * nw + w2));
+          any = true;
+        }
+        if (any) out.line(element("hess", w1 * (w1 + 1) / 2 + w2) + " += " + sum.str() + ";");
+      }
+  }
+  out.close();
+}
+
+}  // namespace irkgen::codegen
