@@ -27,8 +27,8 @@ using Vector = std::vector<double>;
 constexpr int kRounds = 7;
 
 // forward(x0, u, x, dx), adjoint(x0, u, lambda, x, adj) and hessian(x0, u,
-// lambda, x, dx, hess).
-#define IRKGEN_HESSIAN_CASE(name, label)                                                                          \
+// lambda, x, dx, hess); NAME is name in capitals, for the header's macros.
+#define IRKGEN_HESSIAN_CASE(name, NAME, label)                                                                        \
   Case {                                                                                                           \
     label, sizeof(adjoint_##name##_gl4_iftr_memory), sizeof(adjoint_##name##_gl4_adjoint_memory),                 \
         sizeof(hessian_##name##_gl4_memory),                                                                       \
@@ -38,16 +38,16 @@ constexpr int kRounds = 7;
         },                                                                                                         \
         [](const double* x0, const double* u, const double* lambda, double* x, double* adj) {                     \
           static adjoint_##name##_gl4_adjoint_memory mem;                                                          \
-          std::copy(lambda, lambda + ADJOINT_##name##_GL4_ADJOINT_NX, mem.lambda);                                 \
+          std::copy(lambda, lambda + ADJOINT_##NAME##_GL4_ADJOINT_NX, mem.lambda);                                 \
           const int status = adjoint_##name##_gl4_adjoint_integrate(&mem, 0.0, x0, u, nullptr, x, nullptr);       \
-          std::copy(mem.adj, mem.adj + ADJOINT_##name##_GL4_ADJOINT_NW, adj);                                      \
+          std::copy(mem.adj, mem.adj + ADJOINT_##NAME##_GL4_ADJOINT_NW, adj);                                      \
           return status;                                                                                           \
         },                                                                                                         \
         [](const double* x0, const double* u, const double* lambda, double* x, double* dx, double* hess) {        \
           static hessian_##name##_gl4_memory mem;                                                                  \
-          std::copy(lambda, lambda + HESSIAN_##name##_GL4_NX, mem.lambda);                                         \
+          std::copy(lambda, lambda + HESSIAN_##NAME##_GL4_NX, mem.lambda);                                         \
           const int status = hessian_##name##_gl4_integrate(&mem, 0.0, x0, u, nullptr, x, dx);                     \
-          std::copy(mem.hess, mem.hess + HESSIAN_##name##_GL4_HESS_SIZE, hess);                                    \
+          std::copy(mem.hess, mem.hess + HESSIAN_##NAME##_GL4_HESS_SIZE, hess);                                    \
           return status;                                                                                           \
         }                                                                                                          \
   }
@@ -105,7 +105,8 @@ double difference_from_central(const Case& c, const irkgen_test::Scenario& s, co
 }  // namespace
 
 int main() {
-  const std::vector<Case> cases{IRKGEN_HESSIAN_CASE(crane, "crane"), IRKGEN_HESSIAN_CASE(chain, "chain N=4")};
+  const std::vector<Case> cases{IRKGEN_HESSIAN_CASE(crane, CRANE, "crane"),
+                                IRKGEN_HESSIAN_CASE(chain, CHAIN, "chain N=4")};
   std::printf("gl4 over 0.1 s in 10 steps, -O2: the --hessian call (dx/dw, lambda^T dx/dw and lambda^T d2x/dw2)\n"
               "and the --sens adjoint gradient call against the IFT-R call (dx/dw); %d interleaved rounds, each the\n"
               "median of 15 batches; ratio per round, median (range)\n\n",

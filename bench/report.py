@@ -559,6 +559,25 @@ class Report:
                   "keeps every step's factors of M and stage Jacobians, and each output point's Jacobian entries.")
         self.code_block(out)
 
+    def hessian(self):
+        """--hessian against the IFT-R and adjoint calls, natively and on the Cortex-M4F."""
+        out = self.bench_program("bench_hessian")
+        subprocess.run(["cmake", "--build", self.args.build], check=True, capture_output=True)  # the firmware
+        target = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "hessian_target.py"), "--build",
+                                 self.args.build], check=True, capture_output=True, text=True).stdout
+        self.heading("Exact Hessians (issue 34)")
+        self.text("`--hessian` (mem->hess = lambda^T d2x(T)/dw2, by the symmetric forward-backward scheme: the IFT-R "
+                  "forward pass keeps each stage's second derivatives and argument derivatives, the adjoint sweep "
+                  "adds V^T S V) against the IFT-R call and the `--sens adjoint` gradient call "
+                  "(`build/bench/bench_hessian`); the last column is the Hessian's largest difference from central "
+                  "differences of the IFT-R call's lambda^T dx/dw, relative to its largest entry.")
+        self.code_block(out)
+        self.text("On the Cortex-M4F (`bench/hessian_target.py`: the QEMU tests' firmware, single precision, 4 gl4 "
+                  "steps of the crane over 0.1 s, mps2-an386): the call's instructions, the integrator's text, the "
+                  "firmware's .bss (the memory struct plus the same harness arrays) and the call's stack.")
+        self.md.extend(target.rstrip().splitlines())
+        self.md.append("")
+
     def machine(self):
         cpu = "unknown CPU"
         try:
@@ -595,7 +614,7 @@ def sundials_version():
 
 SCENARIOS = scenarios()
 SECTIONS = ["schemes", "profile", "precision", "init", "dae", "sundials", "output", "solvers", "structure", "dirk",
-            "adjoint"]
+            "adjoint", "hessian"]
 
 
 def main():

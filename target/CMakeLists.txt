@@ -34,6 +34,7 @@ foreach(fw ${IRKGEN_FIRMWARE})
        "#define TEST_NZ ${MACRO}NZ\n"
        "#define TEST_NW ${MACRO}NW\n#define TEST_SENSITIVITIES ${MACRO}SENSITIVITIES\n"
        "#ifdef ${MACRO}ADJOINT\n#define TEST_ADJOINT\n#endif\n"
+       "#ifdef ${MACRO}HESSIAN\n#define TEST_HESSIAN\n#define TEST_HESS_SIZE ${MACRO}HESS_SIZE\n#endif\n"
        "#include \"${F_VECTORS}\"\n")
   add_executable(${fw}.elf firmware.c)
   target_compile_options(${fw}.elf PRIVATE ${target_flags})

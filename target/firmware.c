@@ -96,6 +96,9 @@ int main(void)
 #ifdef TEST_ADJOINT
     write_reals("adj", memory.adj, TEST_NW);
 #endif
+#ifdef TEST_HESSIAN
+    write_reals("hess", memory.hess, TEST_HESS_SIZE);
+#endif
     semihost_write_count("ticks", ticks);
     semihost_write_count("stack_bytes", irkgen_stack_high_water());
 
@@ -110,7 +113,10 @@ int main(void)
 #endif
 #endif
 #ifdef TEST_ADJOINT
-    error_dx = difference_to_largest(memory.adj, test_expected_adj, TEST_NW);
+    error_dx = larger(error_dx, difference_to_largest(memory.adj, test_expected_adj, TEST_NW));
+#endif
+#ifdef TEST_HESSIAN
+    error_dx = larger(error_dx, difference_to_largest(memory.hess, test_expected_hess, TEST_HESS_SIZE));
 #endif
     write_reals("error_x", &error_x, 1);
     write_reals("error_dx", &error_dx, 1);

@@ -99,17 +99,21 @@ irkgen_fuzz_tests(generator TIMEOUT 20 MAX_LEN 4096 DICT ${CMAKE_CURRENT_SOURCE_
 # Generated-code harnesses: one integrator generated in double and single
 # precision, compiled with the sanitizers and fuzzed through
 # fuzz_integrator.cpp (inputs from the fuzz bytes; see its comment).
-#   irkgen_fuzz_integrator(<name> MODEL <model> <irkgen_generate options> [GROUP <group>] [ADJOINT])
+#   irkgen_fuzz_integrator(<name> MODEL <model> <irkgen_generate options> [GROUP <group>] [ADJOINT] [HESSIAN])
 # The generated C compiles at -O0: the sanitizers instrument the same code,
 # and unrolled integrators compile five times faster than at -O1.
 set(integrator_flags -gline-tables-only -fsanitize=address,undefined -fno-sanitize-recover=all)
 function(irkgen_fuzz_integrator name)
-  cmake_parse_arguments(F "ADJOINT" "MODEL;GROUP;METHOD" "" ${ARGN})
+  cmake_parse_arguments(F "ADJOINT;HESSIAN" "MODEL;GROUP;METHOD" "" ${ARGN})
   set(objects "")
   set(defines "")
-  if(F_ADJOINT)
+  if(F_ADJOINT OR F_HESSIAN)
     list(APPEND defines -DIRKGEN_ADJOINT)
     list(APPEND F_UNPARSED_ARGUMENTS SENS adjoint)
+  endif()
+  if(F_HESSIAN)
+    list(APPEND defines -DIRKGEN_HESSIAN)
+    list(APPEND F_UNPARSED_ARGUMENTS HESSIAN)
   endif()
   if(NOT F_METHOD MATCHES "^erk")
     list(APPEND defines -DIRKGEN_NEWTON_CHECK)
@@ -150,5 +154,6 @@ find_program(IRKGEN_CLANG NAMES clang-14 clang)
 irkgen_fuzz_integrator(crane_gl4 MODEL crane METHOD gl4 STEPS 4)
 irkgen_fuzz_integrator(crane_erk4 MODEL crane METHOD erk4 STEPS 5)
 irkgen_fuzz_integrator(crane_gl4_adjoint MODEL crane METHOD gl4 STEPS 4 ADJOINT)
+irkgen_fuzz_integrator(pendulum_radau5_hessian MODEL pendulum METHOD radau5 STEPS 4 HORIZON 1 HESSIAN)
 irkgen_fuzz_integrator(pendulum_radau5 MODEL pendulum METHOD radau5 STEPS 4 HORIZON 1 OUTPUT forces:8 GROUP forces)
 irkgen_fuzz_integrator(pendulum_esdirk4 MODEL pendulum METHOD esdirk4 STEPS 4 HORIZON 1 OUTPUT forces:8 GROUP forces)

@@ -1,11 +1,11 @@
 // libFuzzer harness of one generated integrator, built twice (double and
 // single precision) with ASan + UBSan. The fuzz bytes choose every input
-// (t0, x0, z0, u, p, and with --sens adjoint the seed mem->lambda): NaN,
+// (t0, x0, z0, u, p, and with --sens adjoint or --hessian the seed mem->lambda): NaN,
 // +-Inf, denormals, huge values or the model's scenario perturbed by up to
 // 10% of (1 + |value|). Checked for every input:
 //  - a non-finite input returns STATUS_BAD_INPUT and a finite one never does;
 //  - the status is one the header defines; on a nonzero status x_end,
-//    dx_end, z_end, dz_end (and mem->adj) are unchanged;
+//    dx_end, z_end, dz_end (and mem->adj, mem->hess) are unchanged;
 //  - on STATUS_OK every output (and continuous-output value) is finite;
 //  - for well-scaled inputs where both builds succeed without a Newton
 //    recovery, the single build agrees with the double one within the bound
@@ -22,7 +22,8 @@
 // tests/support/model_scenarios.h) and, for an output group, IRKGEN_GROUP
 // (its name) and IRKGEN_GROUP_MACRO (its part of the macro names, e.g. forces_);
 // IRKGEN_NEWTON_CHECK when the integrator has STATUS_NEWTON (implicit methods),
-// IRKGEN_ADJOINT when it is generated with --sens adjoint.
+// IRKGEN_ADJOINT when it is generated with --sens adjoint, and IRKGEN_HESSIAN
+// too with --hessian.
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -44,9 +45,14 @@ namespace {
 
 constexpr int nx = DM(NX), nz = DM(NZ), nu = DM(NU), np = DM(NP), nw = DM(NW);
 #ifdef IRKGEN_ADJOINT
-constexpr int n_seeds = nx;  // mem->lambda
+constexpr int n_seeds = nx + nz;  // mem->lambda: of x(T), then z(T)
 #else
 constexpr int n_seeds = 0;
+#endif
+#ifdef IRKGEN_HESSIAN
+constexpr int n_hess = DM(HESS_SIZE);
+#else
+constexpr int n_hess = 0;
 #endif
 constexpr int n_inputs = 1 + nx + nz + nu + np + n_seeds;  // t0, x0, z0, u, p, the seed
 #ifdef IRKGEN_GROUP
@@ -67,15 +73,16 @@ struct Outputs {
   std::vector<Real> z = std::vector<Real>(nz + 1, kSentinel), dz = std::vector<Real>(nz * nw + 1, kSentinel);
   std::vector<Real> y = std::vector<Real>(n_y + 1), dy = std::vector<Real>(n_y * nw + 1);
   std::vector<Real> adj = std::vector<Real>(n_seeds > 0 ? nw : 0, kSentinel);  // mem->adj after the call
+  std::vector<Real> hess = std::vector<Real>(n_hess, kSentinel);                // mem->hess after the call
 
   bool unchanged() const {
-    for (const std::vector<Real>* v : {&x, &dx, &z, &dz, &adj})
+    for (const std::vector<Real>* v : {&x, &dx, &z, &dz, &adj, &hess})
       for (Real e : *v)
         if (e != static_cast<Real>(kSentinel)) return false;
     return true;
   }
   bool finite() const {
-    for (const std::vector<Real>* v : {&x, &z, &y, &adj})
+    for (const std::vector<Real>* v : {&x, &z, &y, &adj, &hess})
       for (Real e : *v)
         if (!std::isfinite(e)) return false;
     if (DM(SENSITIVITIES))
@@ -109,8 +116,11 @@ int run(Integrate integrate, const std::vector<double>& w, Outputs<Real>& out, l
   }
   static Memory mem;
 #ifdef IRKGEN_ADJOINT
-  for (int i = 0; i < nx; ++i) mem.lambda[i] = in[static_cast<std::size_t>(n_inputs - nx + i)];
+  for (int i = 0; i < n_seeds; ++i) mem.lambda[i] = in[static_cast<std::size_t>(n_inputs - n_seeds + i)];
   for (int i = 0; i < nw; ++i) mem.adj[i] = static_cast<Real>(kSentinel);
+#endif
+#ifdef IRKGEN_HESSIAN
+  for (int i = 0; i < n_hess; ++i) mem.hess[i] = static_cast<Real>(kSentinel);
 #endif
   const Real* x0 = in.data() + 1;
   const Real* u = x0 + nx + nz;
@@ -129,6 +139,9 @@ int run(Integrate integrate, const std::vector<double>& w, Outputs<Real>& out, l
   recoveries = recovered(mem);
 #ifdef IRKGEN_ADJOINT
   out.adj.assign(mem.adj, mem.adj + nw);
+#endif
+#ifdef IRKGEN_HESSIAN
+  out.hess.assign(mem.hess, mem.hess + n_hess);
 #endif
   return status;
 }

@@ -33,6 +33,8 @@ set(firmware_specs
     "crane_gl4_n16_estimate_double|crane|METHOD,gl4,STEPS,16,HORIZON,1,PRECISION,double,ERROR_ESTIMATE"
     # --sens adjoint: the gradient of a seed by the backward sweep (single: every board).
     "crane_gl4_n4_adjoint_single|crane|METHOD,gl4,STEPS,4,PRECISION,single,SENS,adjoint"
+    # --hessian: forward IFT-R, the sweep and its second-order terms (single: every board).
+    "crane_gl4_n4_hessian_single|crane|METHOD,gl4,STEPS,4,PRECISION,single,SENS,adjoint,HESSIAN"
     "crane_main_single|crane|PRECISION,single"    # the main job: defaults, single precision,
     "crane_main_double|crane|PRECISION,double")   # and its double-precision twin
 # The worst case of a call (docs/TARGETS.md): each configuration with
