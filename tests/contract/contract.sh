@@ -35,6 +35,19 @@ floating_literals() {  # the floating-point literals of a C file, comments remov
   perl -0pe 's{/\*.*?\*/}{}gs' "$1" | grep -oE '\b[0-9]+\.[0-9]*([eE][-+]?[0-9]+)?f?' || true
 }
 
+expect_row() {  # expect_row OUTPUT LINE LABEL COUNT: line LINE of a driver's OUTPUT is LABEL and COUNT numbers
+  [[ $(sed -n "$2p" <<< "$1" | awk -v label="$3" '$1 == label {print NF - 1}') == "$4" ]] ||
+    fail "line $2 is not '$3' and $4 numbers: $1"
+}
+
+crane_driver() {  # crane_driver OUTDIR PREFIX INPUT [options...]: the crane's driver of 2 steps run on INPUT
+  local out=$1 prefix=$2 input=$3
+  shift 3
+  generate crane "$out" "$prefix" --emit-driver --steps 2 "$@"
+  gcc -std=c89 -O2 "$out/${prefix}integrator.c" "$out/${prefix}driver.c" -lm -o "$out/${prefix}driver"
+  echo "$input" | "$out/${prefix}driver"
+}
+
 generate() {  # generate MODEL OUTDIR PREFIX [options...]; MODEL is a name in models/ or a path
   local model=$1 out=$2 prefix=$3
   shift 3
@@ -108,6 +121,15 @@ cmd_compile() {
       --linear-solver qr --sens adjoint
     $cc $flags $optimise -c "$dir/crane_${method}_qr_adj_integrator.c" -o "$dir/obj/crane-$method-qr-adj.o" ||
       fail "$cc $precision crane $method --linear-solver qr --sens adjoint does not compile cleanly"
+  done
+  # --hessian: each family's step on the crane, a DAE, implicit equations and a model without second derivatives.
+  for spec in crane:gl4 crane:radau5 crane:esdirk4 pendulum:radau5 "$TEST_MODELS"/mass_matrix.irk:radau3 \
+      "$TEST_MODELS"/fully_implicit.irk:gl4 "$TEST_MODELS"/constant_linear.irk:gl4; do
+    model=${spec%:*} method=${spec##*:} name=$(basename "${spec%:*}" .irk)
+    generate "$model" "$dir" "${name}_${method}_hess_" --method "$method" --steps 3 --precision "$precision" \
+      --sens adjoint --hessian
+    $cc $flags $optimise -c "$dir/${name}_${method}_hess_integrator.c" -o "$dir/obj/$name-$method-hess.o" ||
+      fail "$cc $precision $name $method --hessian does not compile cleanly"
   done
   # Profiling builds (--profile) declare the hooks they call; they link only with hooks, so not into "all".
   generate crane "$dir" crane_prof_ --method gl4 --steps 3 --precision "$precision" --profile
@@ -271,6 +293,23 @@ cmd_cli() {
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --sens adjoint --steps 100000000 2> "$dir/err"; [[ $? == 1 ]] ||
     fail "adjoint trajectory exit code"
   grep -q "use fewer steps per call" "$dir/err" || fail "adjoint trajectory message: $(cat "$dir/err")"
+  # --hessian: the schemes, methods, DAEs and outputs it does not take are refused, naming what to use;
+  # with --sens adjoint it is the integrator of --sens ift-r.
+  local refusal
+  for refusal in "crane.irk --sens ift|use it with --sens ift-r or adjoint" \
+      "crane.irk --method erk4|implemented for the implicit methods" \
+      "crane.irk --output load:4|does not take --output groups" \
+      "pendulum.irk --method gl4|use a stiffly accurate method (radau1, radau3, radau5, sdirk2, esdirk3, esdirk4)"; do
+    # shellcheck disable=SC2086  # the options split into words
+    "$IRKGEN" "$MODELS/"${refusal%%|*} -o "$dir" --hessian 2> "$dir/err"; [[ $? == 1 ]] ||
+      fail "--hessian ${refusal%%|*} exit code"
+    grep -qF "${refusal#*|}" "$dir/err" || fail "--hessian ${refusal%%|*} message: $(cat "$dir/err")"
+  done
+  mkdir -p "$dir/hess_iftr" "$dir/hess_adjoint"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir/hess_iftr" --hessian --sens ift-r || fail "--hessian --sens ift-r"
+  "$IRKGEN" "$MODELS/crane.irk" -o "$dir/hess_adjoint" --hessian --sens adjoint || fail "--hessian --sens adjoint"
+  diff -r "$dir/hess_iftr" "$dir/hess_adjoint" > /dev/null ||
+    fail "--hessian with --sens adjoint is not the integrator of --sens ift-r"
   # Size limits: a malformed limit is a usage error, a model above it an error naming the option.
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --max-unknowns many 2> "$dir/err"; [[ $? == 2 ]] || fail "--max-unknowns many"
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --method gl8 --max-unknowns 3 2> "$dir/err"; [[ $? == 1 ]] ||
@@ -308,8 +347,8 @@ cmd_driver() {
   local out
   out=$(echo "0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0.1 -0.2" | "$dir/driver")
   [[ $(sed -n 1p <<< "$out") == "status 0" ]] || fail "status line: $out"
-  [[ $(sed -n 2p <<< "$out" | awk '$1 == "x" {print NF - 1}') == 8 ]] || fail "x line"
-  [[ $(sed -n 3p <<< "$out" | awk '$1 == "dx" {print NF - 1}') == 80 ]] || fail "dx line"
+  expect_row "$out" 2 x 8
+  expect_row "$out" 3 dx 80
   # x_uT(T) = uT0 + T*duT exactly.
   sed -n 2p <<< "$out" | awk '{ if ($8 < 0.20999999 || $8 > 0.21000001) exit 1 }' || fail "uT(T) wrong"
   set +e
@@ -324,10 +363,10 @@ cmd_driver() {
   gcc -std=c89 -O2 "$dir/pendulum_integrator.c" "$dir/pendulum_driver.c" -lm -o "$dir/dae_driver"
   out=$(echo "0  1 -5 1 0.1 -0.5 0.1  -1.5 -0.3 -0.3 -3 19  0" | "$dir/dae_driver")
   [[ $(sed -n 1p <<< "$out") == "status 0" ]] || fail "DAE status line: $out"
-  [[ $(sed -n 2p <<< "$out" | awk '$1 == "x" {print NF - 1}') == 6 ]] || fail "DAE x line"
-  [[ $(sed -n 3p <<< "$out" | awk '$1 == "dx" {print NF - 1}') == 42 ]] || fail "DAE dx line"
-  [[ $(sed -n 4p <<< "$out" | awk '$1 == "z" {print NF - 1}') == 5 ]] || fail "DAE z line"
-  [[ $(sed -n 5p <<< "$out" | awk '$1 == "dz" {print NF - 1}') == 35 ]] || fail "DAE dz line"
+  expect_row "$out" 2 x 6
+  expect_row "$out" 3 dx 42
+  expect_row "$out" 4 z 5
+  expect_row "$out" 5 dz 35
   # --sens adjoint: the seed after the inputs, an 'adj' line of NW numbers instead of 'dx'; the seed e_1
   # gives row 1 of dx.
   generate crane "$dir" crane_adj_ --emit-driver --steps 2 --sens adjoint
@@ -346,6 +385,14 @@ cmd_driver() {
   set -e
   grep -q "expected 19 numbers on stdin: t0, x0\[8\], u\[2\], p\[0\], lambda\[8\]" "$dir/err" ||
     fail "adjoint short input message: $(cat "$dir/err")"
+  # --hessian: 'dx', then 'adj' and 'hess', the packed lower triangle of NW*(NW+1)/2 numbers.
+  local hess
+  hess=$(crane_driver "$dir" crane_hess_ "0  0.5 0.1 0.7 -0.1 0.5 -0.07 0.2 -0.3  0.1 -0.2  1 0 0 0 0 0 0 0" \
+    --sens adjoint --hessian)
+  [[ $(sed -n 1p <<< "$hess") == "status 0" ]] || fail "hessian status: $hess"
+  expect_row "$hess" 3 dx 80
+  expect_row "$hess" 4 adj 10
+  expect_row "$hess" 5 hess 55
   # Continuous output: 'y NAME' and 'dy NAME' per group after the rest.
   generate crane "$dir" crane_out_ --emit-driver --steps 2 --output load:7 --output rates:0.01,0.1
   gcc -std=c89 -O2 "$dir/crane_out_integrator.c" "$dir/crane_out_driver.c" -lm -o "$dir/out_driver"

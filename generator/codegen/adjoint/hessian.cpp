@@ -70,9 +70,8 @@ void HessianCode::add_memory(std::vector<MemoryMember>& memory) const {
                           std::to_string(d2_.varying) + " + slot], for the sweep"});
 }
 
-void HessianCode::add_forward(StepCode& step) const {
-  if (d2_.entries.empty()) return;
-  const int s = ctx_.stages(), nw = ctx_.nw(), ny = ctx_.ny();
+long HessianCode::add_forward(StepCode& step) const {
+  if (d2_.entries.empty()) return 0;
   const std::string r = ctx_.pr.real();
   CodeWriter& out = step.after_outputs;
   emit_second_derivatives_function(ctx_.model, ctx_.fns, d2_, ctx_.pr, out);
@@ -90,9 +89,21 @@ void HessianCode::add_forward(StepCode& step) const {
   else
     out.line("(void)t; (void)u; (void)p;");
   if (kept_per_step() == 0) out.line("(void)mem; (void)step;");
+  long terms = 0;
+  emit_keep_stages(out, terms);
+  out.close();
+  out.line("");
+  step.solve.line(ctx_.name("hessian_keep") + "(mem, t, u, p, step);");
+  return terms;
+}
+
+
+void HessianCode::emit_keep_stages(CodeWriter& out, long& terms) const {
+  const int s = ctx_.stages(), nw = ctx_.nw(), ny = ctx_.ny();
   for (int i = 0; i < s; ++i) {
     if (d2_.varying > 0) {
       emit_stage_state(ctx_, i, "mem->x", "mem->k", out);
+      terms += ctx_.nx() * s;
       const std::string k = "mem->k + " + std::to_string(i * ny);
       out.line(second_derivatives_function(ctx_.fns, ctx_.pr) + "(" +
                model_arguments(ctx_.fns, stage_time(ctx_, i), k, "X", k + " + " + std::to_string(ctx_.nx())) +
@@ -100,13 +111,12 @@ void HessianCode::add_forward(StepCode& step) const {
     }
     for (std::size_t a = 0; a < stored_.size(); ++a)
       for (int w = 0; w < nw; ++w)
-        if (nonzero_derivative(stored_[a], w))
+        if (nonzero_derivative(stored_[a], w)) {
           out.line(element("v", (i * static_cast<int>(stored_.size()) + static_cast<int>(a)) * nw + w) + " = " +
                    forward_derivative(i, stored_[a], w) + ";");
+          terms += 1 + (stored_[a] < ctx_.nx() ? s : 0);
+        }
   }
-  out.close();
-  out.line("");
-  step.solve.line(ctx_.name("hessian_keep") + "(mem, t, u, p, step);");
 }
 
 std::string HessianCode::step_parameters() const {
@@ -128,6 +138,25 @@ std::string HessianCode::unused_parameters() const {
 }
 
 void HessianCode::emit_step(const std::string& mu, CodeWriter& out) const {
+  long terms = 0;
+  emit_step_terms(mu, out, terms);
+}
+
+HessianCode::Cost HessianCode::cost() const {
+  Cost c;
+  if (d2_.entries.empty()) return c;
+  StepCode scratch;
+  const long keep_terms = add_forward(scratch);
+  CodeWriter sweep;
+  long step_terms = 0;
+  emit_step_terms("b", sweep, step_terms);
+  c.source_bytes = static_cast<long>(scratch.after_outputs.str().size() + sweep.str().size());
+  c.terms = keep_terms + step_terms;
+  c.flops_per_step = 2 * c.terms + ctx_.stages() * second_derivative_operations(ctx_.model.graph, d2_);
+  return c;
+}
+
+void HessianCode::emit_step_terms(const std::string& mu, CodeWriter& out, long& terms) const {
   if (d2_.entries.empty()) return;
   const int s = ctx_.stages(), nw = ctx_.nw(), ny = ctx_.ny();
   // S's distinct entries (a, b), a >= b, in the order of their first row.
@@ -155,6 +184,7 @@ void HessianCode::emit_step(const std::string& mu, CodeWriter& out) const {
           sum.add(sign * e.value, m);
         else
           sum.add(sign, element("d2", i * d2_.varying + e.slot) + " * " + m);
+        ++terms;
       }
       out.line(element("S", static_cast<int>(k)) + " = " + sum.str() + ";");
     }
@@ -172,6 +202,7 @@ void HessianCode::emit_step(const std::string& mu, CodeWriter& out) const {
           if (v.empty()) continue;
           sum.add(v == "1" ? element("S", static_cast<int>(k)) : element("S", static_cast<int>(k)) + " * " + v);
           any = true;
+          ++terms;
         }
         if (!any) continue;
         p_nonzero[static_cast<std::size_t>(a)][static_cast<std::size_t>(w)] = true;
@@ -188,6 +219,7 @@ void HessianCode::emit_step(const std::string& mu, CodeWriter& out) const {
           if (v.empty()) continue;
           sum.add(v == "1" ? element("P", a * nw + w2) : v + " * " + element("P", a * nw + w2));
           any = true;
+          ++terms;
         }
         if (any) out.line(element("hess", w1 * (w1 + 1) / 2 + w2) + " += " + sum.str() + ";");
       }

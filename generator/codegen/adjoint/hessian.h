@@ -37,8 +37,9 @@ class HessianCode {
   void add_memory(std::vector<MemoryMember>& memory) const;
   // P_ode_hess and P_hessian_keep into `functions`, and the keep call at the
   // end of the step's solve, where mem->x, mem->k, mem->sens and mem->dk
-  // hold x_n, the converged stages and their derivatives.
-  void add_forward(StepCode& step) const;
+  // hold x_n, the converged stages and their derivatives; returns the
+  // multiply-add terms it printed.
+  long add_forward(StepCode& step) const;
 
   // P_adjoint_step's part: its parameters ("const real* v, ..., " or ""),
   // the sweep's arguments for them, the casts when it returns early, and
@@ -48,7 +49,19 @@ class HessianCode {
   std::string unused_parameters() const;
   void emit_step(const std::string& mu, CodeWriter& out) const;
 
+  // What the code above adds to a call, for the budgets (budget/): its
+  // source bytes, its multiply-add terms (printed, and executed per step)
+  // and the second derivatives' operations per step.
+  struct Cost {
+    long source_bytes = 0, terms = 0, flops_per_step = 0;
+  };
+  Cost cost() const;
+
  private:
+  // P_hessian_keep's statements after its declarations, and emit_step's
+  // body; both count the multiply-add terms they print into `terms`.
+  void emit_keep_stages(CodeWriter& out, long& terms) const;
+  void emit_step_terms(const std::string& mu, CodeWriter& out, long& terms) const;
   // d(column c of stage i's arguments)/dw_w: a C expression of the kept v,
   // "1" for a direction's own column (u, p), or "" for a structural zero.
   std::string argument_derivative(int stage, int column, int w) const;

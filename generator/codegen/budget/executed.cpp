@@ -67,11 +67,12 @@ Executed executed(const EmitContext& ctx, const NewtonStructure* newton, const P
         step += used * (L * iteration + la * (3 * nk + extrapolation));
         break;
       }
-      case Sensitivities::Adjoint:  // the sweep's transposed solve and lambda^T dF/dw, and the kept factors
-        step += solve_flops + la * (2 * s * p.state_entries + 2 * nk + p.fill + 2 * p.rows);
-        break;
+      case Sensitivities::Adjoint: break;  // below
       case Sensitivities::None: break;
     }
+    // The sweep of --sens adjoint and --hessian: its transposed solve and
+    // lambda^T dF/dw, and the kept factors.
+    if (ctx.adjoint()) step += solve_flops + la * (2 * s * p.state_entries + 2 * nk + p.fill + 2 * p.rows);
     // The worst path: every step's NEWTON_RECOVER recoveries, each a matrix
     // and an iteration, and with IFT-R the refactorisation at the initial
     // guess of every step after a recovered one.

@@ -263,7 +263,7 @@ void check_largest_block(const methods::Tableau& tableau, const NewtonStructure&
 }
 
 CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton,
-                           const std::vector<OutputGroupPlan>& plans) {
+                           const std::vector<OutputGroupPlan>& plans, const HessianCode* hessian) {
   const long s = ctx.stages(), nw = ctx.nw(), nx = ctx.nx(), nz = ctx.nz(), nk = ctx.nk();
   const Pieces p = count_pieces(ctx, newton);
   const long stage_states = stage_state_terms(ctx);
@@ -326,11 +326,12 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
       // (its terms, with 17-digit coefficients, print twice as long)
       sensitivity_terms = nw * (nx + 3 * nk + 2 * s * nk);
       break;
-    case Sensitivities::Adjoint:  // the sweep: a transposed solve (implicit methods) and lambda^T dF/dw per stage
-      sensitivity_terms = (newton ? p.solve_terms + nk : 0) + s * (p.state_entries + nx + nw);
-      break;
+    case Sensitivities::Adjoint: break;  // below
     case Sensitivities::None: break;
   }
+  // The sweep of --sens adjoint and --hessian: a transposed solve (implicit
+  // methods) and lambda^T dF/dw per stage.
+  if (ctx.adjoint()) sensitivity_terms += (newton ? p.solve_terms + nk : 0) + s * (p.state_entries + nx + nw);
   if (newton && ctx.sensitivities()) sensitivity_terms += p.advanced_rows * s;  // dx/dw += h sum_i b_i dk_i/dw
   long output_terms = 0, table_entries = 0, output_flops = 0;
   for (const OutputGroupPlan& g : plans) {
@@ -358,6 +359,13 @@ CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton
   e.flops_per_call = flops.nominal;
   e.worst_flops_per_call = flops.worst;
   e.worst_math_calls_per_call = math.worst;
+  if (hessian) {  // its keeping in the forward pass and its terms in the sweep, once per step
+    const HessianCode::Cost c = hessian->cost();
+    e.source_bytes += c.source_bytes;
+    e.printed_terms += c.terms;
+    e.flops_per_call += ctx.options.steps * c.flops_per_step;
+    e.worst_flops_per_call += ctx.options.steps * c.flops_per_step;
+  }
   return e;
 }
 

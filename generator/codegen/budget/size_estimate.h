@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "codegen/adjoint/hessian.h"
 #include "codegen/budget/budget.h"
 #include "codegen/context/emit_context.h"
 #include "codegen/linalg/newton_blocks.h"
@@ -26,8 +27,8 @@ void check_unknowns(const model::Model& model, const methods::Tableau& tableau, 
 void check_largest_block(const methods::Tableau& tableau, const NewtonStructure& newton, const Options& options);
 
 // What the emitters will print and one call will execute (budget.h);
-// `newton` is null for explicit methods.
+// `newton` is null for explicit methods, `hessian` without --hessian.
 CodeEstimate estimate_code(const EmitContext& ctx, const NewtonStructure* newton,
-                           const std::vector<OutputGroupPlan>& plans);
+                           const std::vector<OutputGroupPlan>& plans, const HessianCode* hessian);
 
 }  // namespace irkgen::codegen

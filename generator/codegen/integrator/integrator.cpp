@@ -101,7 +101,7 @@ class Analysis {
 
   Budget budget() const {
     Budget b;
-    b.code = estimate_code(ctx_, newton(), plans_);
+    b.code = estimate_code(ctx_, newton(), plans_, hessian_.get());
     if (newton_) {
       std::unique_ptr<AlgebraicSystem> algebraic;
       if (ctx_.nz() > 0) algebraic = std::make_unique<AlgebraicSystem>(ctx_);
