@@ -12,6 +12,7 @@
 #include "st_coupled_qr_integrator.h"
 #include "st_crane_erk4_integrator.h"
 #include "st_crane_gl4_integrator.h"
+#include "st_crane_hess_integrator.h"
 #include "st_no_z_integrator.h"
 #include "st_pendulum_integrator.h"
 #include "st_smooth_out_integrator.h"
@@ -35,6 +36,7 @@ static union {
     st_pendulum_memory pendulum;
     st_no_z_memory no_z;
     st_smooth_out_memory smooth_out;
+    st_crane_hess_memory crane_hess;
 } mem;
 static real x[ST_CRANE_GL4_NX], dx[ST_CRANE_GL4_NX * ST_CRANE_GL4_NW];
 static real z[ST_PENDULUM_NZ], dz[ST_PENDULUM_NZ * ST_PENDULUM_NW];
@@ -164,6 +166,21 @@ static void nan_output(void)
     report_ode("smooth_out.nan_output", status, 3, ST_SMOOTH_OUT_NW);
 }
 
+/* --sens adjoint --hessian: the sweep's adj and hess, and a NaN seed */
+static void crane_hessian(void)
+{
+    volatile real zero = 0;
+    int i, status;
+    for (i = 0; i < ST_CRANE_HESS_NX; ++i) mem.crane_hess.lambda[i] = (real)1 / (real)(1 + i);
+    status = st_crane_hess_integrate(&mem.crane_hess, 0, crane_x0, crane_u, 0, x, dx);
+    report_ode("crane_hess.nominal", status, ST_CRANE_HESS_NX, ST_CRANE_HESS_NW);
+    report("crane_hess.nominal", " adj", status, mem.crane_hess.adj, ST_CRANE_HESS_NW);
+    report("crane_hess.nominal", " hess", status, mem.crane_hess.hess, ST_CRANE_HESS_HESS_SIZE);
+    mem.crane_hess.lambda[3] = zero / zero;
+    report_ode("crane_hess.nan_seed", st_crane_hess_integrate(&mem.crane_hess, 0, crane_x0, crane_u, 0, x, dx),
+               ST_CRANE_HESS_NX, ST_CRANE_HESS_NW);
+}
+
 int main(void)
 {
     semihost_write("status matrix\n");
@@ -174,6 +191,7 @@ int main(void)
     pendulum();
     no_consistent_z();
     nan_output();
+    crane_hessian();
     semihost_write("done\n");
     return 0;
 }

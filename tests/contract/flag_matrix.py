@@ -37,6 +37,7 @@ EXPECTED = {
     "pendulum.nominal": {OK}, "pendulum.nan_z0": {BAD_INPUT},
     "no_z.singular": {SINGULAR}, "no_z.inconsistent": {INCONSISTENT},
     "smooth_out.nan_output": {NONFINITE},
+    "crane_hess.nominal": {OK}, "crane_hess.nan_seed": {BAD_INPUT},
 }
 # Results against the -O2 build, relative to each array's largest magnitude:
 # reassociation and contraction change the rounding, not the method. Double:

@@ -11,7 +11,8 @@ set(IRKGEN_STATUS_INTEGRATORS
     "st_vanderpol|vanderpol|METHOD,gl4,STEPS,50,HORIZON,5"
     "st_pendulum|pendulum|METHOD,gl2,STEPS,10,HORIZON,1"
     "st_no_z|no_consistent_z|METHOD,gl2,STEPS,1"
-    "st_smooth_out|smooth|METHOD,gl4,STEPS,4,HORIZON,1,OUTPUT,bad:4")
+    "st_smooth_out|smooth|METHOD,gl4,STEPS,4,HORIZON,1,OUTPUT,bad:4"
+    "st_crane_hess|crane|METHOD,gl4,STEPS,2,SENS,adjoint,HESSIAN")
 
 # tag | flags, comma-separated (the first is the reference the others are compared with)
 set(IRKGEN_FLAG_SETS
