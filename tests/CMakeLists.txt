@@ -254,14 +254,15 @@ foreach(spec crane:gl4:load:7:0.1:1 pendulum:radau5:position:8:1:3 pendulum:gl4:
   endforeach()
 endforeach()
 # --hessian next to the same forward partners (test_hessian.cpp): against
-# central differences of their sensitivities. The crane with the methods of
-# each family, the ODEs whose second derivatives read u (quadrotor,
+# central differences of their sensitivities. The crane with a method of
+# each family (erk4 differentiated stage by stage), the ODEs whose second derivatives read u (quadrotor,
 # powerkite) or couple many states (chain), a model without any (the
-# constant Jacobian's), DAEs (stiffly accurate methods only: z(T) = Z_s),
-# implicit equations (second derivatives in der(x)) and QR.
-foreach(spec crane:gl2:0.1:1 crane:gl4:0.1:1 crane:radau5:0.1:1 crane:sdirk2:0.1:1 crane:esdirk4:0.1:1
-             chain:gl4:0.1:1 quadrotor:gl4:0.1:1 powerkite:gl4:0.1:1 constant_linear:gl4:0.1:1
-             pendulum:radau5:1:3 pendulum:esdirk4:1:3 mass_matrix:radau3:1:3 fully_implicit:radau5:1:3)
+# constant Jacobian's), DAEs (z(T) = Z_s, and Gauss methods' end-point
+# correction), implicit equations (second derivatives in der(x)) and QR.
+foreach(spec crane:erk4:0.1:1 crane:gl2:0.1:1 crane:gl4:0.1:1 crane:radau5:0.1:1 crane:sdirk2:0.1:1
+             crane:esdirk4:0.1:1 chain:gl4:0.1:1 quadrotor:gl4:0.1:1 powerkite:gl4:0.1:1 constant_linear:gl4:0.1:1
+             pendulum:radau5:1:3 pendulum:esdirk4:1:3 pendulum:gl4:1:3 mass_matrix:radau3:1:3
+             mass_matrix:gl2:1:3 fully_implicit:radau5:1:3)
   irkgen_spec_fields(${spec} model method horizon init)
   irkgen_model_file(${model} file)
   irkgen_test_integrator(${model}_${method}_n5_newton6_hessian MODEL ${file} METHOD ${method} STEPS 5

@@ -123,7 +123,8 @@ cmd_compile() {
       fail "$cc $precision crane $method --linear-solver qr --sens adjoint does not compile cleanly"
   done
   # --hessian: each family's step on the crane, a DAE, implicit equations and a model without second derivatives.
-  for spec in crane:gl4 crane:radau5 crane:esdirk4 pendulum:radau5 "$TEST_MODELS"/mass_matrix.irk:radau3 \
+  for spec in crane:erk4 crane:gl4 crane:radau5 crane:esdirk4 pendulum:radau5 pendulum:gl4 \
+      "$TEST_MODELS"/mass_matrix.irk:radau3 \
       "$TEST_MODELS"/fully_implicit.irk:gl4 "$TEST_MODELS"/constant_linear.irk:gl4; do
     model=${spec%:*} method=${spec##*:} name=$(basename "${spec%:*}" .irk)
     generate "$model" "$dir" "${name}_${method}_hess_" --method "$method" --steps 3 --precision "$precision" \
@@ -293,13 +294,11 @@ cmd_cli() {
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --sens adjoint --steps 100000000 2> "$dir/err"; [[ $? == 1 ]] ||
     fail "adjoint trajectory exit code"
   grep -q "use fewer steps per call" "$dir/err" || fail "adjoint trajectory message: $(cat "$dir/err")"
-  # --hessian: the schemes, methods, DAEs and outputs it does not take are refused, naming what to use;
+  # --hessian: the schemes and outputs it does not take are refused, naming what to use;
   # with --sens adjoint it is the integrator of --sens ift-r.
   local refusal
   for refusal in "crane.irk --sens ift|use it with --sens ift-r or adjoint" \
-      "crane.irk --method erk4|implemented for the implicit methods" \
-      "crane.irk --output load:4|does not take --output groups" \
-      "pendulum.irk --method gl4|use a stiffly accurate method (radau1, radau3, radau5, sdirk2, esdirk3, esdirk4)"; do
+      "crane.irk --output load:4|does not take --output groups"; do
     # shellcheck disable=SC2086  # the options split into words
     "$IRKGEN" "$MODELS/"${refusal%%|*} -o "$dir" --hessian 2> "$dir/err"; [[ $? == 1 ]] ||
       fail "--hessian ${refusal%%|*} exit code"

@@ -44,14 +44,14 @@ std::string memory_type(const EmitContext& ctx) { return ctx.name("memory"); }
 // through the end-point correction.
 bool seeds_last_stage(const EmitContext& ctx) { return ctx.nz() > 0 && ctx.tableau.stiffly_accurate(); }
 
-void explicit_step(const EmitContext& ctx, CodeWriter& out) {
+void explicit_step(const EmitContext& ctx, const HessianCode* hessian, CodeWriter& out) {
   const int nx = ctx.nx(), nw = ctx.nw(), s = ctx.stages(), v = ctx.varying();
   const std::string r = ctx.pr.real();
   out.comment("Discrete adjoint of one explicit step (thesis eq. 2.4) from its kept x_n and k_i, stages in reverse: "
               "kbar_i = h b_i lambda + sum_{j>i} h a_ji sigma_j, sigma_i = df/dx(X_i)^T kbar_i, adj_(u,p) += "
               "df/d(u,p)(X_i)^T kbar_i; then lambda += sum_i sigma_i. adj holds (lambda, adj_(u,p)).");
   out.line("static void " + ctx.name("adjoint_step") + "(" + r + " t, const " + r + "* u, const " + r + "* p, const " +
-           r + "* x, const " + r + "* k, " + r + "* adj)");
+           r + "* x, const " + r + "* k, " + (hessian ? hessian->step_parameters() : "") + r + "* adj)");
   out.open("");
   if (v > 0) {
     out.line(r + " X[" + std::to_string(nx) + "];");
@@ -90,6 +90,10 @@ void explicit_step(const EmitContext& ctx, CodeWriter& out) {
       if (c >= nx) sum.add(element("adj", c));
       for (int q = 0; q < nx; ++q) sum.add_jacobian(1, 0, q, c, element("kbar", q));
       out.line((c < nx ? element("sigma", i * nx + c) : element("adj", c)) + " = " + sum.str() + ";");
+    }
+    if (hessian) {
+      out.comment("--hessian: stage " + std::to_string(i) + "'s term V_i^T (sum_q kbar_q d^2 f_q) V_i.");
+      hessian->emit_stage(i, [](int row) { return element("kbar", row); }, out);
     }
   }
   for (int c = 0; c < nx; ++c) {
@@ -188,6 +192,8 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, const Continuo
   if (hessian) out.line(r + " hess[" + std::to_string(packed) + "];");
   if (seeds_last_stage(ctx))
     out.line(r + " seed_z[" + std::to_string(ctx.nz()) + "];  /* of z(T) = the last step's Z_s */");
+  else if (ctx.nz() > 0 && hessian)
+    out.line(r + " nu[" + std::to_string(ctx.nz()) + "];  /* N^T nu = lambda_z at z(T)'s end-point correction */");
   if (!outputs.empty()) {
     out.line(r + " xbar[" + std::to_string(ctx.nx()) + "];  /* the step's output seeds' share of lambda_n */");
     out.line(r + " extra[" + std::to_string(ctx.nk()) + "];  /* ... of its stages' right-hand side */");
@@ -201,8 +207,12 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, const Continuo
   if (hessian) out.line("for (i = 0; i < " + std::to_string(packed) + "; ++i) hess[i] = " + ctx.lit(0) + ";");
   if (seeds_last_stage(ctx))
     out.line("for (i = 0; i < " + ctx.macro("NZ") + "; ++i) seed_z[i] = mem->lambda[" + nx + " + i];");
-  else if (ctx.nz() > 0)  // z(T) from the end-point correction
+  else if (ctx.nz() > 0 && hessian) {  // z(T) from the end-point correction, and its second-order term
+    out.line(ctx.name("alg_adjoint") + "(mem, adj, nu);");
+    hessian->emit_end_point("nu", out);
+  } else if (ctx.nz() > 0) {
     out.line(ctx.name("alg_adjoint") + "(mem, adj);");
+  }
   out.open("for (step = " + ctx.macro("STEPS") + " - 1; step >= 0; --step)");
   std::string args;
   for (const Kept& k : kept_arrays(ctx, newton))
@@ -220,7 +230,7 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, const Continuo
       out.line("for (i = 0; i < " + ctx.macro("NZ") + "; ++i) seed_z[i] = " + ctx.lit(0) + ";");
   } else {
     out.line(ctx.name("adjoint_step") + "(t0 + (" + r + ")step * " + ctx.macro("STEP_SIZE") + ", u, p, " + args +
-             "adj);");
+             (hessian ? hessian->step_arguments() : "") + "adj);");
   }
   out.close();
   emit_finite_check(ctx, "adj", ctx.nw(), out);
@@ -271,7 +281,7 @@ void add_adjoint(const EmitContext& ctx, const NewtonStructure* newton, const Co
   if (newton)
     implicit_step(ctx, *newton, !outputs.empty(), hessian, step.after_outputs);
   else
-    explicit_step(ctx, step.after_outputs);
+    explicit_step(ctx, hessian, step.after_outputs);
   sweep(ctx, newton, outputs, hessian, step.after_outputs);
   const std::vector<Kept> kept = kept_arrays(ctx, newton);
   std::size_t first = 0;

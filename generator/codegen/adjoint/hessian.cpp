@@ -1,6 +1,7 @@
 #include "codegen/adjoint/hessian.h"
 
 #include <algorithm>
+#include <functional>
 #include <utility>
 
 namespace irkgen::codegen {
@@ -31,14 +32,19 @@ bool HessianCode::nonzero_derivative(int column, int w) const {
   return column < ctx_.nw() || ctx_.fns.direction_used(w);
 }
 
+// Implicit methods: dK/dw column-major in mem->dk, dx_n/dw in mem->sens;
+// explicit methods (erk_step.cpp): dk/dw row-major, dx_n/dw in the copy
+// mem->hessian_dx made before the step advanced mem->sens.
 std::string HessianCode::forward_derivative(int stage, int column, int w) const {
-  const int nw = ctx_.nw(), nk = ctx_.nk(), ny = ctx_.ny();
+  const int nx = ctx_.nx(), nw = ctx_.nw(), nk = ctx_.nk(), ny = ctx_.ny();
+  const bool explicit_method = ctx_.tableau.is_explicit();
   if (column >= nw) return element("mem->dk", w * nk + stage * ny + (column - nw));  // k_i or Z_i
   LinearCombination sum(ctx_);  // dX_i/dw = dx_n/dw + h sum_j a_ij dk_j/dw
-  sum.add(element("mem->sens", column * nw + w));
+  sum.add(element(explicit_method ? "mem->hessian_dx" : "mem->sens", column * nw + w));
   if (ctx_.fns.direction_used(w))
     for (int j = 0; j < ctx_.stages(); ++j)
-      sum.add(ctx_.h * ctx_.tableau.a(stage, j), element("mem->dk", w * nk + j * ny + column));
+      sum.add(ctx_.h * ctx_.tableau.a(stage, j),
+              element("mem->dk", explicit_method ? (j * nx + column) * nw + w : w * nk + j * ny + column));
   return sum.str();
 }
 
@@ -64,6 +70,9 @@ void HessianCode::add_memory(std::vector<MemoryMember>& memory) const {
                           std::to_string(stored_.size()) + " + a)*NW + w], only the entries of their structural "
                           "pattern written, for the sweep"});
   }
+  if (ctx_.tableau.is_explicit() && !d2_.entries.empty())
+    memory.push_back({"real", "hessian_dx", ctx_.nx() * nw,
+                      "dx_n/dw of the current step, kept before the step advances mem->sens, for hessian_v"});
   if (d2_per_step() > 0)
     memory.push_back({"real", "hessian_d2", ctx_.options.steps * d2_per_step(),
                       "every step's varying second derivatives at its converged stages: hessian_d2[(n*STAGES + i)*" +
@@ -75,13 +84,20 @@ long HessianCode::add_forward(StepCode& step) const {
   const std::string r = ctx_.pr.real();
   CodeWriter& out = step.after_outputs;
   emit_second_derivatives_function(ctx_.model, ctx_.fns, d2_, ctx_.pr, out);
-  out.comment("--hessian: what the sweep reads of step `step`, at its converged stages: the model's varying second "
-              "derivatives and the derivatives d(X_i, xdot_i, Z_i)/dw they are taken along, dX_i/dw = dx_n/dw + "
-              "h sum_j a_ij dk_j/dw (from mem->sens and mem->dk).");
+  out.comment(std::string("--hessian: what the sweep reads of step `step`, at its ") +
+              (ctx_.tableau.is_explicit() ? "stages" : "converged stages") +
+              ": the model's varying second derivatives and the derivatives d(X_i, xdot_i, Z_i)/dw they are taken "
+              "along, dX_i/dw = dx_n/dw + h sum_j a_ij dk_j/dw (from " +
+              (ctx_.tableau.is_explicit() ? "mem->hessian_dx" : "mem->sens") + " and mem->dk).");
   out.line("static void " + ctx_.name("hessian_keep") + "(" + ctx_.name("memory") + "* mem, " + r + " t, const " + r +
            "* u, const " + r + "* p, int step)");
   out.open("");
-  if (d2_.varying > 0) out.line(r + " X[" + std::to_string(ctx_.nx()) + "];");
+  if (d2_.varying > 0) {
+    out.line(r + " X[" + std::to_string(ctx_.nx()) + "];");
+    out.line("const " + r + "* const x = " +
+             (ctx_.tableau.is_explicit() ? "mem->adjoint_x + step * " + std::to_string(ctx_.nx()) : "mem->x") +
+             ";  /* x_n */");
+  }
   if (kept_per_step() > 0)
     out.line(r + "* const v = mem->hessian_v + step * " + std::to_string(kept_per_step()) + ";");
   if (d2_.varying > 0)
@@ -93,16 +109,22 @@ long HessianCode::add_forward(StepCode& step) const {
   emit_keep_stages(out, terms);
   out.close();
   out.line("");
-  step.solve.line(ctx_.name("hessian_keep") + "(mem, t, u, p, step);");
+  const std::string call = ctx_.name("hessian_keep") + "(mem, t, u, p, step);";
+  if (ctx_.tableau.is_explicit()) {  // x_n from the adjoint's copy, dx_n from hessian_dx, k and dk after the step
+    step.solve.line("{ int i; for (i = 0; i < " + std::to_string(ctx_.nx() * ctx_.nw()) +
+                    "; ++i) mem->hessian_dx[i] = mem->sens[i]; }");
+    step.advance.line(call);
+  } else {
+    step.solve.line(call);
+  }
   return terms;
 }
-
 
 void HessianCode::emit_keep_stages(CodeWriter& out, long& terms) const {
   const int s = ctx_.stages(), nw = ctx_.nw(), ny = ctx_.ny();
   for (int i = 0; i < s; ++i) {
     if (d2_.varying > 0) {
-      emit_stage_state(ctx_, i, "mem->x", "mem->k", out);
+      emit_stage_state(ctx_, i, "x", "mem->k", out);
       terms += ctx_.nx() * s;
       const std::string k = "mem->k + " + std::to_string(i * ny);
       out.line(second_derivatives_function(ctx_.fns, ctx_.pr) + "(" +
@@ -138,8 +160,11 @@ std::string HessianCode::unused_parameters() const {
 }
 
 void HessianCode::emit_step(const std::string& mu, CodeWriter& out) const {
-  long terms = 0;
-  emit_step_terms(mu, out, terms);
+  if (d2_.entries.empty()) return;
+  out.comment("--hessian: this step's term V_i^T S_i V_i of each stage, S_i = -sum_q mu_iq sign_q d^2 f_q at its "
+              "converged stage (S[k] its distinct entries), P = S_i V_i, and hess += V_i^T P in the lower triangle.");
+  for (int i = 0; i < ctx_.stages(); ++i)
+    emit_stage(i, [&](int row) { return element(mu, i * ctx_.ny() + row); }, out);
 }
 
 HessianCode::Cost HessianCode::cost() const {
@@ -149,41 +174,61 @@ HessianCode::Cost HessianCode::cost() const {
   const long keep_terms = add_forward(scratch);
   CodeWriter sweep;
   long step_terms = 0;
-  emit_step_terms("b", sweep, step_terms);
+  for (int i = 0; i < ctx_.stages(); ++i)
+    emit_stage(i, [&](int row) { return element("b", i * ctx_.ny() + row); }, sweep, &step_terms);
   c.source_bytes = static_cast<long>(scratch.after_outputs.str().size() + sweep.str().size());
   c.terms = keep_terms + step_terms;
   c.flops_per_step = 2 * c.terms + ctx_.stages() * second_derivative_operations(ctx_.model.graph, d2_);
   return c;
 }
 
-void HessianCode::emit_step_terms(const std::string& mu, CodeWriter& out, long& terms) const {
-  if (d2_.entries.empty()) return;
-  const int s = ctx_.stages(), nw = ctx_.nw(), ny = ctx_.ny();
+void HessianCode::emit_stage(int i, const std::function<std::string(int)>& mu, CodeWriter& out,
+                             long* counted) const {
+  emit_term(
+      mu, [&](int column, int w) { return argument_derivative(i, column, w); },
+      [&](int slot) { return element("d2", i * d2_.varying + slot); }, 0, out, counted);
+}
+
+void HessianCode::emit_term(const std::function<std::string(int)>& mu,
+                            const std::function<std::string(int, int)>& derivative,
+                            const std::function<std::string(int)>& second, int first_row, CodeWriter& out,
+                            long* counted) const {
+  std::vector<SecondDerivatives::Entry> entries;  // of the rows from first_row
+  std::vector<int> used;                          // the columns they differentiate, ascending
+  for (const SecondDerivatives::Entry& e : d2_.entries)
+    if (e.row >= first_row) {
+      entries.push_back(e);
+      used.push_back(e.a);
+      used.push_back(e.b);
+    }
+  if (entries.empty()) return;
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  long terms = 0;
+  const int nw = ctx_.nw();
   // S's distinct entries (a, b), a >= b, in the order of their first row.
   std::vector<std::pair<int, int>> pairs;
-  for (const SecondDerivatives::Entry& e : d2_.entries)
+  for (const SecondDerivatives::Entry& e : entries)
     if (std::find(pairs.begin(), pairs.end(), std::make_pair(e.a, e.b)) == pairs.end()) pairs.push_back({e.a, e.b});
-  const int columns = static_cast<int>(d2_.columns.size());
+  const int columns = static_cast<int>(used.size());
   auto column_index = [&](int c) {
-    return static_cast<int>(std::find(d2_.columns.begin(), d2_.columns.end(), c) - d2_.columns.begin());
+    return static_cast<int>(std::find(used.begin(), used.end(), c) - used.begin());
   };
   const std::string r = ctx_.pr.real();
-  out.comment("--hessian: this step's term V_i^T S_i V_i of each stage, S_i = -sum_q mu_iq sign_q d^2 f_q at its "
-              "converged stage (S[k] its distinct entries), P = S_i V_i, and hess += V_i^T P in the lower triangle.");
   out.open("");
   out.line(r + " S[" + std::to_string(pairs.size()) + "];");
   out.line(r + " P[" + std::to_string(columns * nw) + "];");
-  for (int i = 0; i < s; ++i) {
+  {
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       LinearCombination sum(ctx_);
-      for (const SecondDerivatives::Entry& e : d2_.entries) {
+      for (const SecondDerivatives::Entry& e : entries) {
         if (std::make_pair(e.a, e.b) != pairs[k]) continue;
-        const std::string m = element(mu, i * ny + e.row);
+        const std::string m = mu(e.row);
         const long double sign = -ctx_.fns.sign(e.row);
         if (e.constant)
           sum.add(sign * e.value, m);
         else
-          sum.add(sign, element("d2", i * d2_.varying + e.slot) + " * " + m);
+          sum.add(sign, second(e.slot) + " * " + m);
         ++terms;
       }
       out.line(element("S", static_cast<int>(k)) + " = " + sum.str() + ";");
@@ -196,9 +241,9 @@ void HessianCode::emit_step_terms(const std::string& mu, CodeWriter& out, long& 
         bool any = false;
         for (std::size_t k = 0; k < pairs.size(); ++k) {
           const auto [pa, pb] = pairs[k];
-          const int c = d2_.columns[static_cast<std::size_t>(a)];
+          const int c = used[static_cast<std::size_t>(a)];
           if (pa != c && pb != c) continue;
-          const std::string v = argument_derivative(i, pa == c ? pb : pa, w);
+          const std::string v = derivative(pa == c ? pb : pa, w);
           if (v.empty()) continue;
           sum.add(v == "1" ? element("S", static_cast<int>(k)) : element("S", static_cast<int>(k)) + " * " + v);
           any = true;
@@ -212,10 +257,10 @@ void HessianCode::emit_step_terms(const std::string& mu, CodeWriter& out, long& 
       for (int w2 = 0; w2 <= w1; ++w2) {
         LinearCombination sum(ctx_);
         bool any = false;
-        for (int c : d2_.columns) {
+        for (int c : used) {
           const int a = column_index(c);
           if (!p_nonzero[static_cast<std::size_t>(a)][static_cast<std::size_t>(w2)]) continue;
-          const std::string v = argument_derivative(i, c, w1);
+          const std::string v = derivative(c, w1);
           if (v.empty()) continue;
           sum.add(v == "1" ? element("P", a * nw + w2) : v + " * " + element("P", a * nw + w2));
           any = true;
@@ -224,6 +269,37 @@ void HessianCode::emit_step_terms(const std::string& mu, CodeWriter& out, long& 
         if (any) out.line(element("hess", w1 * (w1 + 1) / 2 + w2) + " += " + sum.str() + ";");
       }
   }
+  out.close();
+  if (counted) *counted += terms;
+}
+
+void HessianCode::emit_end_point(const std::string& nu, CodeWriter& out) const {
+  const int nx = ctx_.nx(), nw = ctx_.nw();
+  bool algebraic = false;  // whether g has second derivatives
+  for (const SecondDerivatives::Entry& e : d2_.entries) algebraic = algebraic || e.row >= nx;
+  if (!algebraic) return;
+  const std::string r = ctx_.pr.real();
+  out.comment("--hessian: z(T) of the end-point correction 0 = g(T, x(T), z(T), u, p), V^T (-sum_q nu_q d^2 g_q) V "
+              "with V = d(x(T), u, p, z(T))/dw, at the call's last point (its der(x) argument, the last stage's, "
+              "is read by the differential rows only).");
+  out.open("");
+  if (d2_.varying > 0) {
+    out.line(r + " d2[" + std::to_string(d2_.varying) + "];");
+    const std::string t_end = "t0 + (" + r + ")(" + ctx_.macro("STEPS") + " - 1) * " + ctx_.macro("STEP_SIZE") +
+                              " + " + ctx_.macro("STEP_SIZE");
+    const std::string last = "mem->k + " + std::to_string((ctx_.stages() - 1) * ctx_.ny());
+    out.line(second_derivatives_function(ctx_.fns, ctx_.pr) + "(" +
+             model_arguments(ctx_.fns, t_end, last, "mem->x", "mem->z") + ", d2);");
+  }
+  emit_term([&](int row) { return element(nu, row - nx); },
+            [&](int column, int w) -> std::string {
+              if (!ctx_.fns.reaches(column, w)) return "";
+              if (column < nx) return element("mem->sens", column * nw + w);
+              if (column < nw) return "1";
+              if (column < nw + nx) return "";  // der(x): no algebraic row reads it
+              return element("mem->sens_z", (column - nw - nx) * nw + w);
+            },
+            [](int slot) { return element("d2", slot); }, nx, out, nullptr);
   out.close();
 }
 

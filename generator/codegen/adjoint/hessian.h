@@ -17,6 +17,7 @@
 // beyond the forward IFT-R directions and the adjoint's transposed solve.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,17 @@ class HessianCode {
   std::string step_arguments() const;
   std::string unused_parameters() const;
   void emit_step(const std::string& mu, CodeWriter& out) const;
+  // One stage's term, in a block, with mu_iq the C expression mu(q): an
+  // implicit step's multipliers, an explicit step's kbar_i (its Lagrangian
+  // weights kbar_iq f_q have the implicit rows' -mu_iq sign_q = mu_iq);
+  // adds the terms it prints to *counted.
+  void emit_stage(int stage, const std::function<std::string(int)>& mu, CodeWriter& out,
+                  long* counted = nullptr) const;
+  // With a Gauss method's end-point correction of z(T) (step/algebraic.h):
+  // the term V^T (-sum_q nu_q d^2 g_q) V of 0 = g(T, x(T), z(T), u, p) with
+  // N^T nu = lambda_z in nu[], V = d(x(T), u, p, z(T))/dw from mem->sens and
+  // mem->sens_z, at mem->x and mem->z.
+  void emit_end_point(const std::string& nu, CodeWriter& out) const;
 
   // What the code above adds to a call, for the budgets (budget/): its
   // source bytes, its multiply-add terms (printed, and executed per step)
@@ -58,10 +70,15 @@ class HessianCode {
   Cost cost() const;
 
  private:
-  // P_hessian_keep's statements after its declarations, and emit_step's
-  // body; both count the multiply-add terms they print into `terms`.
+  // A term V^T S V, S = -sum_q mu(q) sign_q d^2 f_q over the rows from
+  // first_row, with d^2 f's varying entry at slot as second(slot) and
+  // dV_column/dw_w as derivative(column, w) ("1", or "" for 0).
+  void emit_term(const std::function<std::string(int)>& mu, const std::function<std::string(int, int)>& derivative,
+                 const std::function<std::string(int)>& second, int first_row, CodeWriter& out,
+                 long* counted) const;
+  // P_hessian_keep's statements after its declarations; counts the
+  // multiply-add terms it prints into `terms`.
   void emit_keep_stages(CodeWriter& out, long& terms) const;
-  void emit_step_terms(const std::string& mu, CodeWriter& out, long& terms) const;
   // d(column c of stage i's arguments)/dw_w: a C expression of the kept v,
   // "1" for a direction's own column (u, p), or "" for a structural zero.
   std::string argument_derivative(int stage, int column, int w) const;

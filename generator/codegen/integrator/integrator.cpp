@@ -45,9 +45,6 @@ void validate(const Options& o, const methods::Tableau& t) {
   if (o.hessian && o.sens != Sensitivities::IftR && o.sens != Sensitivities::Adjoint)
     throw std::invalid_argument("--hessian needs the forward sensitivities at the converged stages and the backward "
                                 "sweep: use it with --sens ift-r or adjoint, not " + std::string(to_string(o.sens)));
-  if (o.hessian && t.is_explicit())
-    throw std::invalid_argument("--hessian is implemented for the implicit methods (" + methods::implicit_method_names() +
-                                "), not for the explicit method " + o.method);
   if (o.hessian && !o.outputs.empty())
     throw std::invalid_argument("--hessian does not take --output groups: their seeds' second-order term is not "
                                 "implemented; seed x(T) (and z(T)) only");
@@ -150,13 +147,6 @@ class Analysis {
                               "the explicit method " + options.method +
                                   " integrates explicit ODEs only (der(x) = f, no algebraic states); this model "
                                   "needs an implicit method: " + methods::implicit_method_names());
-    if (options.hessian && model.nz() > 0 && !tableau.stiffly_accurate()) {
-      std::string accurate;
-      for (const std::string& name : methods::method_names())
-        if (methods::make_tableau(name).stiffly_accurate()) accurate += (accurate.empty() ? "" : ", ") + name;
-      throw std::invalid_argument("--hessian on a DAE takes z(T) as the last stage's Z_s: use a stiffly accurate "
-                                  "method (" + accurate + "), not " + options.method);
-    }
     check_unknowns(model, tableau, options);
     return tableau;
   }

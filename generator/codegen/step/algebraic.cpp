@@ -225,7 +225,8 @@ void AlgebraicSystem::emit_adjoint(CodeWriter& out) const {
   out.comment("The adjoint of z(T), corrected on 0 = g(T, x(T), z) (thesis eq. 4.17 transposed): N^T nu = lambda_z, "
               "then adj -= dg/d(x, u, p)^T nu, with N and dg where alg_matrix evaluated them last: the call's last "
               "corrected point.");
-  out.line("static void " + ctx_.name("alg_adjoint") + "(const " + ctx_.name("memory") + "* mem, " + r + "* adj)");
+  out.line("static void " + ctx_.name("alg_adjoint") + "(const " + ctx_.name("memory") + "* mem, " + r + "* adj" +
+           (ctx_.hessian() ? ", " + r + "* nu" : "") + ")");
   out.open("");
   if (varying_ > 0) out.line("const " + r + "* const jac = mem->alg_jac;");
   out.line(r + " b[" + std::to_string(nz) + "];");
@@ -243,6 +244,8 @@ void AlgebraicSystem::emit_adjoint(CodeWriter& out) const {
     for (int q = 0; q < nz; ++q) v.add_jacobian(-1, -ctx_.fns.algebraic_slots_begin, nx + q, c, element("b", q));
     out.line(element("adj", c) + " = " + v.str() + ";");
   }
+  if (ctx_.hessian())  // for the end point's second-order term (adjoint/hessian.h)
+    for (int q = 0; q < nz; ++q) out.line(element("nu", q) + " = " + element("b", q) + ";");
   out.close();
   out.line("");
 }

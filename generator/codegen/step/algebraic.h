@@ -41,7 +41,8 @@ class AlgebraicSystem {
   // "{" and pointers to N's run-time factors, as a solve of them reads them.
   void open_factors(CodeWriter& out) const;
   // --sens adjoint with the end-point correction: P_alg_adjoint(mem, adj),
-  // the seed of z(T) through N^T and dg at the last corrected point.
+  // the seed of z(T) through N^T and dg at the last corrected point (with
+  // --hessian P_alg_adjoint(mem, adj, nu), nu its N^T nu = lambda_z too).
   void emit_adjoint(CodeWriter& out) const;
   // With `full`, dg/d(x, u, p) too (what the sensitivities read), else N's
   // entries only (a Newton iteration's): nothing when N is constant.
