@@ -34,7 +34,9 @@ irkgen_stage(irkgen_linalg
   SOURCES codegen/linalg/reciprocal_check.cpp codegen/linalg/lu.cpp codegen/linalg/qr.cpp
           codegen/linalg/newton_blocks.cpp
   DEPENDS irkgen_context)
-irkgen_stage(irkgen_step SOURCES codegen/step/step_code.cpp codegen/step/algebraic.cpp DEPENDS irkgen_linalg)
+irkgen_stage(irkgen_step
+  SOURCES codegen/step/step_code.cpp codegen/step/algebraic.cpp codegen/step/second_order.cpp
+  DEPENDS irkgen_linalg)
 irkgen_stage(irkgen_collocation
   SOURCES codegen/collocation/newton_system.cpp codegen/collocation/newton_stages.cpp
           codegen/collocation/newton_convergence.cpp

@@ -1,5 +1,7 @@
 #include "codegen/adjoint/hessian.h"
 
+#include "codegen/step/second_order.h"
+
 #include <algorithm>
 #include <functional>
 #include <utility>
@@ -184,92 +186,10 @@ HessianCode::Cost HessianCode::cost() const {
 
 void HessianCode::emit_stage(int i, const std::function<std::string(int)>& mu, CodeWriter& out,
                              long* counted) const {
-  emit_term(
-      mu, [&](int column, int w) { return argument_derivative(i, column, w); },
-      [&](int slot) { return element("d2", i * d2_.varying + slot); }, 0, out, counted);
-}
-
-void HessianCode::emit_term(const std::function<std::string(int)>& mu,
-                            const std::function<std::string(int, int)>& derivative,
-                            const std::function<std::string(int)>& second, int first_row, CodeWriter& out,
-                            long* counted) const {
-  std::vector<SecondDerivatives::Entry> entries;  // of the rows from first_row
-  std::vector<int> used;                          // the columns they differentiate, ascending
-  for (const SecondDerivatives::Entry& e : d2_.entries)
-    if (e.row >= first_row) {
-      entries.push_back(e);
-      used.push_back(e.a);
-      used.push_back(e.b);
-    }
-  if (entries.empty()) return;
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-  long terms = 0;
-  const int nw = ctx_.nw();
-  // S's distinct entries (a, b), a >= b, in the order of their first row.
-  std::vector<std::pair<int, int>> pairs;
-  for (const SecondDerivatives::Entry& e : entries)
-    if (std::find(pairs.begin(), pairs.end(), std::make_pair(e.a, e.b)) == pairs.end()) pairs.push_back({e.a, e.b});
-  const int columns = static_cast<int>(used.size());
-  auto column_index = [&](int c) {
-    return static_cast<int>(std::find(used.begin(), used.end(), c) - used.begin());
-  };
-  const std::string r = ctx_.pr.real();
-  out.open("");
-  out.line(r + " S[" + std::to_string(pairs.size()) + "];");
-  out.line(r + " P[" + std::to_string(columns * nw) + "];");
-  {
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      LinearCombination sum(ctx_);
-      for (const SecondDerivatives::Entry& e : entries) {
-        if (std::make_pair(e.a, e.b) != pairs[k]) continue;
-        const std::string m = mu(e.row);
-        const long double sign = -ctx_.fns.sign(e.row);
-        if (e.constant)
-          sum.add(sign * e.value, m);
-        else
-          sum.add(sign, second(e.slot) + " * " + m);
-        ++terms;
-      }
-      out.line(element("S", static_cast<int>(k)) + " = " + sum.str() + ";");
-    }
-    // P_a = sum_b S_ab V_b over S's entries (a, b) and (b, a).
-    std::vector<std::vector<bool>> p_nonzero(static_cast<std::size_t>(columns), std::vector<bool>(nw, false));
-    for (int a = 0; a < columns; ++a)
-      for (int w = 0; w < nw; ++w) {
-        LinearCombination sum(ctx_);
-        bool any = false;
-        for (std::size_t k = 0; k < pairs.size(); ++k) {
-          const auto [pa, pb] = pairs[k];
-          const int c = used[static_cast<std::size_t>(a)];
-          if (pa != c && pb != c) continue;
-          const std::string v = derivative(pa == c ? pb : pa, w);
-          if (v.empty()) continue;
-          sum.add(v == "1" ? element("S", static_cast<int>(k)) : element("S", static_cast<int>(k)) + " * " + v);
-          any = true;
-          ++terms;
-        }
-        if (!any) continue;
-        p_nonzero[static_cast<std::size_t>(a)][static_cast<std::size_t>(w)] = true;
-        out.line(element("P", a * nw + w) + " = " + sum.str() + ";");
-      }
-    for (int w1 = 0; w1 < nw; ++w1)
-      for (int w2 = 0; w2 <= w1; ++w2) {
-        LinearCombination sum(ctx_);
-        bool any = false;
-        for (int c : used) {
-          const int a = column_index(c);
-          if (!p_nonzero[static_cast<std::size_t>(a)][static_cast<std::size_t>(w2)]) continue;
-          const std::string v = derivative(c, w1);
-          if (v.empty()) continue;
-          sum.add(v == "1" ? element("P", a * nw + w2) : v + " * " + element("P", a * nw + w2));
-          any = true;
-          ++terms;
-        }
-        if (any) out.line(element("hess", w1 * (w1 + 1) / 2 + w2) + " += " + sum.str() + ";");
-      }
-  }
-  out.close();
+  const long terms = emit_second_order_term(
+      ctx_, d2_.entries, [&](int row) { return -ctx_.fns.sign(row); }, mu,
+      [&](int column, int w) { return argument_derivative(i, column, w); },
+      [&](int slot) { return element("d2", i * d2_.varying + slot); }, "hess", out);
   if (counted) *counted += terms;
 }
 
@@ -291,15 +211,19 @@ void HessianCode::emit_end_point(const std::string& nu, CodeWriter& out) const {
     out.line(second_derivatives_function(ctx_.fns, ctx_.pr) + "(" +
              model_arguments(ctx_.fns, t_end, last, "mem->x", "mem->z") + ", d2);");
   }
-  emit_term([&](int row) { return element(nu, row - nx); },
-            [&](int column, int w) -> std::string {
-              if (!ctx_.fns.reaches(column, w)) return "";
-              if (column < nx) return element("mem->sens", column * nw + w);
-              if (column < nw) return "1";
-              if (column < nw + nx) return "";  // der(x): no algebraic row reads it
-              return element("mem->sens_z", (column - nw - nx) * nw + w);
-            },
-            [](int slot) { return element("d2", slot); }, nx, out, nullptr);
+  std::vector<SecondDerivatives::Entry> algebraic_rows;
+  for (const SecondDerivatives::Entry& e : d2_.entries)
+    if (e.row >= nx) algebraic_rows.push_back(e);
+  emit_second_order_term(
+      ctx_, algebraic_rows, [&](int row) { return -ctx_.fns.sign(row); }, [&](int row) { return element(nu, row - nx); },
+      [&](int column, int w) -> std::string {
+        if (!ctx_.fns.reaches(column, w)) return "";
+        if (column < nx) return element("mem->sens", column * nw + w);
+        if (column < nw) return "1";
+        if (column < nw + nx) return "";  // der(x): no algebraic row reads it
+        return element("mem->sens_z", (column - nw - nx) * nw + w);
+      },
+      [](int slot) { return element("d2", slot); }, "hess", out);
   out.close();
 }
 

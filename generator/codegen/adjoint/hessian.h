@@ -70,12 +70,6 @@ class HessianCode {
   Cost cost() const;
 
  private:
-  // A term V^T S V, S = -sum_q mu(q) sign_q d^2 f_q over the rows from
-  // first_row, with d^2 f's varying entry at slot as second(slot) and
-  // dV_column/dw_w as derivative(column, w) ("1", or "" for 0).
-  void emit_term(const std::function<std::string(int)>& mu, const std::function<std::string(int, int)>& derivative,
-                 const std::function<std::string(int)>& second, int first_row, CodeWriter& out,
-                 long* counted) const;
   // P_hessian_keep's statements after its declarations; counts the
   // multiply-add terms it prints into `terms`.
   void emit_keep_stages(CodeWriter& out, long& terms) const;
