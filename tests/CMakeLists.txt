@@ -268,6 +268,14 @@ foreach(spec crane:erk4:0.1:1 crane:gl2:0.1:1 crane:gl4:0.1:1 crane:radau5:0.1:1
   irkgen_test_integrator(${model}_${method}_n5_newton6_hessian MODEL ${file} METHOD ${method} STEPS 5
                          HORIZON ${horizon} NEWTON 6 NEWTON_INIT ${init} SENS adjoint HESSIAN)
 endforeach()
+# ... and output groups' seeds: the crane's load inside steps, the pendulum's
+# position inside steps and at their ends.
+foreach(spec crane:gl4:load:7:0.1:1 pendulum:radau5:position:8:1:3)
+  irkgen_spec_fields(${spec} model method group points horizon init)
+  irkgen_test_integrator(${model}_${method}_n5_${group}_newton6_hessian MODEL ${IRKGEN_MODELS}/${model}.irk
+                         METHOD ${method} STEPS 5 HORIZON ${horizon} NEWTON 6 NEWTON_INIT ${init} SENS adjoint HESSIAN
+                         OUTPUT ${group}:${points})
+endforeach()
 irkgen_test_integrator(crane_gl4_n5_qr_newton6_hessian MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 5
                        HORIZON 0.1 NEWTON 6 LINEAR_SOLVER qr SENS ift-r HESSIAN)
 irkgen_test_integrator(crane_gl4_n5_newton6_hessian_single MODEL ${IRKGEN_MODELS}/crane.irk METHOD gl4 STEPS 5

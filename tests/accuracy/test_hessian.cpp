@@ -1,4 +1,4 @@
-// --hessian: mem->hess = lambda^T d^2(x(T), z(T))/dw^2 against central
+// --hessian: mem->hess = lambda^T d^2(x(T), z(T), y)/dw^2 against central
 // differences of the forward sensitivities of the same forward pass
 // (tests/CMakeLists.txt pairs each <base>_hessian with <base>, IFT-R with the
 // same options), entry (i, j) of the packed lower triangle against both
@@ -30,15 +30,24 @@ std::vector<std::string> hessian_integrators() {
   return names;
 }
 
-// lambda^T d(x, z)/dw of the forward partner at w = (x0, u, p).
+// lambda^T d(x, z, y)/dw of the forward partner at w = (x0, u, p), y its
+// output group's values at every point.
 Vector gradient(const GeneratedIntegrator& f, const Scenario& s, const Vector& lambda) {
-  const RunResult r = run(f, s);
-  const int nx = f.nx, nw = f.nw();
+  const int nx = f.nx, nz = f.nz, nw = f.nw(), ny = f.output_points * f.output_ny;
+  Vector x(static_cast<std::size_t>(nx)), dx(static_cast<std::size_t>(nx * nw)), z(static_cast<std::size_t>(nz + 1)),
+      dz(static_cast<std::size_t>(nz * nw + 1)), y(static_cast<std::size_t>(ny + 1)),
+      dy(static_cast<std::size_t>(ny * nw + 1));
+  EXPECT_EQ(f.integrate_output(0.0, s.x0.data(), s.z0.data(), s.u.data(), s.p.data(), x.data(), dx.data(), z.data(),
+                               dz.data(), y.data(), dy.data()),
+            0)
+      << f.name;
   Vector g(static_cast<std::size_t>(nw), 0.0);
   for (int w = 0; w < nw; ++w)
-    for (std::size_t i = 0; i < lambda.size(); ++i)
+    for (int i = 0; i < nx + nz + ny; ++i)
       g[static_cast<std::size_t>(w)] +=
-          lambda[i] * (static_cast<int>(i) < nx ? r.dx[i * nw + w] : r.dz[(i - nx) * nw + w]);
+          lambda[static_cast<std::size_t>(i)] * (i < nx        ? dx[static_cast<std::size_t>(i * nw + w)]
+                                                 : i < nx + nz ? dz[static_cast<std::size_t>((i - nx) * nw + w)]
+                                                               : dy[static_cast<std::size_t>((i - nx - nz) * nw + w)]);
   return g;
 }
 
@@ -78,7 +87,7 @@ TEST_P(Hessian, IsTheCentralDifferenceOfTheForwardSensitivities) {
   const GeneratedIntegrator& f = integrator(name.substr(0, name.size() - std::string("_hessian").size()));
   const Scenario s = scenario(h.model);
   const int nx = h.nx, nw = h.nw();
-  const Vector lambda = seed(nx + h.nz);
+  const Vector lambda = seed(nx + h.nz + h.output_points * h.output_ny);
   const HessianResult r = call(h, s, lambda);
   ASSERT_EQ(r.status, 0) << name;
   const Vector g = gradient(f, s, lambda);

@@ -122,7 +122,8 @@ cmd_compile() {
     $cc $flags $optimise -c "$dir/crane_${method}_qr_adj_integrator.c" -o "$dir/obj/crane-$method-qr-adj.o" ||
       fail "$cc $precision crane $method --linear-solver qr --sens adjoint does not compile cleanly"
   done
-  # --hessian: each family's step on the crane, a DAE, implicit equations and a model without second derivatives.
+  # --hessian: each family's step on the crane, DAEs, implicit equations, a model without second derivatives,
+  # and output groups inside steps and at their ends.
   for spec in crane:erk4 crane:gl4 crane:radau5 crane:esdirk4 pendulum:radau5 pendulum:gl4 \
       "$TEST_MODELS"/mass_matrix.irk:radau3 \
       "$TEST_MODELS"/fully_implicit.irk:gl4 "$TEST_MODELS"/constant_linear.irk:gl4; do
@@ -132,6 +133,10 @@ cmd_compile() {
     $cc $flags $optimise -c "$dir/${name}_${method}_hess_integrator.c" -o "$dir/obj/$name-$method-hess.o" ||
       fail "$cc $precision $name $method --hessian does not compile cleanly"
   done
+  generate crane "$dir" crane_out_hess_ --method gl4 --steps 3 --precision "$precision" --sens adjoint --hessian \
+    --output load:7 --output rates:0.01,0.1
+  $cc $flags $optimise -c "$dir/crane_out_hess_integrator.c" -o "$dir/obj/crane-out-hess.o" ||
+    fail "$cc $precision crane --hessian with output groups does not compile cleanly"
   # Profiling builds (--profile) declare the hooks they call; they link only with hooks, so not into "all".
   generate crane "$dir" crane_prof_ --method gl4 --steps 3 --precision "$precision" --profile
   generate pendulum "$dir" pendulum_prof_ --method radau5 --steps 3 --precision "$precision" --sens fd --profile
@@ -294,15 +299,15 @@ cmd_cli() {
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir" --sens adjoint --steps 100000000 2> "$dir/err"; [[ $? == 1 ]] ||
     fail "adjoint trajectory exit code"
   grep -q "use fewer steps per call" "$dir/err" || fail "adjoint trajectory message: $(cat "$dir/err")"
-  # --hessian: the schemes and outputs it does not take are refused, naming what to use;
+  # --hessian: the schemes and groups it does not take are refused, naming what to use;
   # with --sens adjoint it is the integrator of --sens ift-r.
   local refusal
   for refusal in "crane.irk --sens ift|use it with --sens ift-r or adjoint" \
-      "crane.irk --output load:4|does not take --output groups"; do
+      "pendulum.irk --output forces:4|--hessian does not take a group that reads algebraic states yet"; do
     # shellcheck disable=SC2086  # the options split into words
     "$IRKGEN" "$MODELS/"${refusal%%|*} -o "$dir" --hessian 2> "$dir/err"; [[ $? == 1 ]] ||
       fail "--hessian ${refusal%%|*} exit code"
-    grep -qF "${refusal#*|}" "$dir/err" || fail "--hessian ${refusal%%|*} message: $(cat "$dir/err")"
+    grep -qF -e "${refusal#*|}" "$dir/err" || fail "--hessian ${refusal%%|*} message: $(cat "$dir/err")"
   done
   mkdir -p "$dir/hess_iftr" "$dir/hess_adjoint"
   "$IRKGEN" "$MODELS/crane.irk" -o "$dir/hess_iftr" --hessian --sens ift-r || fail "--hessian --sens ift-r"

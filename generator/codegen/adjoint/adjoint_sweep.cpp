@@ -204,7 +204,9 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, const Continuo
   if (newton) out.line("(void)t0; (void)u; (void)p;");
   out.line("for (i = 0; i < " + nx + "; ++i) adj[i] = mem->lambda[i];");
   if (ctx.nw() > ctx.nx()) out.line("for (i = " + nx + "; i < " + nw + "; ++i) adj[i] = " + ctx.lit(0) + ";");
-  if (hessian) out.line("for (i = 0; i < " + std::to_string(packed) + "; ++i) hess[i] = " + ctx.lit(0) + ";");
+  if (hessian)
+    out.line("for (i = 0; i < " + std::to_string(packed) + "; ++i) hess[i] = " +
+             (outputs.hessian_terms() ? std::string("mem->hessian_outputs[i]") : ctx.lit(0)) + ";");
   if (seeds_last_stage(ctx))
     out.line("for (i = 0; i < " + ctx.macro("NZ") + "; ++i) seed_z[i] = mem->lambda[" + nx + " + i];");
   else if (ctx.nz() > 0 && hessian) {  // z(T) from the end-point correction, and its second-order term
@@ -277,7 +279,10 @@ void add_adjoint(const EmitContext& ctx, const NewtonStructure* newton, const Co
   if (!ctx.adjoint()) return;
   add_adjoint_memory(ctx, newton, outputs, hessian, step.memory);
   outputs.emit_adjoint_functions(step.after_outputs);
-  if (hessian) hessian->add_forward(step);
+  if (hessian) {
+    hessian->add_forward(step);
+    outputs.emit_hessian_start(step.before_loop);
+  }
   if (newton)
     implicit_step(ctx, *newton, !outputs.empty(), hessian, step.after_outputs);
   else

@@ -45,9 +45,6 @@ void validate(const Options& o, const methods::Tableau& t) {
   if (o.hessian && o.sens != Sensitivities::IftR && o.sens != Sensitivities::Adjoint)
     throw std::invalid_argument("--hessian needs the forward sensitivities at the converged stages and the backward "
                                 "sweep: use it with --sens ift-r or adjoint, not " + std::string(to_string(o.sens)));
-  if (o.hessian && !o.outputs.empty())
-    throw std::invalid_argument("--hessian does not take --output groups: their seeds' second-order term is not "
-                                "implemented; seed x(T) (and z(T)) only");
   if (o.error_estimate && !t.has_embedded_pair() && o.steps > 50000000)
     throw std::invalid_argument("--error-estimate doubles --steps in its companion: at most 50000000 steps");
   if (o.error_estimate && !(o.atol >= 0 && o.rtol >= 0 && o.atol + o.rtol > 0 && o.atol < 1e30L && o.rtol < 1e30L))
@@ -81,7 +78,7 @@ class Analysis {
         ctx_{model, fns_, tableau_, options_, printer_, options_.horizon / options_.steps,
              options_.sens != Sensitivities::None && options_.sens != Sensitivities::Adjoint &&
                  reads_algebraic(plans_, fns_)},
-        d2_(options_.hessian ? second_derivatives(model, fns_) : SecondDerivatives{}) {
+        d2_(options_.hessian ? second_derivatives(model, fns_.jac) : SecondDerivatives{}) {
     check_constants(model, fns_, plans_, options_.precision);
     if (!tableau_.is_explicit()) {
       newton_ = std::make_unique<NewtonStructure>(analyse_newton(stage_equations(ctx_), options_));

@@ -1,22 +1,25 @@
 #include "codegen/model_code/second_derivatives.h"
 
-#include <algorithm>
+#include <set>
+#include <utility>
 
 #include "codegen/print/straight_line.h"
 #include "graph/derivative.h"
 
 namespace irkgen::codegen {
 
-SecondDerivatives second_derivatives(model::Model& m, const ModelFunctions& fns) {
+SecondDerivatives second_derivatives(model::Model& m, const std::vector<ModelFunctions::Entry>& jac) {
   SecondDerivatives d2;
   const std::vector<graph::NodeId> vars = jacobian_columns(m);
+  std::set<std::pair<int, int>> nonzero;  // (row, column) of jac
+  for (const ModelFunctions::Entry& e : jac) nonzero.insert({e.row, e.col});
   std::vector<bool> read(vars.size(), false);
-  for (const ModelFunctions::Entry& e : fns.jac) {
+  for (const ModelFunctions::Entry& e : jac) {
     if (e.constant) continue;  // its derivatives vanish
     // d/d col_b of d value/d col_a for b <= a; a column the row does not
     // read has a zero first derivative, so its mixed ones vanish too.
     for (int b = 0; b <= e.col; ++b) {
-      if (!fns.entry(e.row, b)) continue;
+      if (!nonzero.count({e.row, b})) continue;
       const graph::NodeId node = graph::differentiate(m.graph, e.node, vars[static_cast<std::size_t>(b)]);
       if (m.graph.is_zero(node)) continue;
       const bool constant = m.graph.is_constant(node);

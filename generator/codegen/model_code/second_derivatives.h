@@ -29,9 +29,11 @@ struct SecondDerivatives {
   std::vector<int> columns;    // the columns some entry differentiates, ascending
 };
 
-SecondDerivatives second_derivatives(model::Model& m, const ModelFunctions& fns);
+// Of the Jacobian entries `jac` (the model's, ModelFunctions::jac, or an
+// output group's), by row.
+SecondDerivatives second_derivatives(model::Model& m, const std::vector<ModelFunctions::Entry>& jac);
 
-// "P_ode_hess" or "P_dae_hess": the varying entries at a point, hess[slot],
+// "P_ode_hess" or "P_dae_hess" of the model's: the varying entries at a point, hess[slot],
 // with the arguments of the model's form.
 std::string second_derivatives_function(const ModelFunctions& fns, const CPrinter& printer);
 void emit_second_derivatives_function(const model::Model& m, const ModelFunctions& fns, const SecondDerivatives& d2,

@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "codegen/step/second_order.h"
 #include "graph/derivative.h"
 #include "methods/tableau.h"
 
@@ -103,7 +104,7 @@ std::vector<OutputGroupPlan> plan_outputs(model::Model& m, const ModelFunctions&
     if (!group)
       throw std::invalid_argument(arg + "the model has no output group '" + r.group + "' (its groups: " +
                                   group_names(m) + ")");
-    const bool adjoint = options.sens == Sensitivities::Adjoint;
+    const bool adjoint = options.sens == Sensitivities::Adjoint || options.hessian;
     for (const OutputGroupPlan& p : plans)
       if (p.group == group) throw std::invalid_argument(arg + "the group '" + r.group + "' is requested twice");
     OutputGroupPlan plan;
@@ -128,9 +129,10 @@ std::vector<OutputGroupPlan> plan_outputs(model::Model& m, const ModelFunctions&
     }
     for (int c = 0; c < fns.nz && adjoint; ++c)
       if (plan.reads[static_cast<std::size_t>(fns.z_column(c))])
-        throw std::invalid_argument(arg + "--sens adjoint does not take a group that reads algebraic states yet (z "
-                                          "inside a step interpolates z_n of the previous step): use a forward "
-                                          "scheme (ift-r) with it");
+        throw std::invalid_argument(arg + (options.hessian ? "--hessian" : "--sens adjoint") +
+                                    " does not take a group that reads algebraic states yet (z "
+                                    "inside a step interpolates z_n of the previous step): use a forward "
+                                    "scheme (ift-r) with it" + (options.hessian ? ", without --hessian" : ""));
     const auto jac = graph::jacobian(m.graph, group->values, columns);
     for (int i = 0; i < plan.ny(); ++i)
       for (int c = 0; c < fns.columns(); ++c) {
@@ -140,6 +142,7 @@ std::vector<OutputGroupPlan> plan_outputs(model::Model& m, const ModelFunctions&
         plan.jac.push_back({i, c, node, constant, constant ? m.graph.node(node).value : 0,
                             constant ? -1 : plan.varying++});
       }
+    if (options.hessian) plan.d2 = second_derivatives(m, plan.jac);
     plans.push_back(plan);
   }
   return plans;
@@ -388,10 +391,10 @@ void ContinuousOutput::emit_point_function(const OutputGroupPlan& g, bool end, C
     body.line(element("z", c) + " = " + v.str() + ";");
   }
   const bool jac = (sens || ctx_.adjoint()) && g.varying > 0;
-  body.line(ctx_.name(g.group->name + "_values") + "(" + (end ? "t" : "t + c[0]") + ", " +
-            (reads.xdot.empty() ? "0" : "xdot") + ", " + (reads.x.empty() ? "0" : "x") + ", " +
-            (ctx_.nz() > 0 ? std::string(reads.z.empty() ? "0" : "z") + ", " : "") + "u, p, y" +
-            (jac ? ", jac" : "") + ");");
+  const std::string point = std::string(end ? "t" : "t + c[0]") + ", " + (reads.xdot.empty() ? "0" : "xdot") + ", " +
+                            (reads.x.empty() ? "0" : "x") + ", " +
+                            (ctx_.nz() > 0 ? std::string(reads.z.empty() ? "0" : "z") + ", " : "") + "u, p";
+  body.line(ctx_.name(g.group->name + "_values") + "(" + point + ", y" + (jac ? ", jac" : "") + ");");
 
   // dy/dw = dpsi/dx dx/dw + dpsi/dxdot dxdot/dw + dpsi/dz dz/dw + dpsi/d(u, p)
   // (thesis Alg. 5.2), with d(col)/dw computed once into d[].
@@ -448,6 +451,18 @@ void ContinuousOutput::emit_point_function(const OutputGroupPlan& g, bool end, C
         }
         body.line(element("dy", i * nw + w) + " = " + v.str() + ";");
       }
+    if (has_hessian_term(g)) {
+      body.comment("--hessian: the seed's term ybar^T d^2 psi along d(x(tau), xdot(tau), u, p)/dw = d[], into hess.");
+      if (g.d2.varying > 0) body.line(ctx_.name(g.group->name + "_hess") + "(" + point + ", d2);");
+      emit_second_order_term(
+          ctx_, g.d2.entries, [](int) { return 1.0L; }, [](int row) { return element("seed", row); },
+          [&](int column, int w) -> std::string {
+            if (column >= nx && column < nw) return column == w ? "1" : "";
+            const auto it = slot.find({column, w});
+            return it == slot.end() ? "" : element("d", it->second);
+          },
+          [](int k) { return element("d2", k); }, "hess", body);
+    }
   }
   emit_finite_check(ctx_, "y", g.ny(), body);
   if (sens) emit_finite_check(ctx_, "dy", g.ny() * nw, body);
@@ -461,8 +476,10 @@ void ContinuousOutput::emit_point_function(const OutputGroupPlan& g, bool end, C
                         ctx_.name(g.group->name + "_weights") + "; only what the group reads is computed.");
   out.line("static int " + name + "(const " + ctx_.name("memory") + "* mem, " + r + " t, const " + r + "* u, const " + r +
            "* p, " + (end ? "" : "const " + r + "* c, ") + r + "* y" + (sens ? ", " + r + "* dy" : "") +
-           (ctx_.adjoint() && jac ? ", " + r + "* jac" : "") + ")");
+           (ctx_.adjoint() && jac ? ", " + r + "* jac" : "") +
+           (has_hessian_term(g) ? ", const " + r + "* seed, " + r + "* hess" : "") + ")");
   out.open("");
+  if (has_hessian_term(g) && g.d2.varying > 0) out.line(r + " d2[" + std::to_string(g.d2.varying) + "];");
   if (!reads.xdot.empty()) out.line(r + " xdot[" + std::to_string(nx) + "];");
   if (!reads.x.empty()) out.line(r + " x[" + std::to_string(nx) + "];");
   if (!reads.z.empty()) out.line(r + " z[" + std::to_string(ctx_.nz()) + "];");
@@ -477,6 +494,23 @@ void ContinuousOutput::emit_point_function(const OutputGroupPlan& g, bool end, C
 void ContinuousOutput::emit_functions(CodeWriter& out) const {
   for (const OutputGroupPlan& g : plans_) {
     emit_values_function(g, out);
+    if (has_hessian_term(g) && g.d2.varying > 0) {
+      std::vector<Assignment> assignments;
+      std::string layout;
+      for (const SecondDerivatives::Entry& e : g.d2.entries)
+        if (!e.constant) {
+          assignments.push_back({element("hess", e.slot), e.node});
+          layout += " " + std::to_string(e.slot) + ":(" + std::to_string(e.row) + "," + std::to_string(e.a) + "," +
+                    std::to_string(e.b) + ")";
+        }
+      out.comment("--hessian: the varying second derivatives of group '" + g.group->name +
+                  "', d^2 y_i/d col_a d col_b (a >= b), slot:(i,a,b):" + layout + ".");
+      const std::vector<FunctionInput> in = inputs();
+      emit_function(ctx_.model, ctx_.pr, in,
+                    "static void " + function_signature(ctx_.pr, in, ctx_.name(g.group->name + "_hess"),
+                                                        ctx_.pr.real() + "* hess"),
+                    assignments, out);
+    }
     emit_tables(g, out);
     out.line("");
     if (!g.taus.empty()) emit_point_function(g, false, out);
@@ -502,6 +536,9 @@ void ContinuousOutput::emit_point_call(const OutputGroupPlan& g, bool end, CodeW
            (ctx_.adjoint() && g.varying > 0
                 ? ", mem->adjoint_" + n + "_jac + " + next + " * " + std::to_string(g.varying)
                 : "") +
+           (has_hessian_term(g) ? ", mem->lambda + " + std::to_string(seed_offset(g)) + " + " + next + " * " +
+                                      ctx_.macro(n + "_NY") + ", mem->hessian_outputs"
+                                : "") +
            ");");
   out.line("if (status != " + ctx_.macro("STATUS_OK") + ") return status;");
   out.line("++" + next + ";");
@@ -547,6 +584,29 @@ void ContinuousOutput::add_adjoint_memory(std::vector<MemoryMember>& memory) con
       memory.push_back({"real", "adjoint_" + g.group->name + "_jac", static_cast<int>(g.points.size()) * g.varying,
                         "the varying entries of group " + g.group->name + "'s dpsi/d(x, u, p, xdot) at each point, "
                         "for the sweep"});
+  if (hessian_terms())
+    memory.push_back({"real", "hessian_outputs", ctx_.nw() * (ctx_.nw() + 1) / 2,
+                      "--hessian: the output groups' seeds' term ybar^T d^2 psi, summed at their points in the "
+                      "forward pass; the sweep adds the stages' terms to it"});
+}
+
+int ContinuousOutput::seed_offset(const OutputGroupPlan& g) const {
+  int offset = ctx_.ny();
+  for (const OutputGroupPlan& p : plans_) {
+    if (&p == &g) break;
+    offset += static_cast<int>(p.points.size()) * p.ny();
+  }
+  return offset;
+}
+
+bool ContinuousOutput::hessian_terms() const {
+  return std::any_of(plans_.begin(), plans_.end(), [&](const OutputGroupPlan& g) { return has_hessian_term(g); });
+}
+
+void ContinuousOutput::emit_hessian_start(CodeWriter& out) const {
+  if (!hessian_terms()) return;
+  out.line("{ int i; for (i = 0; i < " + ctx_.macro("HESS_SIZE") + "; ++i) mem->hessian_outputs[i] = " + ctx_.lit(0) +
+           "; }  /* the groups' seeds' second-order term, summed at their points */");
 }
 
 void ContinuousOutput::emit_adjoint_functions(CodeWriter& out) const {

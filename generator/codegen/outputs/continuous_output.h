@@ -11,6 +11,7 @@
 
 #include "codegen/context/emit_context.h"
 #include "codegen/model_code/model_functions.h"
+#include "codegen/model_code/second_derivatives.h"
 #include "codegen/step/step_code.h"
 
 namespace irkgen::codegen {
@@ -39,6 +40,7 @@ struct OutputGroupPlan {
   std::vector<bool> reads;
   std::vector<ModelFunctions::Entry> jac;  // d values / d column, row-major
   int varying = 0;
+  SecondDerivatives d2;  // with --hessian: d^2 values / d column^2
 
   int ny() const { return static_cast<int>(group->values.size()); }
 };
@@ -89,12 +91,22 @@ class ContinuousOutput {
   void emit_adjoint_declarations(CodeWriter& out) const;
   void emit_adjoint_points(CodeWriter& out) const;
 
+  // --hessian (codegen/adjoint/hessian.h): whether some group's values have
+  // second derivatives. Their seeds' term ybar^T d^2 psi along the point's
+  // d(x(tau), xdot(tau), u, p)/dw needs no multiplier of the sweep: the
+  // forward pass adds it at each point into mem->hessian_outputs, which the
+  // call zeroes first (emit_hessian_start) and the sweep starts from.
+  bool hessian_terms() const;
+  void emit_hessian_start(CodeWriter& out) const;
+
  private:
   void emit_values_function(const OutputGroupPlan& g, CodeWriter& out) const;
   std::vector<FunctionInput> inputs() const;  // (t, xdot, x, [z,] u, p)
   void emit_tables(const OutputGroupPlan& g, CodeWriter& out) const;
   void emit_point_function(const OutputGroupPlan& g, bool end, CodeWriter& out) const;
   void emit_point_call(const OutputGroupPlan& g, bool end, CodeWriter& out) const;
+  bool has_hessian_term(const OutputGroupPlan& g) const { return ctx_.hessian() && !g.d2.entries.empty(); }
+  int seed_offset(const OutputGroupPlan& g) const;  // of the group's seeds in mem->lambda
 
   const EmitContext& ctx_;
   const std::vector<OutputGroupPlan>& plans_;
