@@ -1,4 +1,4 @@
-// --hessian: mem->hess = lambda^T d^2 (x(T), z(T))/dw^2, w = (x0, u, p), the
+// --hessian: mem->hess = lambda^T d^2 (x(T), z(T), y)/dw^2, w = (x0, u, p), the
 // symmetric NW x NW matrix as its packed lower triangle,
 // hess[w1*(w1+1)/2 + w2] for w2 <= w1.
 //
@@ -13,8 +13,12 @@
 // h sum_j a_ij dk_j/dw. The forward pass keeps, per step and stage, the model's
 // varying second derivatives and the rows of V_ni they read; the sweep adds
 // V^T S V, S = -sum_q mu_q sign_q d^2 f_q, with S's sparsity and V's
-// structural pattern unrolled, the lower triangle only. Nothing is solved
-// beyond the forward IFT-R directions and the adjoint's transposed solve.
+// structural pattern unrolled, the lower triangle only (step/second_order.h).
+// Nothing is solved beyond the forward IFT-R directions and the adjoint's
+// transposed solve. An explicit method's stages take the sweep's kbar_i as
+// multipliers; a Gauss method's DAE adds its end-point correction's term
+// (emit_end_point); the output groups' seeds add theirs in the forward pass
+// (outputs/continuous_output.h).
 #pragma once
 
 #include <functional>
