@@ -122,9 +122,9 @@ cmd_compile() {
     $cc $flags $optimise -c "$dir/crane_${method}_qr_adj_integrator.c" -o "$dir/obj/crane-$method-qr-adj.o" ||
       fail "$cc $precision crane $method --linear-solver qr --sens adjoint does not compile cleanly"
   done
-  # --hessian: each family's step on the crane, DAEs, implicit equations, a model without second derivatives,
-  # and output groups inside steps and at their ends.
-  for spec in crane:erk4 crane:gl4 crane:radau5 crane:esdirk4 pendulum:radau5 pendulum:gl4 \
+  # --hessian: each family's step on the crane, erk4 on the chain (its sweep calls P_ode_jac, which writes f too),
+  # DAEs, implicit equations, a model without second derivatives, and output groups inside steps and at their ends.
+  for spec in crane:erk4 chain:erk4 crane:gl4 crane:radau5 crane:esdirk4 pendulum:radau5 pendulum:gl4 \
       "$TEST_MODELS"/mass_matrix.irk:radau3 \
       "$TEST_MODELS"/fully_implicit.irk:gl4 "$TEST_MODELS"/constant_linear.irk:gl4; do
     model=${spec%:*} method=${spec##*:} name=$(basename "${spec%:*}" .irk)
@@ -428,9 +428,10 @@ cmd_split() {
   # builds of these large integrators take seconds instead of a minute.
   for spec in "chain:gl4:$chain" "pendulum:gl4:$pendulum"; do
     IFS=: read -r model method input <<< "$spec"
-    for bound in 10000000 600 150; do
+    # Strict: a part that reads only some of its function's parameters casts the others to void.
+    for bound in 10000000 600 150 50; do
       generate "$model" "$dir/$bound" s_ --method "$method" --steps 3 --max-function-lines "$bound" --emit-driver
-      gcc -std=c89 -O0 "$dir/$bound"/*.c -lm -o "$dir/$bound/driver"
+      gcc $STRICT_C -O0 "$dir/$bound"/*.c -lm -o "$dir/$bound/driver"
       "$dir/$bound/driver" <<< "$input" > "$dir/$bound.out"
       grep -qx "status 0" "$dir/$bound.out" || fail "$model $method --max-function-lines $bound: $(head -1 "$dir/$bound.out")"
       cmp -s "$dir/$bound.out" "$dir/10000000.out" || fail "$model $method: results differ at --max-function-lines $bound"

@@ -53,9 +53,13 @@ void explicit_step(const EmitContext& ctx, const HessianCode* hessian, CodeWrite
   out.line("static void " + ctx.name("adjoint_step") + "(" + r + " t, const " + r + "* u, const " + r + "* p, const " +
            r + "* x, const " + r + "* k, " + (hessian ? hessian->step_parameters() : "") + r + "* adj)");
   out.open("");
+  // With --hessian the forward pass has sensitivities, whose P_ode_jac
+  // writes f too (emit_model_functions' jac_with_f), unless it is in place.
+  const bool jacobian_with_values = ctx.sensitivities() && !jacobian_in_place(ctx.model.graph, ctx.fns);
   if (v > 0) {
     out.line(r + " X[" + std::to_string(nx) + "];");
     out.line(r + " jac[" + std::to_string(v) + "];");
+    if (jacobian_with_values) out.line(r + " f[" + std::to_string(nx) + "];  /* unread */");
   }
   // kbar_q is read only through row q's entries of df/d(x, u, p).
   std::vector<bool> row_read(static_cast<std::size_t>(nx), false);
@@ -82,7 +86,11 @@ void explicit_step(const EmitContext& ctx, const HessianCode* hessian, CodeWrite
     if (v > 0) {
       emit_stage_state(ctx, i, "x", "k", out);
       profiled(ctx, Phase::Jacobian, out, [&] {
-        emit_jacobian_at(ctx.model, ctx.fns, ctx.pr, {stage_time(ctx, i), "t", "X", "k", i * ctx.ny()}, "jac", 0, out);
+        if (jacobian_with_values)  // the forward sensitivities' P_ode_jac(..., f, jac)
+          out.line(jacobian_function(ctx.fns, ctx.pr) + "(" + stage_time(ctx, i) + ", X, u, p, f, jac);");
+        else
+          emit_jacobian_at(ctx.model, ctx.fns, ctx.pr, {stage_time(ctx, i), "t", "X", "k", i * ctx.ny()}, "jac", 0,
+                           out);
       });
     }
     for (int c = 0; c < nw; ++c) {
@@ -235,8 +243,8 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, const Continuo
              (hessian ? hessian->step_arguments() : "") + "adj);");
   }
   out.close();
-  emit_finite_check(ctx, "adj", ctx.nw(), out);
-  if (hessian) emit_finite_check(ctx, "hess", packed, out);
+  emit_finite_check(ctx, "adj", ctx.nw(), out, false);
+  if (hessian) emit_finite_check(ctx, "hess", packed, out, false);
   out.line("for (i = 0; i < " + nw + "; ++i) mem->adj[i] = adj[i];");
   if (hessian) out.line("for (i = 0; i < " + std::to_string(packed) + "; ++i) mem->hess[i] = hess[i];");
   out.line("return " + ctx.macro("STATUS_OK") + ";");

@@ -83,11 +83,12 @@ void emit_finite_check(const EmitContext& ctx, const std::vector<std::string>& v
   out.block("if (" + ctx.pr.nonfinite_condition(values) + ") return " + ctx.macro(status) + ";");
 }
 
-void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out) {
+void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out,
+                       bool declares_counter) {
   if (count > EmitContext::kUnrolledEntries) {  // the same test as a loop: the sum first, each entry when it fails
     const std::string test = ctx.name("nonfinite"), each = "for (i = 0; i < " + std::to_string(count) + "; ++i)";
     out.open("");
-    out.line("int i;");
+    if (declares_counter) out.line("int i;");
     out.line(ctx.pr.real() + " sum = " + ctx.lit(0) + ";");
     out.line(each + " sum += " + array + "[i];");
     out.open("if (" + test + "(sum))");

@@ -140,8 +140,10 @@ void emit_stage_state(const EmitContext& ctx, int stage, const std::string& x, c
 
 // A line returning STATUS_NONFINITE unless every array[i] is finite
 // (CPrinter::nonfinite_condition: safe under fast-math flags); a loop
-// above kUnrolledEntries.
-void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out);
+// above kUnrolledEntries, in a block declaring its counter i unless the
+// caller has one (declares_counter false).
+void emit_finite_check(const EmitContext& ctx, const std::string& array, int count, CodeWriter& out,
+                       bool declares_counter = true);
 // The same over C expressions, returning STATUS_<status>.
 void emit_finite_check(const EmitContext& ctx, const std::vector<std::string>& values, const std::string& status,
                        CodeWriter& out);

@@ -156,7 +156,10 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
   }
   const std::string signature = "(" + r + "* a, int* perm, " + r + "* dinv)";
   // static int fn(a, perm, dinv) { scratch; chunks [first, last) ...: the caller closes it.
-  auto open_chunks = [&](const std::string& qualifiers, const std::string& fn, std::size_t first, std::size_t last) {
+  // A part whose columns take no reciprocal leaves dinv to a later one (or
+  // to the reciprocal check after the parts).
+  auto open_chunks = [&](const std::string& qualifiers, const std::string& fn, std::size_t first, std::size_t last,
+                         bool part) {
     const bool search = std::find(searches.begin() + first, searches.begin() + last, true) != searches.begin() + last;
     out.line(qualifiers + " int " + fn + signature);
     out.open("");
@@ -166,6 +169,9 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
       out.line("int p, itmp;");
     }
     if (!search) out.line("(void)perm;  /* no row exchange is possible in this structure */");
+    bool reads_dinv = false;
+    for (std::size_t c = first; c < last; ++c) reads_dinv = reads_dinv || chunks[c].find("dinv[") != std::string::npos;
+    if (part && !reads_dinv) out.line("(void)dinv;");
     for (std::size_t c = first; c < last; ++c) out.block(chunks[c]);
   };
   const std::string doc = "LU factorisation with partial pivoting (thesis Alg. 2.2) of " + used_by + ", " +
@@ -177,12 +183,12 @@ void emit_lu_factorize(const LuPlan& plan, const CPrinter& pr, const std::string
   if (runs.size() == 1) {
     out.comment(doc);
     const bool separate = m >= kSeparateFactorisation && pr.precision() == Precision::Double;
-    open_chunks(separate ? "static " + pr.separate() : std::string("static"), name, 0, chunks.size());
+    open_chunks(separate ? "static " + pr.separate() : std::string("static"), name, 0, chunks.size(), false);
   } else {
     for (std::size_t j = 0; j < runs.size(); ++j) {
       out.comment("Part " + std::to_string(j + 1) + " of " + name + ", in order of its columns (" +
                   split_note(max_lines) + ").");
-      open_chunks("static " + pr.separate(), part_name(name, j), runs[j].first, runs[j].second);
+      open_chunks("static " + pr.separate(), part_name(name, j), runs[j].first, runs[j].second, true);
       out.line("return " + pr.macro("STATUS_OK") + ";");
       out.close();
       out.line("");

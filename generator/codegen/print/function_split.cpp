@@ -1,6 +1,7 @@
 #include "codegen/print/function_split.h"
 
 #include <algorithm>
+#include <regex>
 
 namespace irkgen::codegen {
 
@@ -44,6 +45,26 @@ std::string split_note(int max_lines) {
   return "split for the compilers: one function of " + std::to_string(max_lines) + " lines at most";
 }
 
+namespace {
+
+// The names in an argument list "(a, b, c)".
+std::vector<std::string> parameter_names(const std::string& args) {
+  std::vector<std::string> names;
+  std::string name;
+  for (char c : args) {
+    if (c == '(' || c == ' ') continue;
+    if (c == ',' || c == ')') {
+      if (!name.empty()) names.push_back(name);
+      name.clear();
+    } else {
+      name += c;
+    }
+  }
+  return names;
+}
+
+}  // namespace
+
 void emit_statement_function(const std::string& doc, const std::string& name, const std::string& params,
                              const std::string& args, const std::vector<std::string>& statements, int max_lines,
                              const CPrinter& pr, CodeWriter& out,
@@ -54,21 +75,29 @@ void emit_statement_function(const std::string& doc, const std::string& name, co
     out.line(qualifiers + " void " + fn + params);
     out.open("");
   };
-  // The statements [first, last) with their declarations.
-  auto body = [&](std::size_t first, std::size_t last) {
+  // The statements [first, last) with their declarations; a part casts the
+  // parameters its statements do not read to void (-Wunused-parameter).
+  auto body = [&](std::size_t first, std::size_t last, bool part) {
     std::string code;
     for (std::size_t i = first; i < last; ++i) code += statements[i];
-    if (declarations) out.block(declarations(code));
+    const std::string declared = declarations ? declarations(code) : std::string();
+    out.block(declared);
+    if (part) {
+      std::string unused;
+      for (const std::string& arg : parameter_names(args))
+        if (!std::regex_search(declared + code, std::regex("\\b" + arg + "\\b"))) unused += "(void)" + arg + "; ";
+      if (!unused.empty()) out.line(unused.substr(0, unused.size() - 1));
+    }
     out.block(code);
   };
   if (runs.size() == 1) {
     function(doc, "static", name);
-    body(0, statements.size());
+    body(0, statements.size(), false);
   } else {
     for (std::size_t j = 0; j < runs.size(); ++j) {
       function("Part " + std::to_string(j + 1) + " of " + name + " (" + split_note(max_lines) + ").",
                "static " + pr.separate(), part_name(name, j));
-      body(runs[j].first, runs[j].second);
+      body(runs[j].first, runs[j].second, true);
       out.close();
       out.line("");
     }
