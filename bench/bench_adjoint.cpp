@@ -65,17 +65,6 @@ struct Case {
   std::function<int(const double*, const double*, const double*, double*, double*)> adjoint;
 };
 
-// The chain of masses at rest on the line from the origin to the end at (1, 0, 0).
-irkgen_test::Scenario chain_at_rest(int masses) {
-  const int free = masses - 2;
-  irkgen_test::Scenario s;
-  s.x0.assign(static_cast<std::size_t>(6 * free + 3), 0.0);
-  for (int i = 0; i < free; ++i) s.x0[static_cast<std::size_t>(i)] = (i + 1.0) / (masses - 1);
-  s.x0[static_cast<std::size_t>(6 * free)] = 1;
-  s.u = {0.1, -0.1, 0.2};
-  return s;
-}
-
 }  // namespace
 
 int main() {
@@ -93,7 +82,8 @@ int main() {
   std::printf("%-12s %4s %12s %12s %22s %14s %14s %12s\n", "model", "NW", "ift-r us", "adjoint us", "adjoint / ift-r",
               "ift-r mem B", "adjoint mem B", "max rel diff");
   for (const Case& c : cases) {
-    const irkgen_test::Scenario s = c.nx == 8 ? irkgen_test::scenario("crane") : chain_at_rest(c.nx == 15 ? 4 : 6);
+    const irkgen_test::Scenario s =
+        c.nx == 8 ? irkgen_test::scenario("crane") : irkgen_test::chain_at_rest(c.nx == 15 ? 4 : 6);
     const int nw = c.nx + c.nu, seeds = c.nx + c.ny;
     Vector x(static_cast<std::size_t>(c.nx)), dx(static_cast<std::size_t>(c.nx * nw)), adj(static_cast<std::size_t>(nw));
     Vector dy(static_cast<std::size_t>(c.ny * nw + 1));

@@ -60,17 +60,6 @@ struct Case {
   std::function<int(const double*, const double*, const double*, double*, double*, double*)> hessian;
 };
 
-// The chain of masses at rest on the line from the origin to the end at (1, 0, 0).
-irkgen_test::Scenario chain_at_rest(int masses) {
-  const int free = masses - 2;
-  irkgen_test::Scenario s;
-  s.x0.assign(static_cast<std::size_t>(6 * free + 3), 0.0);
-  for (int i = 0; i < free; ++i) s.x0[static_cast<std::size_t>(i)] = (i + 1.0) / (masses - 1);
-  s.x0[static_cast<std::size_t>(6 * free)] = 1;
-  s.u = {0.1, -0.1, 0.2};
-  return s;
-}
-
 // lambda^T dx/dw of the forward call.
 Vector gradient(const Case& c, const Vector& x0, const Vector& u, const Vector& lambda) {
   const std::size_t nx = x0.size(), nw = x0.size() + u.size();
@@ -115,7 +104,7 @@ int main() {
               "hessian us", "hessian / ift-r", "adjoint / ift-r", "ift-r B", "adjoint B", "hessian B", "vs central");
   for (const Case& c : cases) {
     const bool crane = std::string(c.label) == "crane";
-    const irkgen_test::Scenario s = crane ? irkgen_test::scenario("crane") : chain_at_rest(4);
+    const irkgen_test::Scenario s = crane ? irkgen_test::scenario("crane") : irkgen_test::chain_at_rest(4);
     const int nx = static_cast<int>(s.x0.size()), nw = nx + static_cast<int>(s.u.size());
     Vector x(static_cast<std::size_t>(nx)), dx(static_cast<std::size_t>(nx * nw)), adj(static_cast<std::size_t>(nw));
     Vector hess(static_cast<std::size_t>(nw * (nw + 1) / 2)), lambda(static_cast<std::size_t>(nx));

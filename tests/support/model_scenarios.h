@@ -14,6 +14,19 @@ struct Scenario {
   std::vector<double> z0 = {};  // DAEs: the guess of the algebraic states
 };
 
+// The chain of `masses` masses (models/chain.irk --const N=masses): the free
+// ones on the line from the origin to the end at (1, 0, 0), at rest; u moves
+// the end. The benchmarks' chains of 4 and 6 masses.
+inline Scenario chain_at_rest(int masses) {
+  const int free = masses - 2;
+  Scenario s;
+  s.x0.assign(static_cast<std::size_t>(6 * free + 3), 0.0);
+  for (int i = 0; i < free; ++i) s.x0[static_cast<std::size_t>(i)] = (i + 1.0) / (masses - 1);
+  s.x0[static_cast<std::size_t>(6 * free)] = 1;
+  s.u = {0.1, -0.1, 0.2};
+  return s;
+}
+
 inline Scenario scenario(const std::string& model) {
   if (model == "crane") return {{0.5, 0.1, 0.7, -0.1, 0.5, -0.07, 0.2, -0.3}, {0.0, 0.0}, {}};
   if (model == "vanderpol") return {{2.0, 0.0}, {}, {}};
@@ -38,7 +51,7 @@ inline Scenario scenario(const std::string& model) {
   if (model == "quadrotor")
     return {{0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.1, -0.05, 0.02}, {1.3, 1.2, 1.25, 1.22}, {}};
   if (model == "odd_chain") return {{0.1, 0.05, -0.05, 0.02, -0.1, 0.0, 0.3, 0.0, -0.2, 0.1, 0.05}, {0.5}, {}};
-  // N = 4: the free masses on the line to the end at (1, 0, 0), at rest; u moves the end.
+  // N = 4: chain_at_rest(4), spelled out for tests/contract/budget.py, which reads these lines.
   if (model == "chain" || model == "chain4_scalar")
     return {{1.0 / 3, 2.0 / 3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0}, {0.1, -0.1, 0.2}, {}};
   throw std::invalid_argument("no scenario for model " + model);
