@@ -189,14 +189,17 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, const Continuo
   out.comment(std::string("The backward sweep of --sens adjoint: from adj = (mem->lambda, 0), the steps' adjoints "
                           "in reverse order leave mem->adj = lambda^T d") +
               (ctx.nz() > 0 ? "(x(T), z(T))" : "x(T)") +
-              "/d(x0, u, p)" + (hessian ? " and mem->hess its derivative, the step's terms added from hess = 0" : "") +
+              "/d(x0, u, p)" +
+                  (hessian ? std::string(" and mem->hess its derivative, the steps' terms added to hess = ") +
+                                 (outputs.hessian_terms() ? "mem->hessian_outputs" : "0")
+                           : std::string()) +
               ". Returns STATUS_NONFINITE, mem->adj" + (hessian ? " and mem->hess" : "") +
               " unchanged, if that is not finite.");
   out.line("static int " + ctx.name("adjoint") + "(" + memory_type(ctx) + "* mem, " + r + " t0, const " + r +
            "* u, const " + r + "* p)");
   out.open("");
   out.line(r + " adj[" + std::to_string(ctx.nw()) + "];");
-  const int packed = ctx.nw() * (ctx.nw() + 1) / 2;
+  const int packed = ctx.hessian_size();
   if (hessian) out.line(r + " hess[" + std::to_string(packed) + "];");
   if (seeds_last_stage(ctx))
     out.line(r + " seed_z[" + std::to_string(ctx.nz()) + "];  /* of z(T) = the last step's Z_s */");
@@ -213,7 +216,7 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, const Continuo
   out.line("for (i = 0; i < " + nx + "; ++i) adj[i] = mem->lambda[i];");
   if (ctx.nw() > ctx.nx()) out.line("for (i = " + nx + "; i < " + nw + "; ++i) adj[i] = " + ctx.lit(0) + ";");
   if (hessian)
-    out.line("for (i = 0; i < " + std::to_string(packed) + "; ++i) hess[i] = " +
+    out.line("for (i = 0; i < " + ctx.macro("HESS_SIZE") + "; ++i) hess[i] = " +
              (outputs.hessian_terms() ? std::string("mem->hessian_outputs[i]") : ctx.lit(0)) + ";");
   if (seeds_last_stage(ctx))
     out.line("for (i = 0; i < " + ctx.macro("NZ") + "; ++i) seed_z[i] = mem->lambda[" + nx + " + i];");
@@ -246,7 +249,7 @@ void sweep(const EmitContext& ctx, const NewtonStructure* newton, const Continuo
   emit_finite_check(ctx, "adj", ctx.nw(), out, false);
   if (hessian) emit_finite_check(ctx, "hess", packed, out, false);
   out.line("for (i = 0; i < " + nw + "; ++i) mem->adj[i] = adj[i];");
-  if (hessian) out.line("for (i = 0; i < " + std::to_string(packed) + "; ++i) mem->hess[i] = hess[i];");
+  if (hessian) out.line("for (i = 0; i < " + ctx.macro("HESS_SIZE") + "; ++i) mem->hess[i] = hess[i];");
   out.line("return " + ctx.macro("STATUS_OK") + ";");
   out.close();
   out.line("");
@@ -278,8 +281,8 @@ void add_adjoint_memory(const EmitContext& ctx, const NewtonStructure* newton, c
                         "/dw, w = (x0, u, p), written by a call that returns STATUS_OK"});
   for (const Kept& k : kept_arrays(ctx, newton))
     memory.push_back({k.type, "adjoint_" + k.name, ctx.options.steps * k.size, k.doc + ", for the sweep"});
-  outputs.add_adjoint_memory(memory);
   if (hessian) hessian->add_memory(memory);
+  outputs.add_adjoint_memory(memory);
 }
 
 void add_adjoint(const EmitContext& ctx, const NewtonStructure* newton, const ContinuousOutput& outputs,

@@ -2,10 +2,6 @@
 
 #include "codegen/step/second_order.h"
 
-#include <algorithm>
-#include <functional>
-#include <utility>
-
 namespace irkgen::codegen {
 
 HessianCode::HessianCode(const EmitContext& ctx, const SecondDerivatives& d2) : ctx_(ctx), d2_(d2) {
@@ -59,8 +55,9 @@ std::string HessianCode::argument_derivative(int stage, int column, int w) const
 
 void HessianCode::add_memory(std::vector<MemoryMember>& memory) const {
   const int nw = ctx_.nw();
-  memory.push_back({"real", "hess", nw * (nw + 1) / 2,
-                    std::string("--hessian: lambda^T d^2") + (ctx_.nz() > 0 ? "(x(T), z(T))" : "x(T)") +
+  memory.push_back({"real", "hess", ctx_.hessian_size(),
+                    std::string("--hessian: lambda^T d^2") +
+                        (ctx_.nz() > 0 ? "(x(T), z(T)" : "(x(T)") + (ctx_.options.outputs.empty() ? ")" : ", y)") +
                         "/dw^2, the packed lower triangle hess[w1*(w1+1)/2 + w2] for w2 <= w1, written by a call "
                         "that returns STATUS_OK"});
   if (kept_per_step() > 0) {
@@ -161,12 +158,12 @@ std::string HessianCode::unused_parameters() const {
   return std::string(kept_per_step() > 0 ? "(void)v; " : "") + (d2_.varying > 0 ? "(void)d2; " : "") + "(void)hess; ";
 }
 
-void HessianCode::emit_step(const std::string& mu, CodeWriter& out) const {
+void HessianCode::emit_step(const std::string& mu, CodeWriter& out, long* counted) const {
   if (d2_.entries.empty()) return;
   out.comment("--hessian: this step's term V_i^T S_i V_i of each stage, S_i = -sum_q mu_iq sign_q d^2 f_q at its "
               "converged stage (S[k] its distinct entries), P = S_i V_i, and hess += V_i^T P in the lower triangle.");
   for (int i = 0; i < ctx_.stages(); ++i)
-    emit_stage(i, [&](int row) { return element(mu, i * ctx_.ny() + row); }, out);
+    emit_stage(i, [&](int row) { return element(mu, i * ctx_.ny() + row); }, out, counted);
 }
 
 HessianCode::Cost HessianCode::cost() const {
@@ -176,8 +173,7 @@ HessianCode::Cost HessianCode::cost() const {
   const long keep_terms = add_forward(scratch);
   CodeWriter sweep;
   long step_terms = 0;
-  for (int i = 0; i < ctx_.stages(); ++i)
-    emit_stage(i, [&](int row) { return element("b", i * ctx_.ny() + row); }, sweep, &step_terms);
+  emit_step("b", sweep, &step_terms);
   c.source_bytes = static_cast<long>(scratch.after_outputs.str().size() + sweep.str().size());
   c.terms = keep_terms + step_terms;
   c.flops_per_step = 2 * c.terms + ctx_.stages() * second_derivative_operations(ctx_.model.graph, d2_);
@@ -195,9 +191,10 @@ void HessianCode::emit_stage(int i, const std::function<std::string(int)>& mu, C
 
 void HessianCode::emit_end_point(const std::string& nu, CodeWriter& out) const {
   const int nx = ctx_.nx(), nw = ctx_.nw();
-  bool algebraic = false;  // whether g has second derivatives
-  for (const SecondDerivatives::Entry& e : d2_.entries) algebraic = algebraic || e.row >= nx;
-  if (!algebraic) return;
+  std::vector<SecondDerivatives::Entry> algebraic_rows;  // g's second derivatives
+  for (const SecondDerivatives::Entry& e : d2_.entries)
+    if (e.row >= nx) algebraic_rows.push_back(e);
+  if (algebraic_rows.empty()) return;
   const std::string r = ctx_.pr.real();
   out.comment("--hessian: z(T) of the end-point correction 0 = g(T, x(T), z(T), u, p), V^T (-sum_q nu_q d^2 g_q) V "
               "with V = d(x(T), u, p, z(T))/dw, at the call's last point (its der(x) argument, the last stage's, "
@@ -211,9 +208,6 @@ void HessianCode::emit_end_point(const std::string& nu, CodeWriter& out) const {
     out.line(second_derivatives_function(ctx_.fns, ctx_.pr) + "(" +
              model_arguments(ctx_.fns, t_end, last, "mem->x", "mem->z") + ", d2);");
   }
-  std::vector<SecondDerivatives::Entry> algebraic_rows;
-  for (const SecondDerivatives::Entry& e : d2_.entries)
-    if (e.row >= nx) algebraic_rows.push_back(e);
   emit_second_order_term(
       ctx_, algebraic_rows, [&](int row) { return -ctx_.fns.sign(row); }, [&](int row) { return element(nu, row - nx); },
       [&](int column, int w) -> std::string {

@@ -48,11 +48,12 @@ class HessianCode {
 
   // P_adjoint_step's part: its parameters ("const real* v, ..., " or ""),
   // the sweep's arguments for them, the casts when it returns early, and
-  // its statements with mu in mu[i*NY + q].
+  // its statements with mu in mu[i*NY + q] (adding the terms it prints
+  // to *counted).
   std::string step_parameters() const;
   std::string step_arguments() const;
   std::string unused_parameters() const;
-  void emit_step(const std::string& mu, CodeWriter& out) const;
+  void emit_step(const std::string& mu, CodeWriter& out, long* counted = nullptr) const;
   // One stage's term, in a block, with mu_iq the C expression mu(q): an
   // implicit step's multipliers, an explicit step's kbar_i (its Lagrangian
   // weights kbar_iq f_q have the implicit rows' -mu_iq sign_q = mu_iq);

@@ -39,6 +39,7 @@ struct EmitContext {
   // sensitivities, or --hessian, whose forward pass is IFT-R's.
   bool adjoint() const { return options.sens == Sensitivities::Adjoint || options.hessian; }
   bool hessian() const { return options.hessian; }
+  int hessian_size() const { return nw() * (nw() + 1) / 2; }  // its packed lower triangle
   // Whether an implicit step factorises M at its converged stages after its
   // iterations, which then serves the next step's Newton iterations: IFT-R,
   // whose sensitivities solve with it, and the adjoint, whose sweep keeps it.

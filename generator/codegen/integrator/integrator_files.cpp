@@ -214,8 +214,9 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
     out.line("#define " + ctx.macro("ADJOINT") +
              " 1  /* --sens adjoint: mem->lambda seeds the backward sweep, mem->adj = lambda^T dx(T)/dw */");
   if (ctx.hessian()) {
-    out.line("#define " + ctx.macro("HESSIAN") + " 1  /* --hessian: mem->hess = lambda^T d^2 x(T)/dw^2 */");
-    out.line("#define " + ctx.macro("HESS_SIZE") + " " + std::to_string(ctx.nw() * (ctx.nw() + 1) / 2) +
+    out.line("#define " + ctx.macro("HESSIAN") + " 1  /* --hessian: mem->hess = lambda^T d^2" +
+             (ctx.nz() > 0 ? "(x(T), z(T)" : "(x(T)") + (outputs.empty() ? ")" : ", y)") + "/dw^2 */");
+    out.line("#define " + ctx.macro("HESS_SIZE") + " " + std::to_string(ctx.hessian_size()) +
              "  /* NW*(NW+1)/2: its packed lower triangle, hess[i*(i+1)/2 + j] for j <= i */");
   }
   out.line("");
@@ -306,8 +307,8 @@ void emit_header(const EmitContext& ctx, const StepCode& step, const ContinuousO
            (ctx.nz() > 0 ? "(x_end, z_end" : "(x_end") + (outputs.empty() ? "" : ", y_NAME...") +
            ")/dw (the discrete adjoint, by a backward sweep over the steps kept in mem)";
   if (ctx.hessian())
-    doc += std::string("; and mem->hess[HESS_SIZE] = lambda^T d^2") + (ctx.nz() > 0 ? "(x_end, z_end)" : "x_end") +
-           "/dw^2, the packed lower triangle (--hessian)";
+    doc += std::string("; and mem->hess[HESS_SIZE] = lambda^T d^2") + (ctx.nz() > 0 ? "(x_end, z_end" : "(x_end") +
+           (outputs.empty() ? "" : ", y_NAME...") + ")/dw^2, the packed lower triangle (--hessian)";
   if (ctx.nz() > 0)
     doc += std::string("; z_end[NZ] = z(t0 + HORIZON), consistent with x_end") +
            (ctx.sensitivities() ? ", and dz_end[NZ*NW] laid out like dx_end" : ", dz_end as dx_end");

@@ -78,10 +78,6 @@ ModelFunctions analyse(model::Model& m) {
   return fns;
 }
 
-namespace {
-
-}  // namespace
-
 std::vector<FunctionInput> model_function_inputs(const ModelFunctions& fns, bool algebraic_rows) {
   if (fns.ode_form) return {{InputKind::Time, "t"}, {InputKind::State, "x"}, {InputKind::Control, "u"}, {InputKind::Parameter, "p"}};
   std::vector<FunctionInput> in = {{InputKind::Time, "t"}};

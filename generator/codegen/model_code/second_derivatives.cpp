@@ -39,6 +39,13 @@ std::string second_derivatives_function(const ModelFunctions& fns, const CPrinte
 
 void emit_second_derivatives_function(const model::Model& m, const ModelFunctions& fns, const SecondDerivatives& d2,
                                       const CPrinter& pr, CodeWriter& out) {
+  emit_second_derivatives_function(m, d2, model_function_inputs(fns, false), second_derivatives_function(fns, pr),
+                                   fns.ode_form ? "f(t, x, u, p)" : "the model's rows", pr, out);
+}
+
+void emit_second_derivatives_function(const model::Model& m, const SecondDerivatives& d2,
+                                      const std::vector<FunctionInput>& inputs, const std::string& name,
+                                      const std::string& of, const CPrinter& pr, CodeWriter& out) {
   std::vector<Assignment> outputs;
   std::string layout;
   for (const SecondDerivatives::Entry& e : d2.entries)
@@ -48,13 +55,10 @@ void emit_second_derivatives_function(const model::Model& m, const ModelFunction
                 std::to_string(e.b) + ")";
     }
   if (outputs.empty()) return;
-  const std::string cols = fns.ode_form ? "(x, u, p)" : "(x, u, p, xdot, z)";
-  out.comment("Second derivatives d^2 f_q/d col_a d col_b (a >= b, columns of " + cols +
-              ") that vary, for --hessian, slot:(q,a,b):" + layout + ".");
-  const std::vector<FunctionInput> in = model_function_inputs(fns, false);
-  emit_function(m, pr, in,
-                "static void " + function_signature(pr, in, second_derivatives_function(fns, pr), pr.real() + "* hess"),
-                outputs, out);
+  out.comment("--hessian: the varying second derivatives of " + of +
+              ", d^2 value_q/d col_a d col_b (a >= b, columns of (x, u, p, xdot, z)), slot:(q,a,b):" + layout + ".");
+  emit_function(m, pr, inputs, "static void " + function_signature(pr, inputs, name, pr.real() + "* hess"), outputs,
+                out);
 }
 
 long second_derivative_operations(const graph::Graph& g, const SecondDerivatives& d2) {

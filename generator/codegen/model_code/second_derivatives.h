@@ -38,6 +38,11 @@ SecondDerivatives second_derivatives(model::Model& m, const std::vector<ModelFun
 std::string second_derivatives_function(const ModelFunctions& fns, const CPrinter& printer);
 void emit_second_derivatives_function(const model::Model& m, const ModelFunctions& fns, const SecondDerivatives& d2,
                                       const CPrinter& printer, CodeWriter& out);
+// The same for any function of the model's inputs (an output group's):
+// static void NAME(inputs..., real* hess), its comment naming what `of` is.
+void emit_second_derivatives_function(const model::Model& m, const SecondDerivatives& d2,
+                                      const std::vector<FunctionInput>& inputs, const std::string& name,
+                                      const std::string& of, const CPrinter& printer, CodeWriter& out);
 
 // Operations of that function's program.
 long second_derivative_operations(const graph::Graph& g, const SecondDerivatives& d2);

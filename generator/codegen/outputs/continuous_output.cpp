@@ -494,23 +494,9 @@ void ContinuousOutput::emit_point_function(const OutputGroupPlan& g, bool end, C
 void ContinuousOutput::emit_functions(CodeWriter& out) const {
   for (const OutputGroupPlan& g : plans_) {
     emit_values_function(g, out);
-    if (has_hessian_term(g) && g.d2.varying > 0) {
-      std::vector<Assignment> assignments;
-      std::string layout;
-      for (const SecondDerivatives::Entry& e : g.d2.entries)
-        if (!e.constant) {
-          assignments.push_back({element("hess", e.slot), e.node});
-          layout += " " + std::to_string(e.slot) + ":(" + std::to_string(e.row) + "," + std::to_string(e.a) + "," +
-                    std::to_string(e.b) + ")";
-        }
-      out.comment("--hessian: the varying second derivatives of group '" + g.group->name +
-                  "', d^2 y_i/d col_a d col_b (a >= b), slot:(i,a,b):" + layout + ".");
-      const std::vector<FunctionInput> in = inputs();
-      emit_function(ctx_.model, ctx_.pr, in,
-                    "static void " + function_signature(ctx_.pr, in, ctx_.name(g.group->name + "_hess"),
-                                                        ctx_.pr.real() + "* hess"),
-                    assignments, out);
-    }
+    if (has_hessian_term(g))
+      emit_second_derivatives_function(ctx_.model, g.d2, inputs(), ctx_.name(g.group->name + "_hess"),
+                                       "output group '" + g.group->name + "'", ctx_.pr, out);
     emit_tables(g, out);
     out.line("");
     if (!g.taus.empty()) emit_point_function(g, false, out);
@@ -585,7 +571,7 @@ void ContinuousOutput::add_adjoint_memory(std::vector<MemoryMember>& memory) con
                         "the varying entries of group " + g.group->name + "'s dpsi/d(x, u, p, xdot) at each point, "
                         "for the sweep"});
   if (hessian_terms())
-    memory.push_back({"real", "hessian_outputs", ctx_.nw() * (ctx_.nw() + 1) / 2,
+    memory.push_back({"real", "hessian_outputs", ctx_.hessian_size(),
                       "--hessian: the output groups' seeds' term ybar^T d^2 psi, summed at their points in the "
                       "forward pass; the sweep adds the stages' terms to it"});
 }
@@ -688,12 +674,12 @@ void ContinuousOutput::emit_adjoint_declarations(CodeWriter& out) const {
 }
 
 void ContinuousOutput::emit_adjoint_points(CodeWriter& out) const {
-  int offset = ctx_.ny();  // the group's seeds in mem->lambda
   for (const OutputGroupPlan& g : plans_) {
     const std::string& n = g.group->name;
     const std::string point = "point_" + n;
     const std::string jac = g.varying > 0 ? "mem->adjoint_" + n + "_jac + " + point + " * " + std::to_string(g.varying) + ", " : "";
-    const std::string seed = "mem->lambda + " + std::to_string(offset) + " + " + point + " * " + ctx_.macro(n + "_NY");
+    const std::string seed =
+        "mem->lambda + " + std::to_string(seed_offset(g)) + " + " + point + " * " + ctx_.macro(n + "_NY");
     const std::string inside = ctx_.name(n + "_adjoint_inside") + "(" + jac + ctx_.name(n + "_weights") + "[" +
                                ctx_.name(n + "_point_row") + "[" + point + "]], " + seed + ", xbar, extra, adj);";
     const std::string at_end = ctx_.name(n + "_adjoint_at_end") + "(" + jac + seed + ", extra, adj);";
@@ -712,7 +698,6 @@ void ContinuousOutput::emit_adjoint_points(CodeWriter& out) const {
     }
     out.line("--" + point + ";");
     out.close();
-    offset += static_cast<int>(g.points.size()) * g.ny();
   }
 }
 
